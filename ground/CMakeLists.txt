@@ -1,0 +1,1 @@
+# Ground console (telemetry over DDS) lives here; see README "Folders".
