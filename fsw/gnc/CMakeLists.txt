@@ -9,7 +9,7 @@ add_library(fsw_gnc STATIC
   formation_keeping/control_law.cpp
   formation_keeping/formation_keeping.cpp
 )
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/reconfiguration/CMakeLists.txt)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/reconfiguration/CMakeLists.txt AND NOT FSW_SKIP_RECONFIG)
   add_subdirectory(reconfiguration)
 endif()
 target_include_directories(fsw_gnc PUBLIC ${CMAKE_SOURCE_DIR}/fsw)

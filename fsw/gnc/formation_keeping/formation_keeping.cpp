@@ -16,7 +16,8 @@ namespace {
 constexpr double kRadToDeg = 57.295779513082320876798;
 
 bool config_valid(const FormationKeepingConfig& c) {
-  bool ok = all_finite(c.mass) && c.mass > 0.0 && all_finite(c.inertia) &&
+  bool ok = c.gravity.gm > 0.0 && c.gravity.radius > 0.0 && all_finite(c.gravity.j2) &&
+            all_finite(c.mass) && c.mass > 0.0 && all_finite(c.inertia) &&
             c.inertia.minCoeff() > 0.0 && all_finite(c.j0) && c.j0 > 0.0 &&
             all_finite(c.rho0) && c.rho0 > 0.0 && all_finite(c.omega0) && all_finite(c.phase0);
   for (const BaumgarteGains& g : c.gains) {
@@ -98,14 +99,14 @@ Status evaluate_formation_keeping(const FormationKeepingConfig& config, double t
     return out->status;
   }
 
-  const LeaderKinematics lk = leader_kinematics_j2(leader.r, leader.v);
+  const LeaderKinematics lk = leader_kinematics_j2(leader.r, leader.v, config.gravity);
   const HillFrame hill = hill_frame(lk);
   const HillRelative rel = hill_relative(hill, lk, follower.X, follower.Xd);
   const PointingTarget tgt{target.pos, target.vel, target.acc};
 
   UnconstrainedPlant plant;
   plant.mass = config.mass;
-  plant.a1 = gravity_j2(follower.X);                                    // Eq. (15)
+  plant.a1 = gravity_j2(follower.X, config.gravity);                                   // Eq. (15)
   plant.a2 = quat_free_acceleration(follower.u, follower.ud, config.inertia);  // Eq. (27)
   plant.Mu_inv = quat_mass_matrix_inverse(follower.u, config.j0, config.inertia);
   plant.E1 = quat_E1(follower.u);

@@ -9,6 +9,7 @@
 
 #include "gnc/common/status.hpp"
 #include "gnc/common/types.hpp"
+#include "gnc/orbit/earth_gravity.hpp"
 
 namespace fsw::gnc::fk {
 
@@ -45,6 +46,7 @@ enum class OrbitConstraintKind : std::uint8_t {
 
 
 struct FormationKeepingConfig {
+  GravityModel gravity{};                // Eq. (15) constants
   double mass = 6.5;                     // kg
   Vec3 inertia = Vec3(1.88, 1.88, 1.1);  // principal moments, kg m^2 (Eq. 19)
   double j0 = 1.0;                       // arbitrary positive J0 of Eq. (19), kg m^2

@@ -27,12 +27,12 @@ UnitWithRates unit_with_rates(const Vec3& w, const Vec3& wd, const Vec3& wdd) {
 
 }  // namespace
 
-LeaderKinematics leader_kinematics_j2(const Vec3& r, const Vec3& v) {
+LeaderKinematics leader_kinematics_j2(const Vec3& r, const Vec3& v, const GravityModel& model) {
   LeaderKinematics k;
   k.r = r;
   k.v = v;
-  k.a = gravity_j2(r);
-  k.j = gravity_j2_gradient(r) * v;
+  k.a = gravity_j2(r, model);
+  k.j = gravity_j2_gradient(r, model) * v;
   return k;
 }
 

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "gnc/common/types.hpp"
+#include "gnc/orbit/earth_gravity.hpp"
 
 namespace fsw::gnc {
 
@@ -26,7 +27,8 @@ struct HillFrame {
 };
 
 // Leader kinematics under two-body + J2: a = g(r), j = (dg/dr) v.
-LeaderKinematics leader_kinematics_j2(const Vec3& r, const Vec3& v);
+LeaderKinematics leader_kinematics_j2(const Vec3& r, const Vec3& v,
+                                      const GravityModel& model = GravityModel{});
 
 // Requires |r| > 0 and r not parallel to v (validated by the caller).
 HillFrame hill_frame(const LeaderKinematics& leader);
