@@ -8,6 +8,9 @@ debs=(
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev libboost-dev
   nlohmann-json3-dev libcli11-dev libtomlplusplus-dev
   python3 python3-pip
+  liblcm-dev liblcm-bin libglib2.0-dev can-utils iproute2 kmod
+  clang libclang-rt-14-dev
+  qemu-system-x86 linux-image-amd64 busybox-static
 )
 
 missing=()
@@ -23,4 +26,10 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 else
   echo "install-deps: all Debian packages present"
+fi
+
+# cantools decodes candump logs against fsw/interfaces/can/formation.dbc (SIL tests, docs/sil.md).
+if ! python3 -c 'import cantools' 2>/dev/null; then
+  echo "install-deps: pip install cantools"
+  python3 -m pip install --quiet cantools || echo "install-deps: cantools unavailable; DBC checks will skip"
 fi

@@ -1,2 +1,5 @@
 # Flight software: the GNC library (pure math), and later the executive and I/O adapters.
 add_subdirectory(gnc)
+# SIL: interface definitions (DBC, LCM types), I/O adapters, executive and the fsw program.
+add_subdirectory(interfaces)
+add_subdirectory(io)

@@ -15,3 +15,5 @@ endfunction()
 add_subdirectory(unit)
 add_subdirectory(paper)
 add_subdirectory(bench)
+# SIL: I/O, executive, plant, lockstep SIL, VM (vcan) harness and fuzz targets.
+add_subdirectory(io)

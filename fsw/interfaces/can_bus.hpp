@@ -15,12 +15,15 @@ inline constexpr std::size_t kThrustersPerFrame = 2;
 inline constexpr std::size_t kThrCmdFrames = kNumThrusters / kThrustersPerFrame;
 inline constexpr std::uint8_t kFrameLength = 8;         // classic CAN, DLC 8 for every message
 
-// Thrust signals: unsigned 24 bit, 1e-8 N per bit (10 nN), so 0 .. 0.16777215 N.
-inline constexpr double kThrustLsbN = 1e-8;
+// Thrust signals: unsigned 24 bit, 1e-9 N per bit (1 nN), so 0 .. 16.777215 mN.
+inline constexpr double kThrustLsbN = 1e-9;
 inline constexpr std::uint32_t kThrustRawMax = 0xFFFFFFu;
 inline constexpr double kThrustMaxEncodableN = kThrustLsbN * static_cast<double>(kThrustRawMax);
 
 // Values of FSW_HEARTBEAT.Mode.
+// THR_CMD byte 6: rolling counter in the low nibble, mode in the high nibble.
+inline constexpr std::uint8_t kSeqModulo = 16;
+
 enum class BusMode : std::uint8_t { kBoot = 0, kStandby = 1, kKeep = 2, kReconfig = 3, kSafe = 4 };
 
 // CRC-8/SAE-J1850 parameters (see the Crc signal comments in the DBC).

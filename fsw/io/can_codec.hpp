@@ -1,0 +1,99 @@
+// Encoding and decoding of the follower bus messages (fsw/interfaces/can/formation.dbc).
+// Pure functions on fixed-size data: no heap, no exceptions, every input checked.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "interfaces/can_bus.hpp"
+#include "io/can_frame.hpp"
+
+namespace fsw::io {
+
+namespace bus = fsw::interfaces::can;
+
+// CRC-8/SAE-J1850 over the identifier (two little-endian bytes) and data bytes 0..6.
+std::uint8_t frame_crc(std::uint32_t id, const std::array<std::uint8_t, 8>& data);
+// Plain CRC-8/SAE-J1850 of a byte string (check value of "123456789" is 0x4B).
+std::uint8_t crc8_sae_j1850(const std::uint8_t* bytes, std::size_t n);
+
+enum class CodecStatus : std::uint8_t {
+  kOk = 0,
+  kNotFinite,      // NaN/Inf thrust
+  kOutOfRange,     // negative or above the encodable maximum
+  kWrongId,        // identifier is not the expected message
+  kWrongLength,    // DLC != 8
+  kBadFlags,       // extended, remote or error frame
+  kBadCrc,
+  kBadValue,       // a field outside its defined values (e.g. unknown mode)
+};
+const char* to_string(CodecStatus s);
+
+struct ThrusterCommand {
+  std::array<double, bus::kNumThrusters> thrust_n{};  // N, each in [0, kThrustMaxEncodableN]
+  std::uint8_t seq = 0;                               // rolling counter, 0..15
+  bus::BusMode mode = bus::BusMode::kStandby;         // mode that computed the command
+};
+
+// One decoded THR_CMD frame.
+struct ThrusterFrame {
+  std::uint8_t index = 0;                      // 0..5 (message THR_CMD_index)
+  std::array<std::uint32_t, 2> raw{};          // thrust, LSB = kThrustLsbN
+  std::uint8_t seq = 0;
+  bus::BusMode mode = bus::BusMode::kStandby;
+};
+
+struct Heartbeat {
+  std::uint32_t cycle = 0;
+  bus::BusMode mode = bus::BusMode::kBoot;
+  std::uint8_t fault_count = 0;
+  std::uint8_t seq = 0;
+};
+
+// Round-to-nearest quantisation of a thrust to its raw signal value.
+CodecStatus quantise_thrust(double thrust_n, std::uint32_t* raw);
+constexpr double raw_to_thrust(std::uint32_t raw) {
+  return static_cast<double>(raw) * bus::kThrustLsbN;
+}
+
+// Encodes all six frames; on failure *out is left unchanged.
+CodecStatus encode_thruster_command(const ThrusterCommand& cmd,
+                                    std::array<CanFrame, bus::kThrCmdFrames>* out);
+CodecStatus decode_thruster_frame(const CanFrame& frame, ThrusterFrame* out);
+
+CodecStatus encode_heartbeat(const Heartbeat& hb, CanFrame* out);
+CodecStatus decode_heartbeat(const CanFrame& frame, Heartbeat* out);
+
+// Collects THR_CMD frames into complete command sets. A set is complete when all six frames
+// with the same Seq and Mode have arrived; a frame with a new Seq/Mode discards the partial
+// set (counted).
+class ThrusterCommandAssembler {
+ public:
+  enum class Result : std::uint8_t { kPartial, kComplete, kRejected };
+
+  // Feeds one frame (any id: frames of other messages are ignored and return kPartial).
+  Result accept(const CanFrame& frame);
+  // The last complete set (valid after accept() returned kComplete).
+  const ThrusterCommand& command() const { return complete_; }
+  void reset();
+
+  struct Counters {
+    std::uint32_t frames_ok = 0;
+    std::uint32_t frames_rejected = 0;   // bad CRC/DLC/flags/id
+    std::uint32_t sets_complete = 0;
+    std::uint32_t sets_dropped = 0;      // partial sets abandoned for a newer Seq
+    std::uint32_t duplicates = 0;        // same frame twice within one set
+  };
+  const Counters& counters() const { return counters_; }
+
+ private:
+  ThrusterCommand partial_{};
+  ThrusterCommand complete_{};
+  std::uint8_t key_ = 0;         // byte 6 (Seq | Mode << 4) of the set being collected
+  std::uint8_t have_mask_ = 0;   // bit i: frame i of the current Seq received
+  bool active_ = false;
+  Counters counters_{};
+};
+
+}  // namespace fsw::io
