@@ -12,7 +12,7 @@ add_library(fsw_gnc_reconfiguration STATIC
   allocation.cpp
   controller_step.cpp
 )
-target_include_directories(fsw_gnc_reconfiguration PUBLIC ${CMAKE_SOURCE_DIR}/fsw)
+target_include_directories(fsw_gnc_reconfiguration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 target_link_libraries(fsw_gnc_reconfiguration PUBLIC fsw_gnc Eigen3::Eigen PRIVATE project_warnings)
 target_compile_definitions(fsw_gnc_reconfiguration PUBLIC EIGEN_RUNTIME_NO_MALLOC EIGEN_NO_DEBUG)
 target_compile_options(fsw_gnc_reconfiguration PRIVATE -fno-exceptions)
