@@ -22,15 +22,20 @@ std::string can_if() {
   return e != nullptr ? std::string(e) : std::string("vcan0");
 }
 
+// Inside the VM harness a missing bus is a failure, not a skip.
+bool can_required() { return std::getenv("FSW_REQUIRE_CAN") != nullptr; }
+
 class SocketCan : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!fsw::io::socketcan_supported()) {
+      ASSERT_FALSE(can_required()) << "FSW_REQUIRE_CAN set but the kernel has no SocketCAN";
       GTEST_SKIP() << "kernel has no SocketCAN (CONFIG_CAN/can-raw absent); "
                       "run through tests/vm/run_in_vm.sh";
     }
     const OpenStatus a = tx_.open(can_if().c_str());
     if (a == OpenStatus::kNoInterface) {
+      ASSERT_FALSE(can_required()) << "FSW_REQUIRE_CAN set but " << can_if() << " is missing";
       GTEST_SKIP() << "no CAN interface '" << can_if() << "' (create it: ip link add "
                    << can_if() << " type vcan && ip link set " << can_if() << " up)";
     }
