@@ -81,18 +81,20 @@ int run_compare(double dt, int replan_every, double sigma_pos, double sigma_vel,
   std::printf("| case | plant | guidance | nav noise | |a_f - 1000| (m) | final state error (m) | J (m^2/s^3) | max |Psi| (deg) | re-plans |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& pc : rs::kCases) {
-    struct Row { rs::Plant plant; int replan; bool noise; const char* p; const char* g; };
+    struct Row { rs::Plant plant; int replan; bool noise; bool filter; const char* p; const char* g; };
     const Row rows[] = {
-        {rs::Plant::kHcw, 0, false, "HCW", "open loop"},
-        {rs::Plant::kNonlinear, 0, false, "nonlinear", "open loop"},
-        {rs::Plant::kNonlinear, replan_every, false, "nonlinear", "re-planned"},
-        {rs::Plant::kNonlinear, 0, true, "nonlinear", "open loop"},
-        {rs::Plant::kNonlinear, replan_every, true, "nonlinear", "re-planned"},
+        {rs::Plant::kHcw, 0, false, true, "HCW", "open loop"},
+        {rs::Plant::kNonlinear, 0, false, true, "nonlinear", "open loop"},
+        {rs::Plant::kNonlinear, replan_every, false, true, "nonlinear", "re-planned (KF)"},
+        {rs::Plant::kNonlinear, 0, true, true, "nonlinear", "open loop"},
+        {rs::Plant::kNonlinear, replan_every, true, true, "nonlinear", "re-planned (KF)"},
+        {rs::Plant::kNonlinear, replan_every, true, false, "nonlinear", "re-planned (raw meas.)"},
     };
     for (const auto& row : rows) {
       rs::SimConfig c = case_config(pc, dt);
       c.plant = row.plant;
       c.replan_every = row.replan;
+      c.nav_filter = row.filter;
       if (row.noise) {
         c.sigma_pos = sigma_pos;
         c.sigma_vel = sigma_vel;

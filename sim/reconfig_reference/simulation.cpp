@@ -6,6 +6,7 @@
 
 #include "gnc/reconfiguration/hcw.hpp"
 #include "gnc/reconfiguration/relative_orbit.hpp"
+#include "reconfig_reference/navigation.hpp"
 
 namespace reconfig_sim {
 
@@ -112,6 +113,20 @@ SimResult simulate(const SimConfig& c, const std::function<void(const SimRow&)>&
   std::mt19937_64 rng(c.seed);
   std::normal_distribution<double> nd(0.0, 1.0);
   rc::MinEnergyPlan plan = r.plan;
+  auto measure = [&](const Vec6& st) {
+    return Vec4(st(0) + c.sigma_pos * nd(rng), st(1) + c.sigma_pos * nd(rng),
+                st(2) + c.sigma_vel * nd(rng), st(3) + c.sigma_vel * nd(rng));
+  };
+  RelativeNavFilter nav;
+  const bool navigating = c.replan_every > 0;
+  if (navigating) {
+    NavConfig nc;
+    nc.omega = w;
+    nc.sigma_pos = c.sigma_pos > 0.0 ? c.sigma_pos : 1e-3;
+    nc.sigma_vel = c.sigma_vel > 0.0 ? c.sigma_vel : 1e-4;
+    nc.sigma_acc = c.nav_sigma_acc;
+    nav.init(nc, measure(s));
+  }
   const long n_steps = static_cast<long>(std::ceil((c.tf - c.t0) / c.dt - 1e-9));
   r.min_thrust = 1e300;
   double t = c.t0;
@@ -119,11 +134,7 @@ SimResult simulate(const SimConfig& c, const std::function<void(const SimRow&)>&
     t = c.t0 + static_cast<double>(k) * c.dt;
     const double h = std::min(c.dt, c.tf - t);
     if (c.replan_every > 0 && k > 0 && k % c.replan_every == 0 && c.tf - t > c.replan_min_horizon) {
-      Vec4 meas(s(0), s(1), s(2), s(3));
-      meas(0) += c.sigma_pos * nd(rng);
-      meas(1) += c.sigma_pos * nd(rng);
-      meas(2) += c.sigma_vel * nd(rng);
-      meas(3) += c.sigma_vel * nd(rng);
+      const Vec4 meas = c.nav_filter ? nav.estimate() : measure(s);
       rc::MinEnergyPlan np;
       if (rc::plan_min_energy(w, t, rc::to_scaled(meas, w), c.tf, xf_scaled, np) == Status::kOk) {
         plan = np;
@@ -174,6 +185,9 @@ SimResult simulate(const SimConfig& c, const std::function<void(const SimRow&)>&
       on_row(SimRow{t, s(0), s(1), s(2), s(3), s(4), Psi, u_applied(0), u_applied(1), f1, f2});
     }
     s = rk4(c, act, t, s, h);
+    if (navigating) {
+      nav.step(h, u_applied, measure(s));
+    }
     ++r.steps;
   }
   r.final_state = Vec4(s(0), s(1), s(2), s(3));

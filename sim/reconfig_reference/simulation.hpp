@@ -32,10 +32,12 @@ struct SimConfig {
   bool ideal_actuation = false;  // apply u_d(t) directly (no attitude loop)
   InitialRate initial_rate = InitialRate::kInertiallyFixed;
   int replan_every = 0;           // steps between re-plans; 0 = open loop
-  double replan_min_horizon = 600.0;  // s; no re-plan closer than this to tf
+  double replan_min_horizon = 150.0;  // s; no re-plan closer than this to tf
   double sigma_pos = 0.0;         // m, 1-sigma per axis of the position measurement
   double sigma_vel = 0.0;         // m/s, 1-sigma per axis of the velocity measurement
   std::uint64_t seed = 1;
+  bool nav_filter = true;         // re-plan from the Kalman estimate (false: raw measurement)
+  double nav_sigma_acc = 2e-6;    // m/s^2, filter process noise
   fsw::gnc::reconfiguration::StepConfig step{};
   fsw::gnc::reconfiguration::VehicleParams vehicle{};
   double leader_radius = 0.0;     // m, nonlinear plant only
