@@ -4,11 +4,8 @@ include(GoogleTest)
 function(fsw_add_gtest name)
   cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main project_warnings)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main test_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/sim)
-  # GCC 12 reports false positives from inlined Boost.Odeint and Eigen dynamic-size code that
-  # the tests use as independent references; the flight code keeps these warnings on.
-  target_compile_options(${name} PRIVATE -Wno-uninitialized -Wno-maybe-uninitialized -Wno-null-dereference)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 600)
   endif()
