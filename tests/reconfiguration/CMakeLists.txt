@@ -1,0 +1,6 @@
+# Tests of the two-thruster reconfiguration module (Yoshimura 2018) and its benchmark.
+set(_rc_libs fsw_gnc_reconfiguration reconfig_sim)
+fsw_add_gtest(test_reconfig_hcw_modal SOURCES test_hcw_modal.cpp LIBS ${_rc_libs} LABELS reconfiguration)
+fsw_add_gtest(test_reconfig_min_energy SOURCES test_min_energy.cpp LIBS ${_rc_libs} LABELS reconfiguration)
+fsw_add_gtest(test_reconfig_elliptic_bc SOURCES test_elliptic_bc.cpp LIBS ${_rc_libs} LABELS reconfiguration)
+fsw_add_gtest(test_reconfig_attitude_bound SOURCES test_attitude_bound.cpp LIBS ${_rc_libs} LABELS reconfiguration)
