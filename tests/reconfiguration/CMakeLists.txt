@@ -4,3 +4,6 @@ fsw_add_gtest(test_reconfig_hcw_modal SOURCES test_hcw_modal.cpp LIBS ${_rc_libs
 fsw_add_gtest(test_reconfig_min_energy SOURCES test_min_energy.cpp LIBS ${_rc_libs} LABELS reconfiguration)
 fsw_add_gtest(test_reconfig_elliptic_bc SOURCES test_elliptic_bc.cpp LIBS ${_rc_libs} LABELS reconfiguration)
 fsw_add_gtest(test_reconfig_attitude_bound SOURCES test_attitude_bound.cpp LIBS ${_rc_libs} LABELS reconfiguration)
+fsw_add_gtest(test_reconfig_tracker_allocation SOURCES test_tracker_allocation.cpp LIBS ${_rc_libs} LABELS reconfiguration)
+fsw_add_gtest(test_reconfig_reference_run SOURCES test_reference_run.cpp LIBS ${_rc_libs} LABELS reconfiguration)
+fsw_add_gtest(test_reconfig_replanning SOURCES test_replanning.cpp LIBS ${_rc_libs} LABELS reconfiguration)
