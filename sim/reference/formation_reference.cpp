@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "gnc/attitude/quaternion.hpp"
+#include "gnc/formation_keeping/pd_addon.hpp"
 #include "gnc/orbit/earth_gravity.hpp"
 
 namespace fsw::sim {
@@ -84,7 +85,7 @@ class ReferenceSystem {
       const Vec3 disturbance(fd + 0.1 * fd * std::sin(n_ * t), fd + 0.1 * fd * std::cos(n_ * t), fd);
       // Eq. (89) add-on on the translational error e = X_ref - X (gains in kg/s, kg/s^2).
       pd_error = u.ref.X - u.f.X;
-      const Vec3 pd = s_.kd * (u.ref.Xd - u.f.Xd) + s_.kp * pd_error;
+      const Vec3 pd = gnc::fk::pd_addon_force({s_.kd, s_.kp}, u.ref.X, u.ref.Xd, u.f.X, u.f.Xd);
       applied += pd;
       accel_X += (disturbance + pd) / s_.mass;
       // The reference q_ref: Eq. (70) integrated without disturbance.

@@ -4,9 +4,11 @@
 // xi = X_t - X is the line of sight (ECI); the body z axis must be parallel to T(u) xi:
 //   phi3 = -T2 xi,  phi4 = T1 xi  (Eqs. 45c-d, 46),  phi5 = |u|^2 - 1  (Eqs. 47-48).
 // T is quadratic in u (T = B(u,u), quat_T_bilinear), so T' = 2B(u,u') and
-// T'' = 2B(u',u') + 2B(u,u''); differentiating phi3 twice gives
-//   T2 X'' - 2 [dT2/du xi] u''/2 ... i.e. A21 row 1 = T2, A22 row 1 = -d(T2 xi)/du  (Eqs. 50-51)
-//   b2 row 1 = 2 B2(u',u') xi + 2 T2' xi' + T2 X_t'' - alpha3 phi3' - beta3 phi3       (Eq. 52)
+// T'' = 2B(u',u') + 2B(u,u''). With xi'' = X_t'' - X'', differentiating phi3 = -T2 xi twice:
+//   phi3'' = -2 B2(u',u') xi - [d(T2 xi)/du] u'' - 2 T2' xi' - T2 X_t'' + T2 X''
+// so phi3'' = -alpha3 phi3' - beta3 phi3 reads A21 X'' + A22 u'' = b2 with
+//   A21 row 1 = T2,  A22 row 1 = -d(T2 xi)/du                                     (Eqs. 50-51)
+//   b2 row 1  = 2 B2(u',u') xi + 2 T2' xi' + T2 X_t'' - alpha3 phi3' - beta3 phi3    (Eq. 52)
 // and the same with the sign flipped and T1 for phi4. Eqs. (50)-(52) as printed agree with
 // this derivation (checked term by term, and numerically in tests/unit/test_attitude_constraints).
 #pragma once
