@@ -18,3 +18,4 @@ add_subdirectory(bench)
 # SIL: I/O, executive, plant, lockstep SIL, VM (vcan) harness and fuzz targets.
 add_subdirectory(io)
 add_subdirectory(vm)
+add_subdirectory(plant)

@@ -17,7 +17,10 @@ std::int64_t monotonic_us() {
 LcmCanTransport::LcmCanTransport(LcmBus* bus, const char* channel, std::int32_t node_id)
     : bus_(bus), channel_(channel), node_id_(node_id), outbox_(bus, channel, &formation_can_frame_t_encode) {}
 
-bool LcmCanTransport::start() {
+bool LcmCanTransport::start(bool receive) {
+  if (!receive) {
+    return bus_ != nullptr && bus_->is_open();
+  }
   return inbox_.subscribe(bus_, channel_, &formation_can_frame_t_decode,
                           &formation_can_frame_t_encoded_size);
 }

@@ -20,7 +20,9 @@ class LcmCanTransport final : public CanTransport {
 
   // node_id identifies this endpoint on the bus (any value unique among the bus's nodes).
   LcmCanTransport(LcmBus* bus, const char* channel, std::int32_t node_id);
-  bool start();  // subscribes; call once during initialisation
+  // Call once during initialisation. receive = false: transmit-only node (no subscription, so
+  // the node's own traffic never wakes its LCM loop).
+  bool start(bool receive = true);
 
   TxStatus send(const CanFrame& frame) override;
   // Returns a queued frame at once, otherwise services the LCM bus for up to timeout_us.

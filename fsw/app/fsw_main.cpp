@@ -1,0 +1,147 @@
+// fsw: the flight software of one follower spacecraft. Reads sensor packets from LCM, runs the
+// executive (control thread "gnc"), and puts thruster commands on the CAN bus (SocketCAN, or
+// the same frames carried over LCM where the kernel has no CAN).
+#include <pthread.h>
+
+#include <CLI/CLI.hpp>
+#include <toml++/toml.h>
+
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "executive/executive.hpp"
+#include "io/lcm_can_transport.hpp"
+#include "io/socketcan_transport.hpp"
+
+namespace {
+
+fsw::executive::Executive* g_exec = nullptr;
+extern "C" void on_signal(int) {
+  if (g_exec != nullptr) {
+    g_exec->stop();
+  }
+}
+
+template <typename T>
+T get(const toml::table& t, const char* section, const char* key, T fallback) {
+  const auto v = t[section][key].value<T>();
+  return v ? *v : fallback;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fsw: formation-flying follower flight software (executive + GNC)"};
+  std::string config_path;
+  std::string lcm_url = fsw::io::kDefaultLcmUrl;
+  std::string can = "vcan0";
+  std::string mode = "keep";
+  std::uint64_t max_ticks = 0;
+  bool quiet = false;
+  app.add_option("-c,--config", config_path, "scenario TOML with an [fsw] table (e.g. sim/scenarios/cho2013_sil.toml)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--lcm-url", lcm_url, "LCM URL (must be udpm with ttl=0, or memq)");
+  app.add_option("--can", can, "CAN interface for SocketCAN (e.g. vcan0), or 'lcm' for the loopback transport over LCM");
+  app.add_option("--mode", mode, "mode after boot: standby or keep")->check(CLI::IsMember({"standby", "keep"}));
+  app.add_option("--max-ticks", max_ticks, "stop after this many base ticks (0: run until the plant ends the run)");
+  app.add_flag("-q,--quiet", quiet, "no event lines on stderr");
+  CLI11_PARSE(app, argc, argv);
+
+  fsw::executive::ExecutiveConfig cfg{};
+  auto& fk = cfg.gnc.fk;
+  if (!config_path.empty()) {
+    toml::table t;
+    try {
+      t = toml::parse_file(config_path);
+    } catch (const toml::parse_error& e) {
+      std::fprintf(stderr, "fsw: %s: %s\n", config_path.c_str(), e.what());
+      return 2;
+    }
+    fk.mass = get(t, "fsw", "mass", fk.mass);
+    if (const auto* arr = t["fsw"]["inertia"].as_array(); arr != nullptr && arr->size() == 3) {
+      for (int i = 0; i < 3; ++i) {
+        fk.inertia(i) = (*arr)[static_cast<std::size_t>(i)].value_or(fk.inertia(i));
+      }
+    }
+    fk.j0 = get(t, "fsw", "j0", fk.j0);
+    fk.rho0 = get(t, "fsw", "rho0", fk.rho0);
+    const double alpha = get(t, "fsw", "alpha", 0.002);
+    const double beta = get(t, "fsw", "beta", 0.002);
+    for (auto& g : fk.gains) {
+      g.alpha = alpha;
+      g.beta = beta;
+    }
+    cfg.gnc.max_thrust = get(t, "fsw", "max_thrust", cfg.gnc.max_thrust);
+    cfg.gnc.stale_limit = static_cast<std::uint32_t>(get<std::int64_t>(t, "fsw", "stale_limit", cfg.gnc.stale_limit));
+    cfg.gnc.midpoint_hold = get(t, "fsw", "midpoint_hold", cfg.gnc.midpoint_hold);
+    const double rate_hz = get(t, "fsw", "rate_hz", 10.0);
+    cfg.base_period_ns = static_cast<std::int64_t>(1e9 / rate_hz);
+  } else {
+    for (auto& g : fk.gains) {
+      g.alpha = 0.002;
+      g.beta = 0.002;
+    }
+  }
+  cfg.gnc.initial_mode = mode == "keep" ? fsw::executive::Mode::kKeep : fsw::executive::Mode::kStandby;
+  cfg.max_ticks = max_ticks;
+  cfg.event_log = quiet ? nullptr : stderr;
+
+  fsw::io::LcmBus bus;
+  if (!bus.open(lcm_url.c_str())) {
+    std::fprintf(stderr, "fsw: cannot open LCM '%s' (only ttl=0 udpm or memq are accepted)\n", lcm_url.c_str());
+    return 2;
+  }
+  std::unique_ptr<fsw::io::CanTransport> transport;
+  if (can == "lcm") {
+    auto t = std::make_unique<fsw::io::LcmCanTransport>(&bus, "CAN0", 1);
+    if (!t->start(/*receive=*/false)) {
+      std::fprintf(stderr, "fsw: cannot subscribe the LCM CAN channel\n");
+      return 2;
+    }
+    transport = std::move(t);
+  } else {
+    auto t = std::make_unique<fsw::io::SocketCanTransport>();
+    const fsw::io::OpenStatus s = t->open(can.c_str());
+    if (s != fsw::io::OpenStatus::kOk) {
+      std::fprintf(stderr, "fsw: cannot open CAN '%s': %s (use --can lcm on kernels without CAN)\n",
+                   can.c_str(), fsw::io::to_string(s));
+      return 3;
+    }
+    transport = std::move(t);
+  }
+
+  fsw::executive::Executive exec(&bus, transport.get(), cfg);
+  if (!exec.init()) {
+    std::fprintf(stderr, "fsw: executive initialisation failed\n");
+    return 2;
+  }
+  g_exec = &exec;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  if (!quiet) {
+    std::fprintf(stderr, "fsw: up, mode %s, CAN %s, LCM %s, %.1f Hz\n",
+                 fsw::executive::to_string(exec.gnc().modes().mode()), can.c_str(), lcm_url.c_str(),
+                 1e9 / static_cast<double>(cfg.base_period_ns));
+  }
+  int rc = 0;
+  std::thread gnc([&exec, &rc] { rc = exec.run(); });
+  pthread_setname_np(gnc.native_handle(), "gnc");
+  gnc.join();
+  g_exec = nullptr;
+
+  const auto& c = exec.gnc().counters();
+  const auto& sch = exec.scheduler();
+  std::fprintf(stderr,
+               "fsw: done: ticks=%llu mode=%s accepted=%u rejected=%u stale=%u gnc_failures=%u "
+               "saturations=%u can_tx_errors=%u overruns=%llu slips=%llu gnc_max_us=%.1f\n",
+               static_cast<unsigned long long>(exec.counters().ticks),
+               fsw::executive::to_string(exec.gnc().modes().mode()), c.sensor_accepted,
+               c.sensor_rejected_total(), c.stale_ticks, c.gnc_failures, c.saturations,
+               exec.counters().can_tx_errors, static_cast<unsigned long long>(sch.total_overruns()),
+               static_cast<unsigned long long>(sch.slips()),
+               static_cast<double>(sch.stats(0).max_ns) / 1e3);
+  return rc;
+}

@@ -1,0 +1,170 @@
+#include "executive/executive.hpp"
+
+#include "io/can_codec.hpp"
+
+namespace fsw::executive {
+
+Executive::Executive(io::LcmBus* bus, io::CanTransport* can, const ExecutiveConfig& config)
+    : bus_(bus),
+      can_(can),
+      config_(config),
+      scheduler_(config.base_period_ns),
+      status_out_(bus, config.status_channel, &formation_fsw_status_t_encode) {}
+
+bool Executive::init() {
+  gnc_.init(config_.gnc);
+  if (!sensors_.subscribe(bus_, config_.sensor_channel, &formation_sensor_t_decode,
+                          &formation_sensor_t_encoded_size) ||
+      !mode_cmds_.subscribe(bus_, config_.mode_channel, &formation_mode_cmd_t_decode,
+                            &formation_mode_cmd_t_encoded_size)) {
+    return false;
+  }
+  RateGroupScheduler::Group g{};
+  g.name = "gnc";
+  g.divider = 1;
+  g.budget_ns = config_.gnc_budget_ns;
+  g.task = &Executive::gnc_task;
+  g.context = this;
+  RateGroupScheduler::Group hk{};
+  hk.name = "housekeeping";
+  hk.divider = config_.housekeeping_divider;
+  hk.offset = 0;
+  hk.budget_ns = config_.base_period_ns / 2;
+  hk.task = &Executive::housekeeping_task;
+  hk.context = this;
+  return scheduler_.add(g) && scheduler_.add(hk);
+}
+
+void Executive::gnc_task(void* self, std::uint64_t tick) { static_cast<Executive*>(self)->run_gnc(tick); }
+void Executive::housekeeping_task(void* self, std::uint64_t tick) {
+  static_cast<Executive*>(self)->run_housekeeping(tick);
+}
+
+void Executive::drain_inputs() {
+  formation_sensor_t m{};
+  // Bounded by the inbox depth.
+  while (sensors_.pop(&m)) {
+    if (gnc_.offer_sensor(m) == io::SensorCheck::kOk) {
+      last_tick_flag_ = (m.flags & 1) != 0;
+    }
+  }
+  formation_mode_cmd_t c{};
+  while (mode_cmds_.pop(&c)) {
+    if (io::validate_mode_cmd(c, last_mode_seq_) != io::ModeCmdCheck::kOk) {
+      ++counters_.mode_cmd_rejected;
+      continue;
+    }
+    last_mode_seq_ = c.seq;
+    if (gnc_.modes().request(static_cast<Mode>(c.mode), ModeReason::kCommand, counters_.ticks)) {
+      ++counters_.mode_cmd_accepted;
+    } else {
+      ++counters_.mode_cmd_rejected;
+    }
+  }
+  counters_.rx_errors = sensors_.counters().decode_errors + sensors_.counters().overflows +
+                        mode_cmds_.counters().decode_errors + mode_cmds_.counters().overflows;
+}
+
+void Executive::run_gnc(std::uint64_t tick) {
+  gnc_.step(tick, &out_);
+  if (!out_.command_ready) {
+    return;
+  }
+  for (const auto& f : out_.frames) {
+    if (can_->send(f) != io::TxStatus::kOk) {
+      ++counters_.can_tx_errors;  // counted, never retried in the loop: the next cycle resends
+    }
+  }
+  const GncCounters& gc = gnc_.counters();
+  formation_fsw_status_t s{};
+  s.step = out_.step;
+  s.t = out_.t;
+  s.mode = static_cast<std::int8_t>(gnc_.modes().mode());
+  s.gnc_status = static_cast<std::int8_t>(out_.law.status);
+  for (int i = 0; i < 3; ++i) {
+    s.force_eci[i] = out_.force_eci(i);
+    s.torque_body[i] = out_.torque_body(i);
+  }
+  s.e1 = out_.law.errors.e1;
+  s.e2 = out_.law.errors.e2;
+  s.e3_deg = out_.law.errors.e3_deg;
+  s.e4 = out_.law.errors.e4;
+  s.compute_ns = monotonic_ns() - tick_start_ns_;
+  s.sensor_accepted = static_cast<std::int32_t>(gc.sensor_accepted);
+  s.sensor_rejected = static_cast<std::int32_t>(gc.sensor_rejected_total());
+  s.gnc_failures = static_cast<std::int32_t>(gc.gnc_failures);
+  s.saturations = static_cast<std::int32_t>(gc.saturations);
+  s.can_tx_errors = static_cast<std::int32_t>(counters_.can_tx_errors);
+  s.overruns = static_cast<std::int32_t>(scheduler_.total_overruns());
+  s.mode_changes = static_cast<std::int32_t>(gnc_.modes().transitions());
+  s.rx_errors = static_cast<std::int32_t>(counters_.rx_errors);
+  if (!status_out_.publish(s)) {
+    ++counters_.status_tx_errors;
+  }
+}
+
+void Executive::run_housekeeping(std::uint64_t tick) {
+  io::Heartbeat hb{};
+  hb.cycle = static_cast<std::uint32_t>(tick);
+  hb.mode = gnc_.modes().mode();
+  const std::uint32_t faults = gnc_.counters().sensor_rejected_total() + gnc_.counters().gnc_failures +
+                               counters_.can_tx_errors + gnc_.counters().stale_ticks;
+  hb.fault_count = static_cast<std::uint8_t>(faults > 255u ? 255u : faults);
+  hb.seq = heartbeat_seq_++;
+  io::CanFrame f{};
+  if (io::encode_heartbeat(hb, &f) == io::CodecStatus::kOk && can_->send(f) != io::TxStatus::kOk) {
+    ++counters_.can_tx_errors;
+  }
+  ModeEvent e{};
+  while (gnc_.modes().pop_event(&e)) {  // bounded by the event log depth
+    if (config_.event_log != nullptr) {
+      std::fprintf(config_.event_log, "fsw: event cycle=%llu mode %s -> %s (%s)\n",
+                   static_cast<unsigned long long>(e.cycle), to_string(e.from), to_string(e.to),
+                   to_string(e.reason));
+    }
+  }
+}
+
+void Executive::tick_once(std::int64_t wait_ns) {
+  // Wait for a sensor packet, at most wait_ns: other traffic on the bus wakes the poll early, so
+  // keep waiting until the deadline (bounded: each pass either gets a packet or uses up time).
+  const std::int64_t deadline = monotonic_ns() + wait_ns;
+  for (int pass = 0; pass < 1024 && sensors_.pending() == 0; ++pass) {
+    const std::int64_t left = deadline - monotonic_ns();
+    if (left <= 0 || bus_->poll(left / 1000) < 0) {
+      break;
+    }
+  }
+  tick_start_ns_ = monotonic_ns();
+  drain_inputs();
+  scheduler_.run_tick(counters_.ticks);
+  ++counters_.ticks;
+}
+
+int Executive::run() {
+  // Bounded: max_ticks if given, else until the plant says the run is over or stop() is called.
+  while (!stop_.load()) {
+    tick_once(config_.base_period_ns);
+    if (last_tick_flag_ && !out_.command_ready) {
+      continue;
+    }
+    if (last_tick_flag_) {
+      finished_ = true;
+      break;
+    }
+    if (config_.max_ticks != 0 && counters_.ticks >= config_.max_ticks) {
+      break;
+    }
+  }
+  ModeEvent e{};
+  while (gnc_.modes().pop_event(&e)) {
+    if (config_.event_log != nullptr) {
+      std::fprintf(config_.event_log, "fsw: event cycle=%llu mode %s -> %s (%s)\n",
+                   static_cast<unsigned long long>(e.cycle), to_string(e.from), to_string(e.to),
+                   to_string(e.reason));
+    }
+  }
+  return 0;
+}
+
+}  // namespace fsw::executive

@@ -1,0 +1,87 @@
+// The flight executive: a fixed-step loop that takes sensor packets from LCM, runs the rate
+// groups (GNC at the base rate, housekeeping at base/10) and puts the thruster command frames on
+// the CAN transport. In lockstep the base tick is paced by the plant's packets; without packets
+// the loop still ticks every base period (so stale data is detected and SAFE is entered).
+// After init() nothing on the loop allocates.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <cstdio>
+
+#include "executive/gnc_cycle.hpp"
+#include "executive/rate_groups.hpp"
+#include "io/can_transport.hpp"
+#include "io/lcm_bus.hpp"
+
+extern "C" {
+#include "formation_fsw_status_t.h"
+#include "formation_mode_cmd_t.h"
+#include "formation_sensor_t.h"
+}
+
+namespace fsw::executive {
+
+struct ExecutiveConfig {
+  GncConfig gnc{};
+  const char* sensor_channel = "SIL_SENSOR";
+  const char* status_channel = "FSW_STATUS";
+  const char* mode_channel = "FSW_MODE_CMD";
+  std::int64_t base_period_ns = 100000000;  // 10 Hz
+  std::uint32_t housekeeping_divider = 10;  // 1 Hz
+  std::int64_t gnc_budget_ns = 2000000;     // overrun threshold of the GNC group
+  std::uint64_t max_ticks = 0;              // 0: run until the last-tick flag or stop()
+  std::FILE* event_log = nullptr;           // mode events and housekeeping lines (nullable)
+};
+
+struct ExecutiveCounters {
+  std::uint32_t can_tx_errors = 0;
+  std::uint32_t status_tx_errors = 0;
+  std::uint32_t mode_cmd_accepted = 0;
+  std::uint32_t mode_cmd_rejected = 0;
+  std::uint32_t rx_errors = 0;        // LCM decode errors/overflows on our inboxes
+  std::uint64_t ticks = 0;
+};
+
+class Executive {
+ public:
+  Executive(io::LcmBus* bus, io::CanTransport* can, const ExecutiveConfig& config);
+  bool init();
+  // Runs until stop(), max_ticks, or the plant's last-tick flag. Returns 0 on a clean end.
+  int run();
+  void stop() { stop_.store(true); }
+
+  // One base tick (exposed for tests): wait up to wait_ns for a packet, then run the groups.
+  void tick_once(std::int64_t wait_ns);
+
+  const GncCycle& gnc() const { return gnc_; }
+  const ExecutiveCounters& counters() const { return counters_; }
+  const RateGroupScheduler& scheduler() const { return scheduler_; }
+  bool finished() const { return finished_; }
+
+ private:
+  static void gnc_task(void* self, std::uint64_t tick);
+  static void housekeeping_task(void* self, std::uint64_t tick);
+  void run_gnc(std::uint64_t tick);
+  void run_housekeeping(std::uint64_t tick);
+  void drain_inputs();
+
+  io::LcmBus* bus_;
+  io::CanTransport* can_;
+  ExecutiveConfig config_;
+  GncCycle gnc_{};
+  RateGroupScheduler scheduler_;
+  io::LcmInbox<formation_sensor_t, 8> sensors_{};
+  io::LcmInbox<formation_mode_cmd_t, 4> mode_cmds_{};
+  io::LcmOutbox<formation_fsw_status_t, 512> status_out_;
+  CycleOutput out_{};
+  ExecutiveCounters counters_{};
+  std::int64_t last_mode_seq_ = -1;
+  std::int64_t tick_start_ns_ = 0;
+  std::uint8_t heartbeat_seq_ = 0;
+  bool last_tick_flag_ = false;
+  bool finished_ = false;
+  std::atomic<bool> stop_{false};
+};
+
+}  // namespace fsw::executive

@@ -1,0 +1,463 @@
+// sim: the SIL plant process. Propagates the leader and the follower (sim/plant), publishes
+// sensor packets over LCM, reads the thruster command frames from the CAN bus (SocketCAN or the
+// LCM-carried loopback bus), and holds them over the step. Lockstep by default: step k is
+// advanced only when step k's command set has arrived (bounded wait; a miss applies zero thrust
+// and is counted). Writes an LCM log (lcm-logplayer readable; timestamps are simulation time so
+// that the same seed and configuration give a bit-identical log), a JSON summary (deterministic)
+// and a JSON timing report (wall-clock: real-time factor, cycle latency).
+#include <lcm/eventlog.h>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "gnc/attitude/quaternion.hpp"
+#include "io/can_codec.hpp"
+#include "io/lcm_bus.hpp"
+#include "io/lcm_can_transport.hpp"
+#include "io/socketcan_transport.hpp"
+#include "plant/plant.hpp"
+#include "reference/cho2013_scenario.hpp"
+
+extern "C" {
+#include "formation_can_frame_t.h"
+#include "formation_fsw_status_t.h"
+#include "formation_sensor_t.h"
+}
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_signal(int) { g_stop = 1; }
+
+using Clock = std::chrono::steady_clock;
+namespace bus = fsw::interfaces::can;
+
+struct SilConfig {
+  std::string paper_path;
+  double rate_hz = 10.0;
+  double duration_periods = 2.0;
+  int substeps = 10;
+  int step_timeout_ms = 2000;
+  int max_missed = 20;
+  bool disturbance = false;
+  std::uint64_t seed = 1;
+  bool noise = false;
+  double pos_sigma = 0.03, vel_sigma = 0.0025, att_sigma = 1e-5, rate_sigma = 1e-7;
+  double max_thrust = 0.01;
+};
+
+SilConfig load_sil(const std::string& path) {
+  const toml::table t = toml::parse_file(path);
+  SilConfig c;
+  const std::string paper = t["scenario"]["paper"].value_or(std::string("cho2013.toml"));
+  c.paper_path = (std::filesystem::path(path).parent_path() / paper).string();
+  c.rate_hz = t["sil"]["rate_hz"].value_or(c.rate_hz);
+  c.duration_periods = t["sil"]["duration_periods"].value_or(c.duration_periods);
+  c.substeps = static_cast<int>(t["sil"]["substeps"].value_or(std::int64_t{10}));
+  c.step_timeout_ms = static_cast<int>(t["sil"]["step_timeout_ms"].value_or(std::int64_t{2000}));
+  c.max_missed = static_cast<int>(t["sil"]["max_consecutive_missed"].value_or(std::int64_t{20}));
+  c.disturbance = t["sil"]["disturbance"].value_or(false);
+  c.seed = static_cast<std::uint64_t>(t["sil"]["seed"].value_or(std::int64_t{1}));
+  c.noise = t["sensors"]["noise"].value_or(false);
+  c.pos_sigma = t["sensors"]["position_sigma"].value_or(c.pos_sigma);
+  c.vel_sigma = t["sensors"]["velocity_sigma"].value_or(c.vel_sigma);
+  c.att_sigma = t["sensors"]["attitude_sigma"].value_or(c.att_sigma);
+  c.rate_sigma = t["sensors"]["rate_sigma"].value_or(c.rate_sigma);
+  c.max_thrust = t["thrusters"]["max_thrust"].value_or(c.max_thrust);
+  if (!(c.rate_hz > 0.0 && c.duration_periods > 0.0 && c.substeps > 0 && c.step_timeout_ms > 0 &&
+        c.max_missed > 0 && c.max_thrust > 0.0)) {
+    throw std::runtime_error(path + ": invalid [sil]/[thrusters] values");
+  }
+  return c;
+}
+
+class LogWriter {
+ public:
+  bool open(const std::string& path) {
+    if (path.empty()) return true;
+    log_ = lcm_eventlog_create(path.c_str(), "w");
+    return log_ != nullptr;
+  }
+  ~LogWriter() { close(); }
+  void close() {
+    if (log_ != nullptr) {
+      lcm_eventlog_destroy(log_);
+      log_ = nullptr;
+    }
+  }
+  template <typename T>
+  void write(const char* channel, double t, const T& msg, int (*encode)(void*, int, int, const T*),
+             int (*size)(const T*)) {
+    if (log_ == nullptr) return;
+    std::vector<std::uint8_t> buf(static_cast<std::size_t>(size(&msg)));
+    const int n = encode(buf.data(), 0, static_cast<int>(buf.size()), &msg);
+    if (n < 0) return;
+    lcm_eventlog_event_t ev{};
+    ev.eventnum = n_++;
+    ev.timestamp = static_cast<std::int64_t>(std::llround(t * 1e6));
+    ev.channellen = static_cast<std::int32_t>(std::strlen(channel));
+    ev.datalen = n;
+    ev.channel = const_cast<char*>(channel);
+    ev.data = buf.data();
+    (void)lcm_eventlog_write_event(log_, &ev);
+    std::fflush(log_->f);  // what is recorded stays readable if we are killed
+  }
+
+ private:
+  lcm_eventlog_t* log_ = nullptr;
+  std::int64_t n_ = 0;
+};
+
+struct ErrStats {
+  double max = 0.0, last5_max = 0.0, final = 0.0;
+  void add(double v, bool in_last5) {
+    const double a = std::fabs(v);
+    max = std::max(max, a);
+    if (in_last5) last5_max = std::max(last5_max, a);
+    final = v;
+  }
+  nlohmann::json json() const { return {{"final", final}, {"max_abs", max}, {"max_abs_last_5pct", last5_max}}; }
+};
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1),
+                                                           std::ceil(p * static_cast<double>(v.size())) - 1));
+  return v[i];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"sim: SIL plant for the formation-flying flight software"};
+  std::string scenario_path;
+  std::string can = "vcan0";
+  std::string lcm_url = fsw::io::kDefaultLcmUrl;
+  std::string log_path, summary_path, timing_path;
+  double duration_periods = -1.0;
+  std::int64_t max_steps = -1;
+  double realtime = 0.0;
+  int noise = -1;
+  int disturbance = -1;
+  bool quiet = false;
+  app.add_option("-s,--scenario", scenario_path, "SIL scenario TOML (e.g. sim/scenarios/cho2013_sil.toml)")
+      ->required()->check(CLI::ExistingFile);
+  app.add_option("--can", can, "CAN interface (SocketCAN, e.g. vcan0) or 'lcm' for the loopback transport");
+  app.add_option("--lcm-url", lcm_url, "LCM URL (udpm with ttl=0, or memq)");
+  app.add_option("--log", log_path, "write an LCM event log here");
+  app.add_option("--summary", summary_path, "write the JSON summary here");
+  app.add_option("--timing", timing_path, "write the JSON timing report here");
+  app.add_option("--duration-periods", duration_periods, "override [sil].duration_periods");
+  app.add_option("--max-steps", max_steps, "stop after this many steps (tests)");
+  app.add_option("--realtime", realtime, "free-running at this multiple of real time (0: lockstep)");
+  app.add_option("--noise", noise, "override [sensors].noise (0/1)");
+  app.add_option("--disturbance", disturbance, "override [sil].disturbance (0/1)");
+  app.add_flag("-q,--quiet", quiet, "no progress lines");
+  CLI11_PARSE(app, argc, argv);
+
+  SilConfig sil;
+  fsw::sim::Cho2013Scenario paper;
+  try {
+    sil = load_sil(scenario_path);
+    paper = fsw::sim::load_cho2013_scenario(sil.paper_path);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sim: %s\n", e.what());
+    return 2;
+  }
+  if (duration_periods > 0.0) sil.duration_periods = duration_periods;
+  if (noise >= 0) sil.noise = noise != 0;
+  if (disturbance >= 0) sil.disturbance = disturbance != 0;
+
+  const double dt = 1.0 / sil.rate_hz;
+  const double period = paper.period();
+  auto n_steps = static_cast<std::int64_t>(std::llround(sil.duration_periods * period / dt));
+  if (max_steps >= 0) n_steps = std::min(n_steps, max_steps);
+  const std::int64_t last5_start = n_steps - n_steps / 20;
+
+  const fsw::sim::InitialConditions ic = fsw::sim::initial_conditions(paper);
+  fsw::sim::PlantConfig pc;
+  pc.earth = paper.earth;
+  pc.mass = paper.mass;
+  pc.inertia = paper.inertia;
+  pc.max_thrust = sil.max_thrust;
+  pc.substeps = sil.substeps;
+  pc.disturbance = sil.disturbance;
+  pc.disturbance_fd = paper.disturbance_fd;
+  pc.disturbance_rate = paper.mean_motion();
+  fsw::sim::PlantState s0;
+  s0.leader_r = ic.leader_r;
+  s0.leader_v = ic.leader_v;
+  s0.X = ic.X;
+  s0.Xd = ic.Xd;
+  s0.u = ic.u;
+  s0.w = fsw::gnc::body_rate(ic.u, ic.ud);
+  fsw::sim::Plant plant(pc, s0);
+
+  fsw::io::LcmBus lcm;
+  if (!lcm.open(lcm_url.c_str())) {
+    std::fprintf(stderr, "sim: cannot open LCM '%s' (only ttl=0 udpm or memq are accepted)\n", lcm_url.c_str());
+    return 2;
+  }
+  std::unique_ptr<fsw::io::CanTransport> transport;
+  bool socketcan = false;
+  if (can == "lcm") {
+    auto t = std::make_unique<fsw::io::LcmCanTransport>(&lcm, "CAN0", 2);
+    if (!t->start()) return 2;
+    transport = std::move(t);
+  } else {
+    auto t = std::make_unique<fsw::io::SocketCanTransport>();
+    const auto st = t->open(can.c_str());
+    if (st != fsw::io::OpenStatus::kOk) {
+      std::fprintf(stderr, "sim: cannot open CAN '%s': %s (use --can lcm on kernels without CAN)\n",
+                   can.c_str(), fsw::io::to_string(st));
+      return 3;
+    }
+    transport = std::move(t);
+    socketcan = true;
+  }
+  fsw::io::LcmInbox<formation_fsw_status_t, 16> status_in;
+  if (!status_in.subscribe(&lcm, "FSW_STATUS", &formation_fsw_status_t_decode,
+                           &formation_fsw_status_t_encoded_size)) {
+    return 2;
+  }
+  fsw::io::LcmOutbox<formation_sensor_t> sensor_out(&lcm, "SIL_SENSOR", &formation_sensor_t_encode);
+  LogWriter log;
+  if (!log.open(log_path)) {
+    std::fprintf(stderr, "sim: cannot write log %s\n", log_path.c_str());
+    return 2;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  std::mt19937_64 rng(sil.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  auto gauss3 = [&](double sigma) {
+    return fsw::gnc::Vec3(sigma * normal(rng), sigma * normal(rng), sigma * normal(rng));
+  };
+
+  fsw::io::ThrusterCommandAssembler assembler;
+  formation_fsw_status_t last_status{};
+  bool have_status = false;
+  std::int64_t missed = 0, consecutive_missed = 0, late_sets = 0, heartbeats = 0, limited_steps = 0;
+  bool fsw_lost = false, interrupted = false;
+  ErrStats e1s, e2s, e3s, e4s;
+  double delta_v = 0.0, energy = 0.0, impulse = 0.0;
+  std::vector<double> latency_us;
+  latency_us.reserve(static_cast<std::size_t>(n_steps + 1));
+
+  auto drain_status = [&]() {
+    formation_fsw_status_t st{};
+    while (status_in.pop(&st)) {
+      last_status = st;
+      have_status = true;
+      formation_fsw_status_t logged = st;
+      logged.compute_ns = 0;  // wall-clock field: zeroed so that the log is reproducible
+      log.write("FSW_STATUS", st.t, logged, &formation_fsw_status_t_encode, &formation_fsw_status_t_encoded_size);
+    }
+  };
+
+  if (!quiet) {
+    std::fprintf(stderr, "sim: %s: %lld steps of %.3f s (%.2f P_L), CAN %s, noise %s, disturbance %s, %s\n",
+                 scenario_path.c_str(), static_cast<long long>(n_steps), dt, sil.duration_periods,
+                 can.c_str(), sil.noise ? "on" : "off", sil.disturbance ? "on" : "off",
+                 realtime > 0.0 ? "free-running" : "lockstep");
+  }
+  const auto wall0 = Clock::now();
+  std::int64_t k = 0;
+  int last_pct = -1;
+  for (; k <= n_steps; ++k) {
+    if (g_stop != 0) {
+      interrupted = true;
+      break;
+    }
+    const fsw::sim::PlantState& x = plant.state();
+    // Truth errors of the state the command for step k will act on.
+    const fsw::sim::TruthErrors te = fsw::sim::truth_errors(x, paper.rho0, paper.earth);
+    const bool in_last5 = k >= last5_start;
+    e1s.add(te.e1, in_last5);
+    e2s.add(te.e2, in_last5);
+    e3s.add(te.e3_deg, in_last5);
+    e4s.add(te.e4, in_last5);
+
+    formation_sensor_t m{};
+    m.step = k;
+    m.dt = dt;
+    m.t = static_cast<double>(k) * dt;
+    m.flags = k == n_steps ? 1 : 0;
+    fsw::gnc::Vec3 X = x.X, Xd = x.Xd;
+    fsw::gnc::Vec4 u = x.u;
+    fsw::gnc::Vec3 w = x.w;
+    if (sil.noise) {
+      X += gauss3(sil.pos_sigma);
+      Xd += gauss3(sil.vel_sigma);
+      u = (u + 0.5 * fsw::gnc::quat_E1(u).transpose() * gauss3(sil.att_sigma)).normalized();
+      w += gauss3(sil.rate_sigma);
+    }
+    const fsw::gnc::Vec4 ud = 0.5 * fsw::gnc::quat_E1(u).transpose() * w;
+    for (int i = 0; i < 3; ++i) {
+      m.leader_r[i] = x.leader_r(i);
+      m.leader_v[i] = x.leader_v(i);
+      m.X[i] = X(i);
+      m.Xd[i] = Xd(i);
+    }
+    for (int i = 0; i < 4; ++i) {
+      m.u[i] = u(i);
+      m.ud[i] = ud(i);
+    }
+    log.write("SIL_SENSOR", m.t, m, &formation_sensor_t_encode, &formation_sensor_t_encoded_size);
+
+    const auto t_pub = Clock::now();
+    if (!sensor_out.publish(m)) {
+      std::fprintf(stderr, "sim: LCM publish failed at step %lld\n", static_cast<long long>(k));
+    }
+    const auto deadline = realtime > 0.0
+                              ? wall0 + std::chrono::duration_cast<Clock::duration>(
+                                            std::chrono::duration<double>((static_cast<double>(k) + 1.0) * dt / realtime))
+                              : t_pub + std::chrono::milliseconds(sil.step_timeout_ms);
+    const auto want_seq = static_cast<std::uint8_t>(k % bus::kSeqModulo);
+    bool complete = false;
+    std::array<double, fsw::interfaces::kNumThrusters> thrust{};
+    // Bounded wait: until the deadline.
+    while (!complete && Clock::now() < deadline && g_stop == 0) {
+      const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now()).count();
+      fsw::io::CanFrame f{};
+      const auto rs = transport->receive(&f, std::min<std::int64_t>(left, socketcan ? 200 : 2000));
+      if (socketcan) (void)lcm.poll(0);
+      drain_status();
+      if (rs != fsw::io::RxStatus::kFrame) continue;
+      formation_can_frame_t lf{};
+      lf.utime = static_cast<std::int64_t>(std::llround(m.t * 1e6));
+      lf.source = 1;
+      lf.id = static_cast<std::int32_t>(f.id);
+      lf.dlc = static_cast<std::int8_t>(f.dlc);
+      std::memcpy(lf.data, f.data.data(), 8);
+      log.write("CAN0", m.t, lf, &formation_can_frame_t_encode, &formation_can_frame_t_encoded_size);
+      if (f.id == bus::kHeartbeatId) {
+        ++heartbeats;
+        continue;
+      }
+      if (assembler.accept(f) == fsw::io::ThrusterCommandAssembler::Result::kComplete) {
+        if (assembler.command().seq == want_seq) {
+          complete = true;
+          thrust = assembler.command().thrust_n;
+          latency_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t_pub).count());
+        } else {
+          ++late_sets;
+        }
+      }
+    }
+    if (k == n_steps) {
+      // Last packet (flagged): collect the final status, do not propagate.
+      for (int i = 0; i < 20 && g_stop == 0; ++i) {
+        (void)lcm.poll(1000);
+        drain_status();
+        if (have_status && last_status.step == k) break;
+      }
+      break;
+    }
+    if (!complete) {
+      ++missed;
+      ++consecutive_missed;
+      thrust.fill(0.0);
+      if (consecutive_missed >= sil.max_missed) {
+        fsw_lost = true;
+        std::fprintf(stderr, "sim: no command from the fsw for %lld consecutive steps (step %lld): fsw lost, stopping\n",
+                     static_cast<long long>(consecutive_missed), static_cast<long long>(k));
+        break;
+      }
+    } else {
+      consecutive_missed = 0;
+    }
+    if (realtime > 0.0) std::this_thread::sleep_until(deadline);
+    const fsw::sim::StepUse use = plant.advance(dt, thrust);
+    delta_v += use.delta_v;
+    energy += use.energy;
+    impulse += use.impulse;
+    limited_steps += use.limited ? 1 : 0;
+
+    const int pct = static_cast<int>(100 * k / std::max<std::int64_t>(1, n_steps));
+    if (!quiet && pct / 5 != last_pct / 5) {
+      last_pct = pct;
+      const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
+      std::fprintf(stderr, "sim: [%3d%%] t=%8.1f s  e1=%+.3e m  e2=%+.3e m  e3=%.3e deg  missed=%lld  rtf=%.0fx\n",
+                   pct, m.t, te.e1, te.e2, te.e3_deg, static_cast<long long>(missed),
+                   wall > 0 ? m.t / wall : 0.0);
+    }
+  }
+  const double wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
+  const double sim_s = plant.state().t;
+  log.close();
+
+  nlohmann::json summary;
+  summary["scenario"] = scenario_path;
+  summary["transport"] = can == "lcm" ? "lcm-loopback" : "socketcan:" + can;
+  summary["mode"] = realtime > 0.0 ? "free-running" : "lockstep";
+  summary["rate_hz"] = sil.rate_hz;
+  summary["steps_planned"] = n_steps;
+  summary["steps_done"] = k;
+  summary["sim_time_s"] = sim_s;
+  summary["period_s"] = period;
+  summary["noise"] = sil.noise;
+  summary["disturbance"] = sil.disturbance;
+  summary["seed"] = sil.seed;
+  summary["errors"] = {{"e1_m", e1s.json()}, {"e2_m", e2s.json()}, {"e3_deg", e3s.json()}, {"e4", e4s.json()}};
+  summary["thrust"] = {{"delta_v_m_s", delta_v}, {"energy_m2_s3", energy}, {"impulse_N_s", impulse},
+                       {"limited_steps", limited_steps}};
+  summary["missed_steps"] = missed;
+  summary["late_command_sets"] = late_sets;
+  summary["heartbeats"] = heartbeats;
+  summary["can_frames_rejected"] = assembler.counters().frames_rejected;
+  summary["fsw_lost"] = fsw_lost;
+  summary["interrupted"] = interrupted;
+  if (have_status) {
+    summary["fsw_last_status"] = {{"step", last_status.step}, {"mode", last_status.mode},
+                                  {"sensor_accepted", last_status.sensor_accepted},
+                                  {"sensor_rejected", last_status.sensor_rejected},
+                                  {"gnc_failures", last_status.gnc_failures},
+                                  {"saturations", last_status.saturations},
+                                  {"can_tx_errors", last_status.can_tx_errors},
+                                  {"mode_changes", last_status.mode_changes},
+                                  {"e1_m", last_status.e1}, {"e2_m", last_status.e2},
+                                  {"e3_deg", last_status.e3_deg}, {"e4", last_status.e4}};
+  }
+  nlohmann::json timing;
+  timing["wall_time_s"] = wall_s;
+  timing["real_time_factor"] = wall_s > 0 ? sim_s / wall_s : 0.0;
+  timing["cycle_latency_us"] = {{"what", "sensor packet published -> last command frame received (plant side)"},
+                                {"samples", latency_us.size()},
+                                {"p50", percentile(latency_us, 0.50)},
+                                {"p99", percentile(latency_us, 0.99)},
+                                {"max", latency_us.empty() ? 0.0 : *std::max_element(latency_us.begin(), latency_us.end())}};
+  if (have_status) timing["fsw_last_compute_ns"] = last_status.compute_ns;
+  const std::string s_txt = summary.dump(2);
+  if (!summary_path.empty()) std::ofstream(summary_path) << s_txt << "\n";
+  if (!timing_path.empty()) std::ofstream(timing_path) << timing.dump(2) << "\n";
+  if (!quiet) {
+    std::fprintf(stderr,
+                 "sim: done: %lld/%lld steps, sim %.1f s in %.2f s wall (rtf %.0fx), missed %lld, fsw_lost %s\n"
+                 "sim: errors over the last 5%%: |e1| <= %.3e m, |e2| <= %.3e m, e3 <= %.3e deg, |e4| <= %.1e\n"
+                 "sim: latency p50 %.1f us, p99 %.1f us; delta-v %.4f m/s\n",
+                 static_cast<long long>(k), static_cast<long long>(n_steps), sim_s, wall_s,
+                 wall_s > 0 ? sim_s / wall_s : 0.0, static_cast<long long>(missed), fsw_lost ? "yes" : "no",
+                 e1s.last5_max, e2s.last5_max, e3s.last5_max, e4s.last5_max, percentile(latency_us, 0.5),
+                 percentile(latency_us, 0.99), delta_v);
+  }
+  if (fsw_lost) return 4;
+  if (interrupted) return 5;
+  return 0;
+}

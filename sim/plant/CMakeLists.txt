@@ -1,0 +1,4 @@
+# SIL plant: truth dynamics (leader + follower), thruster model, truth errors.
+add_library(sim_plant STATIC plant.cpp)
+target_include_directories(sim_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(sim_plant PUBLIC fsw_gnc fsw_interfaces PRIVATE project_warnings)

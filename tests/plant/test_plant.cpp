@@ -1,0 +1,110 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "executive/allocation.hpp"
+#include "gnc/attitude/quaternion.hpp"
+#include "gnc/formation_keeping/formation_keeping.hpp"
+#include "gnc/orbit/earth_gravity.hpp"
+#include "plant/plant.hpp"
+#include "reference/cho2013_scenario.hpp"
+
+namespace {
+
+using fsw::gnc::Vec3;
+using fsw::gnc::Vec4;
+
+struct Scenario {
+  fsw::sim::Cho2013Scenario sc = fsw::sim::load_cho2013_scenario(fsw::sim::default_cho2013_scenario_path());
+  fsw::sim::InitialConditions ic = fsw::sim::initial_conditions(sc);
+  fsw::sim::PlantState s0() const {
+    fsw::sim::PlantState s;
+    s.leader_r = ic.leader_r;
+    s.leader_v = ic.leader_v;
+    s.X = ic.X;
+    s.Xd = ic.Xd;
+    s.u = ic.u;
+    s.w = fsw::gnc::body_rate(ic.u, ic.ud);
+    return s;
+  }
+  fsw::gnc::fk::FormationKeepingConfig fk() const {
+    fsw::gnc::fk::FormationKeepingConfig c;
+    c.mass = sc.mass;
+    c.inertia = sc.inertia;
+    c.j0 = sc.j0;
+    c.rho0 = sc.rho0;
+    for (auto& g : c.gains) {
+      g.alpha = sc.alpha;
+      g.beta = sc.beta;
+    }
+    return c;
+  }
+};
+
+TEST(Plant, InitialStateMatchesEq87) {
+  Scenario st;
+  // Eq. (87), printed to 8 significant digits.
+  EXPECT_NEAR(st.ic.X(0), 6.2162748e6, 1.0);
+  EXPECT_NEAR(st.ic.X(1), 3.5893689e6, 1.0);
+  EXPECT_NEAR(st.ic.X(2), 1.9696396e3, 1e-3);
+  EXPECT_NEAR(st.ic.Xd(0), -646.8736516, 1e-6);
+  EXPECT_NEAR(st.ic.Xd(1), 1118.3457218, 1e-6);
+  EXPECT_NEAR(st.ic.Xd(2), 7338.9841623, 1e-6);
+}
+
+TEST(Plant, FreeLeaderKeepsEnergyUnderJ2) {
+  // Without thrust the J2 energy integral is conserved; RK4 at 10 ms keeps it to ~1e-12 relative.
+  Scenario st;
+  fsw::sim::PlantConfig pc;
+  pc.substeps = 10;
+  fsw::sim::Plant p(pc, st.s0());
+  auto energy = [](const Vec3& r, const Vec3& v) {
+    const double gm = fsw::gnc::earth::kGM, re = fsw::gnc::earth::kRadius, j2 = fsw::gnc::earth::kJ2;
+    const double rn = r.norm();
+    const double s = r(2) / rn;
+    return 0.5 * v.squaredNorm() - gm / rn + gm * j2 * re * re / (2 * rn * rn * rn) * (3 * s * s - 1);
+  };
+  const double e0 = energy(p.state().leader_r, p.state().leader_v);
+  std::array<double, fsw::interfaces::kNumThrusters> zero{};
+  for (int k = 0; k < 6000; ++k) {
+    (void)p.advance(0.1, zero);
+  }
+  const double e1 = energy(p.state().leader_r, p.state().leader_v);
+  EXPECT_LT(std::fabs((e1 - e0) / e0), 1e-11);
+  EXPECT_NEAR(p.state().u.norm(), 1.0, 1e-14);
+}
+
+TEST(Plant, ThrusterWrenchReproducesTheLawsAccelerations) {
+  // The plant must realise exactly the accelerations the law assumes (Eq. 70): apply the law's
+  // force and torque through the allocator and the thrusters, and compare the plant's
+  // accelerations (finite difference over a short step) with out.accel_X and out.accel_u.
+  Scenario st;
+  const auto s = st.s0();
+  fsw::gnc::fk::LeaderState L{s.leader_r, s.leader_v};
+  const Vec4 ud = 0.5 * fsw::gnc::quat_E1(s.u).transpose() * s.w;
+  fsw::gnc::fk::FollowerState F{s.X, s.Xd, s.u, ud};
+  fsw::gnc::fk::TargetState T{s.leader_r, s.leader_v, fsw::gnc::gravity_j2(s.leader_r)};
+  fsw::gnc::fk::ControlOutput out;
+  ASSERT_EQ(fsw::gnc::fk::evaluate_formation_keeping(st.fk(), 0.0, L, F, T, &out), fsw::gnc::Status::kOk);
+  const Vec3 f_body = fsw::gnc::quat_T(s.u) * out.force_eci;
+  const auto a = fsw::executive::allocate(f_body, out.torque_body, 1.0);
+  ASSERT_EQ(a.status, fsw::executive::AllocationStatus::kOk);
+  const auto w = fsw::interfaces::thruster_wrench(a.thrust);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(w.force[static_cast<std::size_t>(i)], f_body(i), 1e-15);
+    EXPECT_NEAR(w.torque[static_cast<std::size_t>(i)], out.torque_body(i), 1e-15);
+  }
+  fsw::sim::PlantConfig pc;
+  pc.substeps = 1;
+  const double h = 1e-3;
+  fsw::sim::Plant p(pc, s);
+  (void)p.advance(h, a.thrust);
+  const Vec3 acc = (p.state().Xd - s.Xd) / h;
+  EXPECT_LT((acc - out.accel_X).norm(), 1e-6 * out.accel_X.norm());
+  const Vec4 ud1 = p.quaternion_rate();
+  const Vec4 udd = (ud1 - ud) / h;
+  EXPECT_LT((udd - out.accel_u).norm(), 1e-3 * out.accel_u.norm() + 1e-12)
+      << "plant u''=" << udd.transpose() << " law u''=" << out.accel_u.transpose();
+}
+
+}  // namespace
