@@ -7,3 +7,10 @@ fsw_add_gtest(test_reconfig_attitude_bound SOURCES test_attitude_bound.cpp LIBS 
 fsw_add_gtest(test_reconfig_tracker_allocation SOURCES test_tracker_allocation.cpp LIBS ${_rc_libs} LABELS reconfiguration)
 fsw_add_gtest(test_reconfig_reference_run SOURCES test_reference_run.cpp LIBS ${_rc_libs} LABELS reconfiguration)
 fsw_add_gtest(test_reconfig_replanning SOURCES test_replanning.cpp LIBS ${_rc_libs} LABELS reconfiguration)
+fsw_add_gtest(test_reconfig_no_alloc SOURCES test_no_alloc.cpp LIBS ${_rc_libs} LABELS reconfiguration)
+target_link_options(test_reconfig_no_alloc PRIVATE -Wl,--wrap=malloc)
+
+# Benchmark (not a ctest test): bench-reconfig in <build>/bin.
+add_executable(bench-reconfig bench_reconfig.cpp)
+target_link_libraries(bench-reconfig PRIVATE fsw_gnc_reconfiguration benchmark::benchmark project_warnings)
+target_include_directories(bench-reconfig PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../sim)
