@@ -3,3 +3,4 @@ add_subdirectory(reference)
 # SIL plant library and the sim program.
 add_subdirectory(plant)
 add_subdirectory(app)
+add_subdirectory(reconfig_reference)
