@@ -14,6 +14,7 @@
 #pragma once
 
 #include "gnc/common/types.hpp"
+#include "gnc/formation_keeping/baumgarte_gains.hpp"
 
 namespace fsw::gnc::fk {
 
@@ -24,11 +25,6 @@ struct AttitudeConstraintRows {
   Vec3 phi = Vec3::Zero();   // phi3, phi4, phi5
   Vec3 phi_dot = Vec3::Zero();
   Vec3 los_body = Vec3::Zero();  // T xi, the line of sight in body axes (Fig. A1)
-};
-
-struct AttitudeGains {
-  double alpha[3];
-  double beta[3];
 };
 
 struct PointingTarget {

@@ -34,6 +34,22 @@ bool orbit_projectors(const OrbitConstraintRows<S>& orbit, const Vec3& a1, Mat3*
   return true;
 }
 
+// Common tail of Eqs. (55)-(56) / (65)-(66) and the accelerations of Eqs. (70) / (71).
+template <int S>
+void fill_result(const UnconstrainedPlant& plant, const Mat3& P1, const Vec3& alpha0,
+                 const Vec3& sep, const Vec4& torque_quat, const Mat3& A21, ControlLawResult* out) {
+  const double m = plant.mass;
+  out->force = m * alpha0 + m * sep;                     // Eq. (55) / (65)
+  out->torque_quat = torque_quat;                        // Eq. (56)
+  out->torque_body = 0.5 * plant.E1 * torque_quat;       // Eq. (32): lower row of Eq. (63) / (66)
+  out->alpha0 = alpha0;
+  out->P1 = P1;
+  out->separation = sep;
+  out->separation_rank = separation_rank<S>(P1, A21);
+  out->accel_X = plant.a1 + alpha0 + sep;                // Eq. (70) / (71)
+  out->accel_u = plant.a2 + plant.Mu_inv * torque_quat;
+}
+
 }  // namespace
 
 template <int S>
@@ -55,18 +71,10 @@ Status closed_form_control(const OrbitConstraintRows<S>& orbit, const AttitudeCo
   // Eq. (59)
   const Vec3 alpha0A = D * (att.b2 - att.A21 * plant.a1 - att.A22 * plant.a2 - att.A21 * alpha0);
   const Vec3 sep = P1 * att.A21.transpose() * alpha0A;
-  out->force = m * alpha0 + m * sep;                          // Eq. (55)
-  out->torque_quat = m * att.A22.transpose() * alpha0A;       // Eq. (56)
-  out->torque_body = 0.5 * plant.E1 * out->torque_quat;       // Eq. (63) lower row, via Eq. (32)
-  out->alpha0 = alpha0;
-  out->alpha0A = alpha0A;
-  out->P1 = P1;
-  out->separation = sep;
-  out->separation_rank = separation_rank<S>(P1, att.A21);
-  // Eq. (70), written with the unbarred A21, A22 of Eq. (63) (the print mixes barred and
+  // Eq. (70) is written here with the unbarred A21, A22 of Eq. (63) (the print mixes barred and
   // unbarred matrices): X'' = a1 + alpha0 + P1 A21^T alpha0A, u'' = a2 + Mu^-1 Gamma_u^C.
-  out->accel_X = plant.a1 + alpha0 + sep;
-  out->accel_u = plant.a2 + plant.Mu_inv * out->torque_quat;
+  fill_result<S>(plant, P1, alpha0, sep, m * att.A22.transpose() * alpha0A, att.A21, out);
+  out->alpha0A = alpha0A;
   return Status::kOk;
 }
 
@@ -94,17 +102,9 @@ Status closed_form_control_attitude_met(const OrbitConstraintRows<S>& orbit,
   }
   const Vec2 alpha0Ab = Db * (b2b - A21b * plant.a1 - A22b * plant.a2 - A21b * alpha0);  // Eq. (67)
   const Vec3 sep = P1 * A21b.transpose() * alpha0Ab;
-  out->force = m * alpha0 + m * sep;                                  // Eq. (65)
-  out->torque_quat = m * A22b.transpose() * alpha0Ab;
-  out->torque_body = 0.5 * m * plant.E1 * A22b.transpose() * alpha0Ab;  // Eq. (66)
-  out->alpha0 = alpha0;
+  // Eq. (66): Gamma^C = m/2 E1 A22b^T alpha0Ab, i.e. Eq. (32) of Gamma_u = m A22b^T alpha0Ab.
+  fill_result<S>(plant, P1, alpha0, sep, m * A22b.transpose() * alpha0Ab, att.A21, out);
   out->alpha0A << alpha0Ab, 0.0;
-  out->P1 = P1;
-  out->separation = sep;
-  out->separation_rank = separation_rank<S>(P1, att.A21);
-  // Eq. (71), with the barred matrices throughout.
-  out->accel_X = plant.a1 + alpha0 + sep;
-  out->accel_u = plant.a2 + plant.Mu_inv * out->torque_quat;
   return Status::kOk;
 }
 

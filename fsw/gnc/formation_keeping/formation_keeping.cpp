@@ -33,28 +33,18 @@ bool states_valid(double t, const LeaderState& l, const FollowerState& f, const 
          l.r.cross(l.v).norm() > 0.0 && f.X.norm() > 0.0;
 }
 
-template <int S>
-OrbitGains orbit_gains(const FormationKeepingConfig& c) {
-  OrbitGains g{};
-  for (int i = 0; i < S; ++i) {
-    g.alpha[i] = c.gains[static_cast<std::size_t>(i)].alpha;
-    g.beta[i] = c.gains[static_cast<std::size_t>(i)].beta;
+// Rows [first, first + count) of the configured gains (orbit rows first, then attitude).
+BaumgarteGainSet gains_of(const FormationKeepingConfig& c, int first, int count) {
+  BaumgarteGainSet g{};
+  for (int i = 0; i < count; ++i) {
+    g.alpha[i] = c.gains[static_cast<std::size_t>(first + i)].alpha;
+    g.beta[i] = c.gains[static_cast<std::size_t>(first + i)].beta;
   }
   return g;
 }
 
 template <int S>
-AttitudeGains attitude_gains(const FormationKeepingConfig& c) {
-  AttitudeGains g{};
-  for (int i = 0; i < 3; ++i) {
-    g.alpha[i] = c.gains[static_cast<std::size_t>(S + i)].alpha;
-    g.beta[i] = c.gains[static_cast<std::size_t>(S + i)].beta;
-  }
-  return g;
-}
-
-template <int S>
-Status evaluate_with(const FormationKeepingConfig& c, const OrbitConstraintRows<S>& orbit,
+Status evaluate_with(const OrbitConstraintRows<S>& orbit,
                      const AttitudeConstraintRows& att, const UnconstrainedPlant& plant,
                      ControlOutput* out) {
   ControlLawResult r;
@@ -79,8 +69,21 @@ Status evaluate_with(const FormationKeepingConfig& c, const OrbitConstraintRows<
     out->phi[static_cast<std::size_t>(S + i)] = att.phi(i);
     out->phi_dot[static_cast<std::size_t>(S + i)] = att.phi_dot(i);
   }
-  (void)c;
   return Status::kOk;
+}
+
+// Pointing check (theta = 90 deg makes A22 lose rank, Appendix A), then the law for s rows.
+template <int S, typename OrbitRows>
+Status evaluate_kind(const FormationKeepingConfig& c, const FollowerState& f,
+                     const PointingTarget& tgt, const UnconstrainedPlant& plant,
+                     const OrbitRows& orbit_rows, ControlOutput* out) {
+  const AttitudeConstraintRows att =
+      attitude_constraints(f.X, f.Xd, f.u, f.ud, tgt, gains_of(c, S, 3));
+  out->errors.e3_deg = pointing_angle(att.los_body) * kRadToDeg;
+  if (!(att.los_body.z() > c.min_cos_theta * att.los_body.norm())) {
+    return Status::kPointingSingular;
+  }
+  return evaluate_with<S>(orbit_rows(), att, plant, out);
 }
 
 }  // namespace
@@ -117,30 +120,17 @@ Status evaluate_formation_keeping(const FormationKeepingConfig& config, double t
   out->errors.e2 = 2.0 * rel.p(0) - rel.p(2);
   out->errors.e4 = norm_err;
 
-  Status s = Status::kOk;
-  if (config.orbit == OrbitConstraintKind::kProjectedCircularOrbit) {
-    const AttitudeConstraintRows att = attitude_constraints(
-        follower.X, follower.Xd, follower.u, follower.ud, tgt, attitude_gains<2>(config));
-    out->errors.e3_deg = pointing_angle(att.los_body) * kRadToDeg;
-    if (!(att.los_body.z() > config.min_cos_theta * att.los_body.norm())) {
-      s = Status::kPointingSingular;
-    } else {
-      s = evaluate_with<2>(config, pco_constraints(hill, rel, config.rho0, orbit_gains<2>(config)),
-                           att, plant, out);
-    }
-  } else {
-    const AttitudeConstraintRows att = attitude_constraints(
-        follower.X, follower.Xd, follower.u, follower.ud, tgt, attitude_gains<3>(config));
-    out->errors.e3_deg = pointing_angle(att.los_body) * kRadToDeg;
-    if (!(att.los_body.z() > config.min_cos_theta * att.los_body.norm())) {
-      s = Status::kPointingSingular;
-    } else {
-      s = evaluate_with<3>(config,
-                           three_axis_constraints(hill, rel, t, config.rho0, config.omega0,
-                                                  config.phase0, orbit_gains<3>(config)),
-                           att, plant, out);
-    }
-  }
+  const Status s =
+      config.orbit == OrbitConstraintKind::kProjectedCircularOrbit
+          ? evaluate_kind<2>(config, follower, tgt, plant,
+                             [&] { return pco_constraints(hill, rel, config.rho0, gains_of(config, 0, 2)); },
+                             out)
+          : evaluate_kind<3>(config, follower, tgt, plant,
+                             [&] {
+                               return three_axis_constraints(hill, rel, t, config.rho0, config.omega0,
+                                                             config.phase0, gains_of(config, 0, 3));
+                             },
+                             out);
   if (s != Status::kOk) {
     const ConstraintErrors keep = out->errors;
     *out = ControlOutput{};

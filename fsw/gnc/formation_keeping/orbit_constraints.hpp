@@ -19,6 +19,7 @@
 #pragma once
 
 #include "gnc/common/types.hpp"
+#include "gnc/formation_keeping/baumgarte_gains.hpp"
 #include "gnc/orbit/hill_frame.hpp"
 
 namespace fsw::gnc::fk {
@@ -29,11 +30,6 @@ struct OrbitConstraintRows {
   Vec<S> b1 = Vec<S>::Zero();
   Vec<S> phi = Vec<S>::Zero();
   Vec<S> phi_dot = Vec<S>::Zero();
-};
-
-struct OrbitGains {
-  double alpha[3];
-  double beta[3];
 };
 
 // Hill coordinates of the follower relative to the leader and their rates, plus c_k above.
