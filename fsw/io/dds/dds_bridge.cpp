@@ -1,0 +1,261 @@
+#include "io/dds/dds_bridge.hpp"
+
+#include <poll.h>
+#include <sys/eventfd.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <ctime>
+
+#include "io/dds/topics.hpp"
+
+namespace fsw::io::dds {
+
+std::int64_t monotonic_now_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+namespace {
+
+void copy_text(char* dst, std::size_t cap, const char* src) noexcept {
+  std::size_t i = 0;
+  if (src != nullptr) {
+    for (; i + 1 < cap && src[i] != '\0'; ++i) {
+      dst[i] = src[i];
+    }
+  }
+  dst[i] = '\0';
+}
+
+}  // namespace
+
+DdsBridge::~DdsBridge() { stop(); }
+
+bool DdsBridge::start() {
+  if (running()) {
+    return true;
+  }
+  doorbell_ = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  if (doorbell_ < 0) {
+    return false;
+  }
+  participant_ = dds_create_participant(config_.domain_id, nullptr, nullptr);
+  if (participant_ < 0) {
+    stop();
+    return false;
+  }
+  const dds_entity_t tlm = dds_create_topic(participant_, &formation_ground_Telemetry_desc, kTelemetryTopic, nullptr, nullptr);
+  const dds_entity_t evt = dds_create_topic(participant_, &formation_ground_Event_desc, kEventTopic, nullptr, nullptr);
+  const dds_entity_t cmd = dds_create_topic(participant_, &formation_ground_Telecommand_desc, kCommandTopic, nullptr, nullptr);
+  const dds_entity_t ack = dds_create_topic(participant_, &formation_ground_CommandAck_desc, kAckTopic, nullptr, nullptr);
+  if (tlm < 0 || evt < 0 || cmd < 0 || ack < 0) {
+    stop();
+    return false;
+  }
+  dds_qos_t* q = make_qos(Endpoint::kTelemetryWriter);
+  tlm_writer_ = dds_create_writer(participant_, tlm, q, nullptr);
+  dds_delete_qos(q);
+  q = make_qos(Endpoint::kEventWriter);
+  evt_writer_ = dds_create_writer(participant_, evt, q, nullptr);
+  dds_delete_qos(q);
+  q = make_qos(Endpoint::kAckWriter);
+  ack_writer_ = dds_create_writer(participant_, ack, q, nullptr);
+  dds_delete_qos(q);
+  q = make_qos(Endpoint::kCommandReader);
+  cmd_reader_ = dds_create_reader(participant_, cmd, q, nullptr);
+  dds_delete_qos(q);
+  if (tlm_writer_ < 0 || evt_writer_ < 0 || ack_writer_ < 0 || cmd_reader_ < 0) {
+    stop();
+    return false;
+  }
+  stop_.store(false);
+  running_.store(true, std::memory_order_release);
+  thread_ = std::thread([this] { run(); });
+  return true;
+}
+
+void DdsBridge::stop() {
+  if (thread_.joinable()) {
+    stop_.store(true);
+    ring();
+    thread_.join();
+  }
+  running_.store(false, std::memory_order_release);
+  if (participant_ > 0) {
+    dds_delete(participant_);
+  }
+  participant_ = 0;
+  tlm_writer_ = evt_writer_ = ack_writer_ = cmd_reader_ = 0;
+  if (doorbell_ >= 0) {
+    ::close(doorbell_);
+    doorbell_ = -1;
+  }
+}
+
+void DdsBridge::ring() noexcept {
+  if (doorbell_ >= 0) {
+    const std::uint64_t one = 1;
+    // Non-blocking eventfd: fails only if the counter would overflow (then it is already set).
+    [[maybe_unused]] const ssize_t n = ::write(doorbell_, &one, sizeof one);
+  }
+}
+
+bool DdsBridge::push_telemetry(const TelemetrySample& sample) noexcept {
+  TelemetrySample s = sample;
+  s.spacecraft_id = config_.spacecraft_id;
+  s.seq = telemetry_seq_++;
+  s.stamp_ns = monotonic_now_ns();
+  s.telemetry_dropped = static_cast<std::uint32_t>(telemetry_.overflows());
+  const bool ok = telemetry_.push(s);
+  ring();
+  return ok;
+}
+
+bool DdsBridge::push_event(Severity severity, double t, const char* text) noexcept {
+  EventItem e{};
+  e.stamp_ns = monotonic_now_ns();
+  e.t = t;
+  e.severity = severity;
+  copy_text(e.text, sizeof e.text, text);
+  const bool ok = events_.push(e);
+  ring();
+  return ok;
+}
+
+bool DdsBridge::poll_telecommand(Telecommand* out) noexcept { return commands_.pop(out); }
+
+bool DdsBridge::acknowledge(const Telecommand& cmd, Stage stage, RejectReason reason) noexcept {
+  AckItem a{};
+  a.cmd_id = cmd.cmd_id;
+  a.stamp_ns = monotonic_now_ns();
+  a.kind = cmd.kind;
+  a.stage = stage;
+  a.reason = reason;
+  const bool ok = acks_.push(a);
+  ring();
+  return ok;
+}
+
+BridgeCounters DdsBridge::counters() const noexcept {
+  BridgeCounters c{};
+  c.telemetry_dropped = telemetry_.overflows();
+  c.events_dropped = events_.overflows();
+  c.acks_dropped = acks_.overflows();
+  c.commands_dropped = commands_.overflows();
+  c.commands_malformed = commands_malformed_.load();
+  c.commands_received = commands_received_.load();
+  c.telemetry_written = telemetry_written_.load();
+  c.events_written = events_written_.load();
+  c.acks_written = acks_written_.load();
+  c.write_errors = write_errors_.load();
+  return c;
+}
+
+void DdsBridge::write_ack(const AckItem& a) {
+  formation_ground_CommandAck m{};
+  m.spacecraft_id = config_.spacecraft_id;
+  m.cmd_id = a.cmd_id;
+  m.kind = static_cast<std::uint8_t>(a.kind);
+  m.stage = static_cast<std::uint8_t>(a.stage);
+  m.reason = static_cast<std::uint8_t>(a.reason);
+  m.stamp_ns = a.stamp_ns;
+  copy_text(m.text, sizeof m.text, a.reason == RejectReason::kNone ? "" : to_string(a.reason));
+  if (dds_write(ack_writer_, &m) < 0) {
+    write_errors_.fetch_add(1);
+  } else {
+    acks_written_.fetch_add(1);
+  }
+}
+
+void DdsBridge::drain() {
+  TelemetrySample s{};
+  while (telemetry_.pop(&s)) {
+    if (dds_write(tlm_writer_, &s) < 0) {
+      write_errors_.fetch_add(1);
+    } else {
+      telemetry_written_.fetch_add(1);
+    }
+  }
+  EventItem e{};
+  while (events_.pop(&e)) {
+    formation_ground_Event m{};
+    m.spacecraft_id = config_.spacecraft_id;
+    m.seq = event_seq_++;
+    m.stamp_ns = e.stamp_ns;
+    m.t = e.t;
+    m.severity = static_cast<std::uint8_t>(e.severity);
+    copy_text(m.text, sizeof m.text, e.text);
+    if (dds_write(evt_writer_, &m) < 0) {
+      write_errors_.fetch_add(1);
+    } else {
+      events_written_.fetch_add(1);
+    }
+  }
+  AckItem a{};
+  while (acks_.pop(&a)) {
+    write_ack(a);
+  }
+}
+
+void DdsBridge::take_commands() {
+  constexpr int kBatch = 8;
+  formation_ground_Telecommand samples[kBatch];
+  void* ptrs[kBatch];
+  dds_sample_info_t infos[kBatch];
+  for (int i = 0; i < kBatch; ++i) {
+    ptrs[i] = &samples[i];
+  }
+  for (int round = 0; round < 16; ++round) {  // bounded: at most 128 commands per pass
+    const dds_return_t n = dds_take(cmd_reader_, ptrs, infos, kBatch, kBatch);
+    if (n <= 0) {
+      return;
+    }
+    for (int i = 0; i < n; ++i) {
+      if (!infos[i].valid_data || samples[i].spacecraft_id != config_.spacecraft_id) {
+        continue;  // disposals, and commands for another spacecraft
+      }
+      commands_received_.fetch_add(1);
+      Telecommand c{};
+      AckItem a{};
+      a.cmd_id = samples[i].cmd_id;
+      a.stamp_ns = monotonic_now_ns();
+      a.kind = static_cast<CommandKind>(samples[i].kind);
+      const RejectReason r = decode_telecommand(samples[i], &c);
+      a.stage = Stage::kReceived;
+      a.reason = RejectReason::kNone;
+      write_ack(a);
+      if (r != RejectReason::kNone) {
+        commands_malformed_.fetch_add(1);
+        a.stage = Stage::kRejected;
+        a.reason = r;
+        write_ack(a);
+        continue;
+      }
+      if (!commands_.push(c)) {
+        a.stage = Stage::kRejected;
+        a.reason = RejectReason::kQueueFull;
+        write_ack(a);
+      }
+    }
+  }
+}
+
+void DdsBridge::run() {
+  pollfd p{};
+  p.fd = doorbell_;
+  p.events = POLLIN;
+  const int wait_ms = static_cast<int>(config_.idle_wait_ns / 1000000 > 0 ? config_.idle_wait_ns / 1000000 : 1);
+  while (!stop_.load()) {
+    if (::poll(&p, 1, wait_ms) > 0) {
+      std::uint64_t v = 0;
+      [[maybe_unused]] const ssize_t n = ::read(doorbell_, &v, sizeof v);
+    }
+    drain();
+    take_commands();
+  }
+  drain();
+}
+
+}  // namespace fsw::io::dds

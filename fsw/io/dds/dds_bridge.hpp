@@ -1,0 +1,129 @@
+// The flight side of the ground link. The control thread talks only to four bounded lock-free
+// SPSC queues (no heap, no locks, never blocks); a publisher thread owned by the bridge moves
+// the items between the queues and Cyclone DDS:
+//
+//   control thread                      bridge thread                      DDS
+//   push_telemetry() --> [telemetry] --> dds_write  ---------------------> formation/telemetry
+//   push_event()     --> [events]    --> dds_write  ---------------------> formation/events
+//   acknowledge()    --> [acks]      --> dds_write  ---------------------> formation/acks
+//   poll_telecommand() <-- [commands] <-- decode, RECEIVED ack <---------- formation/commands
+//
+// A full queue drops the item and counts it. Telecommands that cannot be decoded are rejected
+// by the bridge thread itself; everything else is for the control thread to validate
+// (validate_telecommand) and answer with acknowledge(): ACCEPTED or REJECTED, then EXECUTED or
+// FAILED. start()/stop() allocate and must be called outside the control loop.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <thread>
+
+#include "io/dds/spsc_queue.hpp"
+#include "io/dds/telecommand.hpp"
+
+namespace fsw::io::dds {
+
+using TelemetrySample = formation_ground_Telemetry;
+
+enum class Severity : std::uint8_t { kDebug = 0, kInfo, kWarning, kError, kCritical };
+
+struct BridgeConfig {
+  std::uint32_t spacecraft_id = 1;
+  std::uint32_t domain_id = 0xFFFFFFFFu;  // DDS_DOMAIN_DEFAULT (CYCLONEDDS_URI decides)
+  std::int64_t idle_wait_ns = 2000000;    // bridge thread: longest sleep between command polls
+};
+
+struct BridgeCounters {
+  std::uint64_t telemetry_dropped = 0;   // telemetry queue overflows (control thread side)
+  std::uint64_t events_dropped = 0;
+  std::uint64_t acks_dropped = 0;
+  std::uint64_t commands_dropped = 0;    // command queue full (rejected with kQueueFull)
+  std::uint64_t commands_malformed = 0;
+  std::uint64_t commands_received = 0;
+  std::uint64_t telemetry_written = 0;
+  std::uint64_t events_written = 0;
+  std::uint64_t acks_written = 0;
+  std::uint64_t write_errors = 0;
+};
+
+class DdsBridge {
+ public:
+  static constexpr std::size_t kTelemetryDepth = 64;
+  static constexpr std::size_t kEventDepth = 64;
+  static constexpr std::size_t kCommandDepth = 16;
+  static constexpr std::size_t kAckDepth = 64;
+
+  explicit DdsBridge(const BridgeConfig& config) : config_(config) {}
+  DdsBridge(const DdsBridge&) = delete;
+  DdsBridge& operator=(const DdsBridge&) = delete;
+  ~DdsBridge();
+
+  // Creates the participant, topics and endpoints and starts the bridge thread.
+  bool start();
+  // Drains what is queued (best effort), stops the thread and deletes the participant.
+  void stop();
+  bool running() const noexcept { return running_.load(std::memory_order_acquire); }
+
+  // --- control thread: allocation-free, lock-free, never blocks -----------------------------
+  // Queues one telemetry sample (spacecraft_id, seq, stamp_ns and telemetry_dropped are
+  // filled in here). Returns false if the queue was full (counted).
+  bool push_telemetry(const TelemetrySample& sample) noexcept;
+  // Queues one event; text is truncated to 119 characters.
+  bool push_event(Severity severity, double t, const char* text) noexcept;
+  // Takes the next decoded telecommand, if any.
+  bool poll_telecommand(Telecommand* out) noexcept;
+  // Queues one verification stage for a command (ACCEPTED/REJECTED/EXECUTED/FAILED).
+  bool acknowledge(const Telecommand& cmd, Stage stage, RejectReason reason) noexcept;
+
+  // Any thread.
+  BridgeCounters counters() const noexcept;
+
+ private:
+  struct EventItem {
+    std::int64_t stamp_ns;
+    double t;
+    Severity severity;
+    char text[120];
+  };
+  struct AckItem {
+    std::uint64_t cmd_id;
+    std::int64_t stamp_ns;
+    CommandKind kind;
+    Stage stage;
+    RejectReason reason;
+  };
+
+  void run();
+  void ring() noexcept;
+  void drain();
+  void take_commands();
+  void write_ack(const AckItem& a);
+
+  BridgeConfig config_;
+  SpscQueue<TelemetrySample, kTelemetryDepth> telemetry_{};
+  SpscQueue<EventItem, kEventDepth> events_{};
+  SpscQueue<Telecommand, kCommandDepth> commands_{};
+  SpscQueue<AckItem, kAckDepth> acks_{};
+  std::uint64_t telemetry_seq_ = 0;   // control thread only
+  std::uint64_t event_seq_ = 0;       // bridge thread only
+
+  int doorbell_ = -1;  // eventfd: the control thread rings it after a push (write never blocks)
+  std::int32_t participant_ = 0;
+  std::int32_t tlm_writer_ = 0;
+  std::int32_t evt_writer_ = 0;
+  std::int32_t ack_writer_ = 0;
+  std::int32_t cmd_reader_ = 0;
+  std::thread thread_;
+  std::atomic<bool> running_{false};
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> commands_malformed_{0};
+  std::atomic<std::uint64_t> commands_received_{0};
+  std::atomic<std::uint64_t> telemetry_written_{0};
+  std::atomic<std::uint64_t> events_written_{0};
+  std::atomic<std::uint64_t> acks_written_{0};
+  std::atomic<std::uint64_t> write_errors_{0};
+};
+
+std::int64_t monotonic_now_ns() noexcept;
+
+}  // namespace fsw::io::dds

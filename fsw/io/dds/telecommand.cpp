@@ -1,0 +1,197 @@
+#include "io/dds/telecommand.hpp"
+
+#include <cmath>
+#include <cstring>
+
+namespace fsw::io::dds {
+
+namespace {
+
+bool all_finite(const Telecommand& c, std::size_t n) noexcept {
+  for (std::size_t i = 0; i < n && i < kNumArgs; ++i) {
+    if (!std::isfinite(c.args[i])) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool in_range(double v, double lo, double hi) noexcept { return v >= lo && v <= hi; }
+
+Verdict accept() noexcept { return Verdict{true, RejectReason::kNone}; }
+Verdict reject(RejectReason r) noexcept { return Verdict{false, r}; }
+
+// Parameter changes (rho0, gains, target) are allowed once booted, except during a
+// reconfiguration (the reconfiguration law owns the geometry then).
+bool parameter_change_allowed(Mode m) noexcept {
+  return m == Mode::kStandby || m == Mode::kKeep || m == Mode::kSafe;
+}
+
+std::size_t args_used(CommandKind k) noexcept {
+  switch (k) {
+    case CommandKind::kNoop: return 0;
+    case CommandKind::kSetMode: return 1;
+    case CommandKind::kSetRho0: return 1;
+    case CommandKind::kSetGains: return 2;
+    case CommandKind::kSetTarget: return 3;
+    case CommandKind::kStartReconfig: return 2;
+    case CommandKind::kCount: break;
+  }
+  return 0;
+}
+
+}  // namespace
+
+bool mode_transition_allowed(Mode from, Mode to, bool reconfig_available) noexcept {
+  switch (from) {
+    case Mode::kBoot: return false;  // BOOT ends by itself; the ground cannot command it
+    case Mode::kStandby: return to == Mode::kKeep || to == Mode::kSafe;
+    case Mode::kKeep:
+      return to == Mode::kStandby || to == Mode::kSafe || (reconfig_available && to == Mode::kReconfig);
+    case Mode::kReconfig: return to == Mode::kStandby || to == Mode::kSafe || to == Mode::kKeep;
+    case Mode::kSafe: return to == Mode::kStandby;
+  }
+  return false;
+}
+
+Verdict validate_telecommand(const Telecommand& cmd, const FlightState& state,
+                             const CommandLimits& limits) noexcept {
+  if (static_cast<std::uint8_t>(cmd.kind) >= static_cast<std::uint8_t>(CommandKind::kCount)) {
+    return reject(RejectReason::kUnknownKind);
+  }
+  if (!all_finite(cmd, args_used(cmd.kind))) {
+    return reject(RejectReason::kNotFinite);
+  }
+  const auto& a = cmd.args;
+  switch (cmd.kind) {
+    case CommandKind::kNoop:
+      return accept();
+    case CommandKind::kSetMode: {
+      if (a[0] != std::floor(a[0])) {
+        return reject(RejectReason::kNotInteger);
+      }
+      if (!in_range(a[0], 0.0, 4.0)) {
+        return reject(RejectReason::kUnknownMode);
+      }
+      const auto to = static_cast<Mode>(static_cast<std::uint8_t>(a[0]));
+      if (to == Mode::kBoot) {
+        return reject(RejectReason::kTransitionNotAllowed);
+      }
+      if (to == Mode::kReconfig && !state.reconfig_available) {
+        return reject(RejectReason::kNotAvailable);
+      }
+      if (to == state.mode) {
+        return accept();  // already there: accepted, executes as a no-op
+      }
+      if (!mode_transition_allowed(state.mode, to, state.reconfig_available)) {
+        return reject(state.mode == Mode::kBoot ? RejectReason::kModePrecondition
+                                                : RejectReason::kTransitionNotAllowed);
+      }
+      return accept();
+    }
+    case CommandKind::kSetRho0:
+      if (!in_range(a[0], limits.rho0_min_m, limits.rho0_max_m)) {
+        return reject(RejectReason::kOutOfRange);
+      }
+      return parameter_change_allowed(state.mode) ? accept() : reject(RejectReason::kModePrecondition);
+    case CommandKind::kSetGains:
+      if (!in_range(a[0], limits.gain_min, limits.gain_max) || !in_range(a[1], limits.gain_min, limits.gain_max)) {
+        return reject(RejectReason::kOutOfRange);
+      }
+      return parameter_change_allowed(state.mode) ? accept() : reject(RejectReason::kModePrecondition);
+    case CommandKind::kSetTarget: {
+      const double r = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+      if (!(r <= limits.target_max_m)) {
+        return reject(RejectReason::kOutOfRange);
+      }
+      return parameter_change_allowed(state.mode) ? accept() : reject(RejectReason::kModePrecondition);
+    }
+    case CommandKind::kStartReconfig:
+      if (!state.reconfig_available) {
+        return reject(RejectReason::kNotAvailable);
+      }
+      if (!in_range(a[0], limits.reconfig_size_min_m, limits.reconfig_size_max_m) ||
+          !in_range(a[1], limits.reconfig_duration_min_s, limits.reconfig_duration_max_s)) {
+        return reject(RejectReason::kOutOfRange);
+      }
+      return state.mode == Mode::kKeep ? accept() : reject(RejectReason::kModePrecondition);
+    case CommandKind::kCount:
+      break;
+  }
+  return reject(RejectReason::kUnknownKind);
+}
+
+RejectReason decode_telecommand(const formation_ground_Telecommand& wire, Telecommand* out) noexcept {
+  if (wire.kind >= static_cast<std::uint8_t>(CommandKind::kCount)) {
+    return RejectReason::kUnknownKind;
+  }
+  if (std::memchr(wire.origin, '\0', sizeof(wire.origin)) == nullptr) {
+    return RejectReason::kMalformed;
+  }
+  Telecommand c{};
+  c.spacecraft_id = wire.spacecraft_id;
+  c.cmd_id = wire.cmd_id;
+  c.kind = static_cast<CommandKind>(wire.kind);
+  for (std::size_t i = 0; i < kNumArgs; ++i) {
+    c.args[i] = wire.args[i];
+  }
+  *out = c;
+  return RejectReason::kNone;
+}
+
+const char* to_string(CommandKind k) noexcept {
+  switch (k) {
+    case CommandKind::kNoop: return "NOOP";
+    case CommandKind::kSetMode: return "SET_MODE";
+    case CommandKind::kSetRho0: return "SET_RHO0";
+    case CommandKind::kSetGains: return "SET_GAINS";
+    case CommandKind::kSetTarget: return "SET_TARGET";
+    case CommandKind::kStartReconfig: return "START_RECONFIG";
+    case CommandKind::kCount: break;
+  }
+  return "UNKNOWN";
+}
+
+const char* to_string(Stage s) noexcept {
+  switch (s) {
+    case Stage::kReceived: return "RECEIVED";
+    case Stage::kAccepted: return "ACCEPTED";
+    case Stage::kRejected: return "REJECTED";
+    case Stage::kExecuted: return "EXECUTED";
+    case Stage::kFailed: return "FAILED";
+    case Stage::kTimedOut: return "TIMED_OUT";
+  }
+  return "UNKNOWN";
+}
+
+const char* to_string(RejectReason r) noexcept {
+  switch (r) {
+    case RejectReason::kNone: return "ok";
+    case RejectReason::kUnknownKind: return "unknown command";
+    case RejectReason::kNotFinite: return "argument is NaN or infinite";
+    case RejectReason::kOutOfRange: return "argument out of range";
+    case RejectReason::kNotInteger: return "mode must be a whole number";
+    case RejectReason::kUnknownMode: return "unknown mode";
+    case RejectReason::kTransitionNotAllowed: return "mode transition not allowed";
+    case RejectReason::kModePrecondition: return "not allowed in the current mode";
+    case RejectReason::kNotAvailable: return "function not available in this build";
+    case RejectReason::kMalformed: return "malformed command sample";
+    case RejectReason::kQueueFull: return "flight command queue full";
+    case RejectReason::kExecutionRefused: return "executive refused the command";
+    case RejectReason::kCount: break;
+  }
+  return "unknown reason";
+}
+
+const char* mode_name(Mode m) noexcept {
+  switch (m) {
+    case Mode::kBoot: return "BOOT";
+    case Mode::kStandby: return "STANDBY";
+    case Mode::kKeep: return "KEEP";
+    case Mode::kReconfig: return "RECONFIG";
+    case Mode::kSafe: return "SAFE";
+  }
+  return "?";
+}
+
+}  // namespace fsw::io::dds
