@@ -1,0 +1,222 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "executive/allocation.hpp"
+#include "executive/modes.hpp"
+#include "executive/rate_groups.hpp"
+#include "io/loopback_can.hpp"
+#include "sil_fixture.hpp"
+
+namespace {
+
+using fsw::executive::AllocationStatus;
+using fsw::executive::Mode;
+using fsw::executive::ModeManager;
+using fsw::executive::ModeReason;
+using fsw::gnc::Vec3;
+
+std::array<double, 3> to_arr(const Vec3& v) { return {v(0), v(1), v(2)}; }
+
+TEST(Allocation, ExactAndNonNegativeForRandomWrenches) {
+  unsigned s = 7;
+  auto rnd = [&s]() {
+    s = s * 1664525u + 1013904223u;
+    return (static_cast<double>(s >> 8) / 16777216.0) * 2.0 - 1.0;
+  };
+  for (int n = 0; n < 1000; ++n) {
+    const Vec3 f(1e-3 * rnd(), 1e-3 * rnd(), 1e-3 * rnd());
+    const Vec3 tau(1e-4 * rnd(), 1e-4 * rnd(), 1e-4 * rnd());
+    const auto a = fsw::executive::allocate(f, tau, 0.01);
+    ASSERT_EQ(a.status, AllocationStatus::kOk);
+    for (double t : a.thrust) {
+      ASSERT_GE(t, 0.0);
+      ASSERT_LE(t, 0.01);
+    }
+    const auto w = fsw::interfaces::thruster_wrench(a.thrust);
+    for (std::size_t i = 0; i < 3; ++i) {
+      ASSERT_NEAR(w.force[i], to_arr(f)[i], 1e-17);
+      ASSERT_NEAR(w.torque[i], to_arr(tau)[i], 1e-17);
+    }
+  }
+}
+
+TEST(Allocation, SaturationScalesUniformlyAndIsReported) {
+  const Vec3 f(0.05, -0.01, 0.0);
+  const Vec3 tau(0.0, 0.0, 1e-3);
+  const auto a = fsw::executive::allocate(f, tau, 0.01);
+  EXPECT_EQ(a.status, AllocationStatus::kSaturated);
+  double peak = 0.0;
+  for (double t : a.thrust) peak = std::max(peak, t);
+  EXPECT_NEAR(peak, 0.01, 1e-15);
+  const auto w = fsw::interfaces::thruster_wrench(a.thrust);
+  EXPECT_NEAR(w.force[0] / f(0), a.scale, 1e-12);
+  EXPECT_NEAR(w.force[1] / f(1), a.scale, 1e-12);
+  EXPECT_NEAR(w.torque[2] / tau(2), a.scale, 1e-12);
+}
+
+TEST(Allocation, InvalidInputMeansAllOff) {
+  const auto a = fsw::executive::allocate(Vec3(std::numeric_limits<double>::quiet_NaN(), 0, 0), Vec3::Zero(), 0.01);
+  EXPECT_EQ(a.status, AllocationStatus::kInvalidInput);
+  for (double t : a.thrust) EXPECT_EQ(t, 0.0);
+  EXPECT_EQ(fsw::executive::allocate(Vec3::Zero(), Vec3::Zero(), -1.0).status, AllocationStatus::kInvalidInput);
+}
+
+TEST(Modes, TransitionTableAndEvents) {
+  ModeManager m;
+  EXPECT_EQ(m.mode(), Mode::kBoot);
+  EXPECT_FALSE(m.request(Mode::kKeep, ModeReason::kCommand, 1));  // BOOT -> KEEP not allowed
+  EXPECT_TRUE(m.request(Mode::kStandby, ModeReason::kInit, 2));
+  EXPECT_TRUE(m.request(Mode::kKeep, ModeReason::kCommand, 3));
+  EXPECT_FALSE(m.request(Mode::kReconfig, ModeReason::kCommand, 4));  // not in this build
+  EXPECT_TRUE(m.request(Mode::kSafe, ModeReason::kStaleSensor, 5));
+  EXPECT_FALSE(m.request(Mode::kKeep, ModeReason::kCommand, 6));  // SAFE exits only to STANDBY
+  EXPECT_TRUE(m.request(Mode::kStandby, ModeReason::kCommand, 7));
+  EXPECT_EQ(m.transitions(), 4u);
+  EXPECT_EQ(m.refused(), 3u);
+  fsw::executive::ModeEvent e{};
+  int n = 0;
+  while (m.pop_event(&e)) ++n;
+  EXPECT_EQ(n, 7);
+  EXPECT_EQ(e.to, Mode::kStandby);
+  EXPECT_EQ(e.cycle, 7u);
+}
+
+TEST(Modes, EventLogIsBoundedAndCountsLosses) {
+  ModeManager m;
+  (void)m.request(Mode::kStandby, ModeReason::kInit, 0);
+  for (int i = 0; i < 100; ++i) {
+    (void)m.request(i % 2 == 0 ? Mode::kKeep : Mode::kStandby, ModeReason::kCommand, static_cast<std::uint64_t>(i));
+  }
+  EXPECT_EQ(m.events_lost(), 101u - ModeManager::kEventLogDepth);
+}
+
+void count_task(void* ctx, std::uint64_t) { ++*static_cast<int*>(ctx); }
+
+TEST(RateGroups, DividersAndOffsets) {
+  fsw::executive::RateGroupScheduler s(100000000);
+  int fast = 0, slow = 0;
+  ASSERT_TRUE(s.add({"fast", 1, 0, 0, &count_task, &fast}));
+  ASSERT_TRUE(s.add({"slow", 10, 3, 0, &count_task, &slow}));
+  EXPECT_FALSE(s.add({"bad", 0, 0, 0, &count_task, &slow}));
+  EXPECT_FALSE(s.add({"bad", 4, 4, 0, &count_task, &slow}));
+  for (std::uint64_t t = 0; t < 100; ++t) s.run_tick(t);
+  EXPECT_EQ(fast, 100);
+  EXPECT_EQ(slow, 10);
+  EXPECT_EQ(s.stats(1).runs, 10u);
+}
+
+void slow_task(void*, std::uint64_t) {
+  const std::int64_t until = fsw::executive::monotonic_ns() + 2000000;
+  while (fsw::executive::monotonic_ns() < until) {
+  }
+}
+
+TEST(RateGroups, OverrunsAndSlipsAreCounted) {
+  fsw::executive::RateGroupScheduler s(1000000);  // 1 ms base period
+  ASSERT_TRUE(s.add({"slow", 1, 0, 500000, &slow_task, nullptr}));
+  for (std::uint64_t t = 0; t < 3; ++t) s.run_tick(t);
+  EXPECT_EQ(s.stats(0).overruns, 3u);
+  EXPECT_EQ(s.slips(), 3u);
+  EXPECT_GE(s.stats(0).max_ns, 2000000);
+}
+
+class GncCycleTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    sc_ = fsw::test::paper_scenario();
+    state_ = fsw::test::initial_plant_state(sc_);
+    gnc_.init(fsw::test::gnc_config(sc_));
+  }
+  fsw::sim::Cho2013Scenario sc_;
+  fsw::sim::PlantState state_;
+  fsw::executive::GncCycle gnc_;
+  fsw::executive::CycleOutput out_;
+};
+
+TEST_F(GncCycleTest, KeepProducesAValidCommandSet) {
+  ASSERT_EQ(gnc_.modes().mode(), Mode::kKeep);
+  ASSERT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 0, 0.1)), fsw::io::SensorCheck::kOk);
+  gnc_.step(0, &out_);
+  ASSERT_TRUE(out_.command_ready);
+  EXPECT_EQ(out_.law.status, fsw::gnc::Status::kOk);
+  double sum = 0.0;
+  for (double t : out_.command.thrust_n) sum += t;
+  EXPECT_GT(sum, 0.0);
+  fsw::io::ThrusterCommandAssembler a;
+  fsw::io::ThrusterCommandAssembler::Result r{};
+  for (const auto& f : out_.frames) r = a.accept(f);
+  EXPECT_EQ(r, fsw::io::ThrusterCommandAssembler::Result::kComplete);
+  EXPECT_EQ(a.command().mode, Mode::kKeep);
+}
+
+TEST_F(GncCycleTest, RejectsAndCountsBadPackets) {
+  auto m = fsw::test::sensor_from(state_, 5, 0.1);
+  ASSERT_EQ(gnc_.offer_sensor(m), fsw::io::SensorCheck::kOk);
+  EXPECT_EQ(gnc_.offer_sensor(m), fsw::io::SensorCheck::kStaleStep);  // time not moving forward
+  m.step = 4;
+  m.t = 0.4;
+  EXPECT_EQ(gnc_.offer_sensor(m), fsw::io::SensorCheck::kStaleStep);  // time going backwards
+  m = fsw::test::sensor_from(state_, 6, 0.1);
+  m.X[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(gnc_.offer_sensor(m), fsw::io::SensorCheck::kNotFinite);
+  m = fsw::test::sensor_from(state_, 6, 0.1);
+  m.u[0] += 0.1;
+  EXPECT_EQ(gnc_.offer_sensor(m), fsw::io::SensorCheck::kQuaternionNorm);
+  EXPECT_EQ(gnc_.counters().sensor_rejected_total(), 4u);
+  EXPECT_EQ(gnc_.counters().sensor_accepted, 1u);
+}
+
+TEST_F(GncCycleTest, StaleDataGoesSafeWithZeroThrust) {
+  ASSERT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 0, 0.1)), fsw::io::SensorCheck::kOk);
+  gnc_.step(0, &out_);
+  const std::uint32_t limit = gnc_.config().stale_limit;
+  for (std::uint32_t i = 1; i <= limit; ++i) {
+    gnc_.step(i, &out_);
+    EXPECT_FALSE(out_.command_ready);
+  }
+  EXPECT_EQ(gnc_.modes().mode(), Mode::kSafe);
+  EXPECT_EQ(gnc_.counters().stale_ticks, limit);
+  // Data comes back: SAFE stays SAFE (exit needs a command) and commands zero thrust.
+  ASSERT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 10, 0.1)), fsw::io::SensorCheck::kOk);
+  gnc_.step(limit + 1, &out_);
+  ASSERT_TRUE(out_.command_ready);
+  EXPECT_EQ(out_.command.mode, Mode::kSafe);
+  for (double t : out_.command.thrust_n) EXPECT_EQ(t, 0.0);
+}
+
+TEST_F(GncCycleTest, NoStaleCountBeforeTheFirstPacket) {
+  for (std::uint64_t i = 0; i < 50; ++i) gnc_.step(i, &out_);
+  EXPECT_EQ(gnc_.modes().mode(), Mode::kKeep);
+  EXPECT_EQ(gnc_.counters().stale_ticks, 0u);
+}
+
+TEST_F(GncCycleTest, RepeatedLawFailuresGoSafe) {
+  // The packet check accepts a quaternion norm error the law refuses (kNonUnitQuaternion).
+  auto cfg = fsw::test::gnc_config(sc_);
+  cfg.limits.quaternion_norm_tolerance = 0.1;
+  gnc_.init(cfg);
+  for (std::int64_t k = 0; k < 3; ++k) {
+    auto m = fsw::test::sensor_from(state_, k, 0.1);
+    for (int i = 0; i < 4; ++i) m.u[i] *= 1.01;
+    ASSERT_EQ(gnc_.offer_sensor(m), fsw::io::SensorCheck::kOk);
+    gnc_.step(static_cast<std::uint64_t>(k), &out_);
+    ASSERT_TRUE(out_.command_ready);
+    EXPECT_NE(out_.law.status, fsw::gnc::Status::kOk);
+    for (double t : out_.command.thrust_n) EXPECT_EQ(t, 0.0);
+  }
+  EXPECT_EQ(gnc_.counters().gnc_failures, 3u);
+  EXPECT_EQ(gnc_.modes().mode(), Mode::kSafe);
+}
+
+TEST_F(GncCycleTest, StandbyCommandsZeroThrust) {
+  ASSERT_TRUE(gnc_.modes().request(Mode::kStandby, ModeReason::kCommand, 0));
+  ASSERT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 0, 0.1)), fsw::io::SensorCheck::kOk);
+  gnc_.step(0, &out_);
+  ASSERT_TRUE(out_.command_ready);
+  EXPECT_EQ(out_.command.mode, Mode::kStandby);
+  for (double t : out_.command.thrust_n) EXPECT_EQ(t, 0.0);
+}
+
+}  // namespace

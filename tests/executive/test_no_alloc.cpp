@@ -1,0 +1,108 @@
+// The control path makes no heap allocation after initialisation: global operator new/delete
+// are replaced by counting versions (counting only on the thread under test), Eigen's run-time
+// malloc check is switched off (EIGEN_RUNTIME_NO_MALLOC is defined by fsw_gnc), and N and 2N
+// closed-loop cycles (GNC cycle -> CAN frames on the loopback bus -> thruster command assembly)
+// must both allocate nothing. Works under ASan too (ASan intercepts malloc, not operator new).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "io/loopback_can.hpp"
+#include "sil_fixture.hpp"
+
+namespace {
+thread_local bool t_counting = false;
+std::atomic<long> g_allocs{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (t_counting) g_allocs.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  if (t_counting) g_allocs.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  if (t_counting) g_allocs.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(n == 0 ? 1 : n);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  if (t_counting) g_allocs.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(n == 0 ? 1 : n);
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+struct Loop {
+  fsw::sim::Cho2013Scenario sc = fsw::test::paper_scenario();
+  fsw::sim::PlantState state = fsw::test::initial_plant_state(sc);
+  fsw::executive::GncCycle gnc;
+  fsw::executive::CycleOutput out;
+  fsw::io::LoopbackCanBus bus;
+  fsw::io::ThrusterCommandAssembler assembler;
+  std::int64_t step = 0;
+  std::uint32_t complete = 0;
+
+  Loop() { gnc.init(fsw::test::gnc_config(sc)); }
+  // The sensor packets are prepared outside the counted region (they are the plant's work).
+  void run(int cycles, std::vector<formation_sensor_t>* packets) {
+    t_counting = true;
+    Eigen::internal::set_is_malloc_allowed(false);
+    for (int i = 0; i < cycles; ++i, ++step) {
+      (void)gnc.offer_sensor((*packets)[static_cast<std::size_t>(i)]);
+      gnc.step(static_cast<std::uint64_t>(step), &out);
+      for (const auto& f : out.frames) (void)bus.endpoint(0).send(f);
+      fsw::io::CanFrame f{};
+      while (bus.endpoint(1).receive(&f, 0) == fsw::io::RxStatus::kFrame) {
+        if (assembler.accept(f) == fsw::io::ThrusterCommandAssembler::Result::kComplete) ++complete;
+      }
+    }
+    Eigen::internal::set_is_malloc_allowed(true);
+    t_counting = false;
+  }
+  std::vector<formation_sensor_t> packets(int cycles) {
+    std::vector<formation_sensor_t> v;
+    v.reserve(static_cast<std::size_t>(cycles));
+    for (int i = 0; i < cycles; ++i) v.push_back(fsw::test::sensor_from(state, step + i, 0.1));
+    return v;
+  }
+};
+
+TEST(NoAllocation, CountingOperatorNewSeesAllocations) {
+  t_counting = true;
+  const long before = g_allocs.load();
+  void* p = ::operator new(16);  // a direct call: the compiler may not elide it
+  ::operator delete(p);
+  t_counting = false;
+  EXPECT_EQ(g_allocs.load() - before, 1);
+}
+
+TEST(NoAllocation, GncCycleOverNAnd2NCycles) {
+  constexpr int kN = 500;
+  Loop loop;
+  auto warm = loop.packets(1);
+  loop.run(1, &warm);  // first cycle after init: still initialisation
+  auto p1 = loop.packets(kN);
+  const long a0 = g_allocs.load();
+  loop.run(kN, &p1);
+  const long n1 = g_allocs.load() - a0;
+  auto p2 = loop.packets(2 * kN);
+  const long a1 = g_allocs.load();
+  loop.run(2 * kN, &p2);
+  const long n2 = g_allocs.load() - a1;
+  EXPECT_EQ(n1, 0) << "allocations in " << kN << " cycles";
+  EXPECT_EQ(n2, 0) << "allocations in " << 2 * kN << " cycles";
+  EXPECT_EQ(loop.complete, static_cast<std::uint32_t>(3 * kN + 1));
+  EXPECT_EQ(loop.gnc.counters().gnc_failures, 0u);
+}
+
+}  // namespace
