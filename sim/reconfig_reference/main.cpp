@@ -78,7 +78,7 @@ int run_solve(double psi_offset_deg, double tf_lo, double tf_hi, const std::stri
 
 int run_compare(double dt, int replan_every, double sigma_pos, double sigma_vel,
                 std::uint64_t seed) {
-  std::printf("| case | plant | guidance | nav noise | |a_f - 1000| (m) | final state error (m) | J (m^2/s^3) | max |Psi| (deg) | re-plans |\n");
+  std::printf("| case | plant | guidance | nav noise | abs(a_f - 1000) (m) | final state error (m) | J (m^2/s^3) | max abs(Psi) (deg) | re-plans |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& pc : rs::kCases) {
     struct Row { rs::Plant plant; int replan; bool noise; bool filter; const char* p; const char* g; };
