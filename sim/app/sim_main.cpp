@@ -155,6 +155,8 @@ int main(int argc, char** argv) {
   int noise = -1;
   int disturbance = -1;
   bool quiet = false;
+  double wait_fsw_s = 10.0;
+  int step_timeout_ms = -1;
   app.add_option("-s,--scenario", scenario_path, "SIL scenario TOML (e.g. sim/scenarios/cho2013_sil.toml)")
       ->required()->check(CLI::ExistingFile);
   app.add_option("--can", can, "CAN interface (SocketCAN, e.g. vcan0) or 'lcm' for the loopback transport");
@@ -167,6 +169,8 @@ int main(int argc, char** argv) {
   app.add_option("--realtime", realtime, "free-running at this multiple of real time (0: lockstep)");
   app.add_option("--noise", noise, "override [sensors].noise (0/1)");
   app.add_option("--disturbance", disturbance, "override [sil].disturbance (0/1)");
+  app.add_option("--step-timeout-ms", step_timeout_ms, "override [sil].step_timeout_ms");
+  app.add_option("--wait-fsw", wait_fsw_s, "before step 0, wait up to this long (s) for the fsw heartbeat (0: do not wait)");
   app.add_flag("-q,--quiet", quiet, "no progress lines");
   CLI11_PARSE(app, argc, argv);
 
@@ -182,6 +186,7 @@ int main(int argc, char** argv) {
   if (duration_periods > 0.0) sil.duration_periods = duration_periods;
   if (noise >= 0) sil.noise = noise != 0;
   if (disturbance >= 0) sil.disturbance = disturbance != 0;
+  if (step_timeout_ms > 0) sil.step_timeout_ms = step_timeout_ms;
 
   const double dt = 1.0 / sil.rate_hz;
   const double period = paper.period();
@@ -260,15 +265,31 @@ int main(int argc, char** argv) {
   std::vector<double> latency_us;
   latency_us.reserve(static_cast<std::size_t>(n_steps + 1));
 
+  // Log order per step is canonical -- SIL_SENSOR k, the command frames of step k, FSW_STATUS k --
+  // whatever the arrival interleaving, so that a lockstep run's log is reproducible bit for bit.
+  std::vector<formation_can_frame_t> step_frames;
+  std::vector<formation_fsw_status_t> step_status;
+  step_frames.reserve(64);
+  step_status.reserve(16);
   auto drain_status = [&]() {
     formation_fsw_status_t st{};
     while (status_in.pop(&st)) {
       last_status = st;
       have_status = true;
-      formation_fsw_status_t logged = st;
-      logged.compute_ns = 0;  // wall-clock field: zeroed so that the log is reproducible
-      log.write("FSW_STATUS", st.t, logged, &formation_fsw_status_t_encode, &formation_fsw_status_t_encoded_size);
+      st.compute_ns = 0;  // wall-clock fields: zeroed in the log so that it is reproducible
+      st.overruns = 0;
+      step_status.push_back(st);
     }
+  };
+  auto flush_step_log = [&](double t) {
+    for (const auto& lf : step_frames) {
+      log.write("CAN0", t, lf, &formation_can_frame_t_encode, &formation_can_frame_t_encoded_size);
+    }
+    for (const auto& st : step_status) {
+      log.write("FSW_STATUS", t, st, &formation_fsw_status_t_encode, &formation_fsw_status_t_encoded_size);
+    }
+    step_frames.clear();
+    step_status.clear();
   };
 
   if (!quiet) {
@@ -276,6 +297,27 @@ int main(int argc, char** argv) {
                  scenario_path.c_str(), static_cast<long long>(n_steps), dt, sil.duration_periods,
                  can.c_str(), sil.noise ? "on" : "off", sil.disturbance ? "on" : "off",
                  realtime > 0.0 ? "free-running" : "lockstep");
+  }
+  if (wait_fsw_s > 0.0) {
+    // Start only once the fsw is on the bus (its housekeeping heartbeat), so that step 0 is not
+    // published into the void. Bounded by wait_fsw_s.
+    const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_fsw_s));
+    bool alive = false;
+    while (!alive && Clock::now() < until && g_stop == 0) {
+      fsw::io::CanFrame f{};
+      if (transport->receive(&f, 10000) == fsw::io::RxStatus::kFrame) {
+        fsw::io::Heartbeat hb{};
+        alive = fsw::io::decode_heartbeat(f, &hb) == fsw::io::CodecStatus::kOk;
+      }
+      if (socketcan) (void)lcm.poll(0);
+    }
+    formation_fsw_status_t ignored{};
+    while (status_in.pop(&ignored)) {
+    }
+    if (!alive) {
+      std::fprintf(stderr, "sim: no fsw heartbeat on the bus within %.1f s: is the fsw running?\n", wait_fsw_s);
+      return 4;
+    }
   }
   const auto wall0 = Clock::now();
   std::int64_t k = 0;
@@ -332,8 +374,9 @@ int main(int argc, char** argv) {
     const auto want_seq = static_cast<std::uint8_t>(k % bus::kSeqModulo);
     bool complete = false;
     std::array<double, fsw::interfaces::kNumThrusters> thrust{};
-    // Bounded wait: until the deadline.
-    while (!complete && Clock::now() < deadline && g_stop == 0) {
+    // Bounded wait, until the deadline: for the command set and the status that closes step k.
+    auto status_done = [&]() { return have_status && last_status.step == k; };
+    while (!(complete && status_done()) && Clock::now() < deadline && g_stop == 0) {
       const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now()).count();
       fsw::io::CanFrame f{};
       const auto rs = transport->receive(&f, std::min<std::int64_t>(left, socketcan ? 200 : 2000));
@@ -346,11 +389,11 @@ int main(int argc, char** argv) {
       lf.id = static_cast<std::int32_t>(f.id);
       lf.dlc = static_cast<std::int8_t>(f.dlc);
       std::memcpy(lf.data, f.data.data(), 8);
-      log.write("CAN0", m.t, lf, &formation_can_frame_t_encode, &formation_can_frame_t_encoded_size);
       if (f.id == bus::kHeartbeatId) {
-        ++heartbeats;
+        ++heartbeats;  // not logged: when they fall relative to steps depends on start-up timing
         continue;
       }
+      step_frames.push_back(lf);
       if (assembler.accept(f) == fsw::io::ThrusterCommandAssembler::Result::kComplete) {
         if (assembler.command().seq == want_seq) {
           complete = true;
@@ -361,14 +404,9 @@ int main(int argc, char** argv) {
         }
       }
     }
+    flush_step_log(m.t);
     if (k == n_steps) {
-      // Last packet (flagged): collect the final status, do not propagate.
-      for (int i = 0; i < 20 && g_stop == 0; ++i) {
-        (void)lcm.poll(1000);
-        drain_status();
-        if (have_status && last_status.step == k) break;
-      }
-      break;
+      break;  // last packet (flagged): its command is not applied
     }
     if (!complete) {
       ++missed;
@@ -420,7 +458,6 @@ int main(int argc, char** argv) {
                        {"limited_steps", limited_steps}};
   summary["missed_steps"] = missed;
   summary["late_command_sets"] = late_sets;
-  summary["heartbeats"] = heartbeats;
   summary["can_frames_rejected"] = assembler.counters().frames_rejected;
   summary["fsw_lost"] = fsw_lost;
   summary["interrupted"] = interrupted;
@@ -437,6 +474,7 @@ int main(int argc, char** argv) {
   }
   nlohmann::json timing;
   timing["wall_time_s"] = wall_s;
+  timing["heartbeats"] = heartbeats;
   timing["real_time_factor"] = wall_s > 0 ? sim_s / wall_s : 0.0;
   timing["cycle_latency_us"] = {{"what", "sensor packet published -> last command frame received (plant side)"},
                                 {"samples", latency_us.size()},
