@@ -47,6 +47,12 @@ else
   ip netns exec "$ns" ip link set lo multicast on
   ip netns exec "$ns" ip route add 224.0.0.0/4 dev lo
   in_ns=(ip netns exec "$ns")
+  if [ "$can" != lcm ]; then
+    # A SocketCAN bus of the namespace's own (the kernel must have vcan).
+    ip netns exec "$ns" ip link add dev "$can" type vcan 2>"$out/vcan.err" &&
+      ip netns exec "$ns" ip link set "$can" up ||
+      { echo "sil_run: cannot create $can (kernel without vcan?): $(cat "$out/vcan.err")" >&2; exit 3; }
+  fi
 fi
 
 "${in_ns[@]}" "$bin/fsw" -c "$scenario" --can "$can" "${fsw_args[@]}" > "$out/fsw.log" 2>&1 &

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# The SIL demo: builds the tree (Release preset), then runs the formation-keeping scenario of
+# Cho & Udwadia 2013 (sim/scenarios/cho2013_sil.toml, 2 P_L at 10 Hz) end to end -- the fsw and
+# sim processes in lockstep inside a private network namespace, thruster commands as CAN
+# frames -- with a progress display and a summary.
+#
+#   sim/run_demo.sh [sim options...]      e.g.  sim/run_demo.sh --noise 1
+#
+# The CAN bus is SocketCAN vcan0 when the kernel supports vcan, otherwise the loopback transport
+# (the same frames carried over LCM). Needs root for the network namespace. Results:
+# build/release/sil-demo/{summary.json,timing.json,sil.lcmlog,fsw.log,sim.log}.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+# SIL_DEMO_BUILD_DIR=<dir> skips the build and uses <dir>/bin (development shortcut).
+build_dir="${SIL_DEMO_BUILD_DIR:-}"
+if [ -z "$build_dir" ]; then
+  echo "== build (cmake --preset release && cmake --build --preset release)"
+  cmake --preset release
+  cmake --build --preset release
+  build_dir=build/release
+fi
+
+can=lcm
+if [ "$(id -u)" = 0 ] && modprobe -q vcan 2>/dev/null; then
+  can=vcan0
+fi
+out="$build_dir/sil-demo"
+echo "== SIL: fsw + sim in a private network namespace, CAN transport: $can"
+set +e
+tests/sil/sil_run.sh --bin "$build_dir/bin" --out "$out" --can "$can" -- "$@"
+rc=$?
+set -e
+if [ "$rc" = 77 ]; then
+  echo "run_demo: needs root (network namespace); run as root or with sudo" >&2
+  exit 1
+fi
+echo "== summary ($out/summary.json, $out/timing.json)"
+python3 - "$out" <<'PY'
+import json, sys
+d = sys.argv[1]
+s = json.load(open(f"{d}/summary.json"))
+t = json.load(open(f"{d}/timing.json"))
+e = s["errors"]
+print(f"  steps            {s['steps_done']} / {s['steps_planned']} at {s['rate_hz']} Hz, {s['sim_time_s']:.1f} s simulated ({s['sim_time_s']/s['period_s']:.2f} P_L)")
+print(f"  transport        {s['transport']}, {s['mode']}, noise {'on' if s['noise'] else 'off'}, disturbance {'on' if s['disturbance'] else 'off'}")
+for k, unit in (("e1_m", "m"), ("e2_m", "m"), ("e3_deg", "deg"), ("e4", "")):
+    print(f"  {k:<7}          final {e[k]['final']:+.3e} {unit:<3}  max |.| over last 5 % {e[k]['max_abs_last_5pct']:.3e}")
+print(f"  thrust use       delta-v {s['thrust']['delta_v_m_s']:.4f} m/s, energy {s['thrust']['energy_m2_s3']:.3e} m^2/s^3, impulse {s['thrust']['impulse_N_s']:.3f} N s")
+print(f"  missed steps     {s['missed_steps']}   fsw lost: {s['fsw_lost']}")
+lat = t["cycle_latency_us"]
+print(f"  wall time        {t['wall_time_s']:.1f} s, real-time factor {t['real_time_factor']:.0f}x")
+print(f"  cycle latency    p50 {lat['p50']:.1f} us, p99 {lat['p99']:.1f} us, max {lat['max']:.1f} us ({lat['what']})")
+PY
+exit "$rc"
