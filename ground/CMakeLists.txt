@@ -1,1 +1,29 @@
-# Ground console (telemetry over DDS) lives here; see README "Folders".
+# Ground segment: the operator console (ground-console), its DDS link, limits, recording, the
+# HTML report (ground-report) and the CAN bus monitor (can-monitor). See docs/ground.md.
+include(Dds)
+find_package(Curses REQUIRED)
+
+add_library(ground_core STATIC
+  link/ground_link.cpp
+  console/points.cpp
+  console/limits.cpp
+  console/commands.cpp
+  console/recorder.cpp
+  console/console.cpp
+)
+target_include_directories(ground_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ground_core PUBLIC fsw_dds_bridge fsw_telecommand fsw_dds_types PkgConfig::TOMLPP
+  PRIVATE project_warnings)
+
+add_executable(ground-console console/console_main.cpp console/dashboard.cpp)
+target_include_directories(ground-console SYSTEM PRIVATE ${CURSES_INCLUDE_DIRS})
+target_link_libraries(ground-console PRIVATE ground_core ${CURSES_LIBRARIES} CLI11::CLI11
+  nlohmann_json::nlohmann_json project_warnings)
+
+add_subdirectory(can_monitor)
+
+# ground-report: recording (CSV) -> self-contained HTML page with SVG plots (Python 3, stdlib).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/report/ground_report.py)
+  configure_file(report/ground_report.py ${CMAKE_BINARY_DIR}/bin/ground-report COPYONLY
+    FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+endif()

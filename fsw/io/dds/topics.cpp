@@ -18,12 +18,18 @@ dds_qos_t* make_qos(Endpoint e) {
       dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
       dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
       dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kEventHistory);
+      // Cyclone keeps a transient-local writer's history for late joiners at the depth of the
+      // durability-service history (default: keep-last 1), not of the history QoS.
+      dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, kEventHistory, DDS_LENGTH_UNLIMITED,
+                                  DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
       break;
     case Endpoint::kAckWriter:
     case Endpoint::kAckReader:
       dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
       dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
       dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kAckHistory);
+      dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, kAckHistory, DDS_LENGTH_UNLIMITED,
+                                  DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
       break;
     case Endpoint::kCommandWriter:
     case Endpoint::kCommandReader:

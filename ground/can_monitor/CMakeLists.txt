@@ -1,0 +1,6 @@
+add_library(ground_can_monitor STATIC can_monitor.cpp)
+target_include_directories(ground_can_monitor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(ground_can_monitor PUBLIC fsw_io PRIVATE project_warnings)
+
+add_executable(can-monitor can_monitor_main.cpp)
+target_link_libraries(can-monitor PRIVATE ground_can_monitor fsw_io CLI11::CLI11 project_warnings)

@@ -1,0 +1,116 @@
+#include "can_monitor/can_monitor.hpp"
+
+#include <cstdio>
+
+namespace ground {
+
+namespace bus = fsw::interfaces::can;
+using fsw::io::CodecStatus;
+
+namespace {
+const char* mode_name(bus::BusMode m) {
+  switch (m) {
+    case bus::BusMode::kBoot: return "BOOT";
+    case bus::BusMode::kStandby: return "STANDBY";
+    case bus::BusMode::kKeep: return "KEEP";
+    case bus::BusMode::kReconfig: return "RECONFIG";
+    case bus::BusMode::kSafe: return "SAFE";
+  }
+  return "?";
+}
+
+std::string hex(const fsw::io::CanFrame& f) {
+  char b[64];
+  int n = std::snprintf(b, sizeof b, "%03X#", f.id);
+  for (int i = 0; i < f.dlc && i < 8; ++i) n += std::snprintf(b + n, sizeof b - static_cast<std::size_t>(n), "%02X", f.data[static_cast<std::size_t>(i)]);
+  return b;
+}
+}  // namespace
+
+std::string CanMonitor::on_frame(const fsw::io::CanFrame& f) {
+  ++c_.frames;
+  char line[512];
+  if (!f.extended && f.id == bus::kHeartbeatId) {
+    fsw::io::Heartbeat hb{};
+    const CodecStatus s = fsw::io::decode_heartbeat(f, &hb);
+    if (s == CodecStatus::kBadCrc) {
+      ++c_.bad_crc;
+      return "BAD-CRC " + hex(f) + " (FSW_HEARTBEAT)";
+    }
+    if (s != CodecStatus::kOk) {
+      ++c_.malformed;
+      return std::string("MALFORMED ") + hex(f) + " (FSW_HEARTBEAT: " + fsw::io::to_string(s) + ")";
+    }
+    ++c_.heartbeats;
+    std::string gap;
+    if (last_hb_seq_ >= 0) {
+      const int missing = (hb.seq - last_hb_seq_ - 1 + 256) % 256;
+      if (missing > 0) {
+        c_.heartbeat_gaps += static_cast<std::uint64_t>(missing);
+        gap = " GAP: " + std::to_string(missing) + " heartbeat(s) missing";
+      }
+    }
+    last_hb_seq_ = hb.seq;
+    std::snprintf(line, sizeof line, "HEARTBEAT cycle=%u mode=%s faults=%u seq=%u%s", hb.cycle, mode_name(hb.mode),
+                  hb.fault_count, hb.seq, gap.c_str());
+    return line;
+  }
+  const bool thr = !f.extended && f.id >= bus::kThrCmdBaseId && f.id < bus::kThrCmdBaseId + bus::kThrCmdFrames;
+  if (!thr) {
+    ++c_.unknown_ids;
+    return "UNKNOWN " + hex(f);
+  }
+  fsw::io::ThrusterFrame tf{};
+  const CodecStatus s = fsw::io::decode_thruster_frame(f, &tf);
+  if (s == CodecStatus::kBadCrc) {
+    ++c_.bad_crc;
+    return "BAD-CRC " + hex(f) + " (THR_CMD_" + std::to_string(f.id - bus::kThrCmdBaseId) + ")";
+  }
+  if (s != CodecStatus::kOk) {
+    ++c_.malformed;
+    return std::string("MALFORMED ") + hex(f) + " (" + fsw::io::to_string(s) + ")";
+  }
+  ++c_.thruster_frames;
+  const auto r = assembler_.accept(f);
+  std::string out;
+  const std::uint32_t dropped = assembler_.counters().sets_dropped;
+  if (dropped > last_dropped_) {
+    c_.sets_incomplete += dropped - last_dropped_;
+    last_dropped_ = dropped;
+    out = "INCOMPLETE command set abandoned (frames missing)\n";
+  }
+  if (r != fsw::io::ThrusterCommandAssembler::Result::kComplete) {
+    return out.empty() ? std::string() : out.substr(0, out.size() - 1);
+  }
+  ++c_.sets_complete;
+  const auto& cmd = assembler_.command();
+  std::string gap;
+  if (last_set_seq_ >= 0) {
+    const int missing = (cmd.seq - last_set_seq_ - 1 + bus::kSeqModulo) % bus::kSeqModulo;
+    if (missing > 0) {
+      c_.seq_gaps += static_cast<std::uint64_t>(missing);
+      gap = " GAP: " + std::to_string(missing) + " set(s) missing";
+    }
+  }
+  last_set_seq_ = cmd.seq;
+  int n = std::snprintf(line, sizeof line, "THR_CMD seq=%2u mode=%s mN:", cmd.seq, mode_name(cmd.mode));
+  for (const double t : cmd.thrust_n) {
+    n += std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n), " %.4f", t * 1e3);
+  }
+  return out + line + gap;
+}
+
+std::string CanMonitor::summary() const {
+  char b[400];
+  std::snprintf(b, sizeof b,
+                "frames=%llu thr_frames=%llu sets=%llu incomplete=%llu seq_gaps=%llu heartbeats=%llu "
+                "heartbeat_gaps=%llu bad_crc=%llu malformed=%llu unknown=%llu",
+                static_cast<unsigned long long>(c_.frames), static_cast<unsigned long long>(c_.thruster_frames),
+                static_cast<unsigned long long>(c_.sets_complete), static_cast<unsigned long long>(c_.sets_incomplete),
+                static_cast<unsigned long long>(c_.seq_gaps), static_cast<unsigned long long>(c_.heartbeats),
+                static_cast<unsigned long long>(c_.heartbeat_gaps), static_cast<unsigned long long>(c_.bad_crc),
+                static_cast<unsigned long long>(c_.malformed), static_cast<unsigned long long>(c_.unknown_ids));
+  return b;
+}
+
+}  // namespace ground

@@ -1,0 +1,165 @@
+// ground-console: the operator's terminal dashboard for the formation flight software, over DDS.
+// Interactive (ncurses) by default; --headless for scripts, tests and hosts without a terminal.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "console/console.hpp"
+#include "console/dashboard.hpp"
+#include "console/points.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_signal(int) { g_stop = 1; }
+
+struct ScriptAction {
+  double at_s;
+  std::string line;
+  bool done = false;
+};
+
+nlohmann::json summary(const ground::Console& c, double rate_hz) {
+  namespace fd = fsw::io::dds;
+  nlohmann::json j;
+  j["telemetry_count"] = c.telemetry_count();
+  j["telemetry_gaps"] = c.telemetry_gaps();
+  j["telemetry_rate_hz"] = rate_hz;
+  j["event_count"] = c.event_count();
+  j["events"] = c.event_texts();
+  const auto& lat = c.latencies_ns();
+  j["latency_us"] = {{"n", lat.size()},
+                     {"p50", ground::percentile(lat, 50) / 1e3},
+                     {"p99", ground::percentile(lat, 99) / 1e3},
+                     {"max", ground::percentile(lat, 100) / 1e3}};
+  nlohmann::json cmds = nlohmann::json::array();
+  for (const auto& [id, r] : c.verification().records()) {
+    nlohmann::json s = nlohmann::json::array();
+    for (const auto st : r.stages) s.push_back(fd::to_string(st));
+    cmds.push_back({{"id", id}, {"text", r.text}, {"stages", s}, {"reason", r.reason}, {"final", r.final}});
+  }
+  j["commands"] = cmds;
+  nlohmann::json lim = nlohmann::json::array();
+  const auto& m = const_cast<ground::Console&>(c).limits();
+  for (std::size_t i = 0; i < m.defs().size(); ++i) {
+    const auto& s = m.status()[i];
+    lim.push_back({{"point", m.defs()[i].point}, {"current", ground::to_string(s.current)},
+                   {"latched", ground::to_string(s.latched)}, {"value", s.value}});
+  }
+  j["limits"] = lim;
+  if (c.latest()) {
+    nlohmann::json last;
+    for (const auto& p : ground::telemetry_points()) last[p.name] = p.get(*c.latest());
+    j["last"] = last;
+  }
+  return j;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ground-console: live telemetry, limits, events and telecommands over DDS"};
+  ground::Console::Options opt;
+  std::string record_path, limits_path, summary_path;
+  bool headless = false;
+  double duration = 0.0;
+  std::uint32_t domain = 0xFFFFFFFFu;
+  std::vector<std::string> at;
+  app.add_option("--record", record_path, "write every telemetry sample, event and ack to this CSV file");
+  app.add_option("--limits", limits_path, "limits file (TOML, [limits.<point>] tables)")->check(CLI::ExistingFile);
+  app.add_flag("--headless", headless, "no dashboard: log lines on stdout");
+  app.add_option("--duration", duration, "stop after this many seconds (0: until quit/SIGINT)")->check(CLI::NonNegativeNumber);
+  app.add_option("--spacecraft", opt.spacecraft_id, "spacecraft id to follow");
+  app.add_option("--domain", domain, "DDS domain id (default: CYCLONEDDS_URI / 0)");
+  app.add_option("--stale", opt.stale_s, "seconds without telemetry before values are marked stale");
+  app.add_option("--command-timeout", opt.command_timeout_s, "seconds before a command without final stage times out");
+  app.add_option("--at", at, "scripted command 'SECONDS COMMAND...' (seconds after the first telemetry sample); repeatable");
+  app.add_option("--summary", summary_path, "write a JSON summary here at exit");
+  CLI11_PARSE(app, argc, argv);
+
+  std::vector<ScriptAction> script;
+  for (const auto& a : at) {
+    std::istringstream is(a);
+    ScriptAction s{};
+    std::string rest;
+    if (!(is >> s.at_s) || !std::getline(is, rest)) {
+      std::fprintf(stderr, "ground-console: bad --at '%s' (want 'SECONDS COMMAND')\n", a.c_str());
+      return 2;
+    }
+    s.line = rest;
+    script.push_back(s);
+  }
+  if (!headless && (isatty(STDIN_FILENO) == 0 || isatty(STDOUT_FILENO) == 0)) {
+    std::fprintf(stderr, "ground-console: no terminal, running headless\n");
+    headless = true;
+  }
+
+  ground::Console console(opt);
+  std::string err;
+  if (!limits_path.empty() && !console.limits().load_file(limits_path, &err)) {
+    std::fprintf(stderr, "ground-console: %s\n", err.c_str());
+    return 2;
+  }
+  if (!record_path.empty() && !console.recorder().open(record_path, &err)) {
+    std::fprintf(stderr, "ground-console: %s\n", err.c_str());
+    return 2;
+  }
+  if (!console.link().open(domain, &err)) {
+    std::fprintf(stderr, "ground-console: %s\n", err.c_str());
+    return 3;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  const std::int64_t start = ground::now_ns();
+  auto run_script = [&] {
+    if (console.telemetry_count() == 0) return;
+    const double since = static_cast<double>(ground::now_ns() - console.first_recv_ns()) / 1e9;
+    for (auto& s : script) {
+      if (!s.done && since >= s.at_s) {
+        s.done = true;
+        bool q = false;
+        console.execute(s.line, &q);
+        if (q) g_stop = 1;
+      }
+    }
+  };
+  auto expired = [&] { return duration > 0 && static_cast<double>(ground::now_ns() - start) / 1e9 >= duration; };
+
+  if (headless) {
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);
+    console.on_log = [](const ground::LogLine& l) { std::printf("%s\n", l.text.c_str()); };
+    while (g_stop == 0 && !expired()) {
+      console.link().wait(20);
+      console.pump();
+      run_script();
+    }
+  } else {
+    ground::Dashboard dash(&console);
+    dash.run([&] { return g_stop != 0 || expired(); }, run_script);
+  }
+  console.pump();
+
+  double rate = 0.0;
+  if (console.telemetry_count() > 1) {
+    rate = static_cast<double>(console.telemetry_count() - 1) /
+           (static_cast<double>(console.latest_recv_ns() - console.first_recv_ns()) / 1e9);
+  }
+  const auto j = summary(console, rate);
+  if (!summary_path.empty()) {
+    std::ofstream(summary_path) << j.dump(2) << "\n";
+  }
+  std::fprintf(stderr, "ground-console: %llu telemetry samples (%.2f Hz, %llu lost), %llu events, latency p50 %.1f us p99 %.1f us\n",
+               static_cast<unsigned long long>(console.telemetry_count()), rate,
+               static_cast<unsigned long long>(console.telemetry_gaps()),
+               static_cast<unsigned long long>(console.event_count()),
+               j["latency_us"]["p50"].get<double>(), j["latency_us"]["p99"].get<double>());
+  return 0;
+}

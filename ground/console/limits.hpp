@@ -1,0 +1,62 @@
+// Limits monitoring in the manner of COSMOS's Limits Monitor: each monitored point has
+// red/yellow low/high thresholds (any may be absent); the worst state seen is latched until the
+// operator acknowledges it, and then falls back to the current state.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "link/ground_link.hpp"
+
+namespace ground {
+
+enum class LimitState { kGreen = 0, kYellowLow, kYellowHigh, kRedLow, kRedHigh };
+const char* to_string(LimitState s);
+int severity(LimitState s);  // 0 green, 1 yellow, 2 red
+
+struct LimitDef {
+  std::string point;
+  int index = -1;  // into telemetry_points()
+  std::optional<double> red_low, yellow_low, yellow_high, red_high;
+  LimitState classify(double v) const;
+};
+
+struct LimitStatus {
+  LimitState current = LimitState::kGreen;
+  LimitState latched = LimitState::kGreen;
+  double value = 0.0;
+  double worst_value = 0.0;
+};
+
+struct LimitTransition {
+  std::string point;
+  LimitState from_latched;
+  LimitState to_latched;
+  double value;
+};
+
+class LimitsMonitor {
+ public:
+  // Parses a limits file (TOML: one [limits.<point>] table per point with any of red_low,
+  // yellow_low, yellow_high, red_high). Returns false with a message on any error.
+  bool load_file(const std::string& path, std::string* error);
+  bool load_string(const std::string& toml_text, std::string* error);
+  void add(const LimitDef& def);
+
+  // Updates every monitored point; returns the changes of the latched states.
+  std::vector<LimitTransition> update(const Telemetry& t);
+  // Acknowledges one point ("all" for every point): the latch falls back to the current state.
+  bool acknowledge(const std::string& point);
+
+  const std::vector<LimitDef>& defs() const { return defs_; }
+  const std::vector<LimitStatus>& status() const { return status_; }
+  const LimitStatus* status_of(const std::string& point) const;
+  int latched_count() const;
+
+ private:
+  std::vector<LimitDef> defs_;
+  std::vector<LimitStatus> status_;
+};
+
+}  // namespace ground

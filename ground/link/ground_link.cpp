@@ -1,0 +1,113 @@
+#include "link/ground_link.hpp"
+
+#include <dds/dds.h>
+
+#include "io/dds/topics.hpp"
+
+namespace ground {
+
+namespace fd = fsw::io::dds;
+
+GroundLink::~GroundLink() { close(); }
+
+bool GroundLink::open(std::uint32_t domain_id, std::string* error) {
+  participant_ = dds_create_participant(domain_id, nullptr, nullptr);
+  if (participant_ < 0) {
+    *error = std::string("cannot create DDS participant: ") + dds_strretcode(participant_);
+    participant_ = 0;
+    return false;
+  }
+  const dds_entity_t tlm = dds_create_topic(participant_, &formation_ground_Telemetry_desc, fd::kTelemetryTopic, nullptr, nullptr);
+  const dds_entity_t evt = dds_create_topic(participant_, &formation_ground_Event_desc, fd::kEventTopic, nullptr, nullptr);
+  const dds_entity_t cmd = dds_create_topic(participant_, &formation_ground_Telecommand_desc, fd::kCommandTopic, nullptr, nullptr);
+  const dds_entity_t ack = dds_create_topic(participant_, &formation_ground_CommandAck_desc, fd::kAckTopic, nullptr, nullptr);
+  if (tlm < 0 || evt < 0 || cmd < 0 || ack < 0) {
+    *error = "cannot create DDS topics";
+    close();
+    return false;
+  }
+  auto reader = [this](dds_entity_t topic, fd::Endpoint e) {
+    dds_qos_t* q = fd::make_qos(e);
+    const dds_entity_t r = dds_create_reader(participant_, topic, q, nullptr);
+    dds_delete_qos(q);
+    return r;
+  };
+  tlm_reader_ = reader(tlm, fd::Endpoint::kTelemetryReader);
+  evt_reader_ = reader(evt, fd::Endpoint::kEventReader);
+  ack_reader_ = reader(ack, fd::Endpoint::kAckReader);
+  dds_qos_t* q = fd::make_qos(fd::Endpoint::kCommandWriter);
+  cmd_writer_ = dds_create_writer(participant_, cmd, q, nullptr);
+  dds_delete_qos(q);
+  if (tlm_reader_ < 0 || evt_reader_ < 0 || ack_reader_ < 0 || cmd_writer_ < 0) {
+    *error = "cannot create DDS readers/writer";
+    close();
+    return false;
+  }
+  dds_set_status_mask(cmd_writer_, DDS_PUBLICATION_MATCHED_STATUS);
+  waitset_ = dds_create_waitset(participant_);
+  for (dds_entity_t r : {tlm_reader_, evt_reader_, ack_reader_}) {
+    const dds_entity_t rc = dds_create_readcondition(r, DDS_ANY_STATE);
+    dds_waitset_attach(waitset_, rc, r);
+  }
+  return true;
+}
+
+void GroundLink::close() {
+  if (participant_ > 0) {
+    dds_delete(participant_);
+  }
+  participant_ = tlm_reader_ = evt_reader_ = ack_reader_ = cmd_writer_ = waitset_ = 0;
+}
+
+namespace {
+template <typename T, typename F>
+int take_all(dds_entity_t reader, const F& handler) {
+  constexpr int kBatch = 32;
+  T samples[kBatch];
+  void* ptrs[kBatch];
+  dds_sample_info_t infos[kBatch];
+  for (int i = 0; i < kBatch; ++i) ptrs[i] = &samples[i];
+  int total = 0;
+  for (int round = 0; round < 64; ++round) {
+    const dds_return_t n = dds_take(reader, ptrs, infos, kBatch, kBatch);
+    if (n <= 0) break;
+    for (int i = 0; i < n; ++i) {
+      if (infos[i].valid_data) {
+        handler(samples[i]);
+        ++total;
+      }
+    }
+    if (n < kBatch) break;
+  }
+  return total;
+}
+}  // namespace
+
+int GroundLink::poll(const std::function<void(const Telemetry&)>& on_tlm,
+                     const std::function<void(const Event&)>& on_evt,
+                     const std::function<void(const CommandAck&)>& on_ack) {
+  if (participant_ <= 0) return 0;
+  int n = take_all<Telemetry>(tlm_reader_, on_tlm);
+  n += take_all<Event>(evt_reader_, on_evt);
+  n += take_all<CommandAck>(ack_reader_, on_ack);
+  return n;
+}
+
+void GroundLink::wait(int timeout_ms) {
+  if (waitset_ <= 0) return;
+  dds_attach_t triggered[4];
+  dds_waitset_wait(waitset_, triggered, 4, DDS_MSECS(timeout_ms));
+}
+
+int GroundLink::command_readers() const {
+  if (cmd_writer_ <= 0) return 0;
+  dds_publication_matched_status_t st{};
+  if (dds_get_publication_matched_status(cmd_writer_, &st) < 0) return 0;
+  return static_cast<int>(st.current_count);
+}
+
+bool GroundLink::send(const formation_ground_Telecommand& cmd) {
+  return cmd_writer_ > 0 && dds_write(cmd_writer_, &cmd) >= 0;
+}
+
+}  // namespace ground

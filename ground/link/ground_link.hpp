@@ -1,0 +1,49 @@
+// The ground end of the DDS link: one participant with readers for telemetry, events and
+// acknowledgements and a writer for telecommands (topics and QoS from fsw/io/dds/topics.hpp).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "io/dds/telecommand.hpp"
+
+namespace ground {
+
+using Telemetry = formation_ground_Telemetry;
+using Event = formation_ground_Event;
+using CommandAck = formation_ground_CommandAck;
+
+class GroundLink {
+ public:
+  GroundLink() = default;
+  GroundLink(const GroundLink&) = delete;
+  GroundLink& operator=(const GroundLink&) = delete;
+  ~GroundLink();
+
+  // Creates the participant and endpoints. Returns false (with a message) on failure.
+  bool open(std::uint32_t domain_id, std::string* error);
+  void close();
+
+  // Takes everything that arrived; calls the handlers once per valid sample, in arrival order
+  // per topic. Returns the number of samples handled.
+  int poll(const std::function<void(const Telemetry&)>& on_tlm,
+           const std::function<void(const Event&)>& on_evt,
+           const std::function<void(const CommandAck&)>& on_ack);
+  // Blocks up to timeout_ms for data on any reader.
+  void wait(int timeout_ms);
+
+  // Number of flight command readers matched (0: a command sent now would be lost).
+  int command_readers() const;
+  bool send(const formation_ground_Telecommand& cmd);
+
+ private:
+  std::int32_t participant_ = 0;
+  std::int32_t tlm_reader_ = 0;
+  std::int32_t evt_reader_ = 0;
+  std::int32_t ack_reader_ = 0;
+  std::int32_t cmd_writer_ = 0;
+  std::int32_t waitset_ = 0;
+};
+
+}  // namespace ground

@@ -1,0 +1,35 @@
+# Ground link and console tests. Tests that open real DDS participants run in a fresh network
+# namespace with only loopback (run_in_netns.sh) and the loopback-only Cyclone configuration.
+include(Dds)
+find_package(Python3 COMPONENTS Interpreter)
+set(GROUND_NETNS ${CMAKE_CURRENT_SOURCE_DIR}/run_in_netns.sh ${FSW_DDS_CONFIG_FILE})
+
+# Stand-in for the executive on the ground link (synthetic telemetry through the real bridge).
+add_executable(ground-test-source telemetry_source.cpp)
+target_link_libraries(ground-test-source PRIVATE fsw_dds_bridge CLI11::CLI11 nlohmann_json::nlohmann_json test_warnings)
+
+fsw_add_gtest(test_ground_queue SOURCES test_spsc_queue.cpp LIBS fsw_dds_bridge Threads::Threads LABELS ground TIMEOUT 120)
+fsw_add_gtest(test_ground_telecommand SOURCES test_telecommand.cpp LIBS fsw_telecommand LABELS ground TIMEOUT 60)
+fsw_add_gtest(test_ground_bridge_allocation
+  SOURCES test_bridge_allocation.cpp ${CMAKE_SOURCE_DIR}/tests/support/allocation_counter.cpp
+  LIBS fsw_dds_bridge LABELS ground TIMEOUT 60)
+fsw_add_gtest(test_ground_console SOURCES test_console_core.cpp LIBS ground_core LABELS ground TIMEOUT 60)
+target_compile_definitions(test_ground_console PRIVATE GROUND_SOURCE_DIR="${CMAKE_SOURCE_DIR}/ground")
+fsw_add_gtest(test_ground_can_monitor SOURCES test_can_monitor.cpp LIBS ground_can_monitor fsw_io LABELS ground TIMEOUT 60)
+
+# Real DDS participants, in a network namespace (the binary skips itself outside one).
+add_executable(test_ground_dds_link test_dds_link.cpp)
+target_link_libraries(test_ground_dds_link PRIVATE ground_core fsw_dds_bridge GTest::gtest GTest::gtest_main test_warnings)
+target_include_directories(test_ground_dds_link PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+add_test(NAME ground.dds_link COMMAND ${GROUND_NETNS} $<TARGET_FILE:test_ground_dds_link>)
+set_tests_properties(ground.dds_link PROPERTIES LABELS ground TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+
+# End-to-end scenarios: ground-test-source + ground-console (+ report, Python subscriber).
+set(GROUND_SCENARIOS)
+foreach(s IN LISTS GROUND_SCENARIOS)
+  add_test(NAME ground.scenario.${s}
+    COMMAND ${GROUND_NETNS} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ground_scenarios.py
+            --bin ${CMAKE_BINARY_DIR}/bin --idl ${FSW_DDS_IDL_FILE}
+            --work ${CMAKE_CURRENT_BINARY_DIR}/scenario_${s} ${s})
+  set_tests_properties(ground.scenario.${s} PROPERTIES LABELS ground TIMEOUT 180 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endforeach()

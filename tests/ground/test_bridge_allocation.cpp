@@ -1,0 +1,48 @@
+// The control-thread side of the DDS bridge makes no heap allocation: push_telemetry,
+// push_event, acknowledge and poll_telecommand on a bridge whose publisher thread is not
+// running (the counter is process-wide, so no other thread may allocate during the count).
+// The queue operations are the same whether or not the thread runs.
+#include <gtest/gtest.h>
+
+#include "io/dds/dds_bridge.hpp"
+#include "support/allocation_counter.hpp"
+
+namespace fd = fsw::io::dds;
+
+TEST(BridgeAllocation, ControlThreadCallsAreAllocationFree) {
+  static fd::DdsBridge bridge(fd::BridgeConfig{});
+  fd::TelemetrySample s{};
+  s.e1 = 1.0;
+  fd::Telecommand cmd{};
+  cmd.cmd_id = 7;
+  cmd.kind = fd::CommandKind::kSetRho0;
+  fd::Telecommand out{};
+  std::size_t ok = 0;
+  {
+    fsw::test::AllocationScope scope;
+    for (int i = 0; i < 1000; ++i) {
+      ok += bridge.push_telemetry(s) ? 1u : 0u;
+      ok += bridge.push_event(fd::Severity::kWarning, 1.0 * i, "a fairly long event text that is truncated if needed") ? 1u : 0u;
+      ok += bridge.acknowledge(cmd, fd::Stage::kAccepted, fd::RejectReason::kNone) ? 1u : 0u;
+      ok += bridge.poll_telecommand(&out) ? 1u : 0u;
+      const fd::Verdict v = fd::validate_telecommand(cmd, fd::FlightState{fd::Mode::kKeep, false});
+      ok += v.accepted ? 1u : 0u;
+    }
+    EXPECT_EQ(scope.allocations(), 0u);
+  }
+  // Queues are full after 64 items: the rest was dropped and counted, not blocked on.
+  const fd::BridgeCounters c = bridge.counters();
+  EXPECT_EQ(c.telemetry_dropped, 1000u - fd::DdsBridge::kTelemetryDepth);
+  EXPECT_EQ(c.events_dropped, 1000u - fd::DdsBridge::kEventDepth);
+  EXPECT_EQ(c.acks_dropped, 1000u - fd::DdsBridge::kAckDepth);
+  EXPECT_GT(ok, 0u);
+}
+
+TEST(BridgeAllocation, CounterSeesAllocations) {
+  // The counting operator new is really in place (guards against a vacuous 0 above).
+  fsw::test::AllocationScope scope;
+  auto* p = new int(3);
+  EXPECT_EQ(*p, 3);
+  delete p;
+  EXPECT_GE(scope.allocations(), 1u);
+}

@@ -1,0 +1,99 @@
+// can-monitor's decoder on the loopback CAN transport: command sets, heartbeats, sequence gaps,
+// bad checksums and incomplete sets.
+#include <gtest/gtest.h>
+
+#include "can_monitor/can_monitor.hpp"
+#include "io/loopback_can.hpp"
+
+namespace bus = fsw::interfaces::can;
+using fsw::io::CanFrame;
+
+namespace {
+
+void send_set(fsw::io::LoopbackCanEndpoint& tx, std::uint8_t seq, std::size_t frames = bus::kThrCmdFrames,
+              bool corrupt_first = false) {
+  fsw::io::ThrusterCommand c{};
+  c.seq = seq;
+  c.mode = bus::BusMode::kKeep;
+  for (std::size_t i = 0; i < bus::kNumThrusters; ++i) c.thrust_n[i] = 0.001 * static_cast<double>(i % 5);
+  std::array<CanFrame, bus::kThrCmdFrames> f{};
+  ASSERT_EQ(fsw::io::encode_thruster_command(c, &f), fsw::io::CodecStatus::kOk);
+  if (corrupt_first) f[0].data[0] ^= 0x01;
+  for (std::size_t i = 0; i < frames; ++i) ASSERT_EQ(tx.send(f[i]), fsw::io::TxStatus::kOk);
+}
+
+std::vector<std::string> drain(fsw::io::LoopbackCanEndpoint& rx, ground::CanMonitor& m) {
+  std::vector<std::string> lines;
+  CanFrame f{};
+  while (rx.receive(&f, 0) == fsw::io::RxStatus::kFrame) {
+    const std::string l = m.on_frame(f);
+    if (!l.empty()) lines.push_back(l);
+  }
+  return lines;
+}
+
+}  // namespace
+
+TEST(CanMonitor, DecodesCompleteSetsInOrder) {
+  fsw::io::LoopbackCanBus b;
+  ground::CanMonitor m;
+  for (std::uint8_t s = 0; s < 20; ++s) {
+    send_set(b.endpoint(0), static_cast<std::uint8_t>(s % 16));
+    drain(b.endpoint(1), m);
+  }
+  EXPECT_EQ(m.counters().sets_complete, 20u);
+  EXPECT_EQ(m.counters().seq_gaps, 0u);
+  EXPECT_EQ(m.counters().bad_crc, 0u);
+}
+
+TEST(CanMonitor, FlagsSequenceGap) {
+  fsw::io::LoopbackCanBus b;
+  ground::CanMonitor m;
+  send_set(b.endpoint(0), 3);
+  drain(b.endpoint(1), m);
+  send_set(b.endpoint(0), 6);  // 4 and 5 missing
+  const auto lines = drain(b.endpoint(1), m);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_NE(lines.back().find("GAP: 2 set(s) missing"), std::string::npos) << lines.back();
+  EXPECT_EQ(m.counters().seq_gaps, 2u);
+  send_set(b.endpoint(0), 15);  // 7..14 missing
+  drain(b.endpoint(1), m);
+  EXPECT_EQ(m.counters().seq_gaps, 10u);
+  // Wrap-around 15 -> 0 is not a gap.
+  send_set(b.endpoint(0), 0);
+  drain(b.endpoint(1), m);
+  EXPECT_EQ(m.counters().seq_gaps, 10u);
+}
+
+TEST(CanMonitor, FlagsBadChecksumAndIncompleteSet) {
+  fsw::io::LoopbackCanBus b;
+  ground::CanMonitor m;
+  send_set(b.endpoint(0), 1, bus::kThrCmdFrames, /*corrupt_first=*/true);
+  auto lines = drain(b.endpoint(1), m);
+  EXPECT_EQ(m.counters().bad_crc, 1u);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines.front().rfind("BAD-CRC 100#", 0), 0u) << lines.front();
+  EXPECT_EQ(m.counters().sets_complete, 0u);
+  send_set(b.endpoint(0), 2);  // the partial set 1 is abandoned
+  lines = drain(b.endpoint(1), m);
+  EXPECT_EQ(m.counters().sets_incomplete, 1u);
+  EXPECT_EQ(m.counters().sets_complete, 1u);
+}
+
+TEST(CanMonitor, HeartbeatGaps) {
+  fsw::io::LoopbackCanBus b;
+  ground::CanMonitor m;
+  for (std::uint8_t s : {std::uint8_t{254}, std::uint8_t{255}, std::uint8_t{0}, std::uint8_t{3}}) {
+    fsw::io::Heartbeat hb{};
+    hb.cycle = s;
+    hb.mode = bus::BusMode::kKeep;
+    hb.seq = s;
+    CanFrame f{};
+    ASSERT_EQ(fsw::io::encode_heartbeat(hb, &f), fsw::io::CodecStatus::kOk);
+    b.endpoint(0).send(f);
+  }
+  const auto lines = drain(b.endpoint(1), m);
+  EXPECT_EQ(m.counters().heartbeats, 4u);
+  EXPECT_EQ(m.counters().heartbeat_gaps, 2u);
+  EXPECT_NE(lines.back().find("GAP: 2 heartbeat(s) missing"), std::string::npos);
+}

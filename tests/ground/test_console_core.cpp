@@ -1,0 +1,205 @@
+// Console logic without DDS: command-line parsing and argument checking, limits latching and
+// acknowledgement, command verification stages and time-outs, CSV recording.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "console/commands.hpp"
+#include "console/limits.hpp"
+#include "console/points.hpp"
+#include "console/recorder.hpp"
+
+using namespace ground;
+namespace fd = fsw::io::dds;
+
+TEST(CommandLine, ParsesEveryCommand) {
+  ParsedLine p;
+  std::string err;
+  ASSERT_TRUE(parse_command_line("rho0 1500", &p, &err)) << err;
+  EXPECT_EQ(p.cmd.kind, fd::CommandKind::kSetRho0);
+  EXPECT_EQ(p.cmd.args[0], 1500.0);
+  ASSERT_TRUE(parse_command_line("  mode keep ", &p, &err)) << err;
+  EXPECT_EQ(p.cmd.kind, fd::CommandKind::kSetMode);
+  EXPECT_EQ(p.cmd.args[0], 2.0);
+  ASSERT_TRUE(parse_command_line("gains 0.002 0.003", &p, &err));
+  EXPECT_EQ(p.cmd.args[1], 0.003);
+  ASSERT_TRUE(parse_command_line("target 7e6 1 2", &p, &err));
+  ASSERT_TRUE(parse_command_line("reconfig 1000 3600", &p, &err));
+  ASSERT_TRUE(parse_command_line("noop", &p, &err));
+  ASSERT_TRUE(parse_command_line("ack e1", &p, &err));
+  EXPECT_EQ(p.type, ParsedLine::Type::kAckLimit);
+  EXPECT_EQ(p.argument, "e1");
+}
+
+TEST(CommandLine, ChecksArguments) {
+  ParsedLine p;
+  std::string err;
+  EXPECT_FALSE(parse_command_line("rho0", &p, &err));
+  EXPECT_NE(err.find("expected 1 argument"), std::string::npos);
+  EXPECT_FALSE(parse_command_line("rho0 15oo", &p, &err));
+  EXPECT_NE(err.find("not a finite number"), std::string::npos);
+  EXPECT_FALSE(parse_command_line("rho0 nan", &p, &err));
+  EXPECT_FALSE(parse_command_line("rho0 50000", &p, &err));
+  EXPECT_NE(err.find("outside"), std::string::npos);
+  EXPECT_FALSE(parse_command_line("mode fast", &p, &err));
+  EXPECT_FALSE(parse_command_line("launch now", &p, &err));
+  EXPECT_FALSE(parse_command_line("gains 1", &p, &err));
+  // '!' skips the ground range check (the flight software still validates).
+  ASSERT_TRUE(parse_command_line("!rho0 50000", &p, &err)) << err;
+  EXPECT_FALSE(p.checked);
+  EXPECT_EQ(p.cmd.args[0], 50000.0);
+}
+
+TEST(CommandLine, WireForm) {
+  fd::Telecommand c{};
+  c.spacecraft_id = 2;
+  c.cmd_id = 77;
+  c.kind = fd::CommandKind::kSetGains;
+  c.args[0] = 0.1;
+  const auto w = to_wire(c, "a-very-long-origin-name-that-does-not-fit-in-32-bytes");
+  EXPECT_EQ(w.cmd_id, 77u);
+  EXPECT_EQ(w.kind, 3);
+  EXPECT_EQ(w.origin[sizeof w.origin - 1], '\0');
+  fd::Telecommand back{};
+  EXPECT_EQ(fd::decode_telecommand(w, &back), fd::RejectReason::kNone);
+  EXPECT_EQ(back.args[0], 0.1);
+}
+
+namespace {
+Telemetry with_e1(double e1) {
+  Telemetry t{};
+  t.e1 = e1;
+  return t;
+}
+}  // namespace
+
+TEST(Limits, LatchUntilAcknowledged) {
+  LimitsMonitor m;
+  std::string err;
+  ASSERT_TRUE(m.load_string("[limits.e1]\nred_low = -100.0\nyellow_low = -20.0\nyellow_high = 20.0\nred_high = 100.0\n", &err)) << err;
+  EXPECT_TRUE(m.update(with_e1(0.0)).empty());
+  auto tr = m.update(with_e1(30.0));
+  ASSERT_EQ(tr.size(), 1u);
+  EXPECT_EQ(tr[0].to_latched, LimitState::kYellowHigh);
+  tr = m.update(with_e1(500.0));
+  ASSERT_EQ(tr.size(), 1u);
+  EXPECT_EQ(tr[0].to_latched, LimitState::kRedHigh);
+  // Back in limits: still latched red.
+  EXPECT_TRUE(m.update(with_e1(1.0)).empty());
+  EXPECT_EQ(m.status_of("e1")->current, LimitState::kGreen);
+  EXPECT_EQ(m.status_of("e1")->latched, LimitState::kRedHigh);
+  EXPECT_EQ(m.latched_count(), 1);
+  // Acknowledged: falls back to the current state.
+  EXPECT_TRUE(m.acknowledge("e1"));
+  EXPECT_EQ(m.status_of("e1")->latched, LimitState::kGreen);
+  EXPECT_EQ(m.latched_count(), 0);
+  // Acknowledging while still violated keeps the current state latched.
+  m.update(with_e1(-150.0));
+  m.acknowledge("all");
+  EXPECT_EQ(m.status_of("e1")->latched, LimitState::kRedLow);
+  EXPECT_FALSE(m.acknowledge("nope"));
+}
+
+TEST(Limits, FileErrorsAreReported) {
+  LimitsMonitor m;
+  std::string err;
+  EXPECT_FALSE(m.load_string("[limits.no_such_point]\nred_high = 1.0\n", &err));
+  EXPECT_NE(err.find("unknown telemetry point"), std::string::npos);
+  EXPECT_FALSE(m.load_string("[limits.e1]\nred_high = 1.0\nyellow_high = 5.0\n", &err));
+  EXPECT_NE(err.find("out of order"), std::string::npos);
+  EXPECT_FALSE(m.load_string("[limits.e1]\nred_hi = 1.0\n", &err));
+  EXPECT_NE(err.find("unknown key"), std::string::npos);
+  EXPECT_FALSE(m.load_string("[limits.e1\n", &err));
+  EXPECT_FALSE(m.load_string("x = 1\n", &err));
+}
+
+TEST(Limits, ShippedLimitsFileLoads) {
+  LimitsMonitor m;
+  std::string err;
+  ASSERT_TRUE(m.load_file(std::string(GROUND_SOURCE_DIR) + "/config/limits.toml", &err)) << err;
+  EXPECT_NE(m.status_of("e1"), nullptr);
+}
+
+TEST(Verification, StagesAndTimeout) {
+  VerificationTracker v;
+  v.sent(1, "rho0 1500", 0);
+  v.sent(2, "mode keep", 0);
+  CommandAck a{};
+  a.cmd_id = 1;
+  a.kind = 2;
+  a.stage = static_cast<std::uint8_t>(fd::Stage::kReceived);
+  EXPECT_TRUE(v.on_ack(a, 10));
+  EXPECT_FALSE(v.on_ack(a, 11));  // transient-local replay of the same stage
+  a.stage = static_cast<std::uint8_t>(fd::Stage::kAccepted);
+  EXPECT_TRUE(v.on_ack(a, 12));
+  a.stage = static_cast<std::uint8_t>(fd::Stage::kExecuted);
+  EXPECT_TRUE(v.on_ack(a, 13));
+  const auto& r1 = v.records().at(1);
+  EXPECT_TRUE(r1.final);
+  EXPECT_EQ(VerificationTracker::stages_text(r1), "RECEIVED > ACCEPTED > EXECUTED");
+  const auto timed_out = v.check_timeouts(6'000'000'000, 5'000'000'000);
+  ASSERT_EQ(timed_out.size(), 1u);
+  EXPECT_EQ(timed_out[0], 2u);
+  EXPECT_EQ(v.records().at(2).last, fd::Stage::kTimedOut);
+  // Rejection keeps its reason.
+  v.sent(3, "!rho0 50000", 0);
+  a.cmd_id = 3;
+  a.stage = static_cast<std::uint8_t>(fd::Stage::kRejected);
+  std::snprintf(a.text, sizeof a.text, "%s", "argument out of range");
+  v.on_ack(a, 1);
+  EXPECT_EQ(v.records().at(3).reason, "argument out of range");
+  EXPECT_TRUE(v.records().at(3).final);
+}
+
+TEST(Recorder, WritesHeaderAndRowsFlushed) {
+  const std::string path = ::testing::TempDir() + "/ground_recorder_test.csv";
+  {
+    Recorder r;
+    std::string err;
+    ASSERT_TRUE(r.open(path, &err)) << err;
+    Telemetry t{};
+    t.seq = 5;
+    t.e1 = 1.25;
+    r.telemetry(t, 100);
+    Event e{};
+    e.seq = 1;
+    std::snprintf(e.text, sizeof e.text, "%s", "mode KEEP -> SAFE, \"stale\"");
+    e.severity = 3;
+    r.event(e, 200);
+    // Flushed as it goes: readable before the recorder is closed.
+    std::ifstream in(path);
+    std::string header, row1, row2;
+    std::getline(in, header);
+    std::getline(in, row1);
+    std::getline(in, row2);
+    EXPECT_EQ(header.rfind("kind,recv_ns,seq,", 0), 0u);
+    EXPECT_EQ(row1.rfind("TLM,100,5,", 0), 0u);
+    EXPECT_NE(row1.find(",1.25,"), std::string::npos);
+    EXPECT_EQ(row2.rfind("EVT,200,1,", 0), 0u);
+    EXPECT_NE(row2.find("\"mode KEEP -> SAFE, \"\"stale\"\"\""), std::string::npos);
+    // Every row has the header's number of columns (outside quotes).
+    auto columns = [](const std::string& s) {
+      int n = 1;
+      bool q = false;
+      for (char c : s) {
+        if (c == '"') q = !q;
+        else if (c == ',' && !q) ++n;
+      }
+      return n;
+    };
+    EXPECT_EQ(columns(row1), columns(header));
+    EXPECT_EQ(columns(row2), columns(header));
+  }
+  std::remove(path.c_str());
+}
+
+TEST(Points, NamesAreUnique) {
+  const auto& p = telemetry_points();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_EQ(point_index(p[i].name), static_cast<int>(i));
+  }
+  EXPECT_EQ(point_index("nope"), -1);
+}

@@ -1,0 +1,137 @@
+// Bridge <-> ground link with real Cyclone DDS participants in one process. Runs only with the
+// loopback-only configuration inside a network namespace (run_in_netns.sh); elsewhere it skips,
+// so that it never puts DDS traffic on a real network.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "io/dds/dds_bridge.hpp"
+#include "io/dds/topics.hpp"
+#include "link/ground_link.hpp"
+
+namespace fd = fsw::io::dds;
+using namespace std::chrono_literals;
+
+namespace {
+
+bool in_loopback_sandbox() {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  return uri != nullptr && std::strstr(uri, "cyclonedds-loopback.xml") != nullptr;
+}
+
+#define REQUIRE_SANDBOX()                                                                     \
+  if (!in_loopback_sandbox()) {                                                              \
+    GTEST_SKIP() << "needs CYCLONEDDS_URI=<loopback config> in a network namespace "       \
+                    "(ctest runs it through tests/ground/run_in_netns.sh)";                 \
+  }
+
+template <typename Pred>
+bool wait_for(Pred p, std::chrono::milliseconds limit) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < end) {
+    if (p()) return true;
+    std::this_thread::sleep_for(5ms);
+  }
+  return p();
+}
+
+}  // namespace
+
+TEST(DdsLink, TelemetryArrives) {
+  REQUIRE_SANDBOX();
+  fd::DdsBridge bridge(fd::BridgeConfig{});
+  ASSERT_TRUE(bridge.start());
+  ground::GroundLink link;
+  std::string err;
+  ASSERT_TRUE(link.open(0xFFFFFFFFu, &err)) << err;
+  std::vector<ground::Telemetry> got;
+  // Best-effort: keep publishing until discovery has matched and samples flow.
+  ASSERT_TRUE(wait_for([&] {
+    fd::TelemetrySample s{};
+    s.e1 = 12.5;
+    s.mode = 2;
+    bridge.push_telemetry(s);
+    link.poll([&](const ground::Telemetry& t) { got.push_back(t); }, [](const ground::Event&) {},
+              [](const ground::CommandAck&) {});
+    return got.size() >= 10;
+  }, 10s));
+  EXPECT_EQ(got.back().e1, 12.5);
+  EXPECT_EQ(got.back().spacecraft_id, 1u);
+  for (std::size_t i = 1; i < got.size(); ++i) EXPECT_GT(got[i].seq, got[i - 1].seq);
+  EXPECT_EQ(bridge.counters().write_errors, 0u);
+}
+
+TEST(DdsLink, LateJoinerGetsRecentEvents) {
+  REQUIRE_SANDBOX();
+  fd::DdsBridge bridge(fd::BridgeConfig{});
+  ASSERT_TRUE(bridge.start());
+  for (int i = 0; i < 70; ++i) {
+    const std::string text = "event " + std::to_string(i);
+    ASSERT_TRUE(wait_for([&] { return bridge.push_event(fd::Severity::kInfo, i, text.c_str()); }, 1s));
+  }
+  ASSERT_TRUE(wait_for([&] { return bridge.counters().events_written == 70; }, 5s));
+  // The ground link starts only now.
+  ground::GroundLink link;
+  std::string err;
+  ASSERT_TRUE(link.open(0xFFFFFFFFu, &err)) << err;
+  std::vector<std::string> texts;
+  wait_for([&] {
+    link.poll([](const ground::Telemetry&) {}, [&](const ground::Event& e) { texts.emplace_back(e.text); },
+              [](const ground::CommandAck&) {});
+    return texts.size() >= static_cast<std::size_t>(fd::kEventHistory);
+  }, 10s);
+  ASSERT_EQ(texts.size(), static_cast<std::size_t>(fd::kEventHistory));  // the last 64 of 70
+  EXPECT_EQ(texts.front(), "event 6");
+  EXPECT_EQ(texts.back(), "event 69");
+}
+
+TEST(DdsLink, TelecommandRoundTripWithStages) {
+  REQUIRE_SANDBOX();
+  fd::DdsBridge bridge(fd::BridgeConfig{});
+  ASSERT_TRUE(bridge.start());
+  ground::GroundLink link;
+  std::string err;
+  ASSERT_TRUE(link.open(0xFFFFFFFFu, &err)) << err;
+  ASSERT_TRUE(wait_for([&] { return link.command_readers() > 0; }, 10s));
+  formation_ground_Telecommand w{};
+  w.spacecraft_id = 1;
+  w.cmd_id = 4242;
+  w.kind = static_cast<std::uint8_t>(fd::CommandKind::kSetRho0);
+  w.args[0] = 50000.0;  // out of range
+  std::strcpy(w.origin, "test");
+  ASSERT_TRUE(link.send(w));
+  fd::Telecommand c{};
+  ASSERT_TRUE(wait_for([&] { return bridge.poll_telecommand(&c); }, 5s));
+  EXPECT_EQ(c.cmd_id, 4242u);
+  const fd::Verdict v = fd::validate_telecommand(c, fd::FlightState{fd::Mode::kKeep, false});
+  ASSERT_FALSE(v.accepted);
+  bridge.acknowledge(c, fd::Stage::kRejected, v.reason);
+  std::vector<ground::CommandAck> acks;
+  ASSERT_TRUE(wait_for([&] {
+    link.poll([](const ground::Telemetry&) {}, [](const ground::Event&) {},
+              [&](const ground::CommandAck& a) { acks.push_back(a); });
+    return acks.size() >= 2;
+  }, 5s));
+  EXPECT_EQ(acks[0].stage, static_cast<std::uint8_t>(fd::Stage::kReceived));
+  EXPECT_EQ(acks[1].stage, static_cast<std::uint8_t>(fd::Stage::kRejected));
+  EXPECT_STREQ(acks[1].text, "argument out of range");
+  EXPECT_EQ(acks[1].cmd_id, 4242u);
+  // A malformed sample (unknown kind) is rejected by the bridge itself, never queued.
+  w.cmd_id = 4243;
+  w.kind = 99;
+  ASSERT_TRUE(link.send(w));
+  acks.clear();
+  ASSERT_TRUE(wait_for([&] {
+    link.poll([](const ground::Telemetry&) {}, [](const ground::Event&) {},
+              [&](const ground::CommandAck& a) { if (a.cmd_id == 4243) acks.push_back(a); });
+    return acks.size() >= 2;
+  }, 5s));
+  EXPECT_EQ(acks[1].stage, static_cast<std::uint8_t>(fd::Stage::kRejected));
+  EXPECT_STREQ(acks[1].text, "unknown command");
+  EXPECT_FALSE(bridge.poll_telecommand(&c));
+}
