@@ -7,3 +7,15 @@ if(TARGET test_io_socketcan)
   set_tests_properties(vm_socketcan_transport PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 480
                        LABELS "vm;can" RUN_SERIAL TRUE)
 endif()
+
+# Lockstep SIL on SocketCAN vcan0 inside the guest, candump log decoded against the DBC.
+find_package(Python3 COMPONENTS Interpreter)
+if(TARGET fsw AND TARGET sim AND Python3_Interpreter_FOUND)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sys; print(sys.executable)"
+                  OUTPUT_VARIABLE _py_real OUTPUT_STRIP_TRAILING_WHITESPACE)
+  add_test(NAME vm_sil_socketcan_candump
+           COMMAND ${FSW_RUN_IN_VM} --timeout 600 -- ${CMAKE_CURRENT_SOURCE_DIR}/sil_socketcan_in_vm.sh
+                   $<TARGET_FILE_DIR:fsw> ${CMAKE_CURRENT_BINARY_DIR}/sil_socketcan ${_py_real} 300)
+  set_tests_properties(vm_sil_socketcan_candump PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 700
+                       LABELS "vm;can;sil" RUN_SERIAL TRUE)
+endif()

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Inside the qemu guest (tests/vm/run_in_vm.sh): the lockstep SIL with the thruster commands on
+# SocketCAN vcan0, the bus recorded by candump and checked against the DBC with cantools.
+#   sil_socketcan_in_vm.sh BIN_DIR OUT_DIR PYTHON STEPS
+set -uo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+bin=$1 out=$2 python=$3 steps=$4
+[ "${FSW_IN_VM:-0}" = 1 ] || { echo "sil_socketcan_in_vm: run me through tests/vm/run_in_vm.sh" >&2; exit 2; }
+mkdir -p "$out"
+candump -L vcan0 > "$out/candump.log" &
+cd_pid=$!
+sleep 0.2
+"$root/tests/sil/sil_run.sh" --bin "$bin" --out "$out" --can vcan0 --quiet -- --max-steps "$steps" --noise 0
+rc=$?
+sleep 0.2
+kill "$cd_pid"; wait "$cd_pid" 2>/dev/null
+tail -3 "$out/sim.log"
+[ "$rc" = 0 ] || { echo "sil_socketcan_in_vm: sim exit $rc"; cat "$out/fsw.log"; exit 1; }
+grep -q '"transport": "socketcan:vcan0"' "$out/summary.json" || { echo "not on SocketCAN"; exit 1; }
+grep -q '"missed_steps": 0' "$out/summary.json" || { echo "missed steps"; cat "$out/summary.json"; exit 1; }
+"$python" "$here/check_candump.py" "$root/fsw/interfaces/can/formation.dbc" "$out/candump.log" "$steps"
