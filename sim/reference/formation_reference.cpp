@@ -83,9 +83,12 @@ class ReferenceSystem {
       // entries for the 7-vector q; the last three are zero and the quaternion part gets none).
       const double fd = s_.disturbance_fd;
       const Vec3 disturbance(fd + 0.1 * fd * std::sin(n_ * t), fd + 0.1 * fd * std::cos(n_ * t), fd);
-      // Eq. (89) add-on on the translational error e = X_ref - X (gains in kg/s, kg/s^2).
-      pd_error = u.ref.X - u.f.X;
-      const Vec3 pd = gnc::fk::pd_addon_force({s_.kd, s_.kp}, u.ref.X, u.ref.Xd, u.f.X, u.f.Xd);
+      // Eq. (89) add-on on the translational error e = X_ref - X (gains in kg/s, kg/s^2),
+      // formed from the relative states: (r_L + rho_ref) - (r_L + rho) would carry 1e-9 m of
+      // rounding, enough noise in K_P e to force the integrator into tiny steps.
+      const Vec3 rho = v3(x, 0), rhod = v3(x, 3), rho_ref = v3(x, 20), rhod_ref = v3(x, 23);
+      pd_error = rho_ref - rho;
+      const Vec3 pd = gnc::fk::pd_addon_force({s_.kd, s_.kp}, rho_ref, rhod_ref, rho, rhod);
       applied += pd;
       accel_X += (disturbance + pd) / s_.mass;
       // The reference q_ref: Eq. (70) integrated without disturbance.
