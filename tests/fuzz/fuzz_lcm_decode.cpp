@@ -1,0 +1,36 @@
+// libFuzzer target: LCM decoding (lcm-gen C code: fingerprint, bounds) of every type the flight
+// software accepts, followed by the flight software's own validation.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+
+#include "io/message_validation.hpp"
+
+extern "C" {
+#include "formation_can_frame_t.h"
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const int n = static_cast<int>(size > 4096 ? 4096 : size);
+  formation_sensor_t s{};
+  if (formation_sensor_t_decode(data, 0, n, &s) >= 0) {
+    const fsw::io::SensorCheck c = fsw::io::validate_sensor(s, fsw::io::SensorLimits{}, -1);
+    if (c == fsw::io::SensorCheck::kOk) {
+      // Accepted packets are finite and have a unit quaternion within tolerance.
+      const double q = s.u[0] * s.u[0] + s.u[1] * s.u[1] + s.u[2] * s.u[2] + s.u[3] * s.u[3];
+      if (!std::isfinite(q) || std::fabs(q - 1.0) > 1e-3 || !std::isfinite(s.t)) std::abort();
+    }
+    formation_sensor_t_decode_cleanup(&s);
+  }
+  formation_mode_cmd_t m{};
+  if (formation_mode_cmd_t_decode(data, 0, n, &m) >= 0) {
+    if (fsw::io::validate_mode_cmd(m, -1) == fsw::io::ModeCmdCheck::kOk && (m.mode < 0 || m.mode > 4)) std::abort();
+    formation_mode_cmd_t_decode_cleanup(&m);
+  }
+  formation_can_frame_t f{};
+  if (formation_can_frame_t_decode(data, 0, n, &f) >= 0) {
+    formation_can_frame_t_decode_cleanup(&f);
+  }
+  return 0;
+}
