@@ -1,0 +1,237 @@
+#!/usr/bin/env python3
+"""ground-report: turns a ground-console recording (CSV, --record) into one self-contained HTML
+page with SVG plots: constraint errors e1..e4 (log scale), control force and torque, thruster
+commands and the mode timeline, plus the event and command logs.
+
+usage: ground-report RECORDING.csv [-o report.html] [--title TEXT]
+Standard library only (csv, html, math).
+"""
+import argparse
+import csv
+import html
+import math
+import sys
+
+MODES = {0: "BOOT", 1: "STANDBY", 2: "KEEP", 3: "RECONFIG", 4: "SAFE"}
+MODE_COLOURS = {0: "#999999", 1: "#4c78a8", 2: "#54a24b", 3: "#f58518", 4: "#e45756"}
+PALETTE = ["#4c78a8", "#f58518", "#54a24b", "#e45756", "#72b7b2", "#b279a2", "#ff9da6", "#9d755d",
+           "#bab0ac", "#eeca3b", "#1f77b4", "#8c564b"]
+W, H = 900, 300
+ML, MR, MT, MB = 80, 170, 30, 45
+
+
+def nice_ticks(lo, hi, n=6):
+    if hi <= lo:
+        hi = lo + 1.0
+    span = hi - lo
+    step = 10 ** math.floor(math.log10(span / n))
+    for m in (1, 2, 5, 10):
+        if span / (step * m) <= n:
+            step *= m
+            break
+    start = math.ceil(lo / step) * step
+    ticks = []
+    v = start
+    while v <= hi + 1e-12 * span:
+        ticks.append(0.0 if abs(v) < 1e-12 * span else v)
+        v += step
+    return ticks
+
+
+def fmt(v):
+    if v == 0:
+        return "0"
+    a = abs(v)
+    if a >= 1e4 or a < 1e-3:
+        return f"{v:.0e}"
+    return f"{v:g}"
+
+
+def plot(title, series, ylabel, xlabel="mission time t [s]", ylog=False, step=False):
+    """series: list of (name, xs, ys). Returns an <svg> element as a string."""
+    pts = [(x, y) for _, xs, ys in series for x, y in zip(xs, ys) if y is not None and math.isfinite(y)]
+    if ylog:
+        pts = [(x, y) for x, y in pts if y > 0]
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" '
+           f'font-family="sans-serif" font-size="11"><title>{html.escape(title)}</title>',
+           f'<rect width="{W}" height="{H}" fill="white"/>',
+           f'<text x="{ML}" y="18" font-size="14" font-weight="bold">{html.escape(title)}</text>']
+    if not pts:
+        out.append(f'<text x="{W/2}" y="{H/2}" text-anchor="middle">no data</text></svg>')
+        return "".join(out)
+    x0, x1 = min(p[0] for p in pts), max(p[0] for p in pts)
+    if x1 <= x0:
+        x1 = x0 + 1
+    if ylog:
+        ly = [math.log10(p[1]) for p in pts]
+        y0, y1 = math.floor(min(ly)), math.ceil(max(ly))
+        if y1 <= y0:
+            y1 = y0 + 1
+    else:
+        y0, y1 = min(p[1] for p in pts), max(p[1] for p in pts)
+        if y1 <= y0:
+            y0, y1 = y0 - 1, y1 + 1
+        pad = 0.05 * (y1 - y0)
+        y0, y1 = y0 - pad, y1 + pad
+    pw, ph = W - ML - MR, H - MT - MB
+
+    def sx(x):
+        return ML + (x - x0) / (x1 - x0) * pw
+
+    def sy(y):
+        v = math.log10(y) if ylog else y
+        return MT + ph - (v - y0) / (y1 - y0) * ph
+
+    out.append(f'<rect x="{ML}" y="{MT}" width="{pw}" height="{ph}" fill="none" stroke="#333"/>')
+    for t in nice_ticks(x0, x1):
+        X = sx(t)
+        out.append(f'<line x1="{X:.1f}" y1="{MT}" x2="{X:.1f}" y2="{MT+ph}" stroke="#eee"/>'
+                   f'<text x="{X:.1f}" y="{MT+ph+14}" text-anchor="middle">{fmt(t)}</text>')
+    yt = [10.0 ** k for k in range(int(y0), int(y1) + 1)] if ylog else nice_ticks(y0, y1)
+    for t in yt:
+        Y = sy(t)
+        out.append(f'<line x1="{ML}" y1="{Y:.1f}" x2="{ML+pw}" y2="{Y:.1f}" stroke="#eee"/>'
+                   f'<text x="{ML-5}" y="{Y+4:.1f}" text-anchor="end">{fmt(t)}</text>')
+    out.append(f'<text x="{ML+pw/2}" y="{H-8}" text-anchor="middle">{html.escape(xlabel)}</text>')
+    out.append(f'<text transform="translate(14,{MT+ph/2}) rotate(-90)" text-anchor="middle">{html.escape(ylabel)}</text>')
+    for i, (name, xs, ys) in enumerate(series):
+        colour = PALETTE[i % len(PALETTE)]
+        path = []
+        prev = None
+        for x, y in zip(xs, ys):
+            if y is None or not math.isfinite(y) or (ylog and y <= 0):
+                prev = None
+                continue
+            X, Y = sx(x), sy(y)
+            if prev is None:
+                path.append(f"M{X:.1f},{Y:.1f}")
+            elif step:
+                path.append(f"H{X:.1f}V{Y:.1f}")
+            else:
+                path.append(f"L{X:.1f},{Y:.1f}")
+            prev = (X, Y)
+        if path:
+            out.append(f'<path d="{" ".join(path)}" fill="none" stroke="{colour}" stroke-width="1.4"/>')
+        ly = MT + 12 + 14 * i
+        out.append(f'<line x1="{ML+pw+10}" y1="{ly-4}" x2="{ML+pw+28}" y2="{ly-4}" stroke="{colour}" stroke-width="2"/>'
+                   f'<text x="{ML+pw+32}" y="{ly}">{html.escape(name)}</text>')
+    out.append("</svg>")
+    return "".join(out)
+
+
+def mode_timeline(ts, modes):
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="110" viewBox="0 0 {W} 110" '
+           'font-family="sans-serif" font-size="11"><title>Mode timeline</title><rect width="100%" height="100%" fill="white"/>',
+           f'<text x="{ML}" y="18" font-size="14" font-weight="bold">Mode timeline</text>']
+    if not ts:
+        return "".join(out) + "</svg>"
+    x0, x1 = ts[0], ts[-1] if ts[-1] > ts[0] else ts[0] + 1
+    pw = W - ML - MR
+
+    def sx(x):
+        return ML + (x - x0) / (x1 - x0) * pw
+
+    start = 0
+    for i in range(1, len(ts) + 1):
+        if i == len(ts) or modes[i] != modes[start]:
+            m = modes[start]
+            X0, X1 = sx(ts[start]), sx(ts[i - 1] if i == len(ts) else ts[i])
+            out.append(f'<rect x="{X0:.1f}" y="30" width="{max(1.0, X1 - X0):.1f}" height="40" '
+                       f'fill="{MODE_COLOURS.get(m, "#000")}"><title>{MODES.get(m, m)}</title></rect>')
+            if X1 - X0 > 50:
+                out.append(f'<text x="{(X0+X1)/2:.1f}" y="54" text-anchor="middle" fill="white">{MODES.get(m, m)}</text>')
+            start = i
+    for t in nice_ticks(x0, x1):
+        out.append(f'<text x="{sx(t):.1f}" y="86" text-anchor="middle">{fmt(t)}</text>')
+    out.append(f'<text x="{ML+pw/2}" y="104" text-anchor="middle">mission time t [s]</text>')
+    for i, (m, c) in enumerate(MODE_COLOURS.items()):
+        out.append(f'<rect x="{ML+pw+10}" y="{28+14*i}" width="12" height="10" fill="{c}"/>'
+                   f'<text x="{ML+pw+26}" y="{37+14*i}">{MODES[m]}</text>')
+    return "".join(out) + "</svg>"
+
+
+def num(r, k):
+    v = r.get(k, "")
+    try:
+        return float(v) if v != "" else None
+    except ValueError:
+        return None
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("recording")
+    ap.add_argument("-o", "--output", default="report.html")
+    ap.add_argument("--title", default=None)
+    a = ap.parse_args()
+    tlm, evt, ack = [], [], []
+    with open(a.recording, newline="") as f:
+        reader = csv.DictReader(f)
+        if reader.fieldnames is None or "kind" not in reader.fieldnames:
+            print(f"ground-report: {a.recording}: not a ground-console recording", file=sys.stderr)
+            return 2
+        for r in reader:
+            if r.get("kind") == "TLM":
+                if num(r, "t") is None or None in r.values():
+                    continue  # incomplete last row (console killed mid-write)
+                tlm.append(r)
+            elif r.get("kind") == "EVT":
+                evt.append(r)
+            elif r.get("kind") == "ACK":
+                ack.append(r)
+    if not tlm:
+        print(f"ground-report: {a.recording}: no telemetry rows", file=sys.stderr)
+        return 1
+    t = [num(r, "t") for r in tlm]
+
+    def col(k, scale=1.0):
+        return [None if num(r, k) is None else num(r, k) * scale for r in tlm]
+
+    def absol(k):
+        return [None if v is None else abs(v) for v in col(k)]
+
+    figs = [
+        ("Constraint errors", plot("Constraint errors (log scale)",
+                                   [("|e1| [m]", t, absol("e1")), ("|e2| [m]", t, absol("e2")),
+                                    ("|e3| [deg]", t, absol("e3_deg")), ("|e4|", t, absol("e4"))],
+                                   "absolute error", ylog=True)),
+        ("Control force", plot("Control force (ECI)", [(f"F{c} [N]", t, col("force_" + c)) for c in "xyz"], "N")),
+        ("Control torque", plot("Control torque (body)", [(f"T{c} [N m]", t, col("torque_" + c)) for c in "xyz"], "N m")),
+        ("Thruster commands", plot("Thruster commands", [(f"thr{i} [mN]", t, col(f"thr{i}")) for i in range(12)], "mN", step=True)),
+        ("Radius", plot("PCO radius in use", [("rho0 [m]", t, col("rho0"))], "m", step=True)),
+    ]
+    modes = [int(num(r, "mode") or 0) for r in tlm]
+    title = a.title or f"Formation run report: {a.recording}"
+    seqs = [num(r, "seq") for r in tlm]
+    lost = int(seqs[-1] - seqs[0] + 1 - len(seqs)) if len(seqs) > 1 else 0
+    last = tlm[-1]
+    parts = ["<!DOCTYPE html><html><head><meta charset='utf-8'>",
+             f"<title>{html.escape(title)}</title>",
+             "<style>body{font-family:sans-serif;margin:20px;max-width:1100px}table{border-collapse:collapse}"
+             "td,th{border:1px solid #ccc;padding:3px 8px;font-size:12px}th{background:#f4f4f4}"
+             ".sev3,.sev4{color:#c00}.sev2{color:#b60}</style></head><body>",
+             f"<h1>{html.escape(title)}</h1>",
+             "<table><tr><th>samples</th><th>lost</th><th>mission time</th><th>final mode</th>"
+             "<th>final e1 [m]</th><th>final e2 [m]</th><th>final e3 [deg]</th><th>final rho0 [m]</th></tr>",
+             f"<tr><td>{len(tlm)}</td><td>{lost}</td><td>{t[0]:.1f} .. {t[-1]:.1f} s</td>"
+             f"<td>{MODES.get(modes[-1], modes[-1])}</td><td>{num(last,'e1'):.4g}</td><td>{num(last,'e2'):.4g}</td>"
+             f"<td>{num(last,'e3_deg'):.4g}</td><td>{num(last,'rho0'):.1f}</td></tr></table>"]
+    for name, svg in figs:
+        parts.append(f"<h2>{html.escape(name)}</h2>{svg}")
+    parts.append(f"<h2>Mode timeline</h2>{mode_timeline(t, modes)}")
+    parts.append("<h2>Events</h2><table><tr><th>t [s]</th><th>severity</th><th>text</th></tr>")
+    for r in evt:
+        sev = int(num(r, "severity") or 0)
+        parts.append(f"<tr class='sev{sev}'><td>{num(r, 't') or 0:.1f}</td><td>{sev}</td><td>{html.escape(r['text'])}</td></tr>")
+    parts.append("</table><h2>Command verification</h2><table><tr><th>command id</th><th>stage</th></tr>")
+    for r in ack:
+        parts.append(f"<tr><td>{html.escape(r['seq'])}</td><td>{html.escape(r['text'])}</td></tr>")
+    parts.append("</table></body></html>\n")
+    with open(a.output, "w") as f:
+        f.write("\n".join(parts))
+    print(f"ground-report: {len(tlm)} samples, {len(evt)} events -> {a.output}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,277 @@
+#!/usr/bin/env python3
+"""End-to-end ground-link scenarios: ground-test-source (the bridge driven as the executive
+drives it) and ground-console (headless), real DDS participants. ctest runs each scenario inside
+a fresh network namespace with the loopback-only Cyclone configuration (run_in_netns.sh).
+
+usage: ground_scenarios.py --bin BUILD/bin --idl IDL --work DIR SCENARIO
+Exit status: 0 pass, 1 fail, 77 skipped (with the reason on stdout).
+"""
+import argparse
+import csv
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+SKIP = 77
+
+
+def fail(msg):
+    print("FAIL:", msg)
+    sys.exit(1)
+
+
+def skip(msg):
+    print("SKIP:", msg)
+    sys.exit(SKIP)
+
+
+def check(cond, msg):
+    if not cond:
+        fail(msg)
+    print("ok:", msg)
+
+
+class Env:
+    def __init__(self, a):
+        self.bin = a.bin
+        self.idl = a.idl
+        self.work = a.work
+        if os.path.isdir(self.work):
+            shutil.rmtree(self.work)
+        os.makedirs(self.work)
+
+    def path(self, name):
+        return os.path.join(self.work, name)
+
+    def source(self, *args, summary="source.json"):
+        cmd = [os.path.join(self.bin, "ground-test-source"), "--summary", self.path(summary)] + list(args)
+        return subprocess.Popen(cmd, stderr=open(self.path(summary + ".log"), "w"))
+
+    def console(self, *args, summary="console.json", stdout_name="console.out"):
+        cmd = [os.path.join(self.bin, "ground-console"), "--headless", "--summary", self.path(summary)] + list(args)
+        return subprocess.Popen(cmd, stdout=open(self.path(stdout_name), "w"), stderr=subprocess.STDOUT,
+                                stdin=subprocess.DEVNULL)
+
+    def load(self, name):
+        with open(self.path(name)) as f:
+            return json.load(f)
+
+    def text(self, name):
+        with open(self.path(name)) as f:
+            return f.read()
+
+
+def wait(p, timeout, what):
+    try:
+        rc = p.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        fail(f"{what} did not finish in {timeout} s")
+    if rc != 0:
+        fail(f"{what} exited with {rc}")
+
+
+def command(summary, text):
+    for c in summary["commands"]:
+        if c["text"].strip() == text:
+            return c
+    return None
+
+
+def scenario_rate(e):
+    rate = 20.0
+    con = e.console("--duration", "7")
+    time.sleep(0.5)
+    src = e.source("--rate", str(rate), "--duration", "5")
+    wait(src, 30, "source")
+    wait(con, 30, "console")
+    s = e.load("console.json")
+    print(json.dumps({k: s[k] for k in ("telemetry_count", "telemetry_gaps", "telemetry_rate_hz", "latency_us")}))
+    check(s["telemetry_count"] >= 0.9 * rate * 5, f"received {s['telemetry_count']} of {int(rate * 5)} samples")
+    check(abs(s["telemetry_rate_hz"] - rate) < 0.05 * rate, f"arrival rate {s['telemetry_rate_hz']:.2f} Hz ~ {rate} Hz")
+    check(s["telemetry_gaps"] <= 1, f"{s['telemetry_gaps']} samples lost")
+    check(s["latency_us"]["p99"] < 20000, f"latency p99 {s['latency_us']['p99']:.0f} us < 20 ms")
+
+
+def scenario_late_joiner(e):
+    src = e.source("--rate", "10", "--duration", "6", "--events", "5")
+    time.sleep(2.5)  # the events are published (and the first console-less seconds pass)
+    con = e.console("--duration", "2.5")
+    wait(con, 30, "console")
+    wait(src, 30, "source")
+    s = e.load("console.json")
+    ev = s["events"]
+    print(ev)
+    for i in range(1, 6):
+        check(f"startup event {i} of 5" in ev, f"late joiner got 'startup event {i} of 5'")
+    check("mode BOOT -> KEEP (init)" in ev, "late joiner got the boot mode event")
+    check(s["telemetry_count"] > 0, "late joiner gets live telemetry too")
+
+
+def scenario_rho0(e):
+    con = e.console("--duration", "9", "--record", e.path("rec.csv"), "--at", "1.5 rho0 1500")
+    time.sleep(0.5)
+    src = e.source("--rate", "10", "--duration", "8", "--initial-error", "0")
+    wait(src, 30, "source")
+    wait(con, 30, "console")
+    s = e.load("console.json")
+    c = command(s, "rho0 1500")
+    check(c is not None, "command recorded")
+    print(c)
+    check(c["stages"] == ["RECEIVED", "ACCEPTED", "EXECUTED"], "stages RECEIVED > ACCEPTED > EXECUTED")
+    check(s["last"]["rho0"] == 1500.0, "flight reports rho0 = 1500 m")
+    rows = [r for r in csv.DictReader(open(e.path("rec.csv"))) if r["kind"] == "TLM"]
+    e1 = [float(r["e1"]) for r in rows]
+    rho = [float(r["rho0"]) for r in rows]
+    first_new = next(i for i, v in enumerate(rho) if v == 1500.0)
+    check(all(abs(x) < 1e-6 for x in e1[:first_new]), "e1 = 0 on the 2 km circle before the command")
+    check(e1[first_new] > 400.0, f"e1 steps to {e1[first_new]:.1f} m against the new radius")
+    check(abs(e1[-1]) < 1.0, f"e1 converges against 1.5 km: final {e1[-1]:.3g} m")
+    check(any("rho0 2000.0 m -> 1500.0 m" in x for x in s["events"]), "execution event logged")
+
+
+def scenario_reject(e):
+    con = e.console("--duration", "6", "--at", "1 !rho0 50000", "--at", "1.2 rho0 50000",
+                    "--at", "1.4 mode reconfig", "--at", "1.6 !gains 0 0.1")
+    time.sleep(0.5)
+    src = e.source("--rate", "10", "--duration", "5", "--initial-error", "0")
+    wait(src, 30, "source")
+    wait(con, 30, "console")
+    s = e.load("console.json")
+    out = e.text("console.out")
+    c = command(s, "!rho0 50000")
+    check(c is not None and c["stages"] == ["RECEIVED", "REJECTED"], f"flight rejects rho0 50000: {c}")
+    check(c["reason"] == "argument out of range", "rejection carries its reason")
+    check("CMD-ERROR rho0: 50000 m outside" in out, "console refuses the unchecked-range value locally")
+    check(command(s, "rho0 50000") is None, "locally refused command is never sent")
+    m = command(s, "mode reconfig")
+    check(m is not None and m["reason"] == "function not available in this build", f"reconfig refused: {m}")
+    g = command(s, "!gains 0 0.1")
+    check(g is not None and g["stages"][-1] == "REJECTED", "zero gain rejected")
+    check(s["last"]["rho0"] == 2000.0 and s["last"]["alpha"] == 0.5, "rejected commands changed nothing")
+    check(s["last"]["commands_rejected"] == 3.0, "flight counted 3 rejections")
+    check(abs(s["last"]["e1"]) < 1e-9, "formation undisturbed")
+
+
+def scenario_limits(e):
+    lim = e.path("limits.toml")
+    with open(lim, "w") as f:
+        f.write("[limits.e1]\nred_low = -100.0\nyellow_low = -20.0\nyellow_high = 20.0\nred_high = 100.0\n")
+    acked = e.console("--duration", "8", "--limits", lim, "--at", "5 ack e1", summary="acked.json", stdout_name="acked.out")
+    unacked = e.console("--duration", "8", "--limits", lim, summary="unacked.json", stdout_name="unacked.out")
+    time.sleep(0.5)
+    src = e.source("--rate", "10", "--duration", "7", "--initial-error", "0", "--spike-at", "2", "--spike-value", "500")
+    wait(src, 30, "source")
+    wait(acked, 30, "console (acknowledging)")
+    wait(unacked, 30, "console (not acknowledging)")
+    a = e.load("acked.json")
+    u = e.load("unacked.json")
+    out = e.text("acked.out")
+    check("LIMIT e1 GREEN -> RED_HIGH" in out, "violation reported when it happens")
+    ul = next(x for x in u["limits"] if x["point"] == "e1")
+    al = next(x for x in a["limits"] if x["point"] == "e1")
+    check(ul["current"] == "GREEN" and ul["latched"] == "RED_HIGH", f"without ack the violation stays latched: {ul}")
+    check(al["latched"] == "GREEN", f"acknowledged after the spike: latch cleared: {al}")
+    check("LIMIT-ACK e1" in out, "acknowledgement logged")
+
+
+def scenario_kill9(e):
+    rec = e.path("rec.csv")
+    src = e.source("--rate", "20", "--duration", "8")
+    con = subprocess.Popen([os.path.join(e.bin, "ground-console"), "--headless", "--record", rec],
+                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, stdin=subprocess.DEVNULL)
+    time.sleep(4.0)
+    con.send_signal(signal.SIGKILL)
+    con.wait()
+    size_at_kill = os.path.getsize(rec)
+    time.sleep(0.3)
+    check(os.path.getsize(rec) == size_at_kill, "nothing written after the kill")
+    lines = open(rec).read().split("\n")
+    header = lines[0].split(",")
+    complete = [l for l in lines[1:] if l]
+    rows = list(csv.reader(complete))
+    tlm = [r for r in rows if r and r[0] == "TLM"]
+    check(len(tlm) >= 40, f"{len(tlm)} telemetry rows survived kill -9 (~3.5 s at 20 Hz)")
+    bad = [r for r in rows if len(r) != len(header)]
+    check(len(bad) <= 1 and (not bad or bad[0] is rows[-1]), "at most the last row is incomplete")
+    seqs = [int(float(r[2])) for r in tlm if len(r) == len(header)]
+    check(seqs == sorted(seqs) and seqs[-1] - seqs[0] + 1 - len(seqs) <= 1, "rows are in order, none missing")
+    out = e.path("report.html")
+    rc = subprocess.run([sys.executable, os.path.join(e.bin, "ground-report"), rec, "-o", out]).returncode
+    check(rc == 0 and os.path.getsize(out) > 1000, "a report is generated from the killed console's recording")
+    src.wait(timeout=30)
+
+
+def scenario_report(e, render=False):
+    con = e.console("--duration", "7", "--record", e.path("rec.csv"), "--at", "1.5 rho0 1500",
+                    "--at", "3 mode standby", "--at", "4 mode keep")
+    time.sleep(0.5)
+    src = e.source("--rate", "10", "--duration", "6", "--initial-error", "80")
+    wait(src, 30, "source")
+    wait(con, 30, "console")
+    out = e.path("report.html")
+    r = subprocess.run([sys.executable, os.path.join(e.bin, "ground-report"), e.path("rec.csv"), "-o", out],
+                       capture_output=True, text=True)
+    check(r.returncode == 0, f"ground-report ran: {r.stderr.strip()}")
+    html = open(out).read()
+    for title in ("Constraint errors", "Control force", "Control torque", "Thruster commands", "Mode timeline"):
+        check(title in html, f"report has '{title}'")
+    check(html.count("<svg") >= 5, "report has SVG plots")
+    check("<script src" not in html and "http://" not in html.replace("http://www.w3.org", ""),
+          "report is self-contained")
+    if not render:
+        return
+    chrome = shutil.which("chromium") or shutil.which("chromium-browser") or shutil.which("google-chrome")
+    if chrome is None:
+        skip("Chromium not installed: headless render/screenshot of the report not checked")
+    png = e.path("report.png")
+    r = subprocess.run([chrome, "--headless", "--no-sandbox", "--disable-gpu", "--window-size=1280,2400",
+                        f"--screenshot={png}", "file://" + out], capture_output=True, text=True, timeout=120)
+    check(r.returncode == 0 and os.path.exists(png) and os.path.getsize(png) > 20000,
+          f"Chromium rendered the report to {png}")
+
+
+def scenario_report_render(e):
+    scenario_report(e, render=True)
+
+
+def scenario_python_subscriber(e):
+    try:
+        import cyclonedds  # noqa: F401
+    except ImportError:
+        skip("Python 'cyclonedds' package not installed (pip install cyclonedds)")
+    here = os.path.dirname(os.path.abspath(__file__))
+    src = e.source("--rate", "10", "--duration", "8")
+    r = subprocess.run([sys.executable, os.path.join(here, "python_subscriber.py"), "--idl", e.idl,
+                        "--work", e.work, "--samples", "10", "--timeout", "6"],
+                       capture_output=True, text=True, timeout=120)
+    print(r.stdout)
+    print(r.stderr)
+    src.wait(timeout=30)
+    if r.returncode == SKIP:
+        skip(r.stdout.strip().splitlines()[-1] if r.stdout.strip() else "python subscriber skipped")
+    check(r.returncode == 0, "Python subscriber read the telemetry topic using only the IDL")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--bin", required=True)
+    ap.add_argument("--idl", required=True)
+    ap.add_argument("--work", required=True)
+    ap.add_argument("scenario")
+    a = ap.parse_args()
+    if "cyclonedds-loopback.xml" not in os.environ.get("CYCLONEDDS_URI", ""):
+        skip("must run with the loopback-only CYCLONEDDS_URI inside a network namespace (run_in_netns.sh)")
+    for exe in ("ground-test-source", "ground-console"):
+        if not os.path.exists(os.path.join(a.bin, exe)):
+            fail(f"{exe} not built in {a.bin}")
+    globals()["scenario_" + a.scenario](Env(a))
+    print("PASS")
+
+
+if __name__ == "__main__":
+    main()
