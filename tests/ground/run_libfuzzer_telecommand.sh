@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Builds the telecommand fuzz target with clang + libFuzzer (+ ASan/UBSan) and runs it for a
+# bounded time.   run_libfuzzer_telecommand.sh SECONDS IDL_GEN_DIR WORK_DIR
+# Exit 77 (skip) when clang or its libFuzzer runtime is not installed.
+set -euo pipefail
+secs=$1 gen=$2 work=$3
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+cxx=$(command -v clang++ || true)
+[ -n "$cxx" ] || { echo "SKIP: clang not installed"; exit 77; }
+mkdir -p "$work"
+echo 'extern "C" int LLVMFuzzerTestOneInput(const unsigned char*, unsigned long) { return 0; }' > "$work/probe.cpp"
+"$cxx" -fsanitize=fuzzer "$work/probe.cpp" -o "$work/probe" 2>/dev/null ||
+  { echo "SKIP: clang has no libFuzzer runtime (libclang-rt-*-dev)"; exit 77; }
+[ -f "$gen/formation_ground.h" ] || { echo "generated DDS header missing in $gen (build fsw_dds_types)"; exit 2; }
+"$cxx" -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
+  -I"$root/fsw" -isystem "$gen" "$here/fuzz_telecommand.cpp" "$root/fsw/io/dds/telecommand.cpp" \
+  -o "$work/fuzz_telecommand"
+mkdir -p "$work/corpus"
+"$work/fuzz_telecommand" -max_total_time="$secs" -print_final_stats=1 "$work/corpus" 2>&1 | tail -4
