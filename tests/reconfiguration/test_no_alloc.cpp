@@ -1,51 +1,21 @@
 // Zero heap allocation in the per-step evaluation (input, tracker, allocation) and in the
 // plan computation. Global operator new/delete are replaced by counting, malloc-based
-// versions (ASan-compatible); Eigen's own run-time malloc guard is switched off around the
-// evaluation; and malloc/free called from this program's own object files (including every
-// Eigen routine compiled into the flight library) are wrapped (-Wl,--wrap=malloc) and counted.
+// versions (ASan-compatible, alloc_counting.cpp); Eigen's run-time guard is armed with
+// set_is_malloc_allowed(false) around the evaluation (its assertion is compiled out under
+// EIGEN_NO_DEBUG, so in addition) every malloc call from this program's own object files,
+// including Eigen code compiled into the flight library, is wrapped (-Wl,--wrap=malloc) and
+// counted.
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
-#include <atomic>
 #include <cstdlib>
-#include <new>
+
+#include "alloc_counting.hpp"
 
 #include "gnc/reconfiguration/attitude_bound.hpp"
 #include "gnc/reconfiguration/controller_step.hpp"
 #include "gnc/reconfiguration/elliptic_bc.hpp"
 #include "paper_setup.hpp"
-
-namespace {
-std::atomic<long> g_new_count{0};
-std::atomic<long> g_malloc_count{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  g_new_count.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) {
-    return p;
-  }
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  g_new_count.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) {
-    return p;
-  }
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
-extern "C" {
-void* __real_malloc(std::size_t n);  // NOLINT(bugprone-reserved-identifier)
-void* __wrap_malloc(std::size_t n) {  // NOLINT(bugprone-reserved-identifier)
-  g_malloc_count.fetch_add(1, std::memory_order_relaxed);
-  return __real_malloc(n);
-}
-}
 
 namespace rc = fsw::gnc::reconfiguration;
 namespace rs = reconfig_sim;
@@ -68,8 +38,8 @@ Counts run_steps(const rc::MinEnergyPlan& plan, long n) {
   rc::AttitudeState s{0.0, -plan.omega};
   double checksum = 0.0;
   const double dt = 0.1;
-  const long news0 = g_new_count.load();
-  const long mallocs0 = g_malloc_count.load();
+  const long news0 = reconfig_test::new_count();
+  const long mallocs0 = reconfig_test::malloc_count();
   Eigen::internal::set_is_malloc_allowed(false);
   for (long k = 0; k < n; ++k) {
     const double t = plan.t0 + dt * static_cast<double>(k);
@@ -81,20 +51,20 @@ Counts run_steps(const rc::MinEnergyPlan& plan, long n) {
     checksum += out.allocation.f1 + out.allocation.f2;
   }
   Eigen::internal::set_is_malloc_allowed(true);
-  return {g_new_count.load() - news0, g_malloc_count.load() - mallocs0, checksum};
+  return {reconfig_test::new_count() - news0, reconfig_test::malloc_count() - mallocs0, checksum};
 }
 
 }  // namespace
 
 TEST(NoAlloc, CountersWork) {
   // The counters must see an allocation, otherwise a zero below proves nothing.
-  const long n0 = g_new_count.load();
-  const long m0 = g_malloc_count.load();
+  const long n0 = reconfig_test::new_count();
+  const long m0 = reconfig_test::malloc_count();
   int* volatile p = new int(3);
   void* q = std::malloc(16);
   static_cast<volatile char*>(q)[0] = 1;  // keep the pair from being optimised away
-  EXPECT_EQ(g_new_count.load() - n0, 1);
-  EXPECT_GE(g_malloc_count.load() - m0, 2);  // operator new is malloc-based
+  EXPECT_EQ(reconfig_test::new_count() - n0, 1);
+  EXPECT_GE(reconfig_test::malloc_count() - m0, 2);  // operator new is malloc-based
   std::free(q);
   delete p;
 }
@@ -113,8 +83,8 @@ TEST(NoAlloc, PerStepEvaluationOverNAnd2NSteps) {
 
 TEST(NoAlloc, PlanComputationAndBound) {
   const auto pr = reconfig_test::paper_problem(-30.0);
-  const long news0 = g_new_count.load();
-  const long mallocs0 = g_malloc_count.load();
+  const long news0 = reconfig_test::new_count();
+  const long mallocs0 = reconfig_test::malloc_count();
   Eigen::internal::set_is_malloc_allowed(false);
   rc::MinEnergyPlan plan;
   rc::AttitudeBound b;
@@ -123,8 +93,8 @@ TEST(NoAlloc, PlanComputationAndBound) {
   const Status s2 = rc::attitude_bound(plan, pr.psi_offset, b);
   const Status s3 = rc::solve_end_time(pr, 15000.0, 18000.0, sol);
   Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_EQ(g_new_count.load() - news0, 0);
-  EXPECT_EQ(g_malloc_count.load() - mallocs0, 0);
+  EXPECT_EQ(reconfig_test::new_count() - news0, 0);
+  EXPECT_EQ(reconfig_test::malloc_count() - mallocs0, 0);
   EXPECT_EQ(s1, Status::kOk);
   EXPECT_EQ(s2, Status::kOk);
   EXPECT_EQ(s3, Status::kOk);
