@@ -10,6 +10,7 @@ import argparse
 import csv
 import html
 import math
+import os
 import sys
 
 MODES = {0: "BOOT", 1: "STANDBY", 2: "KEEP", 3: "RECONFIG", 4: "SAFE"}
@@ -201,7 +202,7 @@ def main():
         ("Radius", plot("PCO radius in use", [("rho0 [m]", t, col("rho0"))], "m", step=True)),
     ]
     modes = [int(num(r, "mode") or 0) for r in tlm]
-    title = a.title or f"Formation run report: {a.recording}"
+    title = a.title or f"Formation run report: {os.path.basename(a.recording)}"
     seqs = [num(r, "seq") for r in tlm]
     lost = int(seqs[-1] - seqs[0] + 1 - len(seqs)) if len(seqs) > 1 else 0
     last = tlm[-1]

@@ -257,6 +257,58 @@ def scenario_python_subscriber(e):
     check(r.returncode == 0, "Python subscriber read the telemetry topic using only the IDL")
 
 
+def scenario_dashboard(e):
+    """The interactive ncurses console on a pseudo-terminal: it draws, takes a typed command,
+    recalls it from history with the Up arrow, and quits on 'quit'."""
+    import pty
+    import select
+    import struct
+    import fcntl
+    import termios
+    src = e.source("--rate", "10", "--duration", "12", "--initial-error", "0")
+    pid, fd = pty.fork()
+    if pid == 0:
+        os.environ["TERM"] = "xterm-256color"
+        os.execv(os.path.join(e.bin, "ground-console"),
+                 ["ground-console", "--summary", e.path("console.json"), "--duration", "10"])
+    fcntl.ioctl(fd, termios.TIOCSWINSZ, struct.pack("HHHH", 40, 160, 0, 0))
+    screen = bytearray()
+
+    def pump(seconds):
+        end = time.time() + seconds
+        while time.time() < end:
+            r, _, _ = select.select([fd], [], [], 0.05)
+            if r:
+                try:
+                    screen.extend(os.read(fd, 65536))
+                except OSError:
+                    return
+
+    def typed(text):
+        for ch in text:
+            os.write(fd, ch.encode() if isinstance(ch, str) else ch)
+            pump(0.02)
+
+    pump(3.0)
+    typed("rho0 1500\r")
+    pump(1.0)
+    typed(["\x1bOA".encode(), "\r"])   # history: Up (keypad mode), Enter -> the same command again
+    pump(1.0)
+    typed("quit\r")
+    pump(1.0)
+    _, status = os.waitpid(pid, 0)
+    src.wait(timeout=30)
+    text = screen.decode(errors="replace")
+    check(os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0, "console exited cleanly on 'quit'")
+    check("FORMATION GROUND CONSOLE" in text, "dashboard drew its header")
+    check("COMMANDS (verification)" in text and "EVENTS / LOG" in text, "dashboard drew its panels")
+    s = e.load("console.json")
+    sent = [c for c in s["commands"] if c["text"].strip() == "rho0 1500"]
+    check(len(sent) == 2, f"typed command and its history recall were both sent ({len(sent)})")
+    check(all(c["stages"] == ["RECEIVED", "ACCEPTED", "EXECUTED"] for c in sent), "both verified")
+    check(s["last"]["rho0"] == 1500.0, "flight reports rho0 = 1500 m")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--bin", required=True)
