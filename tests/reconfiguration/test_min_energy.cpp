@@ -168,7 +168,8 @@ TEST(MinEnergy, NoOtherInputReachesTheTargetWithLessEnergy) {
   const Eigen::VectorXd useg = g.transpose() * (g * g.transpose()).ldlt().solve(dxi);
   const double j_disc = useg.squaredNorm() * h;
   EXPECT_GE(j_disc, p.cost * (1.0 - 1e-12));
-  EXPECT_LT(j_disc / p.cost - 1.0, 1e-4);  // O((Omega h)^2) = 3e-4^2 ... well below 1e-4
+  // Excess of the best piecewise-constant input ~ (Omega h)^2 / 12 = 2.6e-5 (Omega h = 0.0175).
+  EXPECT_LT(j_disc / p.cost - 1.0, 1e-4);
 }
 
 // Palmer-form constants of the paper (Eqs. 47-60), to check the printed formulas against the
