@@ -37,13 +37,15 @@ int main(int argc, char** argv) {
   CLI::App app{"fsw: formation-flying follower flight software (executive + GNC)"};
   std::string config_path;
   std::string lcm_url = fsw::io::kDefaultLcmUrl;
+  std::string lcm_url_out = fsw::io::kDefaultFswOutUrl;
   std::string can = "vcan0";
   std::string mode = "keep";
   std::uint64_t max_ticks = 0;
   bool quiet = false;
   app.add_option("-c,--config", config_path, "scenario TOML with an [fsw] table (e.g. sim/scenarios/cho2013_sil.toml)")
       ->check(CLI::ExistingFile);
-  app.add_option("--lcm-url", lcm_url, "LCM URL (must be udpm with ttl=0, or memq)");
+  app.add_option("--lcm-url", lcm_url, "LCM URL the sensor packets and mode commands arrive on (udpm with ttl=0, or memq)");
+  app.add_option("--lcm-url-out", lcm_url_out, "LCM URL for the status and the CAN-over-LCM frames (may equal --lcm-url)");
   app.add_option("--can", can, "CAN interface for SocketCAN (e.g. vcan0), or 'lcm' for the loopback transport over LCM");
   app.add_option("--mode", mode, "mode after boot: standby or keep")->check(CLI::IsMember({"standby", "keep"}));
   app.add_option("--max-ticks", max_ticks, "stop after this many base ticks (0: run until the plant ends the run)");
@@ -90,13 +92,22 @@ int main(int argc, char** argv) {
   cfg.event_log = quiet ? nullptr : stderr;
 
   fsw::io::LcmBus bus;
+  fsw::io::LcmBus bus_out_separate;
   if (!bus.open(lcm_url.c_str())) {
     std::fprintf(stderr, "fsw: cannot open LCM '%s' (only ttl=0 udpm or memq are accepted)\n", lcm_url.c_str());
     return 2;
   }
+  fsw::io::LcmBus* bus_out = &bus;
+  if (lcm_url_out != lcm_url) {
+    if (!bus_out_separate.open(lcm_url_out.c_str())) {
+      std::fprintf(stderr, "fsw: cannot open LCM '%s' (only ttl=0 udpm or memq are accepted)\n", lcm_url_out.c_str());
+      return 2;
+    }
+    bus_out = &bus_out_separate;
+  }
   std::unique_ptr<fsw::io::CanTransport> transport;
   if (can == "lcm") {
-    auto t = std::make_unique<fsw::io::LcmCanTransport>(&bus, "CAN0", 1);
+    auto t = std::make_unique<fsw::io::LcmCanTransport>(bus_out, "CAN0", 1);
     if (!t->start(/*receive=*/false)) {
       std::fprintf(stderr, "fsw: cannot subscribe the LCM CAN channel\n");
       return 2;
@@ -113,7 +124,7 @@ int main(int argc, char** argv) {
     transport = std::move(t);
   }
 
-  fsw::executive::Executive exec(&bus, transport.get(), cfg);
+  fsw::executive::Executive exec(&bus, bus_out, transport.get(), cfg);
   if (!exec.init()) {
     std::fprintf(stderr, "fsw: executive initialisation failed\n");
     return 2;

@@ -4,12 +4,12 @@
 
 namespace fsw::executive {
 
-Executive::Executive(io::LcmBus* bus, io::CanTransport* can, const ExecutiveConfig& config)
-    : bus_(bus),
+Executive::Executive(io::LcmBus* in, io::LcmBus* out, io::CanTransport* can, const ExecutiveConfig& config)
+    : bus_(in),
       can_(can),
       config_(config),
       scheduler_(config.base_period_ns),
-      status_out_(bus, config.status_channel, &formation_fsw_status_t_encode) {}
+      status_out_(out, config.status_channel, &formation_fsw_status_t_encode) {}
 
 bool Executive::init() {
   gnc_.init(config_.gnc);

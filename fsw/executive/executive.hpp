@@ -45,7 +45,9 @@ struct ExecutiveCounters {
 
 class Executive {
  public:
-  Executive(io::LcmBus* bus, io::CanTransport* can, const ExecutiveConfig& config);
+  // in: bus the sensor packets and mode commands arrive on; out: bus the status goes to (may
+  // be the same bus).
+  Executive(io::LcmBus* in, io::LcmBus* out, io::CanTransport* can, const ExecutiveConfig& config);
   bool init();
   // Runs until stop(), max_ticks, or the plant's last-tick flag. Returns 0 on a clean end.
   int run();

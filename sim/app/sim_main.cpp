@@ -114,7 +114,10 @@ class LogWriter {
     ev.channel = const_cast<char*>(channel);
     ev.data = buf.data();
     (void)lcm_eventlog_write_event(log_, &ev);
-    std::fflush(log_->f);  // what is recorded stays readable if we are killed
+  }
+  // Called once per step: what is recorded stays readable if we are killed.
+  void flush() {
+    if (log_ != nullptr) std::fflush(log_->f);
   }
 
  private:
@@ -147,7 +150,8 @@ int main(int argc, char** argv) {
   CLI::App app{"sim: SIL plant for the formation-flying flight software"};
   std::string scenario_path;
   std::string can = "vcan0";
-  std::string lcm_url = fsw::io::kDefaultLcmUrl;
+  std::string lcm_url = fsw::io::kDefaultLcmUrl;       // sensor packets out (the fsw's input)
+  std::string lcm_url_in = fsw::io::kDefaultFswOutUrl;  // fsw status and CAN-over-LCM in
   std::string log_path, summary_path, timing_path;
   double duration_periods = -1.0;
   std::int64_t max_steps = -1;
@@ -160,7 +164,8 @@ int main(int argc, char** argv) {
   app.add_option("-s,--scenario", scenario_path, "SIL scenario TOML (e.g. sim/scenarios/cho2013_sil.toml)")
       ->required()->check(CLI::ExistingFile);
   app.add_option("--can", can, "CAN interface (SocketCAN, e.g. vcan0) or 'lcm' for the loopback transport");
-  app.add_option("--lcm-url", lcm_url, "LCM URL (udpm with ttl=0, or memq)");
+  app.add_option("--lcm-url", lcm_url, "LCM URL the sensor packets go to (udpm with ttl=0, or memq)");
+  app.add_option("--lcm-url-fsw", lcm_url_in, "LCM URL the fsw's status and CAN-over-LCM frames come from");
   app.add_option("--log", log_path, "write an LCM event log here");
   app.add_option("--summary", summary_path, "write the JSON summary here");
   app.add_option("--timing", timing_path, "write the JSON timing report here");
@@ -213,10 +218,19 @@ int main(int argc, char** argv) {
   s0.w = fsw::gnc::body_rate(ic.u, ic.ud);
   fsw::sim::Plant plant(pc, s0);
 
-  fsw::io::LcmBus lcm;
-  if (!lcm.open(lcm_url.c_str())) {
-    std::fprintf(stderr, "sim: cannot open LCM '%s' (only ttl=0 udpm or memq are accepted)\n", lcm_url.c_str());
+  fsw::io::LcmBus lcm;      // what we receive: fsw status, CAN over LCM
+  fsw::io::LcmBus lcm_out;  // what we send: sensor packets
+  if (!lcm.open(lcm_url_in.c_str())) {
+    std::fprintf(stderr, "sim: cannot open LCM '%s' (only ttl=0 udpm or memq are accepted)\n", lcm_url_in.c_str());
     return 2;
+  }
+  fsw::io::LcmBus* out_bus = &lcm;
+  if (lcm_url != lcm_url_in) {
+    if (!lcm_out.open(lcm_url.c_str())) {
+      std::fprintf(stderr, "sim: cannot open LCM '%s' (only ttl=0 udpm or memq are accepted)\n", lcm_url.c_str());
+      return 2;
+    }
+    out_bus = &lcm_out;
   }
   std::unique_ptr<fsw::io::CanTransport> transport;
   bool socketcan = false;
@@ -240,7 +254,7 @@ int main(int argc, char** argv) {
                            &formation_fsw_status_t_encoded_size)) {
     return 2;
   }
-  fsw::io::LcmOutbox<formation_sensor_t> sensor_out(&lcm, "SIL_SENSOR", &formation_sensor_t_encode);
+  fsw::io::LcmOutbox<formation_sensor_t> sensor_out(out_bus, "SIL_SENSOR", &formation_sensor_t_encode);
   LogWriter log;
   if (!log.open(log_path)) {
     std::fprintf(stderr, "sim: cannot write log %s\n", log_path.c_str());
@@ -290,6 +304,7 @@ int main(int argc, char** argv) {
     }
     step_frames.clear();
     step_status.clear();
+    log.flush();
   };
 
   if (!quiet) {
