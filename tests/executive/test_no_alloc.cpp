@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "executive/executive.hpp"
 #include "io/loopback_can.hpp"
 #include "sil_fixture.hpp"
 
@@ -103,6 +104,47 @@ TEST(NoAllocation, GncCycleOverNAnd2NCycles) {
   EXPECT_EQ(n2, 0) << "allocations in " << 2 * kN << " cycles";
   EXPECT_EQ(loop.complete, static_cast<std::uint32_t>(3 * kN + 1));
   EXPECT_EQ(loop.gnc.counters().gnc_failures, 0u);
+}
+
+TEST(NoAllocation, ExecutiveTickOverNAnd2NCycles) {
+  // The whole executive tick -- LCM dispatch into the inboxes, validation, rate groups, law,
+  // CAN frames, status encoding and publication -- on an in-process LCM (memq). Only the
+  // tick is counted; the test's own publication of the sensor packets is not.
+  constexpr int kN = 300;
+  fsw::io::LcmBus bus;
+  ASSERT_TRUE(bus.open("memq://"));
+  fsw::io::LoopbackCanBus can;
+  const auto sc = fsw::test::paper_scenario();
+  const auto state = fsw::test::initial_plant_state(sc);
+  fsw::executive::ExecutiveConfig cfg;
+  cfg.gnc = fsw::test::gnc_config(sc);
+  fsw::executive::Executive exec(&bus, &bus, &can.endpoint(0), cfg);
+  ASSERT_TRUE(exec.init());
+  fsw::io::LcmOutbox<formation_sensor_t> out(&bus, "SIL_SENSOR", &formation_sensor_t_encode);
+  std::int64_t k = 0;
+  auto cycles = [&](int n) {
+    long allocs = 0;
+    for (int i = 0; i < n; ++i, ++k) {
+      const auto m = fsw::test::sensor_from(state, k, 0.1);
+      (void)out.publish(m);
+      const long a0 = g_allocs.load();
+      t_counting = true;
+      Eigen::internal::set_is_malloc_allowed(false);
+      exec.tick_once(50000000);
+      Eigen::internal::set_is_malloc_allowed(true);
+      t_counting = false;
+      allocs += g_allocs.load() - a0;
+      fsw::io::CanFrame f{};
+      while (can.endpoint(1).receive(&f, 0) == fsw::io::RxStatus::kFrame) {
+      }
+    }
+    return allocs;
+  };
+  (void)cycles(2);  // warm-up
+  EXPECT_EQ(cycles(kN), 0);
+  EXPECT_EQ(cycles(2 * kN), 0);
+  EXPECT_EQ(exec.gnc().counters().sensor_accepted, static_cast<std::uint32_t>(3 * kN + 2));
+  EXPECT_EQ(exec.gnc().counters().gnc_failures, 0u);
 }
 
 }  // namespace

@@ -1,0 +1,113 @@
+// The executive's I/O loop over an in-process LCM (memq) and the loopback CAN bus: packets in,
+// command frames, heartbeat and status out, mode commands, and the fault responses.
+#include <gtest/gtest.h>
+
+#include "executive/executive.hpp"
+#include "io/loopback_can.hpp"
+#include "sil_fixture.hpp"
+
+namespace {
+
+using fsw::executive::Mode;
+
+class ExecutiveLoop : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(bus_.open("memq://"));
+    sc_ = fsw::test::paper_scenario();
+    state_ = fsw::test::initial_plant_state(sc_);
+    cfg_.gnc = fsw::test::gnc_config(sc_);
+    cfg_.gnc.initial_mode = Mode::kStandby;
+    exec_ = std::make_unique<fsw::executive::Executive>(&bus_, &bus_, &can_.endpoint(0), cfg_);
+    ASSERT_TRUE(exec_->init());
+    ASSERT_TRUE(status_.subscribe(&bus_, "FSW_STATUS", &formation_fsw_status_t_decode,
+                                  &formation_fsw_status_t_encoded_size));
+  }
+  void send_sensor(std::int64_t k) { ASSERT_TRUE(sensor_out_.publish(fsw::test::sensor_from(state_, k, 0.1))); }
+  void send_mode(std::int64_t seq, Mode m) {
+    formation_mode_cmd_t c{};
+    c.seq = seq;
+    c.mode = static_cast<std::int8_t>(m);
+    ASSERT_TRUE(mode_out_.publish(c));
+  }
+  int count_frames(std::uint32_t id) {
+    int n = 0;
+    fsw::io::CanFrame f{};
+    while (can_.endpoint(1).receive(&f, 0) == fsw::io::RxStatus::kFrame) {
+      if (id == 0 || f.id == id) ++n;
+      last_ = f;
+    }
+    return n;
+  }
+  fsw::io::LcmBus bus_;
+  fsw::io::LoopbackCanBus can_;
+  fsw::sim::Cho2013Scenario sc_;
+  fsw::sim::PlantState state_;
+  fsw::executive::ExecutiveConfig cfg_;
+  std::unique_ptr<fsw::executive::Executive> exec_;
+  fsw::io::LcmInbox<formation_fsw_status_t, 16> status_;
+  fsw::io::LcmOutbox<formation_sensor_t> sensor_out_{&bus_, "SIL_SENSOR", &formation_sensor_t_encode};
+  fsw::io::LcmOutbox<formation_mode_cmd_t> mode_out_{&bus_, "FSW_MODE_CMD", &formation_mode_cmd_t_encode};
+  fsw::io::CanFrame last_{};
+};
+
+TEST_F(ExecutiveLoop, PacketInCommandSetHeartbeatAndStatusOut) {
+  send_sensor(0);
+  exec_->tick_once(50000000);
+  EXPECT_EQ(count_frames(0), 7);  // six THR_CMD + the tick-0 heartbeat
+  (void)bus_.poll(10000);
+  formation_fsw_status_t st{};
+  ASSERT_TRUE(status_.pop(&st));
+  EXPECT_EQ(st.step, 0);
+  EXPECT_EQ(st.mode, static_cast<std::int8_t>(Mode::kStandby));
+  EXPECT_EQ(st.sensor_accepted, 1);
+}
+
+TEST_F(ExecutiveLoop, ModeCommandsAreValidatedAndApplied) {
+  send_mode(1, Mode::kKeep);
+  send_sensor(0);
+  exec_->tick_once(50000000);
+  EXPECT_EQ(exec_->gnc().modes().mode(), Mode::kKeep);
+  send_mode(1, Mode::kStandby);  // stale sequence number
+  send_mode(2, Mode::kReconfig);  // not available
+  send_sensor(1);
+  exec_->tick_once(50000000);
+  EXPECT_EQ(exec_->gnc().modes().mode(), Mode::kKeep);
+  EXPECT_EQ(exec_->counters().mode_cmd_accepted, 1u);
+  EXPECT_EQ(exec_->counters().mode_cmd_rejected, 2u);
+  fsw::io::ThrusterCommandAssembler a;
+  fsw::io::CanFrame f{};
+  bool complete = false;
+  while (can_.endpoint(1).receive(&f, 0) == fsw::io::RxStatus::kFrame) {
+    complete = a.accept(f) == fsw::io::ThrusterCommandAssembler::Result::kComplete || complete;
+  }
+  ASSERT_TRUE(complete);
+  EXPECT_EQ(a.command().mode, Mode::kKeep);
+  EXPECT_EQ(a.command().seq, 1);
+}
+
+TEST_F(ExecutiveLoop, WrongTypeOnTheSensorChannelIsCounted) {
+  formation_fsw_status_t junk{};
+  fsw::io::LcmOutbox<formation_fsw_status_t> wrong(&bus_, "SIL_SENSOR", &formation_fsw_status_t_encode);
+  ASSERT_TRUE(wrong.publish(junk));
+  exec_->tick_once(20000000);
+  EXPECT_EQ(exec_->counters().rx_errors, 1u);
+  EXPECT_EQ(exec_->gnc().counters().sensor_accepted, 0u);
+}
+
+TEST_F(ExecutiveLoop, StalePacketsGoSafeAndTheHeartbeatSaysSo) {
+  send_sensor(0);
+  exec_->tick_once(50000000);
+  for (int i = 0; i < 10; ++i) exec_->tick_once(1000000);  // 1 ms ticks, no packets
+  EXPECT_EQ(exec_->gnc().modes().mode(), Mode::kSafe);
+  (void)count_frames(0);
+  // Tick 20 is a housekeeping tick: its heartbeat reports SAFE.
+  for (int i = 0; i < 10; ++i) exec_->tick_once(1000000);
+  fsw::io::Heartbeat hb{};
+  ASSERT_EQ(count_frames(fsw::interfaces::can::kHeartbeatId), 1);
+  ASSERT_EQ(fsw::io::decode_heartbeat(last_, &hb), fsw::io::CodecStatus::kOk);
+  EXPECT_EQ(hb.mode, Mode::kSafe);
+  EXPECT_GT(hb.fault_count, 0);
+}
+
+}  // namespace
