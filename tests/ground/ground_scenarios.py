@@ -309,6 +309,41 @@ def scenario_dashboard(e):
     check(s["last"]["rho0"] == 1500.0, "flight reports rho0 = 1500 m")
 
 
+def bench_pair(e, tag, rate, seconds, extra):
+    alone = e.source("--rate", str(rate), "--duration", str(seconds), *extra, summary=f"{tag}_alone.json")
+    wait(alone, seconds + 30, "source without console")
+    con = e.console("--duration", str(seconds + 3), summary=f"{tag}_console.json", stdout_name=f"{tag}_console.out")
+    time.sleep(1.0)
+    att = e.source("--rate", str(rate), "--duration", str(seconds), *extra, summary=f"{tag}_attached.json")
+    wait(att, seconds + 30, "source with console")
+    wait(con, seconds + 30, "console")
+    a, b, c = e.load(f"{tag}_alone.json"), e.load(f"{tag}_attached.json"), e.load(f"{tag}_console.json")
+    return {
+        "latency_us": c["latency_us"], "samples": c["telemetry_count"], "lost": c["telemetry_gaps"],
+        "cycle_us_without_console": a["cycle_us"], "cycle_us_with_console": b["cycle_us"],
+        "cycle_p50_ratio": b["cycle_us"]["p50"] / max(a["cycle_us"]["p50"], 1e-3),
+        "cycle_p99_ratio": b["cycle_us"]["p99"] / max(a["cycle_us"]["p99"], 1e-3),
+        "dropped": a["telemetry_dropped"] + b["telemetry_dropped"],
+    }
+
+
+def scenario_bench(e, rate=100.0, seconds=10.0):
+    """Telemetry latency flight -> console (p50/p99) and the control-cycle time of the source
+    (its step + push_telemetry) with and without a console attached, for the default bridge
+    (polling, 1 ms) and for wake_on_push. Writes bench.json. Asserts sanity bounds only."""
+    res = {"rate_hz": rate, "seconds": seconds,
+           "polling_1ms": bench_pair(e, "poll", rate, seconds, []),
+           "wake_on_push": bench_pair(e, "wake", rate, seconds, ["--wake"])}
+    with open(e.path("bench.json"), "w") as f:
+        json.dump(res, f, indent=2)
+    print(json.dumps(res, indent=2))
+    for k in ("polling_1ms", "wake_on_push"):
+        r = res[k]
+        check(r["samples"] >= 0.9 * rate * seconds, f"{k}: console received >= 90 % of the samples")
+        check(r["latency_us"]["p99"] < 50000, f"{k}: latency p99 below 50 ms (sanity bound only)")
+        check(r["dropped"] == 0, f"{k}: no telemetry queue overflow")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--bin", required=True)

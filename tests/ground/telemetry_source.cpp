@@ -44,6 +44,10 @@ int main(int argc, char** argv) {
   std::uint32_t spacecraft = 1;
   std::string mode_name = "keep";
   std::string summary_path;
+  bool wake = false;
+  double idle_ms = 1.0;
+  app.add_flag("--wake", wake, "wake the bridge thread on every push (BridgeConfig::wake_on_push)");
+  app.add_option("--idle-ms", idle_ms, "bridge poll period, ms");
   app.add_option("--rate", rate_hz, "control cycles per second");
   app.add_option("--duration", duration, "seconds to run");
   app.add_option("--dt", dt_mission, "mission seconds per control cycle");
@@ -61,6 +65,8 @@ int main(int argc, char** argv) {
 
   fd::BridgeConfig bc{};
   bc.spacecraft_id = spacecraft;
+  bc.wake_on_push = wake;
+  bc.idle_wait_ns = static_cast<std::int64_t>(idle_ms * 1e6);
   fd::DdsBridge bridge(bc);
   if (!bridge.start()) {
     std::fprintf(stderr, "ground-test-source: cannot start the DDS bridge\n");

@@ -79,7 +79,10 @@ bool DdsBridge::start() {
 void DdsBridge::stop() {
   if (thread_.joinable()) {
     stop_.store(true);
-    ring();
+    if (doorbell_ >= 0) {
+      const std::uint64_t one = 1;
+      [[maybe_unused]] const ssize_t n = ::write(doorbell_, &one, sizeof one);
+    }
     thread_.join();
   }
   running_.store(false, std::memory_order_release);
@@ -95,7 +98,7 @@ void DdsBridge::stop() {
 }
 
 void DdsBridge::ring() noexcept {
-  if (doorbell_ >= 0) {
+  if (doorbell_ >= 0 && config_.wake_on_push) {
     const std::uint64_t one = 1;
     // Non-blocking eventfd: fails only if the counter would overflow (then it is already set).
     [[maybe_unused]] const ssize_t n = ::write(doorbell_, &one, sizeof one);
@@ -246,9 +249,12 @@ void DdsBridge::run() {
   pollfd p{};
   p.fd = doorbell_;
   p.events = POLLIN;
-  const int wait_ms = static_cast<int>(config_.idle_wait_ns / 1000000 > 0 ? config_.idle_wait_ns / 1000000 : 1);
+  const std::int64_t wait_ns = config_.idle_wait_ns > 10000 ? config_.idle_wait_ns : 10000;
+  timespec wait{};
+  wait.tv_sec = static_cast<time_t>(wait_ns / 1000000000);
+  wait.tv_nsec = static_cast<long>(wait_ns % 1000000000);
   while (!stop_.load()) {
-    if (::poll(&p, 1, wait_ms) > 0) {
+    if (::ppoll(&p, 1, &wait, nullptr) > 0) {
       std::uint64_t v = 0;
       [[maybe_unused]] const ssize_t n = ::read(doorbell_, &v, sizeof v);
     }

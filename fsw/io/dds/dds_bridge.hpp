@@ -30,7 +30,14 @@ enum class Severity : std::uint8_t { kDebug = 0, kInfo, kWarning, kError, kCriti
 struct BridgeConfig {
   std::uint32_t spacecraft_id = 1;
   std::uint32_t domain_id = 0xFFFFFFFFu;  // DDS_DOMAIN_DEFAULT (CYCLONEDDS_URI decides)
-  std::int64_t idle_wait_ns = 2000000;    // bridge thread: longest sleep between command polls
+  std::int64_t idle_wait_ns = 1000000;    // bridge thread: period of its queue polls
+  // false (default): the bridge thread polls the queues every idle_wait_ns; the control thread
+  // makes no system call at all (telemetry latency grows by up to idle_wait_ns).
+  // true: every push also rings an eventfd so the bridge thread publishes at once. Measured on
+  // a loaded 2-core host this cut latency p50 from ~750 to ~190 us but raised the control
+  // cycle's p99 from ~10 us to ~2 ms (the woken thread preempts the control thread), so it is
+  // only for hosts where the control thread runs SCHED_FIFO above the bridge thread.
+  bool wake_on_push = false;
 };
 
 struct BridgeCounters {
