@@ -3,3 +3,7 @@
 fsw_add_gtest(test_executive SOURCES test_executive.cpp LIBS fsw_executive sim_plant sim_reference LABELS executive TIMEOUT 120)
 fsw_add_gtest(test_no_alloc SOURCES test_no_alloc.cpp LIBS fsw_executive sim_plant sim_reference LABELS executive TIMEOUT 120)
 fsw_add_gtest(test_executive_loop SOURCES test_executive_loop.cpp LIBS fsw_executive sim_plant sim_reference LABELS executive TIMEOUT 120)
+# Benchmark (not a test): build/<dir>/bin/bench_sil_executive
+add_executable(bench_sil_executive bench_executive.cpp)
+target_link_libraries(bench_sil_executive PRIVATE fsw_executive sim_plant sim_reference benchmark::benchmark project_warnings)
+target_include_directories(bench_sil_executive PRIVATE ${CMAKE_SOURCE_DIR}/sim)

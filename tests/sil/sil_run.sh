@@ -57,6 +57,12 @@ fi
 
 "${in_ns[@]}" "$bin/fsw" -c "$scenario" --can "$can" "${fsw_args[@]}" > "$out/fsw.log" 2>&1 &
 fsw_pid=$!
+# Record the fsw's thread names once it is up (the control thread must be called "gnc").
+( for _ in $(seq 50); do
+    sleep 0.1
+    names=$(cat /proc/"$fsw_pid"/task/*/comm 2>/dev/null | sort | tr '\n' ' ')
+    case " $names " in *" gnc "*) echo "$names" > "$out/fsw.threads"; break ;; esac
+  done ) &
 killer=""
 if [ -n "$kill_after" ]; then
   ( sleep "$kill_after"; kill -KILL "$fsw_pid" 2>/dev/null ) &

@@ -94,6 +94,27 @@ TEST(Sil, PaperScenarioLockstep10HzMeetsTheAccuracyTarget) {
   RecordProperty("e3_last5_deg", std::to_string(last5(s, "e3_deg")));
 }
 
+TEST(Sil, ControlThreadIsNamedGnc) {
+  const SilRun r = run_sil("thread_name", "--noise 0 --max-steps 300");
+  SKIP_IF_NO_NETNS(r);
+  ASSERT_EQ(r.rc, 0) << r.sim_log;
+  const std::string names = slurp(r.dir / "fsw.threads");
+  EXPECT_NE((" " + names).find(" gnc "), std::string::npos) << "fsw threads: " << names;
+}
+
+TEST(Sil, FreeRunningRealTimeModeKeepsPace) {
+  // 100 steps of 0.1 s at 5x real time: 2 s of wall time, one deadline every 20 ms.
+  const SilRun r = run_sil("realtime", "--noise 0 --max-steps 100 --realtime 5");
+  SKIP_IF_NO_NETNS(r);
+  ASSERT_EQ(r.rc, 0) << r.sim_log;
+  EXPECT_EQ(r.summary["mode"], "free-running");
+  EXPECT_EQ(r.summary["steps_done"], 100);
+  const double wall = r.timing["wall_time_s"].get<double>();
+  EXPECT_GE(wall, 1.95);
+  EXPECT_LT(wall, 10.0);
+  std::printf("free-running at 5x: %.2f s wall, %d missed deadlines\n", wall, r.summary["missed_steps"].get<int>());
+}
+
 TEST(Sil, SameSeedAndConfigGiveBitIdenticalLogAndSummary) {
   const SilRun a = run_sil("determinism_a", "--noise 1 --max-steps 3000");
   SKIP_IF_NO_NETNS(a);
