@@ -12,6 +12,14 @@ function(fsw_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}")
 endfunction()
 
+# fsw_count_allocations(<target>): counting operator new/delete (allocation_counter.hpp) and a
+# count of every malloc call from the program's own objects (malloc_counter.hpp).
+function(fsw_count_allocations target)
+  target_sources(${target} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support/allocation_counter.cpp
+                                   ${CMAKE_SOURCE_DIR}/tests/support/malloc_counter.cpp)
+  target_link_options(${target} PRIVATE -Wl,--wrap=malloc)
+endfunction()
+
 add_subdirectory(unit)
 add_subdirectory(paper)
 add_subdirectory(bench)

@@ -1,6 +1,6 @@
 # GNC library: pure math, no I/O, fixed-size Eigen, no heap, no exceptions.
 # EIGEN_RUNTIME_NO_MALLOC is public so that tests can forbid Eigen heap use at run time.
-add_library(fsw_gnc STATIC
+set(FSW_GNC_SOURCES
   orbit/earth_gravity.cpp
   orbit/hill_frame.cpp
   attitude/quaternion.cpp
@@ -9,7 +9,11 @@ add_library(fsw_gnc STATIC
   formation_keeping/control_law.cpp
   formation_keeping/formation_keeping.cpp
 )
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/reconfiguration/CMakeLists.txt AND NOT FSW_SKIP_RECONFIG)
+list(TRANSFORM FSW_GNC_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+# Also built once more, with assertions on, by the allocation test (tests/unit).
+set(FSW_GNC_SOURCES ${FSW_GNC_SOURCES} CACHE INTERNAL "GNC library sources")
+add_library(fsw_gnc STATIC ${FSW_GNC_SOURCES})
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/reconfiguration/CMakeLists.txt)
   add_subdirectory(reconfiguration)
 endif()
 target_include_directories(fsw_gnc PUBLIC ${CMAKE_SOURCE_DIR}/fsw)

@@ -7,8 +7,8 @@ fsw_add_gtest(test_reconfig_attitude_bound SOURCES test_attitude_bound.cpp LIBS 
 fsw_add_gtest(test_reconfig_tracker_allocation SOURCES test_tracker_allocation.cpp LIBS ${_rc_libs} LABELS reconfiguration)
 fsw_add_gtest(test_reconfig_reference_run SOURCES test_reference_run.cpp LIBS ${_rc_libs} LABELS reconfiguration)
 fsw_add_gtest(test_reconfig_replanning SOURCES test_replanning.cpp LIBS ${_rc_libs} LABELS reconfiguration)
-fsw_add_gtest(test_reconfig_no_alloc SOURCES test_no_alloc.cpp alloc_counting.cpp LIBS ${_rc_libs} LABELS reconfiguration)
-target_link_options(test_reconfig_no_alloc PRIVATE -Wl,--wrap=malloc)
+fsw_add_gtest(test_reconfig_no_alloc SOURCES test_no_alloc.cpp LIBS ${_rc_libs} LABELS reconfiguration)
+fsw_count_allocations(test_reconfig_no_alloc)
 
 # Benchmark (not a ctest test): bench-reconfig in <build>/bin.
 add_executable(bench-reconfig bench_reconfig.cpp)

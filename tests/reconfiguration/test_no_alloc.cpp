@@ -1,6 +1,6 @@
 // Zero heap allocation in the per-step evaluation (input, tracker, allocation) and in the
 // plan computation. Global operator new/delete are replaced by counting, malloc-based
-// versions (ASan-compatible, alloc_counting.cpp); Eigen's run-time guard is armed with
+// versions (ASan-compatible, tests/support/allocation_counter.cpp); Eigen's run-time guard is armed with
 // set_is_malloc_allowed(false) around the evaluation (its assertion is compiled out under
 // EIGEN_NO_DEBUG, so in addition) every malloc call from this program's own object files,
 // including Eigen code compiled into the flight library, is wrapped (-Wl,--wrap=malloc) and
@@ -10,7 +10,8 @@
 #include <Eigen/Core>
 #include <cstdlib>
 
-#include "alloc_counting.hpp"
+#include "support/allocation_counter.hpp"
+#include "support/malloc_counter.hpp"
 
 #include "gnc/reconfiguration/attitude_bound.hpp"
 #include "gnc/reconfiguration/controller_step.hpp"
@@ -38,8 +39,8 @@ Counts run_steps(const rc::MinEnergyPlan& plan, long n) {
   rc::AttitudeState s{0.0, -plan.omega};
   double checksum = 0.0;
   const double dt = 0.1;
-  const long news0 = reconfig_test::new_count();
-  const long mallocs0 = reconfig_test::malloc_count();
+  const long news0 = static_cast<long>(fsw::test::allocation_count());
+  const long mallocs0 = static_cast<long>(fsw::test::malloc_call_count());
   Eigen::internal::set_is_malloc_allowed(false);
   for (long k = 0; k < n; ++k) {
     const double t = plan.t0 + dt * static_cast<double>(k);
@@ -51,20 +52,20 @@ Counts run_steps(const rc::MinEnergyPlan& plan, long n) {
     checksum += out.allocation.f1 + out.allocation.f2;
   }
   Eigen::internal::set_is_malloc_allowed(true);
-  return {reconfig_test::new_count() - news0, reconfig_test::malloc_count() - mallocs0, checksum};
+  return {static_cast<long>(fsw::test::allocation_count()) - news0, static_cast<long>(fsw::test::malloc_call_count()) - mallocs0, checksum};
 }
 
 }  // namespace
 
 TEST(NoAlloc, CountersWork) {
   // The counters must see an allocation, otherwise a zero below proves nothing.
-  const long n0 = reconfig_test::new_count();
-  const long m0 = reconfig_test::malloc_count();
+  const long n0 = static_cast<long>(fsw::test::allocation_count());
+  const long m0 = static_cast<long>(fsw::test::malloc_call_count());
   int* volatile p = new int(3);
   void* q = std::malloc(16);
   static_cast<volatile char*>(q)[0] = 1;  // keep the pair from being optimised away
-  EXPECT_EQ(reconfig_test::new_count() - n0, 1);
-  EXPECT_GE(reconfig_test::malloc_count() - m0, 2);  // operator new is malloc-based
+  EXPECT_EQ(static_cast<long>(fsw::test::allocation_count()) - n0, 1);
+  EXPECT_GE(static_cast<long>(fsw::test::malloc_call_count()) - m0, 2);  // operator new is malloc-based
   std::free(q);
   delete p;
 }
@@ -83,8 +84,8 @@ TEST(NoAlloc, PerStepEvaluationOverNAnd2NSteps) {
 
 TEST(NoAlloc, PlanComputationAndBound) {
   const auto pr = reconfig_test::paper_problem(-30.0);
-  const long news0 = reconfig_test::new_count();
-  const long mallocs0 = reconfig_test::malloc_count();
+  const long news0 = static_cast<long>(fsw::test::allocation_count());
+  const long mallocs0 = static_cast<long>(fsw::test::malloc_call_count());
   Eigen::internal::set_is_malloc_allowed(false);
   rc::MinEnergyPlan plan;
   rc::AttitudeBound b;
@@ -93,8 +94,8 @@ TEST(NoAlloc, PlanComputationAndBound) {
   const Status s2 = rc::attitude_bound(plan, pr.psi_offset, b);
   const Status s3 = rc::solve_end_time(pr, 15000.0, 18000.0, sol);
   Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_EQ(reconfig_test::new_count() - news0, 0);
-  EXPECT_EQ(reconfig_test::malloc_count() - mallocs0, 0);
+  EXPECT_EQ(static_cast<long>(fsw::test::allocation_count()) - news0, 0);
+  EXPECT_EQ(static_cast<long>(fsw::test::malloc_call_count()) - mallocs0, 0);
   EXPECT_EQ(s1, Status::kOk);
   EXPECT_EQ(s2, Status::kOk);
   EXPECT_EQ(s3, Status::kOk);
