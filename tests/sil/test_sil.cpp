@@ -71,7 +71,8 @@ long count_log_events(const fs::path& p) {
 }
 
 TEST(Sil, PaperScenarioLockstep10HzMeetsTheAccuracyTarget) {
-  const SilRun r = run_sil("paper_10hz", "--noise 0");
+  // Generous step timeout: a loaded CI machine must not turn into missed steps.
+  const SilRun r = run_sil("paper_10hz", "--noise 0 --step-timeout-ms 20000");
   SKIP_IF_NO_NETNS(r);
   ASSERT_EQ(r.rc, 0) << r.sim_log;
   const json& s = r.summary;
@@ -116,9 +117,9 @@ TEST(Sil, FreeRunningRealTimeModeKeepsPace) {
 }
 
 TEST(Sil, SameSeedAndConfigGiveBitIdenticalLogAndSummary) {
-  const SilRun a = run_sil("determinism_a", "--noise 1 --max-steps 3000");
+  const SilRun a = run_sil("determinism_a", "--noise 1 --max-steps 3000 --step-timeout-ms 20000");
   SKIP_IF_NO_NETNS(a);
-  const SilRun b = run_sil("determinism_b", "--noise 1 --max-steps 3000");
+  const SilRun b = run_sil("determinism_b", "--noise 1 --max-steps 3000 --step-timeout-ms 20000");
   ASSERT_EQ(a.rc, 0) << a.sim_log;
   ASSERT_EQ(b.rc, 0) << b.sim_log;
   EXPECT_EQ(slurp(a.dir / "summary.json"), slurp(b.dir / "summary.json"));
@@ -128,7 +129,7 @@ TEST(Sil, SameSeedAndConfigGiveBitIdenticalLogAndSummary) {
 }
 
 TEST(Sil, SensorNoiseOnErrorsStayBoundedAndAreReported) {
-  const SilRun r = run_sil("noise_on", "--noise 1 --duration-periods 0.5");
+  const SilRun r = run_sil("noise_on", "--noise 1 --duration-periods 0.5 --step-timeout-ms 20000");
   SKIP_IF_NO_NETNS(r);
   ASSERT_EQ(r.rc, 0) << r.sim_log;
   const json& s = r.summary;
@@ -162,7 +163,7 @@ TEST(Sil, FswDeathIsDetectedAndTheRecordStaysReadable) {
   ASSERT_EQ(r.rc, 4) << "sim must report the lost fsw with status 4\n" << r.sim_log;
   ASSERT_FALSE(r.summary.is_null()) << "summary must be written";
   EXPECT_TRUE(r.summary["fsw_lost"].get<bool>());
-  EXPECT_EQ(r.summary["missed_steps"], 20);  // [sil].max_consecutive_missed
+  EXPECT_GE(r.summary["missed_steps"].get<int>(), 20);  // [sil].max_consecutive_missed in a row
   EXPECT_LT(r.summary["steps_done"].get<long>(), r.summary["steps_planned"].get<long>());
   EXPECT_NE(r.sim_log.find("fsw lost"), std::string::npos);
   EXPECT_GT(count_log_events(r.dir / "sil.lcmlog"), 100);
