@@ -11,6 +11,7 @@ debs=(
   liblcm-dev liblcm-bin libglib2.0-dev can-utils iproute2 kmod
   clang libclang-rt-14-dev
   qemu-system-x86 linux-image-amd64 busybox-static
+  cyclonedds-dev cyclonedds-tools libncurses-dev chromium
 )
 
 missing=()
@@ -32,4 +33,18 @@ fi
 if ! python3 -c 'import cantools' 2>/dev/null; then
   echo "install-deps: pip install cantools"
   python3 -m pip install --quiet cantools || echo "install-deps: cantools unavailable; DBC checks will skip"
+fi
+
+# The Python cyclonedds binding (ground tests: a telemetry subscriber generated from the IDL).
+# It must match the C library (Debian's 0.10.2): the PyPI wheels bundle another version whose
+# idlc back end the system idlc cannot load, so build 0.10.2 from source against /usr.
+if ! python3 -c 'import importlib.metadata as m, sys; sys.exit(m.version("cyclonedds") != "0.10.2")' 2>/dev/null; then
+  echo "install-deps: pip install cyclonedds==0.10.2 (built against the system Cyclone DDS)"
+  cdds_home=$(mktemp -d)
+  ln -s /usr/include "$cdds_home/include"
+  ln -s "/usr/lib/$(dpkg-architecture -qDEB_HOST_MULTIARCH 2>/dev/null || echo x86_64-linux-gnu)" "$cdds_home/lib"
+  ln -s /usr/bin "$cdds_home/bin"
+  CYCLONEDDS_HOME="$cdds_home" python3 -m pip install --quiet --no-binary=cyclonedds "cyclonedds==0.10.2" ||
+    echo "install-deps: Python cyclonedds unavailable; the Python subscriber test will skip"
+  rm -rf "$cdds_home"
 fi
