@@ -3,6 +3,7 @@
 // tests/vm/run_in_vm.sh runs them inside a qemu guest where vcan0 exists.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <string>
 
@@ -124,6 +125,27 @@ TEST_F(SocketCan, InvalidFramesRejectedBeforeTheWire) {
   f.id = 0x900;
   EXPECT_EQ(tx_.send(f), TxStatus::kInvalidFrame);
   EXPECT_EQ(tx_.counters().tx_invalid, 1u);
+}
+
+TEST_F(SocketCan, WriteToADownInterfaceIsCountedAndDoesNotBlock) {
+  // Only where the interface is ours to take down: inside the VM harness.
+  if (std::getenv("FSW_IN_VM") == nullptr) {
+    GTEST_SKIP() << "takes " << can_if() << " down: runs only inside tests/vm/run_in_vm.sh";
+  }
+  const std::string down = "ip link set " + can_if() + " down";
+  const std::string up = "ip link set " + can_if() + " up";
+  ASSERT_EQ(std::system(down.c_str()), 0);
+  CanFrame f{};
+  f.id = 0x100;
+  f.dlc = 8;
+  const auto t0 = std::chrono::steady_clock::now();
+  TxStatus s = TxStatus::kOk;
+  for (int i = 0; i < 10; ++i) s = tx_.send(f);
+  const auto dt = std::chrono::steady_clock::now() - t0;
+  ASSERT_EQ(std::system(up.c_str()), 0);
+  EXPECT_NE(s, TxStatus::kOk);
+  EXPECT_EQ(tx_.counters().tx_error + tx_.counters().tx_busy, 10u);
+  EXPECT_LT(std::chrono::duration<double>(dt).count(), 0.5) << "send must not block";
 }
 
 TEST(SocketCanOpen, ReportsWhyItCannotOpen) {
