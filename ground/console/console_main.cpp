@@ -122,8 +122,11 @@ int main(int argc, char** argv) {
   auto run_script = [&] {
     if (console.telemetry_count() == 0) return;
     const double since = static_cast<double>(ground::now_ns() - console.first_recv_ns()) / 1e9;
+    // A telecommand written before the flight's command reader is matched would be lost
+    // (volatile QoS): hold scripted lines until it is, for up to 5 s past their time.
+    const bool matched = console.link().command_readers() > 0;
     for (auto& s : script) {
-      if (!s.done && since >= s.at_s) {
+      if (!s.done && since >= s.at_s && (matched || since >= s.at_s + 5.0)) {
         s.done = true;
         bool q = false;
         console.execute(s.line, &q);
