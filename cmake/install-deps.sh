@@ -32,7 +32,9 @@ fi
 # cantools decodes candump logs against fsw/interfaces/can/formation.dbc (SIL tests, docs/sil.md).
 if ! python3 -c 'import cantools' 2>/dev/null; then
   echo "install-deps: pip install cantools"
-  python3 -m pip install --quiet cantools || echo "install-deps: cantools unavailable; DBC checks will skip"
+  python3 -m pip install --quiet cantools 2>/dev/null ||
+    python3 -m pip install --quiet --break-system-packages cantools ||
+    echo "install-deps: cantools unavailable; DBC checks will skip"
 fi
 
 # The Python cyclonedds binding (ground tests: a telemetry subscriber generated from the IDL).

@@ -9,8 +9,12 @@ import re
 import subprocess
 import sys
 
-import cantools
-from crccheck.crc import Crc8SaeJ1850
+try:
+    import cantools
+    from crccheck.crc import Crc8SaeJ1850
+except ImportError as e:
+    print(f"SKIP: cantools/crccheck not installed ({e}); pip install cantools")
+    sys.exit(77)
 
 dbc_path, log_path, min_sets = sys.argv[1], sys.argv[2], int(sys.argv[3])
 db = cantools.database.load_file(dbc_path)

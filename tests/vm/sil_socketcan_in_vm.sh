@@ -7,6 +7,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 bin=$1 out=$2 python=$3 steps=$4
 [ "${FSW_IN_VM:-0}" = 1 ] || { echo "sil_socketcan_in_vm: run me through tests/vm/run_in_vm.sh" >&2; exit 2; }
+command -v candump >/dev/null || { echo "sil_socketcan_in_vm: SKIP: candump not installed (can-utils)"; exit 77; }
 mkdir -p "$out"
 # candump writes to the guest's tmpfs (a 9p write per frame could fall behind and make the
 # socket drop frames) with a large receive buffer; the log is copied out at the end.
