@@ -2,6 +2,7 @@
 # zero-allocation proof of the control path.
 fsw_add_gtest(test_executive SOURCES test_executive.cpp LIBS fsw_executive sim_plant sim_reference LABELS executive TIMEOUT 120)
 fsw_add_gtest(test_no_alloc SOURCES test_no_alloc.cpp LIBS fsw_executive sim_plant sim_reference LABELS executive TIMEOUT 120)
+fsw_count_allocations(test_no_alloc)
 fsw_add_gtest(test_executive_loop SOURCES test_executive_loop.cpp LIBS fsw_executive sim_plant sim_reference LABELS executive TIMEOUT 120)
 # Benchmark (not a test): build/<dir>/bin/bench_sil_executive
 add_executable(bench_sil_executive bench_executive.cpp)

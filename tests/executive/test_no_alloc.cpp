@@ -3,45 +3,28 @@
 // malloc check is switched off (EIGEN_RUNTIME_NO_MALLOC is defined by fsw_gnc), and N and 2N
 // closed-loop cycles (GNC cycle -> CAN frames on the loopback bus -> thruster command assembly)
 // must both allocate nothing. Works under ASan too (ASan intercepts malloc, not operator new).
+// The control path makes no heap allocation after initialisation: global operator new/delete
+// are replaced by counting versions and every malloc call from the program's own objects is
+// counted (tests/support, fsw_count_allocations), Eigen's run-time malloc check is switched off
+// (EIGEN_RUNTIME_NO_MALLOC is defined by fsw_gnc), and N and 2N closed-loop cycles must both
+// allocate nothing. Works under ASan too. The counters are process-wide: this test runs no
+// other thread while counting (the in-process LCM provider, memq, has none).
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdlib>
-#include <new>
+#include <vector>
 
 #include "executive/executive.hpp"
 #include "io/loopback_can.hpp"
 #include "sil_fixture.hpp"
+#include "support/allocation_counter.hpp"
+#include "support/malloc_counter.hpp"
 
 namespace {
-thread_local bool t_counting = false;
-std::atomic<long> g_allocs{0};
-}  // namespace
 
-void* operator new(std::size_t n) {
-  if (t_counting) g_allocs.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
+long heap_events() {
+  return static_cast<long>(fsw::test::allocation_count() + fsw::test::malloc_call_count());
 }
-void* operator new[](std::size_t n) {
-  if (t_counting) g_allocs.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  if (t_counting) g_allocs.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n == 0 ? 1 : n);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  if (t_counting) g_allocs.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n == 0 ? 1 : n);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
-namespace {
 
 struct Loop {
   fsw::sim::Cho2013Scenario sc = fsw::test::paper_scenario();
@@ -56,7 +39,6 @@ struct Loop {
   Loop() { gnc.init(fsw::test::gnc_config(sc)); }
   // The sensor packets are prepared outside the counted region (they are the plant's work).
   void run(int cycles, std::vector<formation_sensor_t>* packets) {
-    t_counting = true;
     Eigen::internal::set_is_malloc_allowed(false);
     for (int i = 0; i < cycles; ++i, ++step) {
       (void)gnc.offer_sensor((*packets)[static_cast<std::size_t>(i)]);
@@ -68,7 +50,6 @@ struct Loop {
       }
     }
     Eigen::internal::set_is_malloc_allowed(true);
-    t_counting = false;
   }
   std::vector<formation_sensor_t> packets(int cycles) {
     std::vector<formation_sensor_t> v;
@@ -78,13 +59,13 @@ struct Loop {
   }
 };
 
-TEST(NoAllocation, CountingOperatorNewSeesAllocations) {
-  t_counting = true;
-  const long before = g_allocs.load();
+TEST(NoAllocation, TheCountersSeeAllocations) {
+  const long before = heap_events();
   void* p = ::operator new(16);  // a direct call: the compiler may not elide it
   ::operator delete(p);
-  t_counting = false;
-  EXPECT_EQ(g_allocs.load() - before, 1);
+  void* volatile q = std::malloc(16);
+  std::free(q);
+  EXPECT_GE(heap_events() - before, 2);
 }
 
 TEST(NoAllocation, GncCycleOverNAnd2NCycles) {
@@ -93,13 +74,13 @@ TEST(NoAllocation, GncCycleOverNAnd2NCycles) {
   auto warm = loop.packets(1);
   loop.run(1, &warm);  // first cycle after init: still initialisation
   auto p1 = loop.packets(kN);
-  const long a0 = g_allocs.load();
+  const long a0 = heap_events();
   loop.run(kN, &p1);
-  const long n1 = g_allocs.load() - a0;
+  const long n1 = heap_events() - a0;
   auto p2 = loop.packets(2 * kN);
-  const long a1 = g_allocs.load();
+  const long a1 = heap_events();
   loop.run(2 * kN, &p2);
-  const long n2 = g_allocs.load() - a1;
+  const long n2 = heap_events() - a1;
   EXPECT_EQ(n1, 0) << "allocations in " << kN << " cycles";
   EXPECT_EQ(n2, 0) << "allocations in " << 2 * kN << " cycles";
   EXPECT_EQ(loop.complete, static_cast<std::uint32_t>(3 * kN + 1));
@@ -109,7 +90,9 @@ TEST(NoAllocation, GncCycleOverNAnd2NCycles) {
 TEST(NoAllocation, ExecutiveTickOverNAnd2NCycles) {
   // The whole executive tick -- LCM dispatch into the inboxes, validation, rate groups, law,
   // CAN frames, status encoding and publication -- on an in-process LCM (memq). Only the
-  // tick is counted; the test's own publication of the sensor packets is not.
+  // tick is counted; the test's own publication of the sensor packets is not. (memq itself,
+  // inside liblcm.so, copies each message with malloc: that is the test bus, not the flight
+  // path, and is not seen by the --wrap=malloc counter, which covers our own objects.)
   constexpr int kN = 300;
   fsw::io::LcmBus bus;
   ASSERT_TRUE(bus.open("memq://"));
@@ -127,13 +110,11 @@ TEST(NoAllocation, ExecutiveTickOverNAnd2NCycles) {
     for (int i = 0; i < n; ++i, ++k) {
       const auto m = fsw::test::sensor_from(state, k, 0.1);
       (void)out.publish(m);
-      const long a0 = g_allocs.load();
-      t_counting = true;
+      const long a0 = heap_events();
       Eigen::internal::set_is_malloc_allowed(false);
       exec.tick_once(50000000);
       Eigen::internal::set_is_malloc_allowed(true);
-      t_counting = false;
-      allocs += g_allocs.load() - a0;
+      allocs += heap_events() - a0;
       fsw::io::CanFrame f{};
       while (can.endpoint(1).receive(&f, 0) == fsw::io::RxStatus::kFrame) {
       }
