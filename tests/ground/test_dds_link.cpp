@@ -6,11 +6,13 @@
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "io/dds/dds_bridge.hpp"
+#include "io/dds/executive_link.hpp"
 #include "io/dds/topics.hpp"
 #include "link/ground_link.hpp"
 
@@ -134,4 +136,69 @@ TEST(DdsLink, TelecommandRoundTripWithStages) {
   EXPECT_EQ(acks[1].stage, static_cast<std::uint8_t>(fd::Stage::kRejected));
   EXPECT_STREQ(acks[1].text, "unknown command");
   EXPECT_FALSE(bridge.poll_telecommand(&c));
+}
+
+namespace {
+struct Params {
+  double rho0 = 2000.0;
+  static bool set_rho0(void* c, double v) {
+    static_cast<Params*>(c)->rho0 = v;
+    return true;
+  }
+};
+}  // namespace
+
+// The executive glue over real DDS: a console sends mode and rho0 commands, the control loop
+// services them against a real ModeManager, and every command's stages come back.
+TEST(ExecutiveLink, CommandsOverDdsWithStages) {
+  REQUIRE_SANDBOX();
+  fd::DdsBridge bridge(fd::BridgeConfig{});
+  ASSERT_TRUE(bridge.start());
+  ground::GroundLink link;
+  std::string err;
+  ASSERT_TRUE(link.open(0xFFFFFFFFu, &err)) << err;
+  ASSERT_TRUE(wait_for([&] { return link.command_readers() > 0; }, 10s));
+  fsw::executive::GncCycle gnc;
+  gnc.init(fsw::executive::GncConfig{});  // STANDBY after init
+  Params params;
+  fd::ParameterHooks hooks{};
+  hooks.context = &params;
+  hooks.set_rho0 = &Params::set_rho0;
+  fd::ExecutiveHealth health{};
+  auto send = [&](std::uint64_t id, fd::CommandKind k, double a0, double a1 = 0.0) {
+    formation_ground_Telecommand w{};
+    w.spacecraft_id = 1;
+    w.cmd_id = id;
+    w.kind = static_cast<std::uint8_t>(k);
+    w.args[0] = a0;
+    w.args[1] = a1;
+    std::strcpy(w.origin, "test");
+    ASSERT_TRUE(link.send(w));
+  };
+  send(1, fd::CommandKind::kSetMode, 2.0);        // STANDBY -> KEEP: executed
+  send(2, fd::CommandKind::kSetRho0, 1500.0);     // executed through the hook
+  send(3, fd::CommandKind::kSetRho0, 50000.0);    // out of range: rejected, nothing changes
+  send(4, fd::CommandKind::kSetGains, 0.01, 0.01);  // valid, but no hook: not available
+  send(5, fd::CommandKind::kSetMode, 3.0);        // RECONFIG: not available in this build
+  std::map<std::uint64_t, std::vector<int>> stages;
+  std::map<std::uint64_t, std::string> reasons;
+  ASSERT_TRUE(wait_for([&] {
+    fd::service_telecommands(&bridge, &gnc.modes(), hooks, 7, &health);
+    link.poll([](const ground::Telemetry&) {}, [](const ground::Event&) {}, [&](const ground::CommandAck& a) {
+      stages[a.cmd_id].push_back(a.stage);
+      if (a.text[0]) reasons[a.cmd_id] = a.text;
+    });
+    return stages.size() == 5 && stages[1].size() == 3 && stages[2].size() == 3 && stages[3].size() == 2 &&
+           stages[4].size() == 2 && stages[5].size() == 2;
+  }, 10s));
+  EXPECT_EQ(stages[1], (std::vector<int>{0, 1, 3}));  // RECEIVED, ACCEPTED, EXECUTED
+  EXPECT_EQ(stages[2], (std::vector<int>{0, 1, 3}));
+  EXPECT_EQ(stages[3], (std::vector<int>{0, 2}));     // RECEIVED, REJECTED
+  EXPECT_EQ(reasons[3], "argument out of range");
+  EXPECT_EQ(reasons[4], "function not available in this build");
+  EXPECT_EQ(reasons[5], "function not available in this build");
+  EXPECT_EQ(gnc.modes().mode(), fsw::executive::Mode::kKeep);
+  EXPECT_EQ(params.rho0, 1500.0);
+  EXPECT_EQ(health.commands_accepted, 2u);
+  EXPECT_EQ(health.commands_rejected, 3u);
 }

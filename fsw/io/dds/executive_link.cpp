@@ -1,0 +1,124 @@
+#include "io/dds/executive_link.hpp"
+
+#include <cstdio>
+
+namespace fsw::io::dds {
+
+void fill_telemetry(const executive::CycleOutput& out, const executive::GncCycle& gnc,
+                    const executive::RateGroupScheduler& scheduler, const ExecutiveHealth& health,
+                    TelemetrySample* s) noexcept {
+  *s = TelemetrySample{};
+  s->step = out.step;
+  s->t = out.t;
+  s->mode = static_cast<std::uint8_t>(gnc.modes().mode());
+  s->gnc_status = static_cast<std::uint8_t>(out.law.status);
+  s->e1 = out.law.errors.e1;
+  s->e2 = out.law.errors.e2;
+  s->e3_deg = out.law.errors.e3_deg;
+  s->e4 = out.law.errors.e4;
+  for (int i = 0; i < 3; ++i) {
+    s->force_eci[i] = out.force_eci(i);
+    s->torque_body[i] = out.torque_body(i);
+    s->separation[i] = out.law.separation(i);
+  }
+  s->separation_rank = out.law.separation_rank;
+  for (std::size_t i = 0; i < interfaces::can::kNumThrusters; ++i) {
+    s->thrust_n[i] = out.command.thrust_n[i];
+  }
+  const auto& fk = gnc.config().fk;
+  s->rho0 = fk.rho0;
+  s->alpha = fk.gains[0].alpha;
+  s->beta = fk.gains[0].beta;
+  const executive::GncCounters& c = gnc.counters();
+  s->sensor_accepted = c.sensor_accepted;
+  s->sensor_rejected = c.sensor_rejected_total();
+  s->stale_ticks = c.stale_ticks;
+  s->gnc_failures = c.gnc_failures;
+  s->saturations = c.saturations;
+  s->can_tx_errors = health.can_tx_errors;
+  s->rx_errors = health.rx_errors;
+  s->mode_changes = gnc.modes().transitions();
+  s->overruns = scheduler.total_overruns();
+  s->slips = scheduler.slips();
+  if (scheduler.size() > 0) {
+    s->cycle_last_ns = scheduler.stats(0).last_ns;
+    s->cycle_max_ns = scheduler.stats(0).max_ns;
+  }
+  s->commands_accepted = health.commands_accepted;
+  s->commands_rejected = health.commands_rejected;
+}
+
+namespace {
+
+bool has_hook(const ParameterHooks& h, CommandKind k) noexcept {
+  switch (k) {
+    case CommandKind::kSetRho0: return h.set_rho0 != nullptr;
+    case CommandKind::kSetGains: return h.set_gains != nullptr;
+    case CommandKind::kSetTarget: return h.set_target != nullptr;
+    case CommandKind::kStartReconfig: return h.start_reconfig != nullptr;
+    default: return true;
+  }
+}
+
+bool apply(const Telecommand& c, executive::ModeManager* modes, const ParameterHooks& h,
+           std::uint64_t cycle) noexcept {
+  const auto& a = c.args;
+  switch (c.kind) {
+    case CommandKind::kNoop: return true;
+    case CommandKind::kSetMode:
+      return modes->request(static_cast<Mode>(static_cast<std::uint8_t>(a[0])), executive::ModeReason::kCommand,
+                            cycle);
+    case CommandKind::kSetRho0: return h.set_rho0(h.context, a[0]);
+    case CommandKind::kSetGains: return h.set_gains(h.context, a[0], a[1]);
+    case CommandKind::kSetTarget: return h.set_target(h.context, a[0], a[1], a[2]);
+    case CommandKind::kStartReconfig: return h.start_reconfig(h.context, a[0], a[1]);
+    case CommandKind::kCount: break;
+  }
+  return false;
+}
+
+}  // namespace
+
+int service_telecommands(DdsBridge* bridge, executive::ModeManager* modes, const ParameterHooks& hooks,
+                         std::uint64_t cycle, ExecutiveHealth* health, int max_commands) noexcept {
+  int n = 0;
+  Telecommand c{};
+  while (n < max_commands && bridge->poll_telecommand(&c)) {
+    ++n;
+    FlightState st{};
+    st.mode = modes->mode();
+    st.reconfig_available = hooks.start_reconfig != nullptr;
+    Verdict v = validate_telecommand(c, st);
+    if (v.accepted && !has_hook(hooks, c.kind)) {
+      v = Verdict{false, RejectReason::kNotAvailable};
+    }
+    if (!v.accepted) {
+      ++health->commands_rejected;
+      (void)bridge->acknowledge(c, Stage::kRejected, v.reason);
+      continue;
+    }
+    ++health->commands_accepted;
+    (void)bridge->acknowledge(c, Stage::kAccepted, RejectReason::kNone);
+    const bool ok = apply(c, modes, hooks, cycle);
+    (void)bridge->acknowledge(c, ok ? Stage::kExecuted : Stage::kFailed,
+                              ok ? RejectReason::kNone : RejectReason::kExecutionRefused);
+  }
+  return n;
+}
+
+bool push_mode_event(DdsBridge* bridge, const executive::ModeEvent& e, double t) noexcept {
+  char text[120];
+  std::snprintf(text, sizeof text, "mode %s -> %s (%s) cycle %llu", executive::to_string(e.from),
+                executive::to_string(e.to), executive::to_string(e.reason),
+                static_cast<unsigned long long>(e.cycle));
+  Severity sev = Severity::kInfo;
+  if (e.to == Mode::kSafe || e.reason == executive::ModeReason::kRefused) {
+    sev = Severity::kWarning;
+  }
+  if (e.reason == executive::ModeReason::kStaleSensor || e.reason == executive::ModeReason::kGncFailure) {
+    sev = Severity::kError;
+  }
+  return bridge->push_event(sev, t, text);
+}
+
+}  // namespace fsw::io::dds
