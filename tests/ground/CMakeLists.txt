@@ -48,3 +48,14 @@ set_tests_properties(ground.fuzz_libfuzzer_telecommand PROPERTIES SKIP_RETURN_CO
 fsw_add_gtest(test_ground_executive_link
   SOURCES test_executive_link.cpp ${CMAKE_SOURCE_DIR}/tests/support/allocation_counter.cpp
   LIBS fsw_dds_executive_link LABELS ground TIMEOUT 60)
+
+# CAN inspection: known frames from the project's codec, decoded by cantools (the documented
+# candump | cantools pipeline) and by can-monitor live on the bus carried over LCM.
+add_executable(ground-can-sample can_sample.cpp)
+target_link_libraries(ground-can-sample PRIVATE fsw_io CLI11::CLI11 test_warnings)
+add_test(NAME ground.can.cantools_decode
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can_inspection.sh cantools ${CMAKE_BINARY_DIR}/bin ${FSW_DBC_FILE})
+add_test(NAME ground.can.monitor_lcm
+         COMMAND ${GROUND_NETNS} ${CMAKE_CURRENT_SOURCE_DIR}/can_inspection.sh monitor ${CMAKE_BINARY_DIR}/bin ${FSW_DBC_FILE})
+set_tests_properties(ground.can.cantools_decode ground.can.monitor_lcm PROPERTIES
+  LABELS ground TIMEOUT 120 SKIP_RETURN_CODE 77)

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# CAN inspection checks.
+#   can_inspection.sh cantools BIN DBC : ground-can-sample's candump-format log through
+#       `python3 -m cantools decode DBC` (exactly what `candump vcan0 | python3 -m cantools
+#       decode DBC` does with a live bus); checks decoded signals.
+#   can_inspection.sh monitor BIN DBC  : can-monitor --can lcm decodes the frames live from the
+#       bus carried over LCM (run inside a network namespace: run_in_netns.sh) and flags the
+#       sequence gap and the bad checksum.
+set -u
+mode=$1 bin=$2 dbc=$3
+fail() { echo "FAIL: $*"; exit 1; }
+if [ "$mode" = cantools ]; then
+  python3 -c 'import cantools' 2>/dev/null || { echo "SKIP: python3 cantools not installed (pip install cantools)"; exit 77; }
+  out=$("$bin/ground-can-sample" --to candump | python3 -m cantools decode "$dbc") || fail "cantools decode failed"
+  echo "$out" | head -20
+  echo "$out" | grep -q "FSW_HEARTBEAT(" || fail "no heartbeat decoded"
+  echo "$out" | grep -q "Mode: KEEP" || fail "Mode not decoded as KEEP"
+  echo "$out" | grep -q "THR_CMD_5(" || fail "THR_CMD_5 not decoded"
+  echo "$out" | grep -q "ThrustB: 0.003 N" || fail "thrust not decoded in newtons"
+  n=$(echo "$out" | grep -c "THR_CMD_")
+  [ "$n" -eq 30 ] || fail "expected 30 THR_CMD frames, got $n"
+  echo "PASS"
+  exit 0
+fi
+if [ "$mode" = monitor ]; then
+  # LCM multicast on loopback inside the namespace (see FACTS of the SIL issue / docs/sil.md).
+  ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo 2>/dev/null
+  url="udpm://239.255.76.67:7667?ttl=0"
+  tmp=$(mktemp)
+  "$bin/can-monitor" --can lcm --lcm-url "$url" --duration 3 > "$tmp" 2>&1 &
+  mon=$!
+  "$bin/ground-can-sample" --to lcm --lcm-url "$url" --delay 0.5 || fail "sender failed"
+  wait $mon
+  rc=$?
+  cat "$tmp"
+  grep -q "HEARTBEAT cycle=20 mode=KEEP" "$tmp" || fail "heartbeats not decoded"
+  grep -q "THR_CMD seq= 0 mode=KEEP" "$tmp" || fail "command set not decoded"
+  grep -q "GAP: 2 set(s) missing" "$tmp" || fail "sequence gap (3, 4) not flagged"
+  grep -q "BAD-CRC 100#" "$tmp" || fail "bad checksum not flagged"
+  grep -q "SUMMARY frames=33 thr_frames=29 sets=4 .*seq_gaps=2 heartbeats=3 .*bad_crc=1" "$tmp" || fail "summary counts"
+  [ "$rc" -eq 1 ] || fail "can-monitor should exit 1 when it saw problems (rc $rc)"
+  rm -f "$tmp"
+  echo "PASS"
+  exit 0
+fi
+fail "unknown mode $mode"
