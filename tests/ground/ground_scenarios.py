@@ -267,12 +267,12 @@ def scenario_dashboard(e):
     import struct
     import fcntl
     import termios
-    src = e.source("--rate", "10", "--duration", "12", "--initial-error", "0")
+    src = e.source("--rate", "10", "--duration", "7", "--initial-error", "0")
     pid, fd = pty.fork()
     if pid == 0:
         os.environ["TERM"] = "xterm-256color"
         os.execv(os.path.join(e.bin, "ground-console"),
-                 ["ground-console", "--summary", e.path("console.json"), "--duration", "10"])
+                 ["ground-console", "--summary", e.path("console.json"), "--duration", "20"])
     fcntl.ioctl(fd, termios.TIOCSWINSZ, struct.pack("HHHH", 40, 160, 0, 0))
     screen = bytearray()
 
@@ -296,11 +296,15 @@ def scenario_dashboard(e):
     pump(1.0)
     typed(["\x1bOA".encode(), "\r"])   # history: Up (keypad mode), Enter -> the same command again
     pump(1.0)
+    src.wait(timeout=30)  # the source stops: telemetry goes stale after --stale (1 s)
+    mark = len(screen)
+    pump(2.5)
+    stale_text = screen[mark:].decode(errors="replace")
     typed("quit\r")
     pump(1.0)
     _, status = os.waitpid(pid, 0)
-    src.wait(timeout=30)
     text = screen.decode(errors="replace")
+    check("STALE" in stale_text, "values marked STALE once telemetry stops")
     check(os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0, "console exited cleanly on 'quit'")
     check("FORMATION GROUND CONSOLE" in text, "dashboard drew its header")
     check("COMMANDS (verification)" in text and "EVENTS / LOG" in text, "dashboard drew its panels")
