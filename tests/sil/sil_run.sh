@@ -58,10 +58,11 @@ fi
 "${in_ns[@]}" "$bin/fsw" -c "$scenario" --can "$can" "${fsw_args[@]}" > "$out/fsw.log" 2>&1 &
 fsw_pid=$!
 # Record the fsw's thread names once it is up (the control thread must be called "gnc").
-( for _ in $(seq 50); do
-    sleep 0.1
+# Polled for as long as the fsw lives.
+( while kill -0 "$fsw_pid" 2>/dev/null; do
     names=$(cat /proc/"$fsw_pid"/task/*/comm 2>/dev/null | sort | tr '\n' ' ')
     case " $names " in *" gnc "*) echo "$names" > "$out/fsw.threads"; break ;; esac
+    sleep 0.02
   done ) &
 killer=""
 if [ -n "$kill_after" ]; then

@@ -96,7 +96,7 @@ TEST(Sil, PaperScenarioLockstep10HzMeetsTheAccuracyTarget) {
 }
 
 TEST(Sil, ControlThreadIsNamedGnc) {
-  const SilRun r = run_sil("thread_name", "--noise 0 --max-steps 300");
+  const SilRun r = run_sil("thread_name", "--noise 0 --max-steps 2000");
   SKIP_IF_NO_NETNS(r);
   ASSERT_EQ(r.rc, 0) << r.sim_log;
   const std::string names = slurp(r.dir / "fsw.threads");
