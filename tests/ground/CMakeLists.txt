@@ -10,9 +10,8 @@ target_link_libraries(ground-test-source PRIVATE fsw_dds_bridge CLI11::CLI11 nlo
 
 fsw_add_gtest(test_ground_queue SOURCES test_spsc_queue.cpp LIBS fsw_dds_bridge Threads::Threads LABELS ground TIMEOUT 120)
 fsw_add_gtest(test_ground_telecommand SOURCES test_telecommand.cpp LIBS fsw_telecommand LABELS ground TIMEOUT 60)
-fsw_add_gtest(test_ground_bridge_allocation
-  SOURCES test_bridge_allocation.cpp ${CMAKE_SOURCE_DIR}/tests/support/allocation_counter.cpp
-  LIBS fsw_dds_bridge LABELS ground TIMEOUT 60)
+fsw_add_gtest(test_ground_bridge_allocation SOURCES test_bridge_allocation.cpp LIBS fsw_dds_bridge LABELS ground TIMEOUT 60)
+fsw_count_allocations(test_ground_bridge_allocation)
 fsw_add_gtest(test_ground_console SOURCES test_console_core.cpp LIBS ground_core LABELS ground TIMEOUT 60)
 target_compile_definitions(test_ground_console PRIVATE GROUND_SOURCE_DIR="${CMAKE_SOURCE_DIR}/ground")
 fsw_add_gtest(test_ground_can_monitor SOURCES test_can_monitor.cpp LIBS ground_can_monitor fsw_io LABELS ground TIMEOUT 60)
@@ -45,9 +44,8 @@ add_test(NAME ground.fuzz_libfuzzer_telecommand
                  ${CMAKE_BINARY_DIR}/fsw/interfaces/dds ${CMAKE_CURRENT_BINARY_DIR}/libfuzzer_telecommand)
 set_tests_properties(ground.fuzz_libfuzzer_telecommand PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "ground;fuzz")
 
-fsw_add_gtest(test_ground_executive_link
-  SOURCES test_executive_link.cpp ${CMAKE_SOURCE_DIR}/tests/support/allocation_counter.cpp
-  LIBS fsw_dds_executive_link LABELS ground TIMEOUT 60)
+fsw_add_gtest(test_ground_executive_link SOURCES test_executive_link.cpp LIBS fsw_dds_executive_link LABELS ground TIMEOUT 60)
+fsw_count_allocations(test_ground_executive_link)
 
 # CAN inspection: known frames from the project's codec, decoded by cantools (the documented
 # candump | cantools pipeline) and by can-monitor live on the bus carried over LCM.

@@ -6,6 +6,7 @@
 
 #include "io/dds/dds_bridge.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/malloc_counter.hpp"
 
 namespace fd = fsw::io::dds;
 
@@ -20,6 +21,7 @@ TEST(BridgeAllocation, ControlThreadCallsAreAllocationFree) {
   std::size_t ok = 0;
   {
     fsw::test::AllocationScope scope;
+    const std::size_t mallocs0 = fsw::test::malloc_call_count();
     for (int i = 0; i < 1000; ++i) {
       ok += bridge.push_telemetry(s) ? 1u : 0u;
       ok += bridge.push_event(fd::Severity::kWarning, 1.0 * i, "a fairly long event text that is truncated if needed") ? 1u : 0u;
@@ -29,6 +31,7 @@ TEST(BridgeAllocation, ControlThreadCallsAreAllocationFree) {
       ok += v.accepted ? 1u : 0u;
     }
     EXPECT_EQ(scope.allocations(), 0u);
+    EXPECT_EQ(fsw::test::malloc_call_count() - mallocs0, 0u);
   }
   // Queues are full after 64 items: the rest was dropped and counted, not blocked on.
   const fd::BridgeCounters c = bridge.counters();
@@ -41,8 +44,10 @@ TEST(BridgeAllocation, ControlThreadCallsAreAllocationFree) {
 TEST(BridgeAllocation, CounterSeesAllocations) {
   // The counting operator new is really in place (guards against a vacuous 0 above).
   fsw::test::AllocationScope scope;
+  const std::size_t mallocs0 = fsw::test::malloc_call_count();
   auto* p = new int(3);
   EXPECT_EQ(*p, 3);
   delete p;
   EXPECT_GE(scope.allocations(), 1u);
+  EXPECT_GE(fsw::test::malloc_call_count() - mallocs0, 1u);
 }

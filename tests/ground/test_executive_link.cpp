@@ -5,6 +5,7 @@
 
 #include "io/dds/executive_link.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/malloc_counter.hpp"
 
 namespace fd = fsw::io::dds;
 namespace ex = fsw::executive;
@@ -35,8 +36,10 @@ TEST(ExecutiveLink, FillsTelemetryFromTheCycle) {
   fd::TelemetrySample s{};
   {
     fsw::test::AllocationScope scope;
+    const std::size_t mallocs0 = fsw::test::malloc_call_count();
     fd::fill_telemetry(out, gnc, sch, h, &s);
     EXPECT_EQ(scope.allocations(), 0u);
+    EXPECT_EQ(fsw::test::malloc_call_count() - mallocs0, 0u);
   }
   EXPECT_EQ(s.step, 42);
   EXPECT_EQ(s.t, 4.2);
@@ -67,9 +70,11 @@ TEST(ExecutiveLink, ServicingAndEventsAreAllocationFree) {
   e.reason = ex::ModeReason::kStaleSensor;
   e.cycle = 12345;
   fsw::test::AllocationScope scope;
+  const std::size_t mallocs0 = fsw::test::malloc_call_count();
   for (int i = 0; i < 100; ++i) {
     EXPECT_EQ(fd::service_telecommands(&bridge, &gnc.modes(), fd::ParameterHooks{}, 1, &h), 0);
     fd::push_mode_event(&bridge, e, 1.0);
   }
   EXPECT_EQ(scope.allocations(), 0u);
+  EXPECT_EQ(fsw::test::malloc_call_count() - mallocs0, 0u);
 }
