@@ -15,6 +15,7 @@ cd "$(dirname "$0")/.."
 # SIL_DEMO_BUILD_DIR=<dir> skips the build and uses <dir>/bin (development shortcut).
 build_dir="${SIL_DEMO_BUILD_DIR:-}"
 if [ -z "$build_dir" ]; then
+  cmake/install-deps.sh
   echo "== build (cmake --preset release && cmake --build --preset release)"
   cmake --preset release
   cmake --build --preset release
