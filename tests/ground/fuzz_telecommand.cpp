@@ -42,7 +42,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       break;
     }
     case fd::CommandKind::kStartReconfig:
-      if (!st.reconfig_available || st.mode != fd::Mode::kKeep) std::abort();
+      if (!st.reconfig_available || (st.mode != fd::Mode::kKeep && st.mode != fd::Mode::kStandby)) std::abort();
       break;
     case fd::CommandKind::kSetTarget:
       if (!std::isfinite(c.args[0]) || !std::isfinite(c.args[1]) || !std::isfinite(c.args[2])) std::abort();

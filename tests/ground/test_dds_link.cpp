@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -110,7 +111,7 @@ TEST(DdsLink, TelecommandRoundTripWithStages) {
   fd::Telecommand c{};
   ASSERT_TRUE(wait_for([&] { return bridge.poll_telecommand(&c); }, 5s));
   EXPECT_EQ(c.cmd_id, 4242u);
-  const fd::Verdict v = fd::validate_telecommand(c, fd::FlightState{fd::Mode::kKeep, false});
+  const fd::Verdict v = fd::validate_telecommand(c, fd::FlightState{fd::Mode::kKeep, false, nullptr});
   ASSERT_FALSE(v.accepted);
   bridge.acknowledge(c, fd::Stage::kRejected, v.reason);
   std::vector<ground::CommandAck> acks;
@@ -190,7 +191,15 @@ TEST(ExecutiveLink, CommandsOverDdsWithStages) {
     });
     return stages.size() == 5 && stages[1].size() == 3 && stages[2].size() == 3 && stages[3].size() == 2 &&
            stages[4].size() == 2 && stages[5].size() == 2;
-  }, 10s));
+  }, 10s)) << [&] {
+    std::ostringstream d;
+    for (const auto& [id, st] : stages) {
+      d << " cmd " << id << ":";
+      for (int x : st) d << " " << x;
+      d << " (" << reasons[id] << ")";
+    }
+    return d.str();
+  }();
   EXPECT_EQ(stages[1], (std::vector<int>{0, 1, 3}));  // RECEIVED, ACCEPTED, EXECUTED
   EXPECT_EQ(stages[2], (std::vector<int>{0, 1, 3}));
   EXPECT_EQ(stages[3], (std::vector<int>{0, 2}));     // RECEIVED, REJECTED

@@ -23,7 +23,7 @@ fd::Telecommand make(CommandKind k, double a0 = 0, double a1 = 0, double a2 = 0)
   return c;
 }
 fd::Verdict check(const fd::Telecommand& c, Mode m, bool reconfig = false) {
-  return fd::validate_telecommand(c, fd::FlightState{m, reconfig});
+  return fd::validate_telecommand(c, fd::FlightState{m, reconfig, nullptr});
 }
 }  // namespace
 
@@ -69,19 +69,32 @@ TEST(Telecommand, ModeTransitions) {
   EXPECT_EQ(check(make(CommandKind::kSetMode, 1.5), Mode::kKeep).reason, RejectReason::kNotInteger);
 }
 
-TEST(Telecommand, TransitionTableMatchesExecutive) {
-  // fsw/executive/modes.cpp: STANDBY->KEEP/SAFE, KEEP->STANDBY/SAFE, SAFE->STANDBY only.
+TEST(Telecommand, BuiltInTransitionTable) {
   EXPECT_TRUE(fd::mode_transition_allowed(Mode::kStandby, Mode::kKeep, false));
   EXPECT_FALSE(fd::mode_transition_allowed(Mode::kSafe, Mode::kKeep, false));
-  EXPECT_FALSE(fd::mode_transition_allowed(Mode::kStandby, Mode::kReconfig, true));
-  EXPECT_TRUE(fd::mode_transition_allowed(Mode::kKeep, Mode::kReconfig, true));
-  EXPECT_FALSE(fd::mode_transition_allowed(Mode::kKeep, Mode::kReconfig, false));
+  EXPECT_TRUE(fd::mode_transition_allowed(Mode::kStandby, Mode::kReconfig, true));
+  EXPECT_FALSE(fd::mode_transition_allowed(Mode::kStandby, Mode::kReconfig, false));
+  EXPECT_FALSE(fd::mode_transition_allowed(Mode::kReconfig, Mode::kKeep, true));
+  EXPECT_FALSE(fd::mode_transition_allowed(Mode::kBoot, Mode::kStandby, true));
+}
+
+namespace {
+bool only_keep_to_safe(Mode from, Mode to) { return from == Mode::kKeep && to == Mode::kSafe; }
+}  // namespace
+
+TEST(Telecommand, UsesTheExecutivesTableWhenGiven) {
+  fd::FlightState st{Mode::kKeep, false, &only_keep_to_safe};
+  EXPECT_TRUE(fd::validate_telecommand(make(CommandKind::kSetMode, 4), st).accepted);
+  EXPECT_EQ(fd::validate_telecommand(make(CommandKind::kSetMode, 1), st).reason, RejectReason::kTransitionNotAllowed);
+  st.mode = Mode::kBoot;  // BOOT is never left by command, whatever the table says
+  EXPECT_EQ(fd::validate_telecommand(make(CommandKind::kSetMode, 4), st).reason, RejectReason::kModePrecondition);
 }
 
 TEST(Telecommand, ReconfigurationNeedsTheLawAndKeep) {
   EXPECT_EQ(check(make(CommandKind::kStartReconfig, 1000, 3600), Mode::kKeep).reason, RejectReason::kNotAvailable);
   EXPECT_TRUE(check(make(CommandKind::kStartReconfig, 1000, 3600), Mode::kKeep, true).accepted);
-  EXPECT_EQ(check(make(CommandKind::kStartReconfig, 1000, 3600), Mode::kStandby, true).reason,
+  EXPECT_TRUE(check(make(CommandKind::kStartReconfig, 1000, 3600), Mode::kStandby, true).accepted);
+  EXPECT_EQ(check(make(CommandKind::kStartReconfig, 1000, 3600), Mode::kSafe, true).reason,
             RejectReason::kModePrecondition);
   EXPECT_EQ(check(make(CommandKind::kStartReconfig, 50, 3600), Mode::kKeep, true).reason, RejectReason::kOutOfRange);
   EXPECT_EQ(check(make(CommandKind::kStartReconfig, 1000, 10), Mode::kKeep, true).reason, RejectReason::kOutOfRange);

@@ -45,10 +45,11 @@ std::size_t args_used(CommandKind k) noexcept {
 bool mode_transition_allowed(Mode from, Mode to, bool reconfig_available) noexcept {
   switch (from) {
     case Mode::kBoot: return false;  // BOOT ends by itself; the ground cannot command it
-    case Mode::kStandby: return to == Mode::kKeep || to == Mode::kSafe;
+    case Mode::kStandby:
+      return to == Mode::kKeep || to == Mode::kSafe || (reconfig_available && to == Mode::kReconfig);
     case Mode::kKeep:
       return to == Mode::kStandby || to == Mode::kSafe || (reconfig_available && to == Mode::kReconfig);
-    case Mode::kReconfig: return to == Mode::kStandby || to == Mode::kSafe || to == Mode::kKeep;
+    case Mode::kReconfig: return to == Mode::kStandby || to == Mode::kSafe;
     case Mode::kSafe: return to == Mode::kStandby;
   }
   return false;
@@ -83,7 +84,11 @@ Verdict validate_telecommand(const Telecommand& cmd, const FlightState& state,
       if (to == state.mode) {
         return accept();  // already there: accepted, executes as a no-op
       }
-      if (!mode_transition_allowed(state.mode, to, state.reconfig_available)) {
+      const bool allowed = state.mode != Mode::kBoot &&
+                           (state.transition_allowed != nullptr
+                                ? state.transition_allowed(state.mode, to)
+                                : mode_transition_allowed(state.mode, to, state.reconfig_available));
+      if (!allowed) {
         return reject(state.mode == Mode::kBoot ? RejectReason::kModePrecondition
                                                 : RejectReason::kTransitionNotAllowed);
       }
@@ -114,7 +119,8 @@ Verdict validate_telecommand(const Telecommand& cmd, const FlightState& state,
           !in_range(a[1], limits.reconfig_duration_min_s, limits.reconfig_duration_max_s)) {
         return reject(RejectReason::kOutOfRange);
       }
-      return state.mode == Mode::kKeep ? accept() : reject(RejectReason::kModePrecondition);
+      return (state.mode == Mode::kStandby || state.mode == Mode::kKeep) ? accept()
+                                                                          : reject(RejectReason::kModePrecondition);
     case CommandKind::kCount:
       break;
   }

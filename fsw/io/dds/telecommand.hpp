@@ -65,6 +65,9 @@ struct Telecommand {
 struct FlightState {
   Mode mode = Mode::kBoot;
   bool reconfig_available = false;  // the reconfiguration law is wired into the executive
+  // The executive's own transition table (executive::ModeManager::allowed); null: the built-in
+  // copy mode_transition_allowed() is used.
+  bool (*transition_allowed)(Mode from, Mode to) = nullptr;
 };
 
 // Accepted ranges (inclusive).
@@ -85,8 +88,10 @@ struct Verdict {
   RejectReason reason = RejectReason::kNone;
 };
 
-// The mode transition table of the executive (fsw/executive/modes.hpp): STANDBY <-> KEEP,
-// STANDBY/KEEP -> SAFE, SAFE -> STANDBY; RECONFIG <-> KEEP when reconfiguration is available.
+// Built-in copy of the executive's commanded transitions (fsw/executive/modes.hpp), used when
+// FlightState::transition_allowed is null: STANDBY <-> KEEP, STANDBY/KEEP -> SAFE,
+// SAFE -> STANDBY; STANDBY/KEEP -> RECONFIG -> STANDBY/SAFE when reconfiguration is available.
+// BOOT is never left by command.
 bool mode_transition_allowed(Mode from, Mode to, bool reconfig_available) noexcept;
 
 Verdict validate_telecommand(const Telecommand& cmd, const FlightState& state,
