@@ -6,8 +6,10 @@
 #include <CLI/CLI.hpp>
 #include <toml++/toml.h>
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <numbers>
 #include <memory>
 #include <string>
 #include <thread>
@@ -47,7 +49,8 @@ int main(int argc, char** argv) {
   app.add_option("--lcm-url", lcm_url, "LCM URL the sensor packets and mode commands arrive on (udpm with ttl=0, or memq)");
   app.add_option("--lcm-url-out", lcm_url_out, "LCM URL for the status and the CAN-over-LCM frames (may equal --lcm-url)");
   app.add_option("--can", can, "CAN interface for SocketCAN (e.g. vcan0), or 'lcm' for the loopback transport over LCM");
-  app.add_option("--mode", mode, "mode after boot: standby or keep")->check(CLI::IsMember({"standby", "keep"}));
+  app.add_option("--mode", mode, "mode after boot: standby, keep or reconfig (default: [fsw].mode, else keep)")
+      ->check(CLI::IsMember({"standby", "keep", "reconfig"}));
   app.add_option("--max-ticks", max_ticks, "stop after this many base ticks (0: run until the plant ends the run)");
   app.add_flag("-q,--quiet", quiet, "no event lines on stderr");
   CLI11_PARSE(app, argc, argv);
@@ -79,6 +82,43 @@ int main(int argc, char** argv) {
     cfg.gnc.max_thrust = get(t, "fsw", "max_thrust", cfg.gnc.max_thrust);
     cfg.gnc.stale_limit = static_cast<std::uint32_t>(get<std::int64_t>(t, "fsw", "stale_limit", cfg.gnc.stale_limit));
     cfg.gnc.midpoint_hold = get(t, "fsw", "midpoint_hold", cfg.gnc.midpoint_hold);
+    if (app.count("--mode") == 0) {
+      mode = get(t, "fsw", "mode", mode);
+    }
+    if (t["reconfiguration"].is_table()) {
+      // Two-thruster reconfiguration (Yoshimura 2018): the plan is computed in init().
+      auto& rc = cfg.gnc.reconfig;
+      rc.enabled = true;
+      rc.omega = get(t, "reconfiguration", "omega", rc.omega);
+      rc.x_i = get(t, "reconfiguration", "x_initial", rc.x_i);
+      rc.y_i = get(t, "reconfiguration", "y_initial", rc.y_i);
+      rc.a_final = get(t, "reconfiguration", "a_final", rc.a_final);
+      rc.psi_offset = get(t, "reconfiguration", "psi_offset_deg", 0.0) * std::numbers::pi / 180.0;
+      rc.t0 = get(t, "reconfiguration", "t0", rc.t0);
+      rc.tf = get(t, "reconfiguration", "tf", rc.tf);
+      rc.vehicle.mass = get(t, "vehicle", "mass", rc.vehicle.mass);
+      rc.vehicle.jz = get(t, "vehicle", "jz", rc.vehicle.jz);
+      rc.vehicle.beta1 = get(t, "vehicle", "beta1", rc.vehicle.beta1);
+      rc.vehicle.beta2 = get(t, "vehicle", "beta2", rc.vehicle.beta2);
+      rc.step.gains.k_angle = get(t, "fsw", "k_angle", rc.step.gains.k_angle);
+      rc.step.gains.k_rate = get(t, "fsw", "k_rate", rc.step.gains.k_rate);
+      rc.step.torque_margin = get(t, "fsw", "torque_margin", rc.step.torque_margin);
+      rc.max_thrust = get(t, "fsw", "max_thrust", rc.max_thrust);
+      const double vals[] = {rc.omega, rc.x_i, rc.y_i, rc.a_final, rc.psi_offset, rc.t0, rc.tf,
+                             rc.vehicle.mass, rc.vehicle.jz, rc.vehicle.beta1, rc.vehicle.beta2,
+                             rc.step.gains.k_angle, rc.step.gains.k_rate, rc.step.torque_margin,
+                             rc.max_thrust};
+      bool ok = rc.omega > 0.0 && rc.a_final > 0.0 && rc.t0 >= 0.0 && rc.tf > rc.t0 &&
+                rc.vehicle.mass > 0.0 && rc.vehicle.jz > 0.0 && rc.vehicle.beta1 > 0.0 &&
+                rc.vehicle.beta2 < 0.0 && rc.step.gains.k_angle > 0.0 && rc.step.gains.k_rate > 0.0 &&
+                rc.step.torque_margin > 0.0 && rc.step.torque_margin <= 1.0 && rc.max_thrust > 0.0 &&
+                rc.max_thrust <= 0.016777215;
+      for (double v : vals) ok = ok && std::isfinite(v);
+      if (!ok) {
+        std::fprintf(stderr, "fsw: %s: invalid [reconfiguration]/[vehicle]/[fsw] values\n", config_path.c_str());
+        return 2;
+      }
+    }
     const double rate_hz = get(t, "fsw", "rate_hz", 10.0);
     cfg.base_period_ns = static_cast<std::int64_t>(1e9 / rate_hz);
   } else {
@@ -87,7 +127,17 @@ int main(int argc, char** argv) {
       g.beta = 0.002;
     }
   }
-  cfg.gnc.initial_mode = mode == "keep" ? fsw::executive::Mode::kKeep : fsw::executive::Mode::kStandby;
+  if (mode != "standby" && mode != "keep" && mode != "reconfig") {
+    std::fprintf(stderr, "fsw: unknown mode '%s'\n", mode.c_str());
+    return 2;
+  }
+  if (mode == "reconfig" && !cfg.gnc.reconfig.enabled) {
+    std::fprintf(stderr, "fsw: --mode reconfig needs a scenario with a [reconfiguration] table\n");
+    return 2;
+  }
+  cfg.gnc.initial_mode = mode == "keep"       ? fsw::executive::Mode::kKeep
+                         : mode == "reconfig" ? fsw::executive::Mode::kReconfig
+                                              : fsw::executive::Mode::kStandby;
   cfg.max_ticks = max_ticks;
   cfg.event_log = quiet ? nullptr : stderr;
 

@@ -8,5 +8,5 @@ add_library(fsw_executive STATIC
   executive.cpp
 )
 target_include_directories(fsw_executive PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(fsw_executive PUBLIC fsw_io fsw_gnc PRIVATE project_warnings)
+target_link_libraries(fsw_executive PUBLIC fsw_io fsw_gnc fsw_gnc_reconfiguration PRIVATE project_warnings)
 target_compile_options(fsw_executive PRIVATE -fno-exceptions)

@@ -12,7 +12,9 @@ Executive::Executive(io::LcmBus* in, io::LcmBus* out, io::CanTransport* can, con
       status_out_(out, config.status_channel, &formation_fsw_status_t_encode) {}
 
 bool Executive::init() {
-  gnc_.init(config_.gnc);
+  if (!gnc_.init(config_.gnc)) {
+    return false;  // a configured reconfiguration plan could not be computed
+  }
   if (!sensors_.subscribe(bus_, config_.sensor_channel, &formation_sensor_t_decode,
                           &formation_sensor_t_encoded_size) ||
       !mode_cmds_.subscribe(bus_, config_.mode_channel, &formation_mode_cmd_t_decode,
@@ -89,6 +91,14 @@ void Executive::run_gnc(std::uint64_t tick) {
   s.e2 = out_.law.errors.e2;
   s.e3_deg = out_.law.errors.e3_deg;
   s.e4 = out_.law.errors.e4;
+  if (out_.reconfig.active) {
+    // RECONFIG: e1, e2 carry the raw Eq. (35) thrusts f1, f2 (N, before clipping: a negative
+    // request would show), e3_deg the measured psi (deg), e4 the count of negative requests.
+    s.e1 = out_.reconfig.law.allocation.f1_raw;
+    s.e2 = out_.reconfig.law.allocation.f2_raw;
+    s.e3_deg = out_.reconfig.psi * (180.0 / 3.14159265358979323846);
+    s.e4 = static_cast<double>(gc.reconfig_negative);
+  }
   s.compute_ns = monotonic_ns() - tick_start_ns_;
   s.sensor_accepted = static_cast<std::int32_t>(gc.sensor_accepted);
   s.sensor_rejected = static_cast<std::int32_t>(gc.sensor_rejected_total());

@@ -1,7 +1,10 @@
 #include "executive/gnc_cycle.hpp"
 
+#include <cmath>
+
 #include "gnc/attitude/quaternion.hpp"
 #include "gnc/orbit/earth_gravity.hpp"
+#include "gnc/reconfiguration/hcw.hpp"
 
 namespace fsw::executive {
 namespace {
@@ -17,9 +20,26 @@ gnc::Vec<N> to_vec(const double (&a)[N]) {
 
 }  // namespace
 
-void GncCycle::init(const GncConfig& config) {
+bool GncCycle::init(const GncConfig& config) {
   config_ = config;
   modes_ = ModeManager{};
+  plan_ = gnc::reconfiguration::MinEnergyPlan{};
+  bool plan_ok = false;
+  if (config_.reconfig.enabled) {
+    // The plan of Sec. 4: the printed position at t = 0 on the leader-centred ellipse
+    // (xdot = Omega y / 2, ydot = -2 Omega x), Eqs. 61-73 target, Eqs. 56-57 input.
+    namespace rc = gnc::reconfiguration;
+    const ReconfigConfig& r = config_.reconfig;
+    const gnc::Vec4 xi(r.x_i, r.y_i, 0.5 * r.omega * r.y_i, -2.0 * r.omega * r.x_i);
+    rc::ReconfigurationProblem pr;
+    pr.omega = r.omega;
+    pr.x_initial = rc::to_scaled(xi, r.omega);
+    pr.a_final = r.a_final;
+    pr.psi_offset = r.psi_offset;
+    plan_ok = std::isfinite(r.max_thrust) && r.max_thrust > 0.0 &&
+              rc::plan_for_times(pr, r.t0, r.tf, plan_) == gnc::Status::kOk;
+  }
+  modes_.set_reconfig_available(plan_ok);
   counters_ = GncCounters{};
   have_pending_ = false;
   last_step_ = -1;
@@ -29,6 +49,7 @@ void GncCycle::init(const GncConfig& config) {
   if (config_.initial_mode != Mode::kStandby) {
     (void)modes_.request(config_.initial_mode, ModeReason::kCommand, 0);
   }
+  return plan_ok || !config_.reconfig.enabled;
 }
 
 io::SensorCheck GncCycle::offer_sensor(const formation_sensor_t& m) {
@@ -63,6 +84,7 @@ void GncCycle::step(std::uint64_t tick, CycleOutput* out) {
   out->step = m.step;
   out->t = m.t;
   out->law = gnc::fk::ControlOutput{};
+  out->reconfig = ReconfigTelemetry{};
   out->force_eci.setZero();
   out->torque_body.setZero();
   io::ThrusterCommand cmd{};
@@ -74,6 +96,8 @@ void GncCycle::step(std::uint64_t tick, CycleOutput* out) {
       ++counters_.saturations;
     }
     cmd.thrust_n = a.thrust;
+  } else if (modes_.mode() == Mode::kReconfig) {
+    compute_reconfig(m, out, &cmd);
   } else {
     last_force_eci_.setZero();
     last_accel_u_.setZero();
@@ -117,15 +141,9 @@ void GncCycle::compute_keep(const formation_sensor_t& m, CycleOutput* out) {
   const gnc::Status s = gnc::fk::evaluate_formation_keeping(config_.fk, m.t + h, leader, follower,
                                                             target, &out->law);
   if (s != gnc::Status::kOk) {
-    ++counters_.gnc_failures;
-    ++failure_run_;
-    last_force_eci_.setZero();
-    last_accel_u_.setZero();
+    law_failed(m.step);
     out->force_body_for_allocation.setZero();
     out->torque_body.setZero();
-    if (failure_run_ >= config_.failure_limit) {
-      (void)modes_.request(Mode::kSafe, ModeReason::kGncFailure, static_cast<std::uint64_t>(m.step));
-    }
     return;
   }
   failure_run_ = 0;
@@ -134,6 +152,90 @@ void GncCycle::compute_keep(const formation_sensor_t& m, CycleOutput* out) {
   out->force_body_for_allocation = gnc::quat_T(follower.u) * out->law.force_eci;
   last_force_eci_ = out->law.force_eci;
   last_accel_u_ = out->law.accel_u;
+}
+
+void GncCycle::law_failed(std::int64_t step) {
+  ++counters_.gnc_failures;
+  ++failure_run_;
+  last_force_eci_.setZero();
+  last_accel_u_.setZero();
+  if (failure_run_ >= config_.failure_limit) {
+    (void)modes_.request(Mode::kSafe, ModeReason::kGncFailure, static_cast<std::uint64_t>(step));
+  }
+}
+
+void GncCycle::compute_reconfig(const formation_sensor_t& m, CycleOutput* out, io::ThrusterCommand* cmd) {
+  namespace rc = gnc::reconfiguration;
+  const ReconfigConfig& r = config_.reconfig;
+  ReconfigTelemetry& tel = out->reconfig;
+  tel.t = m.t;
+  cmd->thrust_n.fill(0.0);
+  last_force_eci_.setZero();
+  last_accel_u_.setZero();
+  if (m.t >= plan_.tf) {
+    failure_run_ = 0;
+    (void)modes_.request(Mode::kStandby, ModeReason::kComplete, static_cast<std::uint64_t>(m.step));
+    return;
+  }
+  // Leader Hill frame from the (validated) ECI state: x radial, z orbit normal.
+  const gnc::Vec3 rL = to_vec(m.leader_r);
+  const gnc::Vec3 vL = to_vec(m.leader_v);
+  const gnc::Vec3 hL = rL.cross(vL);
+  const double rn = rL.norm();
+  const double hn = hL.norm();
+  if (!(rn > 0.0) || !(hn > 0.0)) {
+    law_failed(m.step);
+    return;
+  }
+  const gnc::Vec3 xh = rL / rn;
+  const gnc::Vec3 zh = hL / hn;
+  const gnc::Vec3 yh = zh.cross(xh);
+  const double omega_l = hn / (rn * rn);
+  const gnc::Vec4 u = to_vec(m.u);
+  const gnc::Vec4 ud = to_vec(m.ud);
+  const gnc::Mat3 T = gnc::quat_T(u) / u.squaredNorm();  // ECI -> body
+  const gnc::Vec3 bx = T.row(0).transpose();              // body axes in ECI
+  const gnc::Vec3 bz = T.row(2).transpose();
+  constexpr double kCosPlanarTolerance = 0.99984769515639127;  // cos(1 deg)
+  if (bz.dot(zh) < kCosPlanarTolerance || std::fabs(omega_l - r.omega) > 0.01 * r.omega) {
+    law_failed(m.step);
+    return;
+  }
+  tel.psi = std::atan2(bx.dot(yh), bx.dot(xh));
+  tel.psi_dot = gnc::body_rate(u, ud)(2) - omega_l;  // Eq. (30)
+  if (m.t < plan_.t0) {
+    failure_run_ = 0;
+    return;  // before the manoeuvre: hold (zero thrust)
+  }
+  const gnc::Status s = rc::controller_step(plan_, r.vehicle, r.step, m.t, {tel.psi, tel.psi_dot}, tel.law);
+  if (s != gnc::Status::kOk) {
+    law_failed(m.step);
+    return;
+  }
+  failure_run_ = 0;
+  tel.active = true;
+  ++counters_.reconfig_steps;
+  if (tel.law.allocation.negative_requested) {
+    ++counters_.reconfig_negative;
+  }
+  if (tel.law.torque_limited) {
+    ++counters_.reconfig_torque_limited;
+  }
+  double f1 = tel.law.allocation.f1;
+  double f2 = tel.law.allocation.f2;
+  const double fmax = f1 > f2 ? f1 : f2;
+  if (fmax > r.max_thrust) {  // one factor: direction and torque/force ratio kept
+    const double k = r.max_thrust / fmax;
+    f1 *= k;
+    f2 *= k;
+    ++counters_.saturations;
+  }
+  tel.f1 = f1;
+  tel.f2 = f2;
+  cmd->thrust_n[kReconfigSlotF1] = f1;
+  cmd->thrust_n[kReconfigSlotF2] = f2;
+  out->force_eci = (f1 + f2) * bx;
+  out->torque_body = gnc::Vec3(0.0, 0.0, rc::thrust_torque(r.vehicle, f1, f2));
 }
 
 }  // namespace fsw::executive

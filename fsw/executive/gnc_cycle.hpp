@@ -10,6 +10,18 @@
 // controlled quaternion acceleration for the attitude), and the ECI force is rotated into the
 // body frame with the predicted midpoint attitude. The midpoint value of a smooth command is its
 // step average to O(dt^2), so the held command delivers the right impulse over the whole step.
+//
+// RECONFIG (Yoshimura 2018, two thrusters along +x_b, fsw/gnc/reconfiguration/): the
+// minimum-energy plan (Eqs. 56-57, boundary conditions of Eqs. 61-73) is computed once in
+// init() from the scenario; each cycle takes psi (angle of x_b in the leader's Hill frame, from
+// the ECI quaternion and the leader's r, v) and psi_dot = omega_z - Omega_L, and runs
+// controller_step() at the packet's t (the same sampling as the reference run, which holds the
+// thrusts from t). f1 goes to thruster slot kReconfigSlotF1 (THR_CMD_0 signal B, +x_b at -y_b:
+// positive torque about z), f2 to kReconfigSlotF2 (THR_CMD_0 signal A, +x_b at +y_b); the other
+// ten thrusters are commanded zero. Above max_thrust both thrusts are scaled by one factor.
+// Outside [t0, tf) the command is zero; at t >= tf the mode goes to STANDBY (manoeuvre complete).
+// The attitude must be planar (body z within 1 deg of the orbit normal) and the measured leader
+// rate within 1 % of the planned Omega, else the cycle counts as a law failure.
 #pragma once
 
 #include <array>
@@ -18,13 +30,42 @@
 #include "executive/allocation.hpp"
 #include "executive/modes.hpp"
 #include "gnc/formation_keeping/formation_keeping.hpp"
+#include "gnc/reconfiguration/controller_step.hpp"
+#include "gnc/reconfiguration/elliptic_bc.hpp"
 #include "io/can_codec.hpp"
 #include "io/message_validation.hpp"
 
 namespace fsw::executive {
 
+inline constexpr std::size_t kReconfigSlotF1 = 1;  // THR_CMD_0 signal B
+inline constexpr std::size_t kReconfigSlotF2 = 0;  // THR_CMD_0 signal A
+
+struct ReconfigConfig {
+  bool enabled = false;          // a plan is configured (RECONFIG refused otherwise)
+  double omega = 6.313e-4;       // rad/s (Sec. 4)
+  double x_i = 347.3;            // m, radial position at t = 0 (Sec. 4)
+  double y_i = -3939.2;          // m, along-track position at t = 0 (Sec. 4)
+  double a_final = 1000.0;       // m (Sec. 4)
+  double psi_offset = 0.0;       // rad, Eq. (36)
+  double t0 = 7036.0;            // s (Sec. 4)
+  double tf = 18396.0;           // s (Sec. 4)
+  gnc::reconfiguration::VehicleParams vehicle{};
+  gnc::reconfiguration::StepConfig step{};
+  double max_thrust = 0.01677;   // N per thruster (bus maximum 16.777 mN)
+};
+
+struct ReconfigTelemetry {
+  double t = 0.0;
+  bool active = false;           // the law ran this cycle (t in [t0, tf))
+  double psi = 0.0;              // rad, measured
+  double psi_dot = 0.0;          // rad/s, measured
+  gnc::reconfiguration::StepOutput law{};
+  double f1 = 0.0, f2 = 0.0;     // N, commanded
+};
+
 struct GncConfig {
   gnc::fk::FormationKeepingConfig fk{};
+  ReconfigConfig reconfig{};
   io::SensorLimits limits{};
   double max_thrust = 0.01;         // N per thruster (below the bus's 16.777 mN maximum)
   std::uint32_t stale_limit = 5;    // ticks without a valid packet before SAFE
@@ -40,6 +81,9 @@ struct GncCounters {
   std::uint32_t gnc_failures = 0;
   std::uint32_t saturations = 0;
   std::uint32_t encode_failures = 0;
+  std::uint32_t reconfig_steps = 0;           // RECONFIG cycles that ran the law
+  std::uint32_t reconfig_negative = 0;        // Eq. (35) asked for a negative thrust (clipped)
+  std::uint32_t reconfig_torque_limited = 0;  // start-up clamp active
   std::uint32_t sensor_rejected_total() const {
     std::uint32_t n = 0;
     for (auto v : sensor_rejected) n += v;
@@ -57,11 +101,13 @@ struct CycleOutput {
   gnc::Vec3 force_eci = gnc::Vec3::Zero();
   gnc::Vec3 torque_body = gnc::Vec3::Zero();
   gnc::Vec3 force_body_for_allocation = gnc::Vec3::Zero();  // force in the held body frame
+  ReconfigTelemetry reconfig{};
 };
 
 class GncCycle {
  public:
-  void init(const GncConfig& config);
+  // Returns false if a configured reconfiguration plan cannot be computed.
+  bool init(const GncConfig& config);
 
   // Validates and stores a packet for the next step(). Returns the verdict (counted).
   io::SensorCheck offer_sensor(const formation_sensor_t& m);
@@ -74,9 +120,12 @@ class GncCycle {
   const ModeManager& modes() const { return modes_; }
   const GncCounters& counters() const { return counters_; }
   const GncConfig& config() const { return config_; }
+  const gnc::reconfiguration::MinEnergyPlan& reconfig_plan() const { return plan_; }
 
  private:
   void compute_keep(const formation_sensor_t& m, CycleOutput* out);
+  void compute_reconfig(const formation_sensor_t& m, CycleOutput* out, io::ThrusterCommand* cmd);
+  void law_failed(std::int64_t step);
 
   GncConfig config_{};
   ModeManager modes_{};
@@ -88,6 +137,7 @@ class GncCycle {
   std::uint32_t failure_run_ = 0;
   gnc::Vec3 last_force_eci_ = gnc::Vec3::Zero();
   gnc::Vec4 last_accel_u_ = gnc::Vec4::Zero();
+  gnc::reconfiguration::MinEnergyPlan plan_{};
 };
 
 }  // namespace fsw::executive

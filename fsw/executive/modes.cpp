@@ -20,6 +20,7 @@ const char* to_string(ModeReason r) {
     case ModeReason::kStaleSensor: return "stale sensor data";
     case ModeReason::kGncFailure: return "repeated control-law failures";
     case ModeReason::kRefused: return "refused";
+    case ModeReason::kComplete: return "manoeuvre complete";
   }
   return "?";
 }
@@ -27,7 +28,7 @@ const char* to_string(ModeReason r) {
 bool ModeManager::allowed(Mode from, Mode to) {
   switch (from) {
     case Mode::kBoot: return to == Mode::kStandby || to == Mode::kSafe;
-    case Mode::kStandby: return to == Mode::kKeep || to == Mode::kSafe;
+    case Mode::kStandby: return to == Mode::kKeep || to == Mode::kReconfig || to == Mode::kSafe;
     case Mode::kKeep: return to == Mode::kStandby || to == Mode::kSafe;
     case Mode::kReconfig: return to == Mode::kStandby || to == Mode::kSafe;
     case Mode::kSafe: return to == Mode::kStandby;
@@ -39,7 +40,7 @@ bool ModeManager::request(Mode to, ModeReason why, std::uint64_t cycle) {
   if (to == mode_) {
     return true;
   }
-  if (!allowed(mode_, to)) {
+  if (!allowed(mode_, to) || (to == Mode::kReconfig && !reconfig_available_)) {
     ++refused_;
     log(ModeEvent{cycle, mode_, to, ModeReason::kRefused});
     return false;

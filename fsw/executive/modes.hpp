@@ -4,8 +4,10 @@
 //   STANDBY -> KEEP            (command)
 //   STANDBY/KEEP -> SAFE       (command, or fault: stale sensor data, repeated law failures)
 //   KEEP -> STANDBY            (command)
+//   STANDBY -> RECONFIG        (command; only when a reconfiguration plan is configured)
+//   RECONFIG -> STANDBY        (command, or the manoeuvre's end time reached)
+//   RECONFIG -> SAFE           (command, or fault, as for KEEP)
 //   SAFE -> STANDBY            (command only: leaving SAFE needs a decision on the ground)
-//   RECONFIG                   not available in this build (requests are refused and counted)
 #pragma once
 
 #include <array>
@@ -25,6 +27,7 @@ enum class ModeReason : std::uint8_t {
   kStaleSensor,
   kGncFailure,
   kRefused,   // event for a refused request
+  kComplete,  // RECONFIG: manoeuvre end time reached
 };
 const char* to_string(ModeReason r);
 
@@ -43,6 +46,9 @@ class ModeManager {
   static bool allowed(Mode from, Mode to);
   // Returns true if the transition happened (a request for the current mode is a no-op: true).
   bool request(Mode to, ModeReason why, std::uint64_t cycle);
+  // RECONFIG is entered only when a plan exists (set by GncCycle::init).
+  void set_reconfig_available(bool a) { reconfig_available_ = a; }
+  bool reconfig_available() const { return reconfig_available_; }
 
   std::uint32_t transitions() const { return transitions_; }
   std::uint32_t refused() const { return refused_; }
@@ -59,6 +65,7 @@ class ModeManager {
   std::uint32_t transitions_ = 0;
   std::uint32_t refused_ = 0;
   std::uint32_t events_lost_ = 0;
+  bool reconfig_available_ = false;
 };
 
 }  // namespace fsw::executive

@@ -19,6 +19,8 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <numbers>
+#include <optional>
 #include <random>
 #include <string>
 #include <thread>
@@ -29,7 +31,11 @@
 #include "io/lcm_bus.hpp"
 #include "io/lcm_can_transport.hpp"
 #include "io/socketcan_transport.hpp"
+#include "gnc/reconfiguration/attitude_bound.hpp"
+#include "gnc/reconfiguration/elliptic_bc.hpp"
+#include "gnc/reconfiguration/hcw.hpp"
 #include "plant/plant.hpp"
+#include "plant/reconfig_plant.hpp"
 #include "reference/cho2013_scenario.hpp"
 
 extern "C" {
@@ -47,6 +53,9 @@ using Clock = std::chrono::steady_clock;
 namespace bus = fsw::interfaces::can;
 
 struct SilConfig {
+  bool reconfig = false;  // [scenario].kind = "reconfiguration" (Yoshimura 2018)
+  fsw::sim::ReconfigPlantConfig rplant{};
+  fsw::sim::ReconfigScenario rscenario{};
   std::string paper_path;
   double rate_hz = 10.0;
   double duration_periods = 2.0;
@@ -63,6 +72,32 @@ struct SilConfig {
 SilConfig load_sil(const std::string& path) {
   const toml::table t = toml::parse_file(path);
   SilConfig c;
+  const std::string kind = t["scenario"]["kind"].value_or(std::string("cho2013"));
+  if (kind == "reconfiguration") {
+    c.reconfig = true;
+    auto& p = c.rplant;
+    auto& r = c.rscenario;
+    p.omega = t["reconfiguration"]["omega"].value_or(p.omega);
+    p.mu = t["reconfiguration"]["mu"].value_or(p.mu);
+    r.x_i = t["reconfiguration"]["x_initial"].value_or(r.x_i);
+    r.y_i = t["reconfiguration"]["y_initial"].value_or(r.y_i);
+    r.a_final = t["reconfiguration"]["a_final"].value_or(r.a_final);
+    r.psi_offset = t["reconfiguration"]["psi_offset_deg"].value_or(0.0) * std::numbers::pi / 180.0;
+    r.t0 = t["reconfiguration"]["t0"].value_or(r.t0);
+    r.tf = t["reconfiguration"]["tf"].value_or(r.tf);
+    p.mass = t["vehicle"]["mass"].value_or(p.mass);
+    p.jz = t["vehicle"]["jz"].value_or(p.jz);
+    p.beta1 = t["vehicle"]["beta1"].value_or(p.beta1);
+    p.beta2 = t["vehicle"]["beta2"].value_or(p.beta2);
+    const double v[] = {p.omega, p.mu, r.x_i, r.y_i, r.a_final, r.psi_offset, r.t0, r.tf,
+                        p.mass, p.jz, p.beta1, p.beta2};
+    bool ok = p.omega > 0.0 && p.mu > 0.0 && r.a_final > 0.0 && r.t0 >= 0.0 && r.tf > r.t0 &&
+              p.mass > 0.0 && p.jz > 0.0 && p.beta1 != p.beta2;
+    for (double x : v) ok = ok && std::isfinite(x);
+    if (!ok) throw std::runtime_error(path + ": invalid [reconfiguration]/[vehicle] values");
+  } else if (kind != "cho2013") {
+    throw std::runtime_error(path + ": unknown [scenario].kind '" + kind + "'");
+  }
   const std::string paper = t["scenario"]["paper"].value_or(std::string("cho2013.toml"));
   c.paper_path = (std::filesystem::path(path).parent_path() / paper).string();
   c.rate_hz = t["sil"]["rate_hz"].value_or(c.rate_hz);
@@ -78,6 +113,8 @@ SilConfig load_sil(const std::string& path) {
   c.att_sigma = t["sensors"]["attitude_sigma"].value_or(c.att_sigma);
   c.rate_sigma = t["sensors"]["rate_sigma"].value_or(c.rate_sigma);
   c.max_thrust = t["thrusters"]["max_thrust"].value_or(c.max_thrust);
+  c.rplant.max_thrust = c.max_thrust;
+  c.rplant.substeps = c.substeps;
   if (!(c.rate_hz > 0.0 && c.duration_periods > 0.0 && c.substeps > 0 && c.step_timeout_ms > 0 &&
         c.max_missed > 0 && c.max_thrust > 0.0)) {
     throw std::runtime_error(path + ": invalid [sil]/[thrusters] values");
@@ -183,7 +220,7 @@ int main(int argc, char** argv) {
   fsw::sim::Cho2013Scenario paper;
   try {
     sil = load_sil(scenario_path);
-    paper = fsw::sim::load_cho2013_scenario(sil.paper_path);
+    if (!sil.reconfig) paper = fsw::sim::load_cho2013_scenario(sil.paper_path);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "sim: %s\n", e.what());
     return 2;
@@ -194,12 +231,26 @@ int main(int argc, char** argv) {
   if (step_timeout_ms > 0) sil.step_timeout_ms = step_timeout_ms;
 
   const double dt = 1.0 / sil.rate_hz;
-  const double period = paper.period();
+  const double period = sil.reconfig ? 2.0 * std::numbers::pi / sil.rplant.omega : paper.period();
   auto n_steps = static_cast<std::int64_t>(std::llround(sil.duration_periods * period / dt));
+  // Reconfiguration: the run is the manoeuvre [t0, tf]; steps are numbered from t = 0 of the
+  // paper (theta = Omega t), so the first packet is step round(t0 / dt).
+  std::int64_t k0 = 0;
+  if (sil.reconfig) {
+    k0 = static_cast<std::int64_t>(std::llround(sil.rscenario.t0 / dt));
+    n_steps = static_cast<std::int64_t>(std::llround(sil.rscenario.tf / dt)) - k0;
+    if (std::fabs(static_cast<double>(k0) * dt - sil.rscenario.t0) > 1e-9 * (1.0 + sil.rscenario.t0)) {
+      std::fprintf(stderr, "sim: t0 = %.6f s is not a multiple of the step %.6f s\n", sil.rscenario.t0, dt);
+      return 2;
+    }
+  }
   if (max_steps >= 0) n_steps = std::min(n_steps, max_steps);
   const std::int64_t last5_start = n_steps - n_steps / 20;
 
-  const fsw::sim::InitialConditions ic = fsw::sim::initial_conditions(paper);
+  fsw::sim::InitialConditions ic{fsw::gnc::Vec3::Zero(), fsw::gnc::Vec3::Zero(), fsw::gnc::Vec3::Zero(),
+                                 fsw::gnc::Vec3::Zero(), fsw::gnc::Vec3::Zero(), fsw::gnc::Vec3::Zero(),
+                                 fsw::gnc::Vec4(1, 0, 0, 0), fsw::gnc::Vec4::Zero()};
+  if (!sil.reconfig) ic = fsw::sim::initial_conditions(paper);
   fsw::sim::PlantConfig pc;
   pc.earth = paper.earth;
   pc.mass = paper.mass;
@@ -216,7 +267,38 @@ int main(int argc, char** argv) {
   s0.Xd = ic.Xd;
   s0.u = ic.u;
   s0.w = fsw::gnc::body_rate(ic.u, ic.ud);
-  fsw::sim::Plant plant(pc, s0);
+  std::optional<fsw::sim::Plant> plant_opt;
+  std::optional<fsw::sim::ReconfigPlant> rplant;
+  fsw::gnc::reconfiguration::AttitudeBound rbound{};
+  fsw::gnc::Vec4 rtarget = fsw::gnc::Vec4::Zero();  // planned final state (physical, leader frame)
+  if (sil.reconfig) {
+    namespace rc = fsw::gnc::reconfiguration;
+    fsw::sim::ReconfigState r0;
+    if (fsw::sim::reconfig_initial_state(sil.rplant, sil.rscenario, &r0) != fsw::gnc::Status::kOk) {
+      std::fprintf(stderr, "sim: the reconfiguration scenario has no plan (initial state)\n");
+      return 2;
+    }
+    r0.t = static_cast<double>(k0) * dt;
+    rplant.emplace(sil.rplant, r0);
+    // The exact attitude bound of the plan (Eq. 36, Newton-refined), for the summary.
+    rc::ReconfigurationProblem pr;
+    const double w = sil.rplant.omega;
+    pr.omega = w;
+    pr.x_initial = rc::to_scaled(fsw::gnc::Vec4(sil.rscenario.x_i, sil.rscenario.y_i, 0.5 * w * sil.rscenario.y_i,
+                                                -2.0 * w * sil.rscenario.x_i), w);
+    pr.a_final = sil.rscenario.a_final;
+    pr.psi_offset = sil.rscenario.psi_offset;
+    rc::MinEnergyPlan plan;
+    if (rc::plan_for_times(pr, sil.rscenario.t0, sil.rscenario.tf, plan) != fsw::gnc::Status::kOk ||
+        rc::attitude_bound(plan, sil.rscenario.psi_offset, rbound) != fsw::gnc::Status::kOk ||
+        rc::elliptic_final_state(w, sil.rscenario.t0, rc::to_scaled(r0.rel, w), sil.rscenario.tf,
+                                 sil.rscenario.a_final, rtarget) != fsw::gnc::Status::kOk) {
+      std::fprintf(stderr, "sim: the reconfiguration scenario has no plan\n");
+      return 2;
+    }
+  } else {
+    plant_opt.emplace(pc, s0);
+  }
 
   fsw::io::LcmBus lcm;      // what we receive: fsw status, CAN over LCM
   fsw::io::LcmBus lcm_out;  // what we send: sensor packets
@@ -276,6 +358,11 @@ int main(int argc, char** argv) {
   bool fsw_lost = false, interrupted = false;
   ErrStats e1s, e2s, e3s, e4s;
   double delta_v = 0.0, energy = 0.0, impulse = 0.0;
+  // Reconfiguration record: truth attitude (Eq. 36) and orbit size, thrusts on the bus, the raw
+  // Eq. (35) thrusts the fsw reports in its status.
+  double max_abs_Psi = 0.0, min_cmd_thrust = 1e300, max_cmd_thrust = 0.0, max_other_thrust = 0.0;
+  double min_raw_thrust = 1e300;
+  std::int64_t raw_samples = 0, reconfig_status_steps = 0;
   std::vector<double> latency_us;
   latency_us.reserve(static_cast<std::size_t>(n_steps + 1));
 
@@ -292,6 +379,12 @@ int main(int argc, char** argv) {
       have_status = true;
       st.compute_ns = 0;  // wall-clock fields: zeroed in the log so that it is reproducible
       st.overruns = 0;
+      if (st.mode == 3 && st.gnc_status == 0 && (st.e1 != 0.0 || st.e2 != 0.0)) {
+        // RECONFIG status: e1, e2 are the raw Eq. (35) thrusts (fsw/executive/executive.cpp).
+        min_raw_thrust = std::min({min_raw_thrust, st.e1, st.e2});
+        ++raw_samples;
+      }
+      if (st.mode == 3) ++reconfig_status_steps;
       step_status.push_back(st);
     }
   };
@@ -342,19 +435,24 @@ int main(int argc, char** argv) {
       interrupted = true;
       break;
     }
-    const fsw::sim::PlantState& x = plant.state();
+    const fsw::sim::PlantState x = rplant ? rplant->eci_state() : plant_opt->state();
     // Truth errors of the state the command for step k will act on.
-    const fsw::sim::TruthErrors te = fsw::sim::truth_errors(x, paper.rho0, paper.earth);
-    const bool in_last5 = k >= last5_start;
-    e1s.add(te.e1, in_last5);
-    e2s.add(te.e2, in_last5);
-    e3s.add(te.e3_deg, in_last5);
-    e4s.add(te.e4, in_last5);
+    fsw::sim::TruthErrors te{};
+    if (rplant) {
+      max_abs_Psi = std::max(max_abs_Psi, std::fabs(rplant->inertial_attitude(sil.rscenario.psi_offset)));
+    } else {
+      te = fsw::sim::truth_errors(x, paper.rho0, paper.earth);
+      const bool in_last5 = k >= last5_start;
+      e1s.add(te.e1, in_last5);
+      e2s.add(te.e2, in_last5);
+      e3s.add(te.e3_deg, in_last5);
+      e4s.add(te.e4, in_last5);
+    }
 
     formation_sensor_t m{};
-    m.step = k;
+    m.step = k + k0;
     m.dt = dt;
-    m.t = static_cast<double>(k) * dt;
+    m.t = static_cast<double>(m.step) * dt;
     m.flags = k == n_steps ? 1 : 0;
     fsw::gnc::Vec3 X = x.X, Xd = x.Xd;
     fsw::gnc::Vec4 u = x.u;
@@ -386,11 +484,11 @@ int main(int argc, char** argv) {
                               ? wall0 + std::chrono::duration_cast<Clock::duration>(
                                             std::chrono::duration<double>((static_cast<double>(k) + 1.0) * dt / realtime))
                               : t_pub + std::chrono::milliseconds(sil.step_timeout_ms);
-    const auto want_seq = static_cast<std::uint8_t>(k % bus::kSeqModulo);
+    const auto want_seq = static_cast<std::uint8_t>(m.step % bus::kSeqModulo);
     bool complete = false;
     std::array<double, fsw::interfaces::kNumThrusters> thrust{};
     // Bounded wait, until the deadline: for the command set and the status that closes step k.
-    auto status_done = [&]() { return have_status && last_status.step == k; };
+    auto status_done = [&]() { return have_status && last_status.step == m.step; };
     while (!(complete && status_done()) && Clock::now() < deadline && g_stop == 0) {
       const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now()).count();
       fsw::io::CanFrame f{};
@@ -437,14 +535,37 @@ int main(int argc, char** argv) {
       consecutive_missed = 0;
     }
     if (realtime > 0.0) std::this_thread::sleep_until(deadline);
-    const fsw::sim::StepUse use = plant.advance(dt, thrust);
+    fsw::sim::StepUse use{};
+    if (rplant) {
+      double other = 0.0;
+      const fsw::sim::ReconfigStepUse ru = rplant->advance(dt, thrust, &other);
+      use.delta_v = ru.delta_v;
+      use.energy = ru.energy;
+      use.impulse = ru.impulse;
+      use.limited = ru.limited;
+      if (complete) {
+        const double f1 = thrust[fsw::sim::kReconfigSlotF1];
+        const double f2 = thrust[fsw::sim::kReconfigSlotF2];
+        min_cmd_thrust = std::min({min_cmd_thrust, f1, f2});
+        max_cmd_thrust = std::max({max_cmd_thrust, f1, f2});
+        max_other_thrust = std::max(max_other_thrust, other);
+      }
+    } else {
+      use = plant_opt->advance(dt, thrust);
+    }
     delta_v += use.delta_v;
     energy += use.energy;
     impulse += use.impulse;
     limited_steps += use.limited ? 1 : 0;
 
     const int pct = static_cast<int>(100 * k / std::max<std::int64_t>(1, n_steps));
-    if (!quiet && pct / 5 != last_pct / 5) {
+    if (!quiet && pct / 5 != last_pct / 5 && rplant) {
+      last_pct = pct;
+      const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
+      std::fprintf(stderr, "sim: [%3d%%] t=%8.1f s  a=%9.3f m  Psi=%+7.3f deg  missed=%lld  rtf=%.0fx\n",
+                   pct, m.t, rplant->orbit_size(), rplant->inertial_attitude(sil.rscenario.psi_offset) * 180.0 / std::numbers::pi,
+                   static_cast<long long>(missed), wall > 0 ? (m.t - sil.rscenario.t0) / wall : 0.0);
+    } else if (!quiet && pct / 5 != last_pct / 5) {
       last_pct = pct;
       const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
       std::fprintf(stderr, "sim: [%3d%%] t=%8.1f s  e1=%+.3e m  e2=%+.3e m  e3=%.3e deg  missed=%lld  rtf=%.0fx\n",
@@ -453,7 +574,7 @@ int main(int argc, char** argv) {
     }
   }
   const double wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
-  const double sim_s = plant.state().t;
+  const double sim_s = rplant ? rplant->state().t - static_cast<double>(k0) * dt : plant_opt->state().t;
   log.close();
 
   nlohmann::json summary;
@@ -468,9 +589,34 @@ int main(int argc, char** argv) {
   summary["noise"] = sil.noise;
   summary["disturbance"] = sil.disturbance;
   summary["seed"] = sil.seed;
-  summary["errors"] = {{"e1_m", e1s.json()}, {"e2_m", e2s.json()}, {"e3_deg", e3s.json()}, {"e4", e4s.json()}};
+  if (!rplant) {
+    summary["errors"] = {{"e1_m", e1s.json()}, {"e2_m", e2s.json()}, {"e3_deg", e3s.json()}, {"e4", e4s.json()}};
+  }
   summary["thrust"] = {{"delta_v_m_s", delta_v}, {"energy_m2_s3", energy}, {"impulse_N_s", impulse},
                        {"limited_steps", limited_steps}};
+  if (rplant) {
+    constexpr double kDeg = 180.0 / std::numbers::pi;
+    const fsw::gnc::Vec4& rel = rplant->state().rel;
+    const double w = sil.rplant.omega;
+    const fsw::gnc::Vec4 tgt = fsw::gnc::reconfiguration::to_physical(rtarget, w);
+    const fsw::gnc::Vec4 de = rel - tgt;
+    const double final_err = std::sqrt(de(0) * de(0) + de(1) * de(1) + de(2) * de(2) / (w * w) + de(3) * de(3) / (w * w));
+    summary["reconfiguration"] = {
+        {"t0_s", sil.rscenario.t0}, {"tf_s", sil.rscenario.tf}, {"t_end_s", rplant->state().t},
+        {"a_final_target_m", sil.rscenario.a_final}, {"final_a_m", rplant->orbit_size()},
+        {"final_state_m", {rel(0), rel(1), rel(2), rel(3)}},
+        {"target_state_m", {tgt(0), tgt(1), tgt(2), tgt(3)}},
+        {"final_state_error_m", final_err},
+        {"max_abs_Psi_deg", max_abs_Psi * kDeg},
+        {"final_Psi_deg", rplant->inertial_attitude(sil.rscenario.psi_offset) * kDeg},
+        {"bound_exact_deg", rbound.exact * kDeg}, {"bound_estimated_deg", rbound.estimated * kDeg},
+        {"min_commanded_thrust_N", min_cmd_thrust > 1e299 ? 0.0 : min_cmd_thrust},
+        {"max_commanded_thrust_N", max_cmd_thrust},
+        {"max_other_thrusters_N", max_other_thrust},
+        {"min_requested_thrust_N", min_raw_thrust > 1e299 ? 0.0 : min_raw_thrust},
+        {"requested_thrust_samples", raw_samples},
+        {"reconfig_status_steps", reconfig_status_steps}};
+  }
   summary["missed_steps"] = missed;
   summary["late_command_sets"] = late_sets;
   summary["can_frames_rejected"] = assembler.counters().frames_rejected;
@@ -500,7 +646,18 @@ int main(int argc, char** argv) {
   const std::string s_txt = summary.dump(2);
   if (!summary_path.empty()) std::ofstream(summary_path) << s_txt << "\n";
   if (!timing_path.empty()) std::ofstream(timing_path) << timing.dump(2) << "\n";
-  if (!quiet) {
+  if (!quiet && rplant) {
+    std::fprintf(stderr,
+                 "sim: done: %lld/%lld steps, sim %.1f s in %.2f s wall (rtf %.0fx), missed %lld, fsw_lost %s\n"
+                 "sim: final orbit size %.4f m (target %.1f m), max |Psi| %.4f deg (exact bound %.4f deg)\n"
+                 "sim: thrust on the bus %.3e..%.3e N, raw Eq. 35 min %.3e N; latency p50 %.1f us, p99 %.1f us\n",
+                 static_cast<long long>(k), static_cast<long long>(n_steps), sim_s, wall_s,
+                 wall_s > 0 ? sim_s / wall_s : 0.0, static_cast<long long>(missed), fsw_lost ? "yes" : "no",
+                 rplant->orbit_size(), sil.rscenario.a_final, max_abs_Psi * 180.0 / std::numbers::pi,
+                 rbound.exact * 180.0 / std::numbers::pi, min_cmd_thrust > 1e299 ? 0.0 : min_cmd_thrust,
+                 max_cmd_thrust, min_raw_thrust > 1e299 ? 0.0 : min_raw_thrust, percentile(latency_us, 0.5),
+                 percentile(latency_us, 0.99));
+  } else if (!quiet) {
     std::fprintf(stderr,
                  "sim: done: %lld/%lld steps, sim %.1f s in %.2f s wall (rtf %.0fx), missed %lld, fsw_lost %s\n"
                  "sim: errors over the last 5%%: |e1| <= %.3e m, |e2| <= %.3e m, e3 <= %.3e deg, |e4| <= %.1e\n"

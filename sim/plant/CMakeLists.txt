@@ -1,4 +1,5 @@
-# SIL plant: truth dynamics (leader + follower), thruster model, truth errors.
-add_library(sim_plant STATIC plant.cpp)
+# SIL plant: truth dynamics (leader + follower), thruster model, truth errors; the two-thruster
+# reconfiguration vehicle (Yoshimura 2018) in reconfig_plant.*.
+add_library(sim_plant STATIC plant.cpp reconfig_plant.cpp)
 target_include_directories(sim_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(sim_plant PUBLIC fsw_gnc fsw_interfaces PRIVATE project_warnings)
+target_link_libraries(sim_plant PUBLIC fsw_gnc fsw_gnc_reconfiguration fsw_interfaces PRIVATE project_warnings)

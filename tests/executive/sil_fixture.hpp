@@ -2,9 +2,13 @@
 // sensor packet built from a plant state.
 #pragma once
 
+#include <cmath>
+#include <cstdint>
+
 #include "executive/gnc_cycle.hpp"
 #include "gnc/attitude/quaternion.hpp"
 #include "plant/plant.hpp"
+#include "plant/reconfig_plant.hpp"
 #include "reference/cho2013_scenario.hpp"
 
 namespace fsw::test {
@@ -56,6 +60,26 @@ inline formation_sensor_t sensor_from(const sim::PlantState& s, std::int64_t ste
     m.ud[i] = ud(i);
   }
   return m;
+}
+
+// RECONFIG: case 1 of Yoshimura 2018 (the defaults of ReconfigConfig / ReconfigPlantConfig).
+inline executive::GncConfig reconfig_gnc_config() {
+  executive::GncConfig c;
+  c.reconfig.enabled = true;
+  c.initial_mode = executive::Mode::kReconfig;
+  return c;
+}
+
+inline sim::ReconfigPlant reconfig_plant_at_t0(double dt) {
+  sim::ReconfigState s0;
+  const sim::ReconfigScenario sc{};
+  (void)sim::reconfig_initial_state(sim::ReconfigPlantConfig{}, sc, &s0);
+  s0.t = static_cast<double>(static_cast<std::int64_t>(std::llround(sc.t0 / dt))) * dt;
+  return sim::ReconfigPlant(sim::ReconfigPlantConfig{}, s0);
+}
+
+inline std::int64_t reconfig_first_step(double dt) {
+  return static_cast<std::int64_t>(std::llround(sim::ReconfigScenario{}.t0 / dt));
 }
 
 }  // namespace fsw::test

@@ -69,7 +69,7 @@ TEST(Modes, TransitionTableAndEvents) {
   EXPECT_FALSE(m.request(Mode::kKeep, ModeReason::kCommand, 1));  // BOOT -> KEEP not allowed
   EXPECT_TRUE(m.request(Mode::kStandby, ModeReason::kInit, 2));
   EXPECT_TRUE(m.request(Mode::kKeep, ModeReason::kCommand, 3));
-  EXPECT_FALSE(m.request(Mode::kReconfig, ModeReason::kCommand, 4));  // not in this build
+  EXPECT_FALSE(m.request(Mode::kReconfig, ModeReason::kCommand, 4));  // KEEP -> RECONFIG not allowed
   EXPECT_TRUE(m.request(Mode::kSafe, ModeReason::kStaleSensor, 5));
   EXPECT_FALSE(m.request(Mode::kKeep, ModeReason::kCommand, 6));  // SAFE exits only to STANDBY
   EXPECT_TRUE(m.request(Mode::kStandby, ModeReason::kCommand, 7));
@@ -81,6 +81,31 @@ TEST(Modes, TransitionTableAndEvents) {
   EXPECT_EQ(n, 7);
   EXPECT_EQ(e.to, Mode::kStandby);
   EXPECT_EQ(e.cycle, 7u);
+}
+
+TEST(Modes, ReconfigNeedsAPlanAndIsEnteredFromStandbyOnly) {
+  ModeManager m;
+  ASSERT_TRUE(m.request(Mode::kStandby, ModeReason::kInit, 0));
+  EXPECT_FALSE(m.request(Mode::kReconfig, ModeReason::kCommand, 1));  // no plan configured
+  EXPECT_EQ(m.mode(), Mode::kStandby);
+  m.set_reconfig_available(true);
+  EXPECT_TRUE(m.request(Mode::kReconfig, ModeReason::kCommand, 2));
+  EXPECT_FALSE(m.request(Mode::kKeep, ModeReason::kCommand, 3));  // RECONFIG -> KEEP not allowed
+  EXPECT_TRUE(m.request(Mode::kStandby, ModeReason::kComplete, 4));
+  EXPECT_TRUE(m.request(Mode::kReconfig, ModeReason::kCommand, 5));
+  EXPECT_TRUE(m.request(Mode::kSafe, ModeReason::kStaleSensor, 6));
+  EXPECT_FALSE(m.request(Mode::kReconfig, ModeReason::kCommand, 7));  // SAFE exits only to STANDBY
+  EXPECT_EQ(m.refused(), 3u);
+  fsw::executive::ModeEvent e{};
+  int n = 0;
+  bool complete_logged = false;
+  while (m.pop_event(&e)) {
+    ++n;
+    complete_logged = complete_logged || (e.from == Mode::kReconfig && e.reason == ModeReason::kComplete);
+  }
+  EXPECT_EQ(n, 8);  // 5 transitions + 3 refusals
+  EXPECT_TRUE(complete_logged);
+  EXPECT_STREQ(fsw::executive::to_string(ModeReason::kComplete), "manoeuvre complete");
 }
 
 TEST(Modes, EventLogIsBoundedAndCountsLosses) {
@@ -217,6 +242,180 @@ TEST_F(GncCycleTest, StandbyCommandsZeroThrust) {
   ASSERT_TRUE(out_.command_ready);
   EXPECT_EQ(out_.command.mode, Mode::kStandby);
   for (double t : out_.command.thrust_n) EXPECT_EQ(t, 0.0);
+}
+
+// The flight side and the plant agree on which bus slots carry f1 and f2.
+static_assert(fsw::executive::kReconfigSlotF1 == fsw::sim::kReconfigSlotF1);
+static_assert(fsw::executive::kReconfigSlotF2 == fsw::sim::kReconfigSlotF2);
+
+// RECONFIG: case 1 of Yoshimura 2018 against the reconfiguration plant, in process.
+class ReconfigCycleTest : public ::testing::Test {
+ protected:
+  void SetUp() override { ASSERT_TRUE(gnc_.init(fsw::test::reconfig_gnc_config())); }
+  formation_sensor_t packet(std::int64_t step) const {
+    return fsw::test::sensor_from(plant_.eci_state(), step, kDt);
+  }
+  // One closed-loop step: packet, cycle, frames decoded, plant advanced with the decoded set.
+  void cycle() {
+    psi_before_ = plant_.state().psi;
+    ASSERT_EQ(gnc_.offer_sensor(packet(step_)), fsw::io::SensorCheck::kOk);
+    gnc_.step(static_cast<std::uint64_t>(step_), &out_);
+    ASSERT_TRUE(out_.command_ready);
+    fsw::io::ThrusterCommandAssembler a;
+    fsw::io::ThrusterCommandAssembler::Result r{};
+    for (const auto& f : out_.frames) r = a.accept(f);
+    ASSERT_EQ(r, fsw::io::ThrusterCommandAssembler::Result::kComplete);
+    thrust_ = a.command().thrust_n;
+    (void)plant_.advance(kDt, thrust_);
+    ++step_;
+  }
+  static constexpr double kDt = 0.1;
+  fsw::executive::GncCycle gnc_;
+  fsw::executive::CycleOutput out_;
+  fsw::sim::ReconfigPlant plant_ = fsw::test::reconfig_plant_at_t0(kDt);
+  std::int64_t step_ = fsw::test::reconfig_first_step(kDt);
+  std::array<double, fsw::interfaces::kNumThrusters> thrust_{};
+  double psi_before_ = 0.0;
+};
+
+TEST_F(ReconfigCycleTest, PlanAtInitAndOnlySlotsOfF1F2AreCommanded) {
+  EXPECT_EQ(gnc_.modes().mode(), Mode::kReconfig);
+  EXPECT_NEAR(gnc_.reconfig_plan().t0, 7036.0, 1e-9);
+  EXPECT_NEAR(gnc_.reconfig_plan().cost, 1.3468e-5, 1e-8);  // docs/reconfiguration.md, case 1
+  for (int i = 0; i < 200; ++i) cycle();
+  EXPECT_EQ(gnc_.counters().gnc_failures, 0u);
+  EXPECT_EQ(gnc_.counters().reconfig_steps, 200u);
+  EXPECT_EQ(gnc_.counters().reconfig_negative, 0u);
+  EXPECT_GT(gnc_.counters().reconfig_torque_limited, 0u);  // start-up clamp (5.7 s for case 1)
+  ASSERT_TRUE(out_.reconfig.active);
+  EXPECT_EQ(out_.command.mode, Mode::kReconfig);
+  for (std::size_t i = 0; i < thrust_.size(); ++i) {
+    if (i == fsw::executive::kReconfigSlotF1 || i == fsw::executive::kReconfigSlotF2) {
+      EXPECT_GT(thrust_[i], 0.0);
+    } else {
+      EXPECT_EQ(thrust_[i], 0.0) << "thruster " << i;
+    }
+  }
+  // The bus carries the law's f1, f2 (1 nN resolution).
+  EXPECT_NEAR(thrust_[fsw::executive::kReconfigSlotF1], out_.reconfig.law.allocation.f1, 1e-9);
+  EXPECT_NEAR(thrust_[fsw::executive::kReconfigSlotF2], out_.reconfig.law.allocation.f2, 1e-9);
+  // The measured psi (from the ECI quaternion) is the plant's, to rounding.
+  EXPECT_NEAR(std::remainder(out_.reconfig.psi - psi_before_, 2.0 * M_PI), 0.0, 1e-12);
+  // After the start-up transient the attitude tracks the reference direction.
+  EXPECT_NEAR(std::remainder(out_.reconfig.psi - out_.reconfig.law.reference.psi, 2.0 * M_PI), 0.0, 1e-3);
+}
+
+TEST_F(ReconfigCycleTest, StaleDataGoesSafeWithZeroThrust) {
+  cycle();
+  const std::uint32_t limit = gnc_.config().stale_limit;
+  for (std::uint32_t i = 1; i <= limit; ++i) {
+    gnc_.step(static_cast<std::uint64_t>(step_) + i, &out_);
+    EXPECT_FALSE(out_.command_ready);
+  }
+  EXPECT_EQ(gnc_.modes().mode(), Mode::kSafe);
+  step_ += limit;
+  ASSERT_EQ(gnc_.offer_sensor(packet(step_)), fsw::io::SensorCheck::kOk);
+  gnc_.step(static_cast<std::uint64_t>(step_), &out_);
+  ASSERT_TRUE(out_.command_ready);
+  EXPECT_EQ(out_.command.mode, Mode::kSafe);
+  for (double t : out_.command.thrust_n) EXPECT_EQ(t, 0.0);
+}
+
+TEST_F(ReconfigCycleTest, StandbyOnCommandAndBackIntoReconfig) {
+  cycle();
+  ASSERT_TRUE(gnc_.modes().request(Mode::kStandby, ModeReason::kCommand, 1));
+  cycle();
+  EXPECT_EQ(out_.command.mode, Mode::kStandby);
+  for (double t : out_.command.thrust_n) EXPECT_EQ(t, 0.0);
+  ASSERT_TRUE(gnc_.modes().request(Mode::kReconfig, ModeReason::kCommand, 2));
+  cycle();
+  EXPECT_EQ(out_.command.mode, Mode::kReconfig);
+  EXPECT_GT(out_.command.thrust_n[fsw::executive::kReconfigSlotF1] + out_.command.thrust_n[fsw::executive::kReconfigSlotF2], 0.0);
+}
+
+TEST_F(ReconfigCycleTest, NonPlanarAttitudeIsALawFailureAndRepeatedGoesSafe) {
+  for (int k = 0; k < 3; ++k) {
+    auto m = packet(step_);
+    // Body tilted 5 deg about x: body z no longer along the orbit normal.
+    const double c = std::cos(0.5 * 5.0 * M_PI / 180.0), s = std::sin(0.5 * 5.0 * M_PI / 180.0);
+    const fsw::gnc::Vec4 u(m.u[0], m.u[1], m.u[2], m.u[3]);
+    const fsw::gnc::Vec4 q(c * u(0) - s * u(1), c * u(1) + s * u(0), c * u(2) + s * u(3), c * u(3) - s * u(2));
+    for (int i = 0; i < 4; ++i) m.u[i] = q(i);
+    ASSERT_EQ(gnc_.offer_sensor(m), fsw::io::SensorCheck::kOk);
+    gnc_.step(static_cast<std::uint64_t>(step_), &out_);
+    ++step_;
+    ASSERT_TRUE(out_.command_ready);
+    EXPECT_FALSE(out_.reconfig.active);
+    for (double t : out_.command.thrust_n) EXPECT_EQ(t, 0.0);
+  }
+  EXPECT_EQ(gnc_.counters().gnc_failures, 3u);
+  EXPECT_EQ(gnc_.modes().mode(), Mode::kSafe);
+}
+
+TEST_F(ReconfigCycleTest, EndTimeReachedGoesStandby) {
+  step_ = static_cast<std::int64_t>(std::llround(gnc_.reconfig_plan().tf / kDt));
+  ASSERT_EQ(gnc_.offer_sensor(packet(step_)), fsw::io::SensorCheck::kOk);
+  gnc_.step(static_cast<std::uint64_t>(step_), &out_);
+  ASSERT_TRUE(out_.command_ready);
+  EXPECT_EQ(gnc_.modes().mode(), Mode::kStandby);
+  for (double t : out_.command.thrust_n) EXPECT_EQ(t, 0.0);
+}
+
+TEST(ReconfigInit, ImpossiblePlanFailsInitAndRefusesReconfig) {
+  auto cfg = fsw::test::reconfig_gnc_config();
+  cfg.reconfig.tf = cfg.reconfig.t0;  // empty manoeuvre
+  fsw::executive::GncCycle g;
+  EXPECT_FALSE(g.init(cfg));
+  EXPECT_EQ(g.modes().mode(), Mode::kStandby);
+  EXPECT_FALSE(g.modes().reconfig_available());
+}
+
+// The reconfiguration plant's ECI view (what the sensor packets carry) against its leader-frame
+// state: circular leader orbit, relative position/velocity by the transport theorem, body x at
+// the inertial angle theta + psi, body rate omega_z = psi_dot + Omega.
+TEST(ReconfigPlant, EciStateIsTheLeaderFrameState) {
+  fsw::sim::ReconfigPlant p = fsw::test::reconfig_plant_at_t0(0.1);
+  std::array<double, fsw::interfaces::kNumThrusters> thr{};
+  thr[fsw::sim::kReconfigSlotF1] = 0.004;
+  thr[fsw::sim::kReconfigSlotF2] = 0.003;
+  for (int i = 0; i < 50; ++i) (void)p.advance(0.1, thr);
+  const auto& c = p.config();
+  const auto e = p.eci_state();
+  const double w = c.omega;
+  EXPECT_NEAR(e.leader_r.norm(), c.leader_radius(), 1e-6);
+  EXPECT_NEAR(e.leader_v.norm(), c.leader_radius() * w, 1e-9);
+  EXPECT_NEAR(w * w * std::pow(c.leader_radius(), 3), c.mu, 1e-6 * c.mu);  // circular, Eqs. 1-2
+  const Vec3 xh = e.leader_r.normalized();
+  const Vec3 zh = e.leader_r.cross(e.leader_v).normalized();
+  const Vec3 yh = zh.cross(xh);
+  const Vec3 rho = e.X - e.leader_r;
+  const Vec3 rho_dot = e.Xd - e.leader_v - w * zh.cross(rho);
+  const auto& s = p.state();
+  EXPECT_NEAR(rho.dot(xh), s.rel(0), 1e-6);
+  EXPECT_NEAR(rho.dot(yh), s.rel(1), 1e-6);
+  EXPECT_NEAR(rho_dot.dot(xh), s.rel(2), 1e-9);
+  EXPECT_NEAR(rho_dot.dot(yh), s.rel(3), 1e-9);
+  const fsw::gnc::Mat3 T = fsw::gnc::quat_T(e.u);
+  const Vec3 bx = T.row(0).transpose();
+  EXPECT_NEAR(std::remainder(std::atan2(bx.dot(yh), bx.dot(xh)) - s.psi, 2.0 * M_PI), 0.0, 1e-12);
+  const fsw::gnc::Vec4 ud = 0.5 * fsw::gnc::quat_E1(e.u).transpose() * e.w;
+  EXPECT_NEAR(fsw::gnc::body_rate(e.u, ud)(2), s.psi_dot + w, 1e-15);
+  // Torque beta1 f1 + beta2 f2 = 0.5 mN m over 5 s from the inertially fixed start.
+  EXPECT_NEAR(s.psi_dot + w, (0.5 * 0.004 - 0.5 * 0.003) / c.jz * 5.0, 1e-12);
+}
+
+TEST(ReconfigPlant, ThrustIsClippedAndOtherThrustersReported) {
+  fsw::sim::ReconfigPlant p = fsw::test::reconfig_plant_at_t0(0.1);
+  std::array<double, fsw::interfaces::kNumThrusters> thr{};
+  thr[fsw::sim::kReconfigSlotF1] = -0.001;
+  thr[fsw::sim::kReconfigSlotF2] = 1.0;
+  thr[5] = 0.002;
+  double other = 0.0;
+  const auto use = p.advance(0.1, thr, &other);
+  EXPECT_EQ(use.f1, 0.0);
+  EXPECT_EQ(use.f2, p.config().max_thrust);
+  EXPECT_TRUE(use.limited);
+  EXPECT_EQ(other, 0.002);
 }
 
 }  // namespace

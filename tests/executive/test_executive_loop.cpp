@@ -2,6 +2,9 @@
 // command frames, heartbeat and status out, mode commands, and the fault responses.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <string>
+
 #include "executive/executive.hpp"
 #include "io/loopback_can.hpp"
 #include "sil_fixture.hpp"
@@ -69,7 +72,7 @@ TEST_F(ExecutiveLoop, ModeCommandsAreValidatedAndApplied) {
   exec_->tick_once(50000000);
   EXPECT_EQ(exec_->gnc().modes().mode(), Mode::kKeep);
   send_mode(1, Mode::kStandby);  // stale sequence number
-  send_mode(2, Mode::kReconfig);  // not available
+  send_mode(2, Mode::kReconfig);  // no plan configured (and KEEP -> RECONFIG not allowed)
   send_sensor(1);
   exec_->tick_once(50000000);
   EXPECT_EQ(exec_->gnc().modes().mode(), Mode::kKeep);
@@ -108,6 +111,60 @@ TEST_F(ExecutiveLoop, StalePacketsGoSafeAndTheHeartbeatSaysSo) {
   ASSERT_EQ(fsw::io::decode_heartbeat(last_, &hb), fsw::io::CodecStatus::kOk);
   EXPECT_EQ(hb.mode, Mode::kSafe);
   EXPECT_GT(hb.fault_count, 0);
+}
+
+// RECONFIG over the loop: STANDBY -> RECONFIG by an LCM mode command, the two thrusters in
+// THR_CMD_0 (f1 signal B, f2 signal A), the others zero, the status carrying the raw Eq. (35)
+// thrusts, and the transition events printed by housekeeping.
+TEST(ExecutiveLoopReconfig, ModeCommandEntersReconfigAndCommandsTwoThrusters) {
+  fsw::io::LcmBus bus;
+  ASSERT_TRUE(bus.open("memq://"));
+  fsw::io::LoopbackCanBus can;
+  fsw::executive::ExecutiveConfig cfg;
+  cfg.gnc = fsw::test::reconfig_gnc_config();
+  cfg.gnc.initial_mode = Mode::kStandby;
+  std::FILE* log = std::tmpfile();
+  ASSERT_NE(log, nullptr);
+  cfg.event_log = log;
+  fsw::executive::Executive exec(&bus, &bus, &can.endpoint(0), cfg);
+  ASSERT_TRUE(exec.init());
+  fsw::io::LcmInbox<formation_fsw_status_t, 16> status;
+  ASSERT_TRUE(status.subscribe(&bus, "FSW_STATUS", &formation_fsw_status_t_decode,
+                               &formation_fsw_status_t_encoded_size));
+  fsw::io::LcmOutbox<formation_sensor_t> sensor_out(&bus, "SIL_SENSOR", &formation_sensor_t_encode);
+  fsw::io::LcmOutbox<formation_mode_cmd_t> mode_out(&bus, "FSW_MODE_CMD", &formation_mode_cmd_t_encode);
+  const auto plant = fsw::test::reconfig_plant_at_t0(0.1);
+  const std::int64_t k0 = fsw::test::reconfig_first_step(0.1);
+  formation_mode_cmd_t c{};
+  c.seq = 1;
+  c.mode = static_cast<std::int8_t>(Mode::kReconfig);
+  ASSERT_TRUE(mode_out.publish(c));
+  ASSERT_TRUE(sensor_out.publish(fsw::test::sensor_from(plant.eci_state(), k0, 0.1)));
+  exec.tick_once(50000000);
+  EXPECT_EQ(exec.gnc().modes().mode(), Mode::kReconfig);
+  EXPECT_EQ(exec.counters().mode_cmd_accepted, 1u);
+  fsw::io::ThrusterCommandAssembler a;
+  fsw::io::CanFrame f{};
+  bool complete = false;
+  while (can.endpoint(1).receive(&f, 0) == fsw::io::RxStatus::kFrame) {
+    complete = a.accept(f) == fsw::io::ThrusterCommandAssembler::Result::kComplete || complete;
+  }
+  ASSERT_TRUE(complete);
+  EXPECT_EQ(a.command().mode, Mode::kReconfig);
+  const auto& thr = a.command().thrust_n;
+  for (std::size_t i = 2; i < thr.size(); ++i) EXPECT_EQ(thr[i], 0.0);
+  EXPECT_GT(thr[fsw::executive::kReconfigSlotF1] + thr[fsw::executive::kReconfigSlotF2], 0.0);
+  (void)bus.poll(10000);
+  formation_fsw_status_t st{};
+  ASSERT_TRUE(status.pop(&st));
+  EXPECT_EQ(st.mode, static_cast<std::int8_t>(Mode::kReconfig));
+  EXPECT_NEAR(st.e1, thr[fsw::executive::kReconfigSlotF1], 1e-6);
+  EXPECT_GT(st.e2, 0.0);
+  std::rewind(log);
+  char buf[4096] = {};
+  const std::size_t n = std::fread(buf, 1, sizeof(buf) - 1, log);
+  std::fclose(log);
+  EXPECT_NE(std::string(buf, n).find("mode STANDBY -> RECONFIG (command)"), std::string::npos) << buf;
 }
 
 }  // namespace

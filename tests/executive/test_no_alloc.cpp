@@ -128,4 +128,101 @@ TEST(NoAllocation, ExecutiveTickOverNAnd2NCycles) {
   EXPECT_EQ(exec.gnc().counters().gnc_failures, 0u);
 }
 
+// RECONFIG (Yoshimura 2018, case 1): closed loop against the reconfiguration plant. Only the
+// flight side is counted (offer_sensor, step, CAN send/receive, command assembly); building the
+// packet and advancing the plant are the plant's work. The first counted cycles include the
+// start-up torque clamp (the first 5.7 s), the rest the tracker in steady state.
+struct ReconfigLoop {
+  static constexpr double kDt = 0.1;
+  fsw::sim::ReconfigPlant plant = fsw::test::reconfig_plant_at_t0(kDt);
+  fsw::executive::GncCycle gnc;
+  fsw::executive::CycleOutput out;
+  fsw::io::LoopbackCanBus bus;
+  fsw::io::ThrusterCommandAssembler assembler;
+  std::int64_t step = fsw::test::reconfig_first_step(kDt);
+  std::uint32_t complete = 0;
+  bool init_ok = gnc.init(fsw::test::reconfig_gnc_config());
+
+  long run(int cycles) {
+    long allocs = 0;
+    for (int i = 0; i < cycles; ++i, ++step) {
+      const formation_sensor_t m = fsw::test::sensor_from(plant.eci_state(), step, kDt);
+      const long a0 = heap_events();
+      Eigen::internal::set_is_malloc_allowed(false);
+      (void)gnc.offer_sensor(m);
+      gnc.step(static_cast<std::uint64_t>(step), &out);
+      for (const auto& f : out.frames) (void)bus.endpoint(0).send(f);
+      fsw::io::CanFrame f{};
+      bool got = false;
+      while (bus.endpoint(1).receive(&f, 0) == fsw::io::RxStatus::kFrame) {
+        if (assembler.accept(f) == fsw::io::ThrusterCommandAssembler::Result::kComplete) {
+          ++complete;
+          got = true;
+        }
+      }
+      Eigen::internal::set_is_malloc_allowed(true);
+      allocs += heap_events() - a0;
+      if (got) (void)plant.advance(kDt, assembler.command().thrust_n);
+    }
+    return allocs;
+  }
+};
+
+TEST(NoAllocation, ReconfigGncCycleOverNAnd2NCycles) {
+  constexpr int kN = 500;
+  ReconfigLoop loop;
+  ASSERT_TRUE(loop.init_ok);
+  ASSERT_EQ(loop.gnc.modes().mode(), fsw::executive::Mode::kReconfig);
+  (void)loop.run(1);  // first cycle after init
+  EXPECT_EQ(loop.run(kN), 0) << "allocations in " << kN << " RECONFIG cycles";
+  EXPECT_EQ(loop.run(2 * kN), 0) << "allocations in " << 2 * kN << " RECONFIG cycles";
+  EXPECT_EQ(loop.complete, static_cast<std::uint32_t>(3 * kN + 1));
+  EXPECT_EQ(loop.gnc.counters().gnc_failures, 0u);
+  EXPECT_EQ(loop.gnc.counters().reconfig_steps, static_cast<std::uint32_t>(3 * kN + 1));
+  EXPECT_GT(loop.gnc.counters().reconfig_torque_limited, 0u);
+  EXPECT_EQ(loop.gnc.modes().mode(), fsw::executive::Mode::kReconfig);
+}
+
+TEST(NoAllocation, ReconfigExecutiveTickOverNAnd2NCycles) {
+  // As ExecutiveTickOverNAnd2NCycles, in RECONFIG, the plant advanced with the decoded command.
+  constexpr int kN = 300;
+  constexpr double kDt = 0.1;
+  fsw::io::LcmBus bus;
+  ASSERT_TRUE(bus.open("memq://"));
+  fsw::io::LoopbackCanBus can;
+  fsw::executive::ExecutiveConfig cfg;
+  cfg.gnc = fsw::test::reconfig_gnc_config();
+  fsw::executive::Executive exec(&bus, &bus, &can.endpoint(0), cfg);
+  ASSERT_TRUE(exec.init());
+  ASSERT_EQ(exec.gnc().modes().mode(), fsw::executive::Mode::kReconfig);
+  fsw::io::LcmOutbox<formation_sensor_t> out(&bus, "SIL_SENSOR", &formation_sensor_t_encode);
+  fsw::sim::ReconfigPlant plant = fsw::test::reconfig_plant_at_t0(kDt);
+  std::int64_t k = fsw::test::reconfig_first_step(kDt);
+  fsw::io::ThrusterCommandAssembler assembler;
+  auto cycles = [&](int n) {
+    long allocs = 0;
+    for (int i = 0; i < n; ++i, ++k) {
+      (void)out.publish(fsw::test::sensor_from(plant.eci_state(), k, kDt));
+      const long a0 = heap_events();
+      Eigen::internal::set_is_malloc_allowed(false);
+      exec.tick_once(50000000);
+      Eigen::internal::set_is_malloc_allowed(true);
+      allocs += heap_events() - a0;
+      fsw::io::CanFrame f{};
+      bool got = false;
+      while (can.endpoint(1).receive(&f, 0) == fsw::io::RxStatus::kFrame) {
+        got = assembler.accept(f) == fsw::io::ThrusterCommandAssembler::Result::kComplete || got;
+      }
+      if (got) (void)plant.advance(kDt, assembler.command().thrust_n);
+    }
+    return allocs;
+  };
+  (void)cycles(2);  // warm-up
+  EXPECT_EQ(cycles(kN), 0);
+  EXPECT_EQ(cycles(2 * kN), 0);
+  EXPECT_EQ(exec.gnc().counters().sensor_accepted, static_cast<std::uint32_t>(3 * kN + 2));
+  EXPECT_EQ(exec.gnc().counters().gnc_failures, 0u);
+  EXPECT_EQ(exec.gnc().counters().reconfig_steps, static_cast<std::uint32_t>(3 * kN + 2));
+}
+
 }  // namespace

@@ -169,4 +169,105 @@ TEST(Sil, FswDeathIsDetectedAndTheRecordStaysReadable) {
   EXPECT_GT(count_log_events(r.dir / "sil.lcmlog"), 100);
 }
 
+// RECONFIG: the two-thruster reconfiguration of Yoshimura 2018 (fsw --mode from the scenario's
+// [fsw].mode = "reconfig"), full manoeuvre [t0, tf] in lockstep on the nonlinear plant.
+// Bounds, from the reference run on the same nonlinear plant (docs/reconfiguration.md,
+// open-loop guidance, dt = 0.1 s): final orbit size 999.923 m (case 1) and 999.644 m (case 2):
+// the HCW-planned input misses by the plant's nonlinearity, mostly as along-track phase
+// (final state error 0.66 m and 4.5 m); the SIL adds only the 1 nN thrust quantisation of the
+// bus and the ECI round trip of the attitude. Asserted: |a - 1000| <= 0.5 m (case 1), 1 m
+// (case 2), i.e. 3-6x the nonlinear miss. Attitude: the reference run's simulated max |Psi|
+// equals the exact bound of the plan (35.177 deg, 50.768 deg) to 1e-8 deg; Table 1 prints
+// 35.2 and 50.8 deg. Asserted: max |Psi| <= Table 1 + 0.1 deg (margin for the start-up
+// transient, when the clamped tracker lags the reference for a few seconds), and >= the exact
+// bound - 0.1 deg (the manoeuvre does sweep the attitude out to the bound).
+struct ReconfigExpect {
+  const char* scenario;
+  double a_tol_m;
+  double state_err_m;   // final state error bound
+  double table_bound_deg;
+  double energy;        // Eq. 41 over [t0, tf] (docs/reconfiguration.md)
+  long steps;
+};
+
+void check_reconfig_run(const SilRun& r, const ReconfigExpect& e) {
+  const json& s = r.summary;
+  ASSERT_TRUE(s.contains("reconfiguration")) << r.sim_log;
+  const json& rc = s["reconfiguration"];
+  EXPECT_EQ(s["steps_planned"].get<long>(), e.steps);
+  EXPECT_EQ(s["steps_done"], s["steps_planned"]);
+  EXPECT_EQ(s["missed_steps"], 0);
+  EXPECT_FALSE(s["fsw_lost"].get<bool>());
+  EXPECT_EQ(s["fsw_last_status"]["gnc_failures"], 0);
+  EXPECT_EQ(s["fsw_last_status"]["sensor_rejected"], 0);
+  EXPECT_EQ(s["fsw_last_status"]["saturations"], 0);
+  EXPECT_EQ(s["fsw_last_status"]["mode"], 1);  // RECONFIG -> STANDBY at tf
+  EXPECT_EQ(rc["reconfig_status_steps"].get<long>(), e.steps);  // RECONFIG for the whole run
+  // Thrusts: the raw Eq. (35) request (status of every step) and the set on the bus.
+  EXPECT_EQ(rc["requested_thrust_samples"].get<long>(), e.steps);
+  EXPECT_GT(rc["min_requested_thrust_N"].get<double>(), 0.0);
+  EXPECT_GE(rc["min_commanded_thrust_N"].get<double>(), 0.0);
+  EXPECT_LE(rc["max_commanded_thrust_N"].get<double>(), 0.01677);
+  EXPECT_EQ(rc["max_other_thrusters_N"].get<double>(), 0.0);
+  EXPECT_EQ(s["thrust"]["limited_steps"], 0);
+  // Orbit.
+  const double a = rc["final_a_m"].get<double>();
+  EXPECT_NEAR(a, 1000.0, e.a_tol_m);
+  EXPECT_LT(rc["final_state_error_m"].get<double>(), e.state_err_m);
+  EXPECT_NEAR(s["thrust"]["energy_m2_s3"].get<double>(), e.energy, 0.01 * e.energy);
+  // Attitude.
+  const double psi_max = rc["max_abs_Psi_deg"].get<double>();
+  EXPECT_LE(psi_max, e.table_bound_deg + 0.1);
+  EXPECT_GE(psi_max, rc["bound_exact_deg"].get<double>() - 0.1);
+  // Mode events, as the other modes'.
+  const std::string fsw_log = slurp(r.dir / "fsw.log");
+  EXPECT_NE(fsw_log.find("mode STANDBY -> RECONFIG (command)"), std::string::npos) << fsw_log;
+  EXPECT_NE(fsw_log.find("mode RECONFIG -> STANDBY (manoeuvre complete)"), std::string::npos) << fsw_log;
+  std::printf("SIL RECONFIG %s: %ld steps, final a %.4f m (state error %.3f m), max |Psi| %.4f deg "
+              "(exact %.4f, Table 1 %.1f), raw thrust min %.3e N, bus thrust %.3e..%.3e N, missed %d, rtf %.0f\n",
+              e.scenario, s["steps_done"].get<long>(), a, rc["final_state_error_m"].get<double>(), psi_max,
+              rc["bound_exact_deg"].get<double>(), e.table_bound_deg, rc["min_requested_thrust_N"].get<double>(),
+              rc["min_commanded_thrust_N"].get<double>(), rc["max_commanded_thrust_N"].get<double>(),
+              s["missed_steps"].get<int>(), r.timing["real_time_factor"].get<double>());
+  ::testing::Test::RecordProperty("final_a_m", std::to_string(a));
+  ::testing::Test::RecordProperty("max_abs_Psi_deg", std::to_string(psi_max));
+}
+
+TEST(Sil, ReconfigCase1FullManoeuvreLockstep) {
+  const SilRun r = run_sil("reconfig_case1", "--noise 0 --step-timeout-ms 20000",
+                           std::string("--scenario ") + FSW_SCENARIO_DIR + "/yoshimura2018_case1_sil.toml");
+  SKIP_IF_NO_NETNS(r);
+  ASSERT_EQ(r.rc, 0) << r.sim_log;
+  // Table 1: 11360 s at 10 Hz; J over [t0, tf] = 1.3468e-5 m^2/s^3.
+  check_reconfig_run(r, {"case 1", 0.5, 2.0, 35.2, 1.3468e-5, 113600});
+}
+
+TEST(Sil, ReconfigCase2FullManoeuvreLockstep) {
+  const SilRun r = run_sil("reconfig_case2", "--noise 0 --step-timeout-ms 20000",
+                           std::string("--scenario ") + FSW_SCENARIO_DIR + "/yoshimura2018_case2_sil.toml");
+  SKIP_IF_NO_NETNS(r);
+  ASSERT_EQ(r.rc, 0) << r.sim_log;
+  // Table 1: 7965 s; J = 2.5038e-5 m^2/s^3; thrust peaks at 16.75 mN, just under the bus limit.
+  check_reconfig_run(r, {"case 2", 1.0, 9.0, 50.8, 2.5038e-5, 79650});
+}
+
+TEST(Sil, ReconfigSensorNoiseIsToleratedShortHorizon) {
+  // Attitude noise 1e-5 rad and rate noise 1e-7 rad/s enter the tracker directly: the torque
+  // noise (about 6e-4 N m) stays inside the feasible interval, so no negative thrust is asked
+  // for and no law fails. 3000 steps (300 s) include the start-up clamp.
+  const SilRun r = run_sil("reconfig_noise", "--noise 1 --max-steps 3000 --step-timeout-ms 20000",
+                           std::string("--scenario ") + FSW_SCENARIO_DIR + "/yoshimura2018_case1_sil.toml");
+  SKIP_IF_NO_NETNS(r);
+  ASSERT_EQ(r.rc, 0) << r.sim_log;
+  const json& s = r.summary;
+  EXPECT_TRUE(s["noise"].get<bool>());
+  EXPECT_EQ(s["steps_done"], 3000);
+  EXPECT_EQ(s["missed_steps"], 0);
+  EXPECT_EQ(s["fsw_last_status"]["gnc_failures"], 0);
+  EXPECT_EQ(s["fsw_last_status"]["sensor_rejected"], 0);
+  EXPECT_EQ(s["fsw_last_status"]["mode"], 3);  // still RECONFIG
+  EXPECT_GT(s["reconfiguration"]["min_requested_thrust_N"].get<double>(), 0.0);
+  EXPECT_LE(s["reconfiguration"]["max_abs_Psi_deg"].get<double>(), 35.3);
+}
+
 }  // namespace
