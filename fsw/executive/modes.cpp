@@ -29,7 +29,7 @@ bool ModeManager::allowed(Mode from, Mode to) {
   switch (from) {
     case Mode::kBoot: return to == Mode::kStandby || to == Mode::kSafe;
     case Mode::kStandby: return to == Mode::kKeep || to == Mode::kReconfig || to == Mode::kSafe;
-    case Mode::kKeep: return to == Mode::kStandby || to == Mode::kSafe;
+    case Mode::kKeep: return to == Mode::kStandby || to == Mode::kReconfig || to == Mode::kSafe;
     case Mode::kReconfig: return to == Mode::kStandby || to == Mode::kSafe;
     case Mode::kSafe: return to == Mode::kStandby;
   }

@@ -4,7 +4,7 @@
 //   STANDBY -> KEEP            (command)
 //   STANDBY/KEEP -> SAFE       (command, or fault: stale sensor data, repeated law failures)
 //   KEEP -> STANDBY            (command)
-//   STANDBY -> RECONFIG        (command; only when a reconfiguration plan is configured)
+//   STANDBY/KEEP -> RECONFIG   (command; only when a reconfiguration plan is configured)
 //   RECONFIG -> STANDBY        (command, or the manoeuvre's end time reached)
 //   RECONFIG -> SAFE           (command, or fault, as for KEEP)
 //   SAFE -> STANDBY            (command only: leaving SAFE needs a decision on the ground)

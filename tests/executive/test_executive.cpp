@@ -69,7 +69,7 @@ TEST(Modes, TransitionTableAndEvents) {
   EXPECT_FALSE(m.request(Mode::kKeep, ModeReason::kCommand, 1));  // BOOT -> KEEP not allowed
   EXPECT_TRUE(m.request(Mode::kStandby, ModeReason::kInit, 2));
   EXPECT_TRUE(m.request(Mode::kKeep, ModeReason::kCommand, 3));
-  EXPECT_FALSE(m.request(Mode::kReconfig, ModeReason::kCommand, 4));  // KEEP -> RECONFIG not allowed
+  EXPECT_FALSE(m.request(Mode::kReconfig, ModeReason::kCommand, 4));  // no reconfiguration plan
   EXPECT_TRUE(m.request(Mode::kSafe, ModeReason::kStaleSensor, 5));
   EXPECT_FALSE(m.request(Mode::kKeep, ModeReason::kCommand, 6));  // SAFE exits only to STANDBY
   EXPECT_TRUE(m.request(Mode::kStandby, ModeReason::kCommand, 7));
@@ -83,7 +83,7 @@ TEST(Modes, TransitionTableAndEvents) {
   EXPECT_EQ(e.cycle, 7u);
 }
 
-TEST(Modes, ReconfigNeedsAPlanAndIsEnteredFromStandbyOnly) {
+TEST(Modes, ReconfigNeedsAPlanAndIsEnteredFromStandbyOrKeep) {
   ModeManager m;
   ASSERT_TRUE(m.request(Mode::kStandby, ModeReason::kInit, 0));
   EXPECT_FALSE(m.request(Mode::kReconfig, ModeReason::kCommand, 1));  // no plan configured
@@ -96,6 +96,8 @@ TEST(Modes, ReconfigNeedsAPlanAndIsEnteredFromStandbyOnly) {
   EXPECT_TRUE(m.request(Mode::kSafe, ModeReason::kStaleSensor, 6));
   EXPECT_FALSE(m.request(Mode::kReconfig, ModeReason::kCommand, 7));  // SAFE exits only to STANDBY
   EXPECT_EQ(m.refused(), 3u);
+  EXPECT_TRUE(ModeManager::allowed(Mode::kKeep, Mode::kReconfig));
+  EXPECT_FALSE(ModeManager::allowed(Mode::kBoot, Mode::kReconfig));
   fsw::executive::ModeEvent e{};
   int n = 0;
   bool complete_logged = false;

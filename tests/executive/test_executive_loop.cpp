@@ -72,7 +72,7 @@ TEST_F(ExecutiveLoop, ModeCommandsAreValidatedAndApplied) {
   exec_->tick_once(50000000);
   EXPECT_EQ(exec_->gnc().modes().mode(), Mode::kKeep);
   send_mode(1, Mode::kStandby);  // stale sequence number
-  send_mode(2, Mode::kReconfig);  // no plan configured (and KEEP -> RECONFIG not allowed)
+  send_mode(2, Mode::kReconfig);  // no reconfiguration plan configured
   send_sensor(1);
   exec_->tick_once(50000000);
   EXPECT_EQ(exec_->gnc().modes().mode(), Mode::kKeep);
