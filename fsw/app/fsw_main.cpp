@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   std::string mode = "keep";
   std::uint64_t max_ticks = 0;
   bool quiet = false;
+  int pd = -1;
   app.add_option("-c,--config", config_path, "scenario TOML with an [fsw] table (e.g. sim/scenarios/cho2013_sil.toml)")
       ->check(CLI::ExistingFile);
   app.add_option("--lcm-url", lcm_url, "LCM URL the sensor packets and mode commands arrive on (udpm with ttl=0, or memq)");
@@ -52,6 +53,8 @@ int main(int argc, char** argv) {
   app.add_option("--mode", mode, "mode after boot: standby, keep or reconfig (default: [fsw].mode, else keep)")
       ->check(CLI::IsMember({"standby", "keep", "reconfig"}));
   app.add_option("--max-ticks", max_ticks, "stop after this many base ticks (0: run until the plant ends the run)");
+  app.add_option("--pd", pd, "PD add-on of Eq. (89) in KEEP: 1 on, 0 off (default: [fsw.pd].enabled, else off)")
+      ->check(CLI::IsMember({0, 1}));
   app.add_flag("-q,--quiet", quiet, "no event lines on stderr");
   CLI11_PARSE(app, argc, argv);
 
@@ -82,6 +85,16 @@ int main(int argc, char** argv) {
     cfg.gnc.max_thrust = get(t, "fsw", "max_thrust", cfg.gnc.max_thrust);
     cfg.gnc.stale_limit = static_cast<std::uint32_t>(get<std::int64_t>(t, "fsw", "stale_limit", cfg.gnc.stale_limit));
     cfg.gnc.midpoint_hold = get(t, "fsw", "midpoint_hold", cfg.gnc.midpoint_hold);
+    if (const auto* pdt = t["fsw"]["pd"].as_table(); pdt != nullptr) {  // [fsw.pd], Eq. (89)
+      auto& p = cfg.gnc.pd;
+      p.enabled = (*pdt)["enabled"].value_or(p.enabled);
+      p.gains.kd = (*pdt)["kd"].value_or(p.gains.kd);
+      p.gains.kp = (*pdt)["kp"].value_or(p.gains.kp);
+      if (!std::isfinite(p.gains.kd) || !std::isfinite(p.gains.kp) || p.gains.kd < 0.0 || p.gains.kp < 0.0) {
+        std::fprintf(stderr, "fsw: %s: invalid [fsw.pd] gains\n", config_path.c_str());
+        return 2;
+      }
+    }
     if (app.count("--mode") == 0) {
       mode = get(t, "fsw", "mode", mode);
     }
@@ -126,6 +139,9 @@ int main(int argc, char** argv) {
       g.alpha = 0.002;
       g.beta = 0.002;
     }
+  }
+  if (pd >= 0) {
+    cfg.gnc.pd.enabled = pd == 1;
   }
   if (mode != "standby" && mode != "keep" && mode != "reconfig") {
     std::fprintf(stderr, "fsw: unknown mode '%s'\n", mode.c_str());

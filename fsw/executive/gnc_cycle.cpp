@@ -45,6 +45,7 @@ bool GncCycle::init(const GncConfig& config) {
   last_step_ = -1;
   stale_run_ = 0;
   failure_run_ = 0;
+  pd_active_ = false;
   (void)modes_.request(Mode::kStandby, ModeReason::kInit, 0);
   if (config_.initial_mode != Mode::kStandby) {
     (void)modes_.request(config_.initial_mode, ModeReason::kCommand, 0);
@@ -85,6 +86,7 @@ void GncCycle::step(std::uint64_t tick, CycleOutput* out) {
   out->t = m.t;
   out->law = gnc::fk::ControlOutput{};
   out->reconfig = ReconfigTelemetry{};
+  out->pd = PdTelemetry{};
   out->force_eci.setZero();
   out->torque_body.setZero();
   io::ThrusterCommand cmd{};
@@ -97,8 +99,10 @@ void GncCycle::step(std::uint64_t tick, CycleOutput* out) {
     }
     cmd.thrust_n = a.thrust;
   } else if (modes_.mode() == Mode::kReconfig) {
+    pd_active_ = false;
     compute_reconfig(m, out, &cmd);
   } else {
+    pd_active_ = false;
     last_force_eci_.setZero();
     last_accel_u_.setZero();
   }
@@ -147,16 +151,110 @@ void GncCycle::compute_keep(const formation_sensor_t& m, CycleOutput* out) {
     return;
   }
   failure_run_ = 0;
-  out->force_eci = out->law.force_eci;
+  out->force_eci = out->law.force_eci + pd_step(m, h, out);
   out->torque_body = out->law.torque_body;
-  out->force_body_for_allocation = gnc::quat_T(follower.u) * out->law.force_eci;
-  last_force_eci_ = out->law.force_eci;
+  out->force_body_for_allocation = gnc::quat_T(follower.u) * out->force_eci;
+  last_force_eci_ = out->force_eci;
   last_accel_u_ = out->law.accel_u;
+}
+
+gnc::Vec3 GncCycle::pd_step(const formation_sensor_t& m, double h, CycleOutput* out) {
+  if (!config_.pd.enabled) {
+    return gnc::Vec3::Zero();
+  }
+  const gnc::Vec3 rL = to_vec(m.leader_r);
+  const gnc::Vec3 vL = to_vec(m.leader_v);
+  const gnc::Vec3 dX = to_vec(m.X) - rL;   // measured, relative to the leader
+  const gnc::Vec3 dXd = to_vec(m.Xd) - vL;
+  if (!pd_active_) {  // KEEP entry (or a reset): the reference starts at the measured state
+    pd_ref_.d = dX;
+    pd_ref_.dd = dXd;
+    pd_ref_.u = to_vec(m.u);
+    pd_ref_.ud = to_vec(m.ud);
+    pd_active_ = true;
+    ++counters_.pd_resets;
+  }
+  // One RK4 step of [r_L, v_L, d, d', u, u'] over m.dt; the law at the reference state gives
+  // the controlled accelerations of Eq. (70) (d'' = X'' - r_L'').
+  struct Rate {
+    gnc::Vec3 r, v, d, dd;
+    gnc::Vec4 u, ud;
+  };
+  struct State {
+    gnc::Vec3 r, v, d, dd;
+    gnc::Vec4 u, ud;
+  };
+  const auto rate = [this](double t, const State& x, Rate* k) {
+    const gnc::Vec3 aL = gnc::gravity_j2(x.r);
+    gnc::fk::LeaderState leader;
+    leader.r = x.r;
+    leader.v = x.v;
+    gnc::fk::FollowerState f;
+    f.X = x.r + x.d;
+    f.Xd = x.v + x.dd;
+    f.u = x.u;
+    f.ud = x.ud;
+    gnc::fk::TargetState target;
+    target.pos = x.r;
+    target.vel = x.v;
+    target.acc = aL;
+    const gnc::Status s =
+        gnc::fk::evaluate_formation_keeping(config_.fk, t, leader, f, target, &pd_scratch_);
+    k->r = x.v;
+    k->v = aL;
+    k->d = x.dd;
+    k->dd = pd_scratch_.accel_X - aL;
+    k->u = x.ud;
+    k->ud = pd_scratch_.accel_u;
+    return s == gnc::Status::kOk;
+  };
+  const auto add = [](const State& x, const Rate& k, double s) {
+    return State{x.r + s * k.r, x.v + s * k.v, x.d + s * k.d, x.dd + s * k.dd, x.u + s * k.u,
+                 x.ud + s * k.ud};
+  };
+  const double dt = m.dt;
+  const State x0{rL, vL, pd_ref_.d, pd_ref_.dd, pd_ref_.u, pd_ref_.ud};
+  Rate k1, k2, k3, k4;
+  bool ok = rate(m.t, x0, &k1);
+  ok = ok && rate(m.t + 0.5 * dt, add(x0, k1, 0.5 * dt), &k2);
+  ok = ok && rate(m.t + 0.5 * dt, add(x0, k2, 0.5 * dt), &k3);
+  ok = ok && rate(m.t + dt, add(x0, k3, dt), &k4);
+
+  // Error at t, and (midpoint hold) predicted at t + h: the reference with its controlled
+  // acceleration, the follower with gravity and the previous command.
+  gnc::Vec3 e = pd_ref_.d - dX;
+  gnc::Vec3 ed = pd_ref_.dd - dXd;
+  out->pd.error = e;
+  out->pd.error_rate = ed;
+  if (h > 0.0) {
+    const gnc::Vec3 X = to_vec(m.X);
+    const gnc::Vec3 aF = gnc::gravity_j2(X) + last_force_eci_ / config_.fk.mass;
+    const gnc::Vec3 a_rel = k1.dd - (aF - k1.v);  // (X_ref'' - r_L'') - (X'' - r_L'')
+    e += h * ed;
+    ed += h * a_rel;
+  }
+  const gnc::Vec3 f = gnc::fk::pd_addon_force(config_.pd.gains, e, ed, gnc::Vec3::Zero(),
+                                              gnc::Vec3::Zero());
+  if (!ok) {  // the law failed at the reference: restart it from the next measured state
+    pd_active_ = false;
+    return gnc::Vec3::Zero();
+  }
+  constexpr double k6 = 1.0 / 6.0;
+  pd_ref_.d += dt * k6 * (k1.d + 2.0 * k2.d + 2.0 * k3.d + k4.d);
+  pd_ref_.dd += dt * k6 * (k1.dd + 2.0 * k2.dd + 2.0 * k3.dd + k4.dd);
+  pd_ref_.u += dt * k6 * (k1.u + 2.0 * k2.u + 2.0 * k3.u + k4.u);
+  pd_ref_.ud += dt * k6 * (k1.ud + 2.0 * k2.ud + 2.0 * k3.ud + k4.ud);
+  // The reference stays relative to the leader: the next cycle adds it to the measured leader
+  // (the leader's own RK4 step above only feeds the stages).
+  out->pd.active = true;
+  out->pd.force_eci = f;
+  return f;
 }
 
 void GncCycle::law_failed(std::int64_t step) {
   ++counters_.gnc_failures;
   ++failure_run_;
+  pd_active_ = false;  // the reference was not advanced: restart it from the next measured state
   last_force_eci_.setZero();
   last_accel_u_.setZero();
   if (failure_run_ >= config_.failure_limit) {

@@ -22,6 +22,18 @@
 // Outside [t0, tf) the command is zero; at t >= tf the mode goes to STANDBY (manoeuvre complete).
 // The attitude must be planar (body z within 1 deg of the orbit normal) and the measured leader
 // rate within 1 % of the planned Omega, else the cycle counts as a law failure.
+//
+// PD add-on (KEEP, optional; Cho & Udwadia 2013, Eq. 89): M q'' = Q + Q^C + (Q~ + K_D e' + K_P e),
+// e = q_ref - q, q_ref the undisturbed controlled trajectory of Eq. (70) from the state at KEEP
+// entry. On entering KEEP the reference is set to the measured follower state; every cycle the
+// force K_D e' + K_P e (translation, ECI, fk::pd_addon_force) is added to the law's force and the
+// reference is advanced over the step by one classical RK4 step (4 law evaluations at the
+// reference state, the leader propagated alongside from its measured state with J2 gravity).
+// The reference is kept relative to the leader (X_ref - r_L, Xd_ref - v_L), so the error is
+// formed without the rounding of 7e6 m positions. With midpoint_hold the error is taken at the
+// step's midpoint (e + h e', e' + h (a_ref - a)) like the law itself: a force computed at t and
+// held over the step would lag by dt/2, i.e. add -K_P dt/2 = -0.025 kg/s of damping, more than
+// the paper's K_D = 0.02 kg/s.
 #pragma once
 
 #include <array>
@@ -30,6 +42,7 @@
 #include "executive/allocation.hpp"
 #include "executive/modes.hpp"
 #include "gnc/formation_keeping/formation_keeping.hpp"
+#include "gnc/formation_keeping/pd_addon.hpp"
 #include "gnc/reconfiguration/controller_step.hpp"
 #include "gnc/reconfiguration/elliptic_bc.hpp"
 #include "io/can_codec.hpp"
@@ -63,9 +76,22 @@ struct ReconfigTelemetry {
   double f1 = 0.0, f2 = 0.0;     // N, commanded
 };
 
+struct PdConfig {
+  bool enabled = false;                      // Eq. (89) add-on in KEEP
+  gnc::fk::PdGains gains{0.02, 0.5};         // K_D kg/s, K_P kg/s^2 (Section V)
+};
+
+struct PdTelemetry {
+  bool active = false;                       // the add-on ran this cycle
+  gnc::Vec3 error = gnc::Vec3::Zero();       // X_ref - X at the packet's t, m (ECI)
+  gnc::Vec3 error_rate = gnc::Vec3::Zero();  // Xd_ref - Xd, m/s
+  gnc::Vec3 force_eci = gnc::Vec3::Zero();   // K_D e' + K_P e, N
+};
+
 struct GncConfig {
   gnc::fk::FormationKeepingConfig fk{};
   ReconfigConfig reconfig{};
+  PdConfig pd{};
   io::SensorLimits limits{};
   double max_thrust = 0.01;         // N per thruster (below the bus's 16.777 mN maximum)
   std::uint32_t stale_limit = 5;    // ticks without a valid packet before SAFE
@@ -84,6 +110,7 @@ struct GncCounters {
   std::uint32_t reconfig_steps = 0;           // RECONFIG cycles that ran the law
   std::uint32_t reconfig_negative = 0;        // Eq. (35) asked for a negative thrust (clipped)
   std::uint32_t reconfig_torque_limited = 0;  // start-up clamp active
+  std::uint32_t pd_resets = 0;                // PD reference (re)set from the measured state
   std::uint32_t sensor_rejected_total() const {
     std::uint32_t n = 0;
     for (auto v : sensor_rejected) n += v;
@@ -102,6 +129,7 @@ struct CycleOutput {
   gnc::Vec3 torque_body = gnc::Vec3::Zero();
   gnc::Vec3 force_body_for_allocation = gnc::Vec3::Zero();  // force in the held body frame
   ReconfigTelemetry reconfig{};
+  PdTelemetry pd{};
 };
 
 class GncCycle {
@@ -126,6 +154,15 @@ class GncCycle {
   void compute_keep(const formation_sensor_t& m, CycleOutput* out);
   void compute_reconfig(const formation_sensor_t& m, CycleOutput* out, io::ThrusterCommand* cmd);
   void law_failed(std::int64_t step);
+  // Eq. (89): the PD force for this cycle (zero if off), and the reference advanced by m.dt.
+  gnc::Vec3 pd_step(const formation_sensor_t& m, double h, CycleOutput* out);
+
+  struct PdRef {                          // the reference, relative to the leader
+    gnc::Vec3 d = gnc::Vec3::Zero();      // X_ref - r_L, m
+    gnc::Vec3 dd = gnc::Vec3::Zero();     // Xd_ref - v_L, m/s
+    gnc::Vec4 u = gnc::Vec4(1, 0, 0, 0);
+    gnc::Vec4 ud = gnc::Vec4::Zero();
+  };
 
   GncConfig config_{};
   ModeManager modes_{};
@@ -138,6 +175,9 @@ class GncCycle {
   gnc::Vec3 last_force_eci_ = gnc::Vec3::Zero();
   gnc::Vec4 last_accel_u_ = gnc::Vec4::Zero();
   gnc::reconfiguration::MinEnergyPlan plan_{};
+  bool pd_active_ = false;
+  PdRef pd_ref_{};
+  gnc::fk::ControlOutput pd_scratch_{};
 };
 
 }  // namespace fsw::executive

@@ -8,3 +8,6 @@ fsw_add_gtest(test_executive_loop SOURCES test_executive_loop.cpp LIBS fsw_execu
 add_executable(bench_sil_executive bench_executive.cpp)
 target_link_libraries(bench_sil_executive PRIVATE fsw_executive sim_plant sim_reference benchmark::benchmark project_warnings)
 target_include_directories(bench_sil_executive PRIVATE ${CMAKE_SOURCE_DIR}/sim)
+# PD add-on of Eq. (89): closed loop against the plant with the Eq. (90) disturbance.
+fsw_add_gtest(test_pd_addon SOURCES test_pd_addon.cpp LIBS fsw_executive sim_plant sim_reference LABELS executive TIMEOUT 600)
+target_compile_definitions(test_pd_addon PRIVATE PD_TEST_PERIODS=2.0)

@@ -128,6 +128,51 @@ TEST(NoAllocation, ExecutiveTickOverNAnd2NCycles) {
   EXPECT_EQ(exec.gnc().counters().gnc_failures, 0u);
 }
 
+TEST(NoAllocation, ExecutiveTickWithPdAddonOverNAnd2NCycles) {
+  // As above, in KEEP with the PD add-on of Eq. (89) (reference propagation by RK4).
+  // The whole executive tick -- LCM dispatch into the inboxes, validation, rate groups, law,
+  // CAN frames, status encoding and publication -- on an in-process LCM (memq). Only the
+  // tick is counted; the test's own publication of the sensor packets is not. (memq itself,
+  // inside liblcm.so, copies each message with malloc: that is the test bus, not the flight
+  // path, and is not seen by the --wrap=malloc counter, which covers our own objects.)
+  constexpr int kN = 300;
+  fsw::io::LcmBus bus;
+  ASSERT_TRUE(bus.open("memq://"));
+  fsw::io::LoopbackCanBus can;
+  const auto sc = fsw::test::paper_scenario();
+  const auto state = fsw::test::initial_plant_state(sc);
+  fsw::executive::ExecutiveConfig cfg;
+  cfg.gnc = fsw::test::gnc_config(sc);
+  cfg.gnc.pd.enabled = true;
+  fsw::executive::Executive exec(&bus, &bus, &can.endpoint(0), cfg);
+  ASSERT_TRUE(exec.init());
+  fsw::io::LcmOutbox<formation_sensor_t> out(&bus, "SIL_SENSOR", &formation_sensor_t_encode);
+  std::int64_t k = 0;
+  auto cycles = [&](int n) {
+    long allocs = 0;
+    for (int i = 0; i < n; ++i, ++k) {
+      const auto m = fsw::test::sensor_from(state, k, 0.1);
+      (void)out.publish(m);
+      const long a0 = heap_events();
+      Eigen::internal::set_is_malloc_allowed(false);
+      exec.tick_once(50000000);
+      Eigen::internal::set_is_malloc_allowed(true);
+      allocs += heap_events() - a0;
+      fsw::io::CanFrame f{};
+      while (can.endpoint(1).receive(&f, 0) == fsw::io::RxStatus::kFrame) {
+      }
+    }
+    return allocs;
+  };
+  (void)cycles(2);  // warm-up
+  EXPECT_EQ(cycles(kN), 0);
+  EXPECT_EQ(cycles(2 * kN), 0);
+  EXPECT_EQ(exec.gnc().counters().sensor_accepted, static_cast<std::uint32_t>(3 * kN + 2));
+  EXPECT_EQ(exec.gnc().counters().gnc_failures, 0u);
+  EXPECT_EQ(exec.gnc().counters().pd_resets, 1u);
+  EXPECT_EQ(exec.gnc().modes().mode(), fsw::executive::Mode::kKeep);
+}
+
 // RECONFIG (Yoshimura 2018, case 1): closed loop against the reconfiguration plant. Only the
 // flight side is counted (offer_sensor, step, CAN send/receive, command assembly); building the
 // packet and advancing the plant are the plant's work. The first counted cycles include the

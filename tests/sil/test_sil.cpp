@@ -157,6 +157,29 @@ TEST(Sil, Eq90DisturbanceIsAppliedAndErrorsStayBounded) {
   EXPECT_LT(last5(r.summary, "e3_deg"), 1.0);
 }
 
+TEST(Sil, PdAddonHoldsTheConstraintErrorsUnderTheEq90Disturbance) {
+  // fsw --pd 1 (Eq. 89, K_D = 0.02 kg/s, K_P = 0.5 kg/s^2) against the Eq. (90) disturbance
+  // over 2 P_L: by then the start-up transient of the Eq. (86) initial errors has decayed
+  // (at 0.5 P_L it is still ~3e-3 m with or without the PD). The same closed loop in process
+  // (tests/executive/test_pd_addon.cpp) gives, over the last 5 %, |e1| 2.9e-4 m and |e2|
+  // 5.8e-4 m with the PD off and 7.7e-6 m, 1.5e-5 m with it on; this run measured the same
+  // 7.7e-6 m and 1.5e-5 m. The bounds sit a factor 4 above that and 10 below the PD-off level.
+  const SilRun r = run_sil("pd_addon", "--noise 0 --disturbance 1 --step-timeout-ms 20000",
+                           "--fsw-arg --pd --fsw-arg 1");
+  SKIP_IF_NO_NETNS(r);
+  ASSERT_EQ(r.rc, 0) << r.sim_log;
+  const json& s = r.summary;
+  EXPECT_EQ(s["steps_done"], s["steps_planned"]);
+  EXPECT_EQ(s["missed_steps"], 0);
+  EXPECT_EQ(s["fsw_last_status"]["gnc_failures"], 0);
+  EXPECT_EQ(s["fsw_last_status"]["mode"], 2);  // KEEP throughout
+  EXPECT_LT(last5(s, "e1_m"), 3e-5);
+  EXPECT_LT(last5(s, "e2_m"), 5e-5);
+  EXPECT_LT(last5(s, "e3_deg"), 1e-4);
+  std::printf("SIL 10 Hz, Eq. (90) disturbance, PD add-on on (2 P_L): last 5%% |e1| %.3e m, |e2| %.3e m, e3 %.3e deg\n",
+              last5(s, "e1_m"), last5(s, "e2_m"), last5(s, "e3_deg"));
+}
+
 TEST(Sil, FswDeathIsDetectedAndTheRecordStaysReadable) {
   const SilRun r = run_sil("fsw_killed", "--noise 0 --step-timeout-ms 200", "--kill-fsw-after 3");
   SKIP_IF_NO_NETNS(r);
