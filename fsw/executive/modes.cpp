@@ -3,14 +3,7 @@
 namespace fsw::executive {
 
 const char* to_string(Mode m) {
-  switch (m) {
-    case Mode::kBoot: return "BOOT";
-    case Mode::kStandby: return "STANDBY";
-    case Mode::kKeep: return "KEEP";
-    case Mode::kReconfig: return "RECONFIG";
-    case Mode::kSafe: return "SAFE";
-  }
-  return "?";
+  return interfaces::can::bus_mode_name(m);
 }
 
 const char* to_string(ModeReason r) {

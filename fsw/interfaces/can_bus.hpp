@@ -26,6 +26,18 @@ inline constexpr std::uint8_t kSeqModulo = 16;
 
 enum class BusMode : std::uint8_t { kBoot = 0, kStandby = 1, kKeep = 2, kReconfig = 3, kSafe = 4 };
 
+// The one place mode names are spelled (executive events, telecommand acks, console, CAN monitor).
+constexpr const char* bus_mode_name(BusMode m) noexcept {
+  switch (m) {
+    case BusMode::kBoot: return "BOOT";
+    case BusMode::kStandby: return "STANDBY";
+    case BusMode::kKeep: return "KEEP";
+    case BusMode::kReconfig: return "RECONFIG";
+    case BusMode::kSafe: return "SAFE";
+  }
+  return "?";
+}
+
 // CRC-8/SAE-J1850 parameters (see the Crc signal comments in the DBC).
 inline constexpr std::uint8_t kCrcPoly = 0x1D;
 inline constexpr std::uint8_t kCrcInit = 0xFF;

@@ -8,16 +8,7 @@ namespace bus = fsw::interfaces::can;
 using fsw::io::CodecStatus;
 
 namespace {
-const char* mode_name(bus::BusMode m) {
-  switch (m) {
-    case bus::BusMode::kBoot: return "BOOT";
-    case bus::BusMode::kStandby: return "STANDBY";
-    case bus::BusMode::kKeep: return "KEEP";
-    case bus::BusMode::kReconfig: return "RECONFIG";
-    case bus::BusMode::kSafe: return "SAFE";
-  }
-  return "?";
-}
+const char* mode_name(bus::BusMode m) { return bus::bus_mode_name(m); }
 
 std::string hex(const fsw::io::CanFrame& f) {
   char b[64];

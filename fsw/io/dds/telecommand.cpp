@@ -190,14 +190,7 @@ const char* to_string(RejectReason r) noexcept {
 }
 
 const char* mode_name(Mode m) noexcept {
-  switch (m) {
-    case Mode::kBoot: return "BOOT";
-    case Mode::kStandby: return "STANDBY";
-    case Mode::kKeep: return "KEEP";
-    case Mode::kReconfig: return "RECONFIG";
-    case Mode::kSafe: return "SAFE";
-  }
-  return "?";
+  return interfaces::can::bus_mode_name(m);
 }
 
 }  // namespace fsw::io::dds
