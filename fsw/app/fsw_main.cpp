@@ -1,6 +1,7 @@
 // fsw: the flight software of one follower spacecraft. Reads sensor packets from LCM, runs the
 // executive (control thread "gnc"), and puts thruster commands on the CAN bus (SocketCAN, or
-// the same frames carried over LCM where the kernel has no CAN).
+// the same frames carried over LCM where the kernel has no CAN). With --ground it also publishes
+// telemetry and events over Cyclone DDS and takes telecommands (fsw/io/dds, docs/ground.md).
 #include <pthread.h>
 
 #include <CLI/CLI.hpp>
@@ -15,6 +16,8 @@
 #include <thread>
 
 #include "executive/executive.hpp"
+#include "io/dds/dds_bridge.hpp"
+#include "io/dds/executive_link.hpp"
 #include "io/lcm_can_transport.hpp"
 #include "io/socketcan_transport.hpp"
 
@@ -45,6 +48,9 @@ int main(int argc, char** argv) {
   std::uint64_t max_ticks = 0;
   bool quiet = false;
   int pd = -1;
+  bool ground = false;
+  std::uint32_t telemetry_every = 10;
+  std::uint32_t spacecraft_id = 1;
   app.add_option("-c,--config", config_path, "scenario TOML with an [fsw] table (e.g. sim/scenarios/cho2013_sil.toml)")
       ->check(CLI::ExistingFile);
   app.add_option("--lcm-url", lcm_url, "LCM URL the sensor packets and mode commands arrive on (udpm with ttl=0, or memq)");
@@ -55,6 +61,10 @@ int main(int argc, char** argv) {
   app.add_option("--max-ticks", max_ticks, "stop after this many base ticks (0: run until the plant ends the run)");
   app.add_option("--pd", pd, "PD add-on of Eq. (89) in KEEP: 1 on, 0 off (default: [fsw.pd].enabled, else off)")
       ->check(CLI::IsMember({0, 1}));
+  app.add_flag("--ground", ground, "ground link over Cyclone DDS: telemetry, events, telecommands (CYCLONEDDS_URI selects the configuration)");
+  app.add_option("--telemetry-every", telemetry_every, "with --ground: one telemetry sample every N control steps (mission time)")
+      ->check(CLI::Range(1u, 100000u));
+  app.add_option("--spacecraft-id", spacecraft_id, "with --ground: the DDS key of this follower's samples");
   app.add_flag("-q,--quiet", quiet, "no event lines on stderr");
   CLI11_PARSE(app, argc, argv);
 
@@ -85,6 +95,13 @@ int main(int argc, char** argv) {
     cfg.gnc.max_thrust = get(t, "fsw", "max_thrust", cfg.gnc.max_thrust);
     cfg.gnc.stale_limit = static_cast<std::uint32_t>(get<std::int64_t>(t, "fsw", "stale_limit", cfg.gnc.stale_limit));
     cfg.gnc.midpoint_hold = get(t, "fsw", "midpoint_hold", cfg.gnc.midpoint_hold);
+    cfg.gnc.rho0_rate = get(t, "fsw", "rho0_rate", cfg.gnc.rho0_rate);
+    cfg.gnc.target_rate = get(t, "fsw", "target_rate", cfg.gnc.target_rate);
+    if (!std::isfinite(cfg.gnc.rho0_rate) || cfg.gnc.rho0_rate < 0.0 || !std::isfinite(cfg.gnc.target_rate) ||
+        cfg.gnc.target_rate < 0.0) {
+      std::fprintf(stderr, "fsw: %s: rho0_rate and target_rate must be finite and >= 0\n", config_path.c_str());
+      return 2;
+    }
     if (const auto* pdt = t["fsw"]["pd"].as_table(); pdt != nullptr) {  // [fsw.pd], Eq. (89)
       auto& p = cfg.gnc.pd;
       p.enabled = (*pdt)["enabled"].value_or(p.enabled);
@@ -156,6 +173,7 @@ int main(int argc, char** argv) {
                                               : fsw::executive::Mode::kStandby;
   cfg.max_ticks = max_ticks;
   cfg.event_log = quiet ? nullptr : stderr;
+  cfg.ground_telemetry_every = telemetry_every;
 
   fsw::io::LcmBus bus;
   fsw::io::LcmBus bus_out_separate;
@@ -190,6 +208,19 @@ int main(int argc, char** argv) {
     transport = std::move(t);
   }
 
+  // The bridge's participant and thread are created here, before the control loop starts.
+  fsw::io::dds::BridgeConfig bridge_cfg{};
+  bridge_cfg.spacecraft_id = spacecraft_id;
+  fsw::io::dds::DdsBridge bridge(bridge_cfg);
+  fsw::io::dds::DdsGroundPort ground_port(&bridge);
+  if (ground) {
+    if (!bridge.start()) {
+      std::fprintf(stderr, "fsw: cannot start the DDS bridge (check CYCLONEDDS_URI)\n");
+      return 2;
+    }
+    cfg.ground = &ground_port;
+  }
+
   fsw::executive::Executive exec(&bus, bus_out, transport.get(), cfg);
   if (!exec.init()) {
     std::fprintf(stderr, "fsw: executive initialisation failed\n");
@@ -208,6 +239,24 @@ int main(int argc, char** argv) {
   pthread_setname_np(gnc.native_handle(), "gnc");
   gnc.join();
   g_exec = nullptr;
+  if (ground) {
+    char text[120];
+    std::snprintf(text, sizeof text, "fsw: run ended after %llu ticks, mode %s",
+                  static_cast<unsigned long long>(exec.counters().ticks),
+                  fsw::executive::to_string(exec.gnc().modes().mode()));
+    (void)bridge.push_event(fsw::io::dds::Severity::kInfo, exec.last_output().t, text);
+    bridge.stop();  // drains what is queued, then deletes the participant
+    const auto bc = bridge.counters();
+    std::fprintf(stderr,
+                 "fsw: ground: telemetry written=%llu dropped=%llu events written=%llu dropped=%llu "
+                 "commands received=%llu accepted=%u rejected=%u malformed=%llu\n",
+                 static_cast<unsigned long long>(bc.telemetry_written),
+                 static_cast<unsigned long long>(bc.telemetry_dropped),
+                 static_cast<unsigned long long>(bc.events_written),
+                 static_cast<unsigned long long>(bc.events_dropped),
+                 static_cast<unsigned long long>(bc.commands_received), ground_port.health().commands_accepted,
+                 ground_port.health().commands_rejected, static_cast<unsigned long long>(bc.commands_malformed));
+  }
 
   const auto& c = exec.gnc().counters();
   const auto& sch = exec.scheduler();

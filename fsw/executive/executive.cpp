@@ -63,6 +63,9 @@ void Executive::drain_inputs() {
       ++counters_.mode_cmd_rejected;
     }
   }
+  if (config_.ground != nullptr) {
+    config_.ground->service_commands(&gnc_, counters_.ticks);
+  }
   counters_.rx_errors = sensors_.counters().decode_errors + sensors_.counters().overflows +
                         mode_cmds_.counters().decode_errors + mode_cmds_.counters().overflows;
 }
@@ -111,6 +114,10 @@ void Executive::run_gnc(std::uint64_t tick) {
   if (!status_out_.publish(s)) {
     ++counters_.status_tx_errors;
   }
+  const std::uint32_t every = config_.ground_telemetry_every == 0 ? 1u : config_.ground_telemetry_every;
+  if (config_.ground != nullptr && out_.step % static_cast<std::int64_t>(every) == 0) {
+    config_.ground->publish_telemetry(out_, gnc_, scheduler_, counters_);
+  }
 }
 
 void Executive::run_housekeeping(std::uint64_t tick) {
@@ -125,12 +132,19 @@ void Executive::run_housekeeping(std::uint64_t tick) {
   if (io::encode_heartbeat(hb, &f) == io::CodecStatus::kOk && can_->send(f) != io::TxStatus::kOk) {
     ++counters_.can_tx_errors;
   }
+  take_mode_events();
+}
+
+void Executive::take_mode_events() {
   ModeEvent e{};
   while (gnc_.modes().pop_event(&e)) {  // bounded by the event log depth
     if (config_.event_log != nullptr) {
       std::fprintf(config_.event_log, "fsw: event cycle=%llu mode %s -> %s (%s)\n",
                    static_cast<unsigned long long>(e.cycle), to_string(e.from), to_string(e.to),
                    to_string(e.reason));
+    }
+    if (config_.ground != nullptr) {
+      config_.ground->publish_mode_event(e, out_.t);
     }
   }
 }
@@ -166,14 +180,7 @@ int Executive::run() {
       break;
     }
   }
-  ModeEvent e{};
-  while (gnc_.modes().pop_event(&e)) {
-    if (config_.event_log != nullptr) {
-      std::fprintf(config_.event_log, "fsw: event cycle=%llu mode %s -> %s (%s)\n",
-                   static_cast<unsigned long long>(e.cycle), to_string(e.from), to_string(e.to),
-                   to_string(e.reason));
-    }
-  }
+  take_mode_events();
   return 0;
 }
 

@@ -9,7 +9,9 @@
 #include <cstdint>
 #include <cstdio>
 
+#include "executive/executive_counters.hpp"
 #include "executive/gnc_cycle.hpp"
+#include "executive/ground_port.hpp"
 #include "executive/rate_groups.hpp"
 #include "io/can_transport.hpp"
 #include "io/lcm_bus.hpp"
@@ -32,15 +34,10 @@ struct ExecutiveConfig {
   std::int64_t gnc_budget_ns = 2000000;     // overrun threshold of the GNC group
   std::uint64_t max_ticks = 0;              // 0: run until the last-tick flag or stop()
   std::FILE* event_log = nullptr;           // mode events and housekeeping lines (nullable)
-};
-
-struct ExecutiveCounters {
-  std::uint32_t can_tx_errors = 0;
-  std::uint32_t status_tx_errors = 0;
-  std::uint32_t mode_cmd_accepted = 0;
-  std::uint32_t mode_cmd_rejected = 0;
-  std::uint32_t rx_errors = 0;        // LCM decode errors/overflows on our inboxes
-  std::uint64_t ticks = 0;
+  GroundPort* ground = nullptr;             // telemetry / telecommand port (nullable)
+  // Telemetry to the ground every this many control steps (mission time, so a lockstep run at
+  // any speed gives the same samples): 10 = 1 Hz at the 10 Hz base rate.
+  std::uint32_t ground_telemetry_every = 10;
 };
 
 class Executive {
@@ -58,6 +55,7 @@ class Executive {
 
   const GncCycle& gnc() const { return gnc_; }
   const ExecutiveCounters& counters() const { return counters_; }
+  const CycleOutput& last_output() const { return out_; }
   const RateGroupScheduler& scheduler() const { return scheduler_; }
   bool finished() const { return finished_; }
 
@@ -67,6 +65,7 @@ class Executive {
   void run_gnc(std::uint64_t tick);
   void run_housekeeping(std::uint64_t tick);
   void drain_inputs();
+  void take_mode_events();
 
   io::LcmBus* bus_;
   io::CanTransport* can_;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "gnc/attitude/quaternion.hpp"
+#include "gnc/common/finite.hpp"
 #include "gnc/orbit/earth_gravity.hpp"
 #include "gnc/reconfiguration/hcw.hpp"
 
@@ -46,6 +47,9 @@ bool GncCycle::init(const GncConfig& config) {
   stale_run_ = 0;
   failure_run_ = 0;
   pd_active_ = false;
+  rho0_profile_.reset(SmoothProfile<1>::Vector(config_.fk.rho0));
+  target_profile_.reset(gnc::Vec3::Zero());
+  target_ = SmoothProfile<3>::Sample{};
   (void)modes_.request(Mode::kStandby, ModeReason::kInit, 0);
   if (config_.initial_mode != Mode::kStandby) {
     (void)modes_.request(config_.initial_mode, ModeReason::kCommand, 0);
@@ -91,7 +95,9 @@ void GncCycle::step(std::uint64_t tick, CycleOutput* out) {
   out->torque_body.setZero();
   io::ThrusterCommand cmd{};
   if (modes_.mode() == Mode::kKeep) {
+    sample_parameters(config_.midpoint_hold ? 0.5 * m.dt : 0.0);
     compute_keep(m, out);
+    advance_parameters(m.dt);
     const AllocationResult a = allocate(out->force_body_for_allocation, out->torque_body,
                                         config_.max_thrust);
     if (a.status == AllocationStatus::kSaturated) {
@@ -137,10 +143,10 @@ void GncCycle::compute_keep(const formation_sensor_t& m, CycleOutput* out) {
   follower.Xd = Xd + aF * h;
   follower.u = u + ud * h + 0.5 * h * h * last_accel_u_;
   follower.ud = ud + last_accel_u_ * h;
-  gnc::fk::TargetState target;  // the leader's centre (Section V)
-  target.pos = leader.r;
-  target.vel = leader.v;
-  target.acc = gnc::gravity_j2(leader.r);
+  gnc::fk::TargetState target;  // the leader's centre (Section V), plus the commanded offset
+  target.pos = leader.r + target_.value;
+  target.vel = leader.v + target_.rate;
+  target.acc = gnc::gravity_j2(leader.r) + target_.accel;
 
   const gnc::Status s = gnc::fk::evaluate_formation_keeping(config_.fk, m.t + h, leader, follower,
                                                             target, &out->law);
@@ -195,9 +201,9 @@ gnc::Vec3 GncCycle::pd_step(const formation_sensor_t& m, double h, CycleOutput* 
     f.u = x.u;
     f.ud = x.ud;
     gnc::fk::TargetState target;
-    target.pos = x.r;
-    target.vel = x.v;
-    target.acc = aL;
+    target.pos = x.r + target_.value;
+    target.vel = x.v + target_.rate;
+    target.acc = aL + target_.accel;
     const gnc::Status s =
         gnc::fk::evaluate_formation_keeping(config_.fk, t, leader, f, target, &pd_scratch_);
     k->r = x.v;
@@ -249,6 +255,46 @@ gnc::Vec3 GncCycle::pd_step(const formation_sensor_t& m, double h, CycleOutput* 
   out->pd.active = true;
   out->pd.force_eci = f;
   return f;
+}
+
+bool GncCycle::set_rho0(double rho0_m) {
+  if (!std::isfinite(rho0_m) || !(rho0_m > 0.0)) {
+    return false;
+  }
+  rho0_profile_.command(SmoothProfile<1>::Vector(rho0_m), config_.rho0_rate);
+  return true;
+}
+
+bool GncCycle::set_gains(double alpha, double beta) {
+  if (!std::isfinite(alpha) || !std::isfinite(beta) || !(alpha > 0.0) || !(beta > 0.0)) {
+    return false;
+  }
+  for (auto& g : config_.fk.gains) {  // every constraint row, as the scenario files set them
+    g.alpha = alpha;
+    g.beta = beta;
+  }
+  return true;
+}
+
+bool GncCycle::set_target_offset(const gnc::Vec3& offset_eci) {
+  if (!gnc::all_finite(offset_eci)) {
+    return false;
+  }
+  target_profile_.command(offset_eci, config_.target_rate);
+  return true;
+}
+
+void GncCycle::sample_parameters(double h) {
+  const SmoothProfile<1>::Sample r = rho0_profile_.ahead(h);
+  config_.fk.rho0 = r.value(0);
+  config_.fk.rho0_rate = r.rate(0);
+  config_.fk.rho0_accel = r.accel(0);
+  target_ = target_profile_.ahead(h);
+}
+
+void GncCycle::advance_parameters(double dt) {
+  rho0_profile_.advance(dt);
+  target_profile_.advance(dt);
 }
 
 void GncCycle::law_failed(std::int64_t step) {

@@ -41,6 +41,7 @@
 
 #include "executive/allocation.hpp"
 #include "executive/modes.hpp"
+#include "executive/parameter_profile.hpp"
 #include "gnc/formation_keeping/formation_keeping.hpp"
 #include "gnc/formation_keeping/pd_addon.hpp"
 #include "gnc/reconfiguration/controller_step.hpp"
@@ -97,6 +98,16 @@ struct GncConfig {
   std::uint32_t stale_limit = 5;    // ticks without a valid packet before SAFE
   std::uint32_t failure_limit = 3;  // consecutive law failures before SAFE
   bool midpoint_hold = true;        // see the header comment
+  // Telecommanded changes are slewed, not stepped: a 500 m step of rho0 asks the Baumgarte
+  // dynamics for ~1 m/s^2 (beta * 500 m), 300 times what the thrusters give, and the uniform
+  // scaling of a saturated allocation would starve the attitude of torque. Even a linear ramp
+  // excites the lightly damped (zeta = 0.02) Baumgarte response with an amplitude of ~rate/omega
+  // (4.5 m at 0.2 m/s), which saturates too. So the change follows a C2 quintic whose peak
+  // rate is rho0_rate (parameter_profile.hpp), and its rate and acceleration are fed to the
+  // law (FormationKeepingConfig::rho0_rate/rho0_accel): the constraint is then exact along the
+  // whole change, with nothing left for the Baumgarte terms to correct.
+  double rho0_rate = 0.2;           // m/s, peak rate of a commanded rho0 change (0: a step)
+  double target_rate = 1.0;         // m/s, peak rate of a pointing-target offset change (0: a step)
   Mode initial_mode = Mode::kStandby;  // mode entered after BOOT
 };
 
@@ -144,6 +155,18 @@ class GncCycle {
   // stale_limit consecutive ones.
   void step(std::uint64_t tick, CycleOutput* out);
 
+  // Telecommanded parameters (control thread only). Ranges are the telecommand validator's job;
+  // these refuse only values the law cannot use (non-finite, non-positive). The law's rho0 and
+  // target offset move to the commanded values along SmoothProfiles while KEEP runs.
+  bool set_rho0(double rho0_m);
+  bool set_gains(double alpha, double beta);
+  // Pointing target = the leader's centre + offset (ECI, m; Section V points at the centre).
+  bool set_target_offset(const gnc::Vec3& offset_eci);
+  double rho0_commanded() const { return rho0_profile_.goal()(0); }
+  bool rho0_changing() const { return rho0_profile_.active(); }
+  const gnc::Vec3& target_offset() const { return target_.value; }
+  const gnc::Vec3& target_offset_commanded() const { return target_profile_.goal(); }
+
   ModeManager& modes() { return modes_; }
   const ModeManager& modes() const { return modes_; }
   const GncCounters& counters() const { return counters_; }
@@ -154,6 +177,8 @@ class GncCycle {
   void compute_keep(const formation_sensor_t& m, CycleOutput* out);
   void compute_reconfig(const formation_sensor_t& m, CycleOutput* out, io::ThrusterCommand* cmd);
   void law_failed(std::int64_t step);
+  void sample_parameters(double h);  // profiles at t + h into the law's inputs
+  void advance_parameters(double dt);
   // Eq. (89): the PD force for this cycle (zero if off), and the reference advanced by m.dt.
   gnc::Vec3 pd_step(const formation_sensor_t& m, double h, CycleOutput* out);
 
@@ -178,6 +203,9 @@ class GncCycle {
   bool pd_active_ = false;
   PdRef pd_ref_{};
   gnc::fk::ControlOutput pd_scratch_{};
+  SmoothProfile<1> rho0_profile_{};
+  SmoothProfile<3> target_profile_{};
+  SmoothProfile<3>::Sample target_{};  // offset, rate, acceleration used this cycle
 };
 
 }  // namespace fsw::executive

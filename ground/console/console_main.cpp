@@ -23,6 +23,7 @@ extern "C" void on_signal(int) { g_stop = 1; }
 struct ScriptAction {
   double at_s;
   std::string line;
+  bool mission_time = false;  // at_s is the flight's mission time t, not seconds since the first sample
   bool done = false;
 };
 
@@ -81,20 +82,25 @@ int main(int argc, char** argv) {
   app.add_option("--stale", opt.stale_s, "seconds without telemetry before values are marked stale");
   app.add_option("--command-timeout", opt.command_timeout_s, "seconds before a command without final stage times out");
   app.add_option("--at", at, "scripted command 'SECONDS COMMAND...' (seconds after the first telemetry sample); repeatable");
+  std::vector<std::string> at_t;
+  app.add_option("--at-t", at_t, "scripted command 'T COMMAND...' sent once the telemetry's mission time reaches T s; repeatable");
   app.add_option("--summary", summary_path, "write a JSON summary here at exit");
   CLI11_PARSE(app, argc, argv);
 
   std::vector<ScriptAction> script;
-  for (const auto& a : at) {
-    std::istringstream is(a);
-    ScriptAction s{};
-    std::string rest;
-    if (!(is >> s.at_s) || !std::getline(is, rest)) {
-      std::fprintf(stderr, "ground-console: bad --at '%s' (want 'SECONDS COMMAND')\n", a.c_str());
-      return 2;
+  for (const auto* list : {&at, &at_t}) {
+    for (const auto& a : *list) {
+      std::istringstream is(a);
+      ScriptAction s{};
+      std::string rest;
+      if (!(is >> s.at_s) || !std::getline(is, rest)) {
+        std::fprintf(stderr, "ground-console: bad --at/--at-t '%s' (want 'SECONDS COMMAND')\n", a.c_str());
+        return 2;
+      }
+      s.line = rest;
+      s.mission_time = list == &at_t;
+      script.push_back(s);
     }
-    s.line = rest;
-    script.push_back(s);
   }
   if (!headless && (isatty(STDIN_FILENO) == 0 || isatty(STDOUT_FILENO) == 0)) {
     std::fprintf(stderr, "ground-console: no terminal, running headless\n");
@@ -125,8 +131,10 @@ int main(int argc, char** argv) {
     // A telecommand written before the flight's command reader is matched would be lost
     // (volatile QoS): hold scripted lines until it is, for up to 5 s past their time.
     const bool matched = console.link().command_readers() > 0;
+    const double t = console.latest() ? console.latest()->t : 0.0;
     for (auto& s : script) {
-      if (!s.done && since >= s.at_s && (matched || since >= s.at_s + 5.0)) {
+      const bool due = s.mission_time ? t >= s.at_s : since >= s.at_s;
+      if (!s.done && due && (matched || (!s.mission_time && since >= s.at_s + 5.0))) {
         s.done = true;
         bool q = false;
         console.execute(s.line, &q);

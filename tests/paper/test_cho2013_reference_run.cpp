@@ -128,7 +128,7 @@ TEST(Cho2013Reference, ThreeConstraintCaseHasP1ZeroAndEq75Force) {
     const auto hill = fsw::gnc::hill_frame(lk);
     const auto rel = fk::hill_relative(hill, lk, smp.follower.X, smp.follower.Xd);
     const fk::OrbitGains g{{s.alpha, s.alpha, s.alpha}, {s.beta, s.beta, s.beta}};
-    const auto o = fk::three_axis_constraints(hill, rel, smp.t, cfg.rho0, cfg.omega0, cfg.phase0, g);
+    const auto o = fk::three_axis_constraints(hill, rel, smp.t, {cfg.rho0}, cfg.omega0, cfg.phase0, g);
     const fsw::gnc::Vec3 f75 =
         s.mass * (o.A11.inverse() * o.b1 - fsw::gnc::gravity_j2(smp.follower.X, s.earth));
     worst = std::max(worst, (smp.control.force_eci - f75).norm() / f75.norm());

@@ -3,7 +3,15 @@
 # that LCM traffic cannot leave the machine (loopback only, multicast routed to lo, TTL 0).
 #
 #   tests/sil/sil_run.sh --bin BUILD/bin --out DIR [--scenario FILE] [--can lcm|IFACE]
-#                        [--kill-fsw-after SECONDS] [--fsw-arg ARG]... [--quiet] -- [sim args...]
+#                        [--kill-fsw-after SECONDS] [--fsw-arg ARG]... [--quiet]
+#                        [--ground] [--console] [--console-fg] [--console-arg ARG]...
+#                        -- [sim args...]
+#
+# --ground runs the fsw with its DDS ground link; --console also starts ground-console in the
+# same namespace (headless, log in DIR/console.log; --console-fg: the dashboard on this terminal)
+# with --console-arg ARGs, started before the fsw and stopped a few seconds after the run ends
+# (at once with --console-fg when the operator quits). DDS uses $CYCLONEDDS_URI if set, else the
+# shipped loopback-only configuration (fsw/interfaces/dds/cyclonedds-loopback.xml).
 #
 # Writes DIR/{fsw.log,sim.log,summary.json,timing.json,sil.lcmlog}. Exit status: sim's status
 # (0 ok, 4 fsw lost, ...); 77 if a network namespace cannot be created here (needs root and
@@ -13,7 +21,8 @@ set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 bin="" out="" scenario="$root/sim/scenarios/cho2013_sil.toml" can="lcm" kill_after="" quiet=0
-fsw_args=()
+ground=0 console=0 console_fg=0
+fsw_args=() console_args=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --bin) bin="$2"; shift 2 ;;
@@ -23,6 +32,10 @@ while [ $# -gt 0 ]; do
     --kill-fsw-after) kill_after="$2"; shift 2 ;;
     --fsw-arg) fsw_args+=("$2"); shift 2 ;;
     --quiet) quiet=1; shift ;;
+    --ground) ground=1; shift ;;
+    --console) ground=1; console=1; shift ;;
+    --console-fg) ground=1; console=1; console_fg=1; shift ;;
+    --console-arg) console_args+=("$2"); shift 2 ;;
     --) shift; break ;;
     *) echo "sil_run: unknown option $1" >&2; exit 2 ;;
   esac
@@ -55,34 +68,84 @@ else
   fi
 fi
 
-"${in_ns[@]}" "$bin/fsw" -c "$scenario" --can "$can" "${fsw_args[@]}" > "$out/fsw.log" 2>&1 &
-fsw_pid=$!
-# Record the fsw's thread names once it is up (the control thread must be called "gnc").
-# Polled for as long as the fsw lives.
-( while kill -0 "$fsw_pid" 2>/dev/null; do
-    names=$(cat /proc/"$fsw_pid"/task/*/comm 2>/dev/null | sort | tr '\n' ' ')
-    case " $names " in *" gnc "*) echo "$names" > "$out/fsw.threads"; break ;; esac
-    sleep 0.02
-  done ) &
-killer=""
-if [ -n "$kill_after" ]; then
-  ( sleep "$kill_after"; kill -KILL "$fsw_pid" 2>/dev/null ) &
-  killer=$!
+if [ "$ground" = 1 ]; then
+  export CYCLONEDDS_URI="${CYCLONEDDS_URI:-file://$root/fsw/interfaces/dds/cyclonedds-loopback.xml}"
+  fsw_args+=(--ground)
+  [ "$console" = 0 ] || [ -x "$bin/ground-console" ] || { echo "sil_run: $bin/ground-console missing" >&2; exit 2; }
 fi
-sim_cmd=("${in_ns[@]}" "$bin/sim" -s "$scenario" --can "$can" --log "$out/sil.lcmlog"
-         --summary "$out/summary.json" --timing "$out/timing.json" "$@")
-if [ "$quiet" = 1 ]; then
-  "${sim_cmd[@]}" > "$out/sim.log" 2>&1
-  sim_rc=$?
+console_pid=""
+console_cmd=("${in_ns[@]}" "$bin/ground-console" "${console_args[@]}")
+if [ "$console" = 1 ] && [ "$console_fg" = 0 ]; then
+  "${console_cmd[@]}" --headless > "$out/console.log" 2>&1 &
+  console_pid=$!
+  sleep 1  # the console's reader is matched before the first sample is written
+fi
+
+# The session: fsw, then the plant (which ends the run). With --console-fg it runs in the
+# background while the dashboard has the terminal.
+run_session() {
+  "${in_ns[@]}" "$bin/fsw" -c "$scenario" --can "$can" "${fsw_args[@]}" > "$out/fsw.log" 2>&1 &
+  fsw_pid=$!
+  # Record the fsw's thread names once it is up (the control thread must be called "gnc").
+  # Polled for as long as the fsw lives.
+  ( while kill -0 "$fsw_pid" 2>/dev/null; do
+      names=$(cat /proc/"$fsw_pid"/task/*/comm 2>/dev/null | sort | tr '\n' ' ')
+      case " $names " in *" gnc "*) echo "$names" > "$out/fsw.threads"; break ;; esac
+      sleep 0.02
+    done ) &
+  killer=""
+  if [ -n "$kill_after" ]; then
+    ( sleep "$kill_after"; kill -KILL "$fsw_pid" 2>/dev/null ) &
+    killer=$!
+  fi
+  sim_cmd=("${in_ns[@]}" "$bin/sim" -s "$scenario" --can "$can" --log "$out/sil.lcmlog"
+           --summary "$out/summary.json" --timing "$out/timing.json" "$@")
+  if [ "$quiet" = 1 ] || [ "$console_fg" = 1 ]; then
+    "${sim_cmd[@]}" > "$out/sim.log" 2>&1
+    sim_rc=$?
+  else
+    "${sim_cmd[@]}" 2>&1 | tee "$out/sim.log" >&2
+    sim_rc=${PIPESTATUS[0]}
+  fi
+  # The fsw ends by itself on the plant's last-tick flag; give it a moment, then stop it.
+  for _ in $(seq 50); do kill -0 "$fsw_pid" 2>/dev/null || break; sleep 0.1; done
+  kill -TERM "$fsw_pid" 2>/dev/null
+  wait "$fsw_pid" 2>/dev/null
+  fsw_rc=$?
+  [ -n "$killer" ] && { kill "$killer" 2>/dev/null; wait "$killer" 2>/dev/null; }
+  echo "$fsw_rc" > "$out/fsw.rc"
+  echo "$sim_rc" > "$out/sim.rc"
+}
+
+stop_console() {  # let it take the last samples, then SIGINT (it flushes and writes its summary)
+  local pid=$1 grace=$2
+  for _ in $(seq $((grace * 10))); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+  kill -INT "$pid" 2>/dev/null
+  for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+  kill -KILL "$pid" 2>/dev/null
+  wait "$pid" 2>/dev/null
+}
+
+rm -f "$out/sim.rc"
+if [ "$console_fg" = 1 ]; then
+  ( sleep 1; run_session "$@" ) &
+  session_pid=$!
+  # Started in the background to know its pid, its input taken explicitly from the terminal
+  # (a background job of a script otherwise reads /dev/null).
+  "${console_cmd[@]}" < /dev/tty &
+  console_pid=$!
+  # Leave the dashboard up for a while after the run ends (the operator may quit earlier).
+  ( while kill -0 "$session_pid" 2>/dev/null; do sleep 0.2; done
+    stop_console "$console_pid" 15 ) &
+  watcher=$!
+  wait "$console_pid" 2>/dev/null
+  wait "$session_pid" 2>/dev/null
+  kill "$watcher" 2>/dev/null; wait "$watcher" 2>/dev/null
 else
-  "${sim_cmd[@]}" 2>&1 | tee "$out/sim.log" >&2
-  sim_rc=${PIPESTATUS[0]}
+  run_session "$@"
+  if [ -n "$console_pid" ]; then
+    stop_console "$console_pid" 3
+  fi
 fi
-# The fsw ends by itself on the plant's last-tick flag; give it a moment, then stop it.
-for _ in $(seq 50); do kill -0 "$fsw_pid" 2>/dev/null || break; sleep 0.1; done
-kill -TERM "$fsw_pid" 2>/dev/null
-wait "$fsw_pid" 2>/dev/null
-fsw_rc=$?
-[ -n "$killer" ] && { kill "$killer" 2>/dev/null; wait "$killer" 2>/dev/null; }
-echo "$fsw_rc" > "$out/fsw.rc"
+sim_rc=$(cat "$out/sim.rc" 2>/dev/null || echo 1)
 exit "$sim_rc"

@@ -25,8 +25,8 @@ inline LawPieces law_pieces(const RandomFormationState& s, double mass = 6.5,
   const fk::OrbitGains og{{0.002, 0.003, 0.004}, {0.002, 0.001, 0.005}};
   const fk::AttitudeGains ag{{0.002, 0.004, 0.003}, {0.002, 0.001, 0.006}};
   LawPieces p;
-  p.pco = fk::pco_constraints(hill, rel, 2000.0, og);
-  p.three = fk::three_axis_constraints(hill, rel, 100.0, 2000.0, 1.0381e-3, 0.0, og);
+  p.pco = fk::pco_constraints(hill, rel, {2000.0}, og);
+  p.three = fk::three_axis_constraints(hill, rel, 100.0, {2000.0}, 1.0381e-3, 0.0, og);
   const fk::PointingTarget tg{s.target.pos, s.target.vel, s.target.acc};
   p.att = fk::attitude_constraints(s.follower.X, s.follower.Xd, s.follower.u, s.follower.ud, tg, ag);
   p.plant.mass = mass;

@@ -3,6 +3,8 @@
 // phi_j'' must equal A_j q'' - b_j, and phi_j' must match the first difference.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "gnc/formation_keeping/attitude_constraints.hpp"
 #include "gnc/formation_keeping/orbit_constraints.hpp"
 
@@ -58,7 +60,7 @@ TEST(OrbitConstraints, PcoRowsAreTheSecondDerivativeOfEq36) {
     const auto lk = leader_at(t);
     const auto hill = fsw::gnc::hill_frame(lk);
     const auto rel = fk::hill_relative(hill, lk, kFollower.at(t), kFollower.d1(t));
-    const auto o = fk::pco_constraints(hill, rel, 2000.0, zero);
+    const auto o = fk::pco_constraints(hill, rel, {2000.0}, zero);
     return Rows{o.phi, o.phi_dot, o.A11 * kFollower.d2(t) - o.b1};
   };
   check_second_derivative(rows, 2, 0.5);
@@ -73,7 +75,66 @@ TEST(OrbitConstraints, ThreeAxisRowsAreTheSecondDerivativeOfTheirConstraints) {
     const auto lk = leader_at(t);
     const auto hill = fsw::gnc::hill_frame(lk);
     const auto rel = fk::hill_relative(hill, lk, kFollower.at(t), kFollower.d1(t));
-    const auto o = fk::three_axis_constraints(hill, rel, t, 2000.0, 1.03e-3, 0.3, zero);
+    const auto o = fk::three_axis_constraints(hill, rel, t, {2000.0}, 1.03e-3, 0.3, zero);
+    return Rows{o.phi, o.phi_dot, o.A11 * kFollower.d2(t) - o.b1};
+  };
+  check_second_derivative(rows, 3, 0.5);
+}
+
+// A commanded radius change: rho0(t) with its rates (orbit_constraints.hpp). The radius is a
+// cubic about the follower's own initial radius, so phi stays small and the rate terms
+// (2 r r' ~ 1e5, 2 (r'^2 + r r'') ~ 3e3) dominate the scale the tolerance is taken from.
+struct RadiusCubic {
+  double r0, r1, r2, r3;
+  fk::RadiusProfile at(double t) const {
+    return {r0 + r1 * t + r2 * t * t / 2 + r3 * t * t * t / 6, r1 + r2 * t + r3 * t * t / 2, r2 + r3 * t};
+  }
+};
+
+RadiusCubic radius_about_follower() {
+  const auto lk = leader_at(0.0);
+  const auto hill = fsw::gnc::hill_frame(lk);
+  const auto rel = fk::hill_relative(hill, lk, kFollower.at(0), kFollower.d1(0));
+  return {std::hypot(rel.p(1), rel.p(2)) + 3.0, 25.0, 0.6, -0.01};
+}
+
+TEST(OrbitConstraints, PcoRowsWithAChangingRadiusAreTheSecondDerivative) {
+  const fk::OrbitGains zero{{0, 0, 0}, {0, 0, 0}};
+  const RadiusCubic radius = radius_about_follower();
+  struct Rows {
+    fsw::gnc::Vec2 phi, phi_dot, acc;
+  };
+  auto rows = [&](double t) {
+    const auto lk = leader_at(t);
+    const auto hill = fsw::gnc::hill_frame(lk);
+    const auto rel = fk::hill_relative(hill, lk, kFollower.at(t), kFollower.d1(t));
+    const auto o = fk::pco_constraints(hill, rel, radius.at(t), zero);
+    return Rows{o.phi, o.phi_dot, o.A11 * kFollower.d2(t) - o.b1};
+  };
+  check_second_derivative(rows, 2, 0.5);
+  // The feed-forward is what makes it pass: with the rates dropped, phi'' is off by
+  // 2 (r'^2 + r r'') in row 0.
+  const auto lk = leader_at(0.0);
+  const auto hill = fsw::gnc::hill_frame(lk);
+  const auto rel = fk::hill_relative(hill, lk, kFollower.at(0), kFollower.d1(0));
+  const fk::RadiusProfile r = radius.at(0.0);
+  const auto with = fk::pco_constraints(hill, rel, r, zero);
+  const auto without = fk::pco_constraints(hill, rel, {r.rho0}, zero);
+  EXPECT_NEAR(with.b1(0) - without.b1(0), 2.0 * (r.rate * r.rate + r.rho0 * r.accel), 1e-9 * std::abs(with.b1(0)));
+  EXPECT_GT(std::abs(with.b1(0) - without.b1(0)), 1e3);
+}
+
+TEST(OrbitConstraints, ThreeAxisRowsWithAChangingRadiusAreTheSecondDerivative) {
+  const fk::OrbitGains zero{{0, 0, 0}, {0, 0, 0}};
+  const RadiusCubic radius = radius_about_follower();
+  struct Rows {
+    Vec3 phi, phi_dot, acc;
+  };
+  auto rows = [&](double t) {
+    const auto lk = leader_at(t);
+    const auto hill = fsw::gnc::hill_frame(lk);
+    const auto rel = fk::hill_relative(hill, lk, kFollower.at(t), kFollower.d1(t));
+    const auto o = fk::three_axis_constraints(hill, rel, t, radius.at(t), 1.03e-3, 0.3, zero);
     return Rows{o.phi, o.phi_dot, o.A11 * kFollower.d2(t) - o.b1};
   };
   check_second_derivative(rows, 3, 0.5);
@@ -83,8 +144,8 @@ TEST(OrbitConstraints, BaumgarteTermsEnterB1AsEq8) {
   const auto lk = leader_at(0.0);
   const auto hill = fsw::gnc::hill_frame(lk);
   const auto rel = fk::hill_relative(hill, lk, kFollower.at(0), kFollower.d1(0));
-  const auto o0 = fk::pco_constraints(hill, rel, 2000.0, {{0, 0, 0}, {0, 0, 0}});
-  const auto o1 = fk::pco_constraints(hill, rel, 2000.0, {{0.1, 0.2, 0}, {0.3, 0.4, 0}});
+  const auto o0 = fk::pco_constraints(hill, rel, {2000.0}, {{0, 0, 0}, {0, 0, 0}});
+  const auto o1 = fk::pco_constraints(hill, rel, {2000.0}, {{0.1, 0.2, 0}, {0.3, 0.4, 0}});
   EXPECT_DOUBLE_EQ(o1.b1(0), o0.b1(0) - 0.1 * o0.phi_dot(0) - 0.3 * o0.phi(0));
   EXPECT_DOUBLE_EQ(o1.b1(1), o0.b1(1) - 0.2 * o0.phi_dot(1) - 0.4 * o0.phi(1));
 }

@@ -19,7 +19,8 @@ bool config_valid(const FormationKeepingConfig& c) {
   bool ok = c.gravity.gm > 0.0 && c.gravity.radius > 0.0 && all_finite(c.gravity.j2) &&
             all_finite(c.mass) && c.mass > 0.0 && all_finite(c.inertia) &&
             c.inertia.minCoeff() > 0.0 && all_finite(c.j0) && c.j0 > 0.0 &&
-            all_finite(c.rho0) && c.rho0 > 0.0 && all_finite(c.omega0) && all_finite(c.phase0);
+            all_finite(c.rho0) && c.rho0 > 0.0 && all_finite(c.rho0_rate) && all_finite(c.rho0_accel) &&
+            all_finite(c.omega0) && all_finite(c.phase0);
   for (const BaumgarteGains& g : c.gains) {
     ok = ok && all_finite(g.alpha) && all_finite(g.beta);
   }
@@ -119,15 +120,16 @@ Status evaluate_formation_keeping(const FormationKeepingConfig& config, double t
   out->errors.e1 = std::hypot(rel.p(1), rel.p(2)) - config.rho0;
   out->errors.e2 = 2.0 * rel.p(0) - rel.p(2);
   out->errors.e4 = norm_err;
+  const RadiusProfile radius{config.rho0, config.rho0_rate, config.rho0_accel};
 
   const Status s =
       config.orbit == OrbitConstraintKind::kProjectedCircularOrbit
           ? evaluate_kind<2>(config, follower, tgt, plant,
-                             [&] { return pco_constraints(hill, rel, config.rho0, gains_of(config, 0, 2)); },
+                             [&] { return pco_constraints(hill, rel, radius, gains_of(config, 0, 2)); },
                              out)
           : evaluate_kind<3>(config, follower, tgt, plant,
                              [&] {
-                               return three_axis_constraints(hill, rel, t, config.rho0, config.omega0,
+                               return three_axis_constraints(hill, rel, t, radius, config.omega0,
                                                              config.phase0, gains_of(config, 0, 3));
                              },
                              out);

@@ -52,6 +52,8 @@ struct FormationKeepingConfig {
   double j0 = 1.0;                       // arbitrary positive J0 of Eq. (19), kg m^2
   OrbitConstraintKind orbit = OrbitConstraintKind::kProjectedCircularOrbit;
   double rho0 = 2000.0;                  // m
+  double rho0_rate = 0.0;                // m/s, d(rho0)/dt during a commanded change (paper: 0)
+  double rho0_accel = 0.0;               // m/s^2, d2(rho0)/dt2
   double omega0 = 0.0;                   // rad/s, three-axis case only
   double phase0 = 0.0;                   // rad, three-axis case: y = rho0 cos(w0 t + phase0)
   // Gains per constraint: orbit rows first (2 or 3), then pointing (2) and unit norm (1).

@@ -15,18 +15,21 @@ HillRelative hill_relative(const HillFrame& hill, const LeaderKinematics& leader
   return rel;
 }
 
-OrbitConstraintRows<2> pco_constraints(const HillFrame& hill, const HillRelative& rel, double rho0,
-                                       const OrbitGains& gains) {
+OrbitConstraintRows<2> pco_constraints(const HillFrame& hill, const HillRelative& rel,
+                                       const RadiusProfile& radius, const OrbitGains& gains) {
+  const double rho0 = radius.rho0;
+  const double r1 = radius.rate;
+  const double r2 = radius.accel;
   const Vec3& p = rel.p;
   const Vec3& pd = rel.pd;
   const Vec3& c = rel.c;
   OrbitConstraintRows<2> o;
   // phi1: y^2 + z^2 = rho0^2 (Eqs. 34a, 36a, 37a, 41 corrected; see header)
   o.phi(0) = p(1) * p(1) + p(2) * p(2) - rho0 * rho0;
-  o.phi_dot(0) = 2.0 * (p(1) * pd(1) + p(2) * pd(2));
+  o.phi_dot(0) = 2.0 * (p(1) * pd(1) + p(2) * pd(2)) - 2.0 * rho0 * r1;
   o.A11.row(0) = 2.0 * (p(1) * hill.R.row(1) + p(2) * hill.R.row(2));
-  o.b1(0) = -2.0 * pd(1) * pd(1) - 2.0 * p(1) * c(1) - 2.0 * pd(2) * pd(2) - 2.0 * p(2) * c(2) -
-            gains.alpha[0] * o.phi_dot(0) - gains.beta[0] * o.phi(0);
+  o.b1(0) = -2.0 * pd(1) * pd(1) - 2.0 * p(1) * c(1) - 2.0 * pd(2) * pd(2) - 2.0 * p(2) * c(2) +
+            2.0 * (r1 * r1 + rho0 * r2) - gains.alpha[0] * o.phi_dot(0) - gains.beta[0] * o.phi(0);
   // phi2: 2x = z (Eqs. 34b, 36b, 37b, 39b)
   o.phi(1) = 2.0 * p(0) - p(2);
   o.phi_dot(1) = 2.0 * pd(0) - pd(2);
@@ -36,8 +39,11 @@ OrbitConstraintRows<2> pco_constraints(const HillFrame& hill, const HillRelative
 }
 
 OrbitConstraintRows<3> three_axis_constraints(const HillFrame& hill, const HillRelative& rel,
-                                              double t, double rho0, double omega0, double phase0,
-                                              const OrbitGains& gains) {
+                                              double t, const RadiusProfile& radius, double omega0,
+                                              double phase0, const OrbitGains& gains) {
+  const double rho0 = radius.rho0;
+  const double r1 = radius.rate;
+  const double r2 = radius.accel;
   const Vec3& p = rel.p;
   const Vec3& pd = rel.pd;
   const Vec3& c = rel.c;
@@ -48,14 +54,16 @@ OrbitConstraintRows<3> three_axis_constraints(const HillFrame& hill, const HillR
   OrbitConstraintRows<3> o;
   // y = rho0 cos(w0 t + f0):  R2 X'' = -c2 - rho0 w0^2 cos - alpha phi' - beta phi
   o.phi(0) = p(1) - rho0 * cy;
-  o.phi_dot(0) = pd(1) + rho0 * omega0 * sy;
+  o.phi_dot(0) = pd(1) + rho0 * omega0 * sy - r1 * cy;
   o.A11.row(0) = hill.R.row(1);
-  o.b1(0) = -c(1) - rho0 * w2 * cy - gains.alpha[0] * o.phi_dot(0) - gains.beta[0] * o.phi(0);
+  o.b1(0) = -c(1) - rho0 * w2 * cy + (r2 * cy - 2.0 * r1 * omega0 * sy) - gains.alpha[0] * o.phi_dot(0) -
+            gains.beta[0] * o.phi(0);
   // z = rho0 sin(w0 t + f0):  R3 X'' = -c3 - rho0 w0^2 sin - alpha phi' - beta phi
   o.phi(1) = p(2) - rho0 * sy;
-  o.phi_dot(1) = pd(2) - rho0 * omega0 * cy;
+  o.phi_dot(1) = pd(2) - rho0 * omega0 * cy - r1 * sy;
   o.A11.row(1) = hill.R.row(2);
-  o.b1(1) = -c(2) - rho0 * w2 * sy - gains.alpha[1] * o.phi_dot(1) - gains.beta[1] * o.phi(1);
+  o.b1(1) = -c(2) - rho0 * w2 * sy + (r2 * sy + 2.0 * r1 * omega0 * cy) - gains.alpha[1] * o.phi_dot(1) -
+            gains.beta[1] * o.phi(1);
   // 2x = z, as Eq. (39b)
   o.phi(2) = 2.0 * p(0) - p(2);
   o.phi_dot(2) = 2.0 * pd(0) - pd(2);

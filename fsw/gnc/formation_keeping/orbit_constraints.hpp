@@ -16,6 +16,16 @@
 //                  phi2 = 2 p1 - p3                      (Eq. 36b)
 //     => A11 row = 2 R1 - R3,  b1 = -(2 c1 - c3) - alpha2 phi2' - beta2 phi2   (Eq. 39b)
 //   Three-axis (Section IV, case 1): y = rho0 cos(w0 t + f0), z = rho0 sin(w0 t + f0), 2x = z.
+//
+// A changing radius (a commanded rho0 slew; the paper keeps rho0 constant). With rho0(t) the
+// constraints become time-dependent, which Udwadia-Kalaba handles through b1 alone (A11 is
+// unchanged). With r = rho0, r' and r'' given:
+//   PCO:        phi1' = 2 p2 p2' + 2 p3 p3' - 2 r r'
+//               b1   += 2 (r'^2 + r r'')                         (from -(rho0^2)'')
+//   Three-axis: phi = p2 - r cos, phi' = p2' + r w0 sin - r' cos,
+//               b1 = -c2 + (r cos)'' - ...,  (r cos)'' = r'' cos - 2 r' w0 sin - r w0^2 cos
+//               (and likewise with sin for z: (r sin)'' = r'' sin + 2 r' w0 cos - r w0^2 sin).
+// With r' = r'' = 0 each expression is the constant-radius one above, bit for bit.
 #pragma once
 
 #include "gnc/common/types.hpp"
@@ -33,6 +43,13 @@ struct OrbitConstraintRows {
 };
 
 // Hill coordinates of the follower relative to the leader and their rates, plus c_k above.
+// rho0 and its time derivatives (zero rates: the paper's constant radius).
+struct RadiusProfile {
+  double rho0 = 0.0;
+  double rate = 0.0;   // m/s
+  double accel = 0.0;  // m/s^2
+};
+
 struct HillRelative {
   Vec3 p = Vec3::Zero();
   Vec3 pd = Vec3::Zero();
@@ -43,12 +60,12 @@ HillRelative hill_relative(const HillFrame& hill, const LeaderKinematics& leader
                            const Vec3& Xd);
 
 // Eqs. (34)-(41), s = 2.
-OrbitConstraintRows<2> pco_constraints(const HillFrame& hill, const HillRelative& rel, double rho0,
-                                       const OrbitGains& gains);
+OrbitConstraintRows<2> pco_constraints(const HillFrame& hill, const HillRelative& rel,
+                                       const RadiusProfile& radius, const OrbitGains& gains);
 
 // Three independent orbital constraints (s = 3), Section IV case 1.
 OrbitConstraintRows<3> three_axis_constraints(const HillFrame& hill, const HillRelative& rel,
-                                              double t, double rho0, double omega0, double phase0,
-                                              const OrbitGains& gains);
+                                              double t, const RadiusProfile& radius, double omega0,
+                                              double phase0, const OrbitGains& gains);
 
 }  // namespace fsw::gnc::fk

@@ -122,4 +122,62 @@ bool push_mode_event(DdsBridge* bridge, const executive::ModeEvent& e, double t)
   return bridge->push_event(sev, t, text);
 }
 
+ParameterHooks gnc_parameter_hooks(executive::GncCycle* gnc) noexcept {
+  ParameterHooks h{};
+  h.context = gnc;
+  h.set_rho0 = [](void* c, double r) { return static_cast<executive::GncCycle*>(c)->set_rho0(r); };
+  h.set_gains = [](void* c, double a, double b) { return static_cast<executive::GncCycle*>(c)->set_gains(a, b); };
+  h.set_target = [](void* c, double x, double y, double z) {
+    return static_cast<executive::GncCycle*>(c)->set_target_offset(gnc::Vec3(x, y, z));
+  };
+  return h;
+}
+
+void DdsGroundPort::service_commands(executive::GncCycle* gnc, std::uint64_t tick) noexcept {
+  const double rho0 = gnc->rho0_commanded();
+  const auto gains = gnc->config().fk.gains[0];
+  const gnc::Vec3 target = gnc->target_offset_commanded();
+  if (service_telecommands(bridge_, &gnc->modes(), gnc_parameter_hooks(gnc), tick, &health_) == 0) {
+    return;
+  }
+  // Each executed parameter change is also an event, so the log says what changed and when.
+  char text[120];
+  const double t = last_t_;
+  const double slew = gnc->config().rho0_rate;
+  if (gnc->rho0_commanded() != rho0) {
+    std::snprintf(text, sizeof text, "rho0 %.1f m -> %.1f m (slew %.3g m/s)", rho0, gnc->rho0_commanded(), slew);
+    events_dropped_ += bridge_->push_event(Severity::kInfo, t, text) ? 0u : 1u;
+  }
+  const auto now = gnc->config().fk.gains[0];
+  if (now.alpha != gains.alpha || now.beta != gains.beta) {
+    std::snprintf(text, sizeof text, "gains alpha %.4g beta %.4g -> alpha %.4g beta %.4g", gains.alpha,
+                  gains.beta, now.alpha, now.beta);
+    events_dropped_ += bridge_->push_event(Severity::kInfo, t, text) ? 0u : 1u;
+  }
+  const gnc::Vec3& goal = gnc->target_offset_commanded();
+  if (goal != target) {
+    std::snprintf(text, sizeof text, "pointing target: leader centre + (%.1f, %.1f, %.1f) m ECI", goal(0), goal(1),
+                  goal(2));
+    events_dropped_ += bridge_->push_event(Severity::kInfo, t, text) ? 0u : 1u;
+  }
+}
+
+void DdsGroundPort::publish_telemetry(const executive::CycleOutput& out, const executive::GncCycle& gnc,
+                                      const executive::RateGroupScheduler& scheduler,
+                                      const executive::ExecutiveCounters& counters) noexcept {
+  last_t_ = out.t;
+  health_.can_tx_errors = counters.can_tx_errors;
+  health_.rx_errors = counters.rx_errors;
+  fill_telemetry(out, gnc, scheduler, health_, &sample_);
+  if (!bridge_->push_telemetry(sample_)) {
+    ++telemetry_dropped_;  // a full queue is counted (and reported in the next sample), never waited on
+  }
+}
+
+void DdsGroundPort::publish_mode_event(const executive::ModeEvent& e, double t) noexcept {
+  if (!push_mode_event(bridge_, e, t)) {
+    ++events_dropped_;
+  }
+}
+
 }  // namespace fsw::io::dds

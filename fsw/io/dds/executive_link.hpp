@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "executive/gnc_cycle.hpp"
+#include "executive/ground_port.hpp"
 #include "executive/modes.hpp"
 #include "executive/rate_groups.hpp"
 #include "io/dds/dds_bridge.hpp"
@@ -45,5 +46,32 @@ int service_telecommands(DdsBridge* bridge, executive::ModeManager* modes, const
 
 // Publishes one mode event (from ModeManager::pop_event) as a DDS event.
 bool push_mode_event(DdsBridge* bridge, const executive::ModeEvent& e, double t) noexcept;
+
+// Parameter hooks onto a GncCycle's setters: rho0, the Baumgarte gains and the pointing-target
+// offset. start_reconfig stays null (rejected "not available") unless the cycle can re-plan.
+ParameterHooks gnc_parameter_hooks(executive::GncCycle* gnc) noexcept;
+
+// The executive's ground port over the DDS bridge (fsw --ground).
+class DdsGroundPort final : public executive::GroundPort {
+ public:
+  explicit DdsGroundPort(DdsBridge* bridge) : bridge_(bridge) {}
+  void service_commands(executive::GncCycle* gnc, std::uint64_t tick) noexcept override;
+  void publish_telemetry(const executive::CycleOutput& out, const executive::GncCycle& gnc,
+                         const executive::RateGroupScheduler& scheduler,
+                         const executive::ExecutiveCounters& counters) noexcept override;
+  void publish_mode_event(const executive::ModeEvent& e, double t) noexcept override;
+
+  const ExecutiveHealth& health() const noexcept { return health_; }
+  std::uint64_t events_dropped() const noexcept { return events_dropped_; }
+  std::uint64_t telemetry_dropped() const noexcept { return telemetry_dropped_; }
+
+ private:
+  DdsBridge* bridge_;
+  ExecutiveHealth health_{};
+  TelemetrySample sample_{};  // scratch: 400 bytes kept off the control thread's stack
+  std::uint64_t events_dropped_ = 0;
+  std::uint64_t telemetry_dropped_ = 0;
+  double last_t_ = 0.0;  // mission time of the last telemetry sample (stamps parameter events)
+};
 
 }  // namespace fsw::io::dds

@@ -1,0 +1,17 @@
+// Counters the executive keeps outside the GNC cycle (I/O failures, mode commands, ticks).
+#pragma once
+
+#include <cstdint>
+
+namespace fsw::executive {
+
+struct ExecutiveCounters {
+  std::uint32_t can_tx_errors = 0;
+  std::uint32_t status_tx_errors = 0;
+  std::uint32_t mode_cmd_accepted = 0;
+  std::uint32_t mode_cmd_rejected = 0;
+  std::uint32_t rx_errors = 0;        // LCM decode errors/overflows on our inboxes
+  std::uint64_t ticks = 0;
+};
+
+}  // namespace fsw::executive
