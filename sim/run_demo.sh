@@ -2,13 +2,17 @@
 # The SIL demo: builds the tree (Release preset), then runs the formation-keeping scenario of
 # Cho & Udwadia 2013 (sim/scenarios/cho2013_sil.toml, 2 P_L at 10 Hz) end to end -- the fsw and
 # sim processes in lockstep inside a private network namespace, thruster commands as CAN
-# frames -- with a progress display and a summary.
+# frames -- with the ground console attached over DDS and a summary.
 #
 #   sim/run_demo.sh [sim options...]      e.g.  sim/run_demo.sh --noise 1
 #
+# On a terminal the console's dashboard takes the screen (type telecommands at its prompt, e.g.
+# "rho0 1500"; "q" quits the dashboard, the run goes on to its end); without one it records
+# headless. Either way the recording becomes an HTML report with plots.
 # The CAN bus is SocketCAN vcan0 when the kernel supports vcan, otherwise the loopback transport
 # (the same frames carried over LCM). Needs root for the network namespace. Results:
-# build/release/sil-demo/{summary.json,timing.json,sil.lcmlog,fsw.log,sim.log}.
+# build/release/sil-demo/{summary.json,timing.json,sil.lcmlog,fsw.log,sim.log,
+# ground.csv,ground.html,console.json}.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -29,12 +33,27 @@ fi
 out="$build_dir/sil-demo"
 echo "== SIL: fsw + sim in a private network namespace, CAN transport: $can"
 set +e
-tests/sil/sil_run.sh --bin "$build_dir/bin" --out "$out" --can "$can" -- "$@"
+console=(--console-arg --record --console-arg "$out/ground.csv"
+         --console-arg --limits --console-arg ground/config/limits.toml
+         --console-arg --summary --console-arg "$out/console.json")
+if [ -t 0 ] && [ -t 1 ] && [ "${SIL_DEMO_HEADLESS:-0}" != 1 ]; then
+  echo "== ground console on this terminal (q quits it; the run continues to its end)"
+  sleep 2
+  console+=(--console-fg)
+else
+  echo "== no terminal: ground console records headless ($out/console.log)"
+  console+=(--console)
+fi
+tests/sil/sil_run.sh --bin "$build_dir/bin" --out "$out" --can "$can" "${console[@]}" -- "$@"
 rc=$?
 set -e
 if [ "$rc" = 77 ]; then
   echo "run_demo: needs root (network namespace); run as root or with sudo" >&2
   exit 1
+fi
+if [ -s "$out/ground.csv" ]; then
+  "$build_dir/bin/ground-report" "$out/ground.csv" -o "$out/ground.html" --title "SIL demo: Cho & Udwadia 2013 formation keeping" ||
+    echo "run_demo: the report could not be built" >&2
 fi
 echo "== summary ($out/summary.json, $out/timing.json)"
 python3 - "$out" <<'PY'
@@ -52,5 +71,17 @@ print(f"  missed steps     {s['missed_steps']}   fsw lost: {s['fsw_lost']}")
 lat = t["cycle_latency_us"]
 print(f"  wall time        {t['wall_time_s']:.1f} s, real-time factor {t['real_time_factor']:.0f}x")
 print(f"  cycle latency    p50 {lat['p50']:.1f} us, p99 {lat['p99']:.1f} us, max {lat['max']:.1f} us ({lat['what']})")
+fc = t.get("fsw_cycle_us")
+if fc:
+    print(f"  fsw cycle time   p50 {fc['p50']:.1f} us, p99 {fc['p99']:.1f} us, max {fc['max']:.1f} us (ground link on)")
+import os
+cj = f"{d}/console.json"
+if os.path.exists(cj):
+    c = json.load(open(cj))
+    lat = c["latency_us"]
+    print(f"  ground console   {c['telemetry_count']} samples, {c['telemetry_gaps']} lost, {c['event_count']} events, "
+          f"latency flight->console p50 {lat['p50']:.0f} us, p99 {lat['p99']:.0f} us")
+if os.path.exists(f"{d}/ground.html"):
+    print(f"  report           {d}/ground.html (recording {d}/ground.csv)")
 PY
 exit "$rc"

@@ -102,6 +102,11 @@ void Executive::run_gnc(std::uint64_t tick) {
     s.e3_deg = out_.reconfig.psi * (180.0 / 3.14159265358979323846);
     s.e4 = static_cast<double>(gc.reconfig_negative);
   }
+  // Ground telemetry first, so that compute_ns (the cycle time the plant logs) includes its cost.
+  const std::uint32_t every = config_.ground_telemetry_every == 0 ? 1u : config_.ground_telemetry_every;
+  if (config_.ground != nullptr && out_.step % static_cast<std::int64_t>(every) == 0) {
+    config_.ground->publish_telemetry(out_, gnc_, scheduler_, counters_);
+  }
   s.compute_ns = monotonic_ns() - tick_start_ns_;
   s.sensor_accepted = static_cast<std::int32_t>(gc.sensor_accepted);
   s.sensor_rejected = static_cast<std::int32_t>(gc.sensor_rejected_total());
@@ -113,10 +118,6 @@ void Executive::run_gnc(std::uint64_t tick) {
   s.rx_errors = static_cast<std::int32_t>(counters_.rx_errors);
   if (!status_out_.publish(s)) {
     ++counters_.status_tx_errors;
-  }
-  const std::uint32_t every = config_.ground_telemetry_every == 0 ? 1u : config_.ground_telemetry_every;
-  if (config_.ground != nullptr && out_.step % static_cast<std::int64_t>(every) == 0) {
-    config_.ground->publish_telemetry(out_, gnc_, scheduler_, counters_);
   }
 }
 

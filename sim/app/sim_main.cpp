@@ -365,6 +365,8 @@ int main(int argc, char** argv) {
   std::int64_t raw_samples = 0, reconfig_status_steps = 0;
   std::vector<double> latency_us;
   latency_us.reserve(static_cast<std::size_t>(n_steps + 1));
+  std::vector<double> fsw_cycle_us;  // the fsw's own tick time, from its status (compute_ns)
+  fsw_cycle_us.reserve(static_cast<std::size_t>(n_steps + 1));
 
   // Log order per step is canonical -- SIL_SENSOR k, the command frames of step k, FSW_STATUS k --
   // whatever the arrival interleaving, so that a lockstep run's log is reproducible bit for bit.
@@ -377,6 +379,7 @@ int main(int argc, char** argv) {
     while (status_in.pop(&st)) {
       last_status = st;
       have_status = true;
+      fsw_cycle_us.push_back(static_cast<double>(st.compute_ns) / 1e3);
       st.compute_ns = 0;  // wall-clock fields: zeroed in the log so that it is reproducible
       st.overruns = 0;
       if (st.mode == 3 && st.gnc_status == 0 && (st.e1 != 0.0 || st.e2 != 0.0)) {
@@ -643,6 +646,11 @@ int main(int argc, char** argv) {
                                 {"p99", percentile(latency_us, 0.99)},
                                 {"max", latency_us.empty() ? 0.0 : *std::max_element(latency_us.begin(), latency_us.end())}};
   if (have_status) timing["fsw_last_compute_ns"] = last_status.compute_ns;
+  timing["fsw_cycle_us"] = {{"what", "fsw tick start -> status published: inputs, GNC, CAN frames, ground telemetry (fsw side)"},
+                            {"samples", fsw_cycle_us.size()},
+                            {"p50", percentile(fsw_cycle_us, 0.50)},
+                            {"p99", percentile(fsw_cycle_us, 0.99)},
+                            {"max", fsw_cycle_us.empty() ? 0.0 : *std::max_element(fsw_cycle_us.begin(), fsw_cycle_us.end())}};
   const std::string s_txt = summary.dump(2);
   if (!summary_path.empty()) std::ofstream(summary_path) << s_txt << "\n";
   if (!timing_path.empty()) std::ofstream(timing_path) << timing.dump(2) << "\n";

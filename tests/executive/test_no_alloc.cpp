@@ -1,9 +1,4 @@
 // The control path makes no heap allocation after initialisation: global operator new/delete
-// are replaced by counting versions (counting only on the thread under test), Eigen's run-time
-// malloc check is switched off (EIGEN_RUNTIME_NO_MALLOC is defined by fsw_gnc), and N and 2N
-// closed-loop cycles (GNC cycle -> CAN frames on the loopback bus -> thruster command assembly)
-// must both allocate nothing. Works under ASan too (ASan intercepts malloc, not operator new).
-// The control path makes no heap allocation after initialisation: global operator new/delete
 // are replaced by counting versions and every malloc call from the program's own objects is
 // counted (tests/support, fsw_count_allocations), Eigen's run-time malloc check is switched off
 // (EIGEN_RUNTIME_NO_MALLOC is defined by fsw_gnc), and N and 2N closed-loop cycles must both
@@ -15,6 +10,8 @@
 #include <vector>
 
 #include "executive/executive.hpp"
+#include "io/dds/dds_bridge.hpp"
+#include "io/dds/executive_link.hpp"
 #include "io/loopback_can.hpp"
 #include "sil_fixture.hpp"
 #include "support/allocation_counter.hpp"
@@ -85,6 +82,69 @@ TEST(NoAllocation, GncCycleOverNAnd2NCycles) {
   EXPECT_EQ(n2, 0) << "allocations in " << 2 * kN << " cycles";
   EXPECT_EQ(loop.complete, static_cast<std::uint32_t>(3 * kN + 1));
   EXPECT_EQ(loop.gnc.counters().gnc_failures, 0u);
+}
+
+TEST(NoAllocation, CommandedParameterChangesInTheCycle) {
+  // Telecommanded rho0, gains and target changes are applied on the control thread and then
+  // followed along their profiles: neither the setters nor the cycles after them allocate.
+  constexpr int kN = 300;
+  Loop loop;
+  auto warm = loop.packets(1);
+  loop.run(1, &warm);
+  auto p1 = loop.packets(kN);
+  auto p2 = loop.packets(2 * kN);
+  const long a0 = heap_events();
+  EXPECT_TRUE(loop.gnc.set_rho0(1900.0));
+  EXPECT_TRUE(loop.gnc.set_gains(0.003, 0.003));
+  EXPECT_TRUE(loop.gnc.set_target_offset(fsw::gnc::Vec3(0.0, 0.0, 50.0)));
+  loop.run(kN, &p1);
+  const long n1 = heap_events() - a0;
+  const long a1 = heap_events();
+  EXPECT_TRUE(loop.gnc.set_rho0(1800.0));  // a new goal in the middle of the first change
+  loop.run(2 * kN, &p2);
+  const long n2 = heap_events() - a1;
+  EXPECT_EQ(n1, 0);
+  EXPECT_EQ(n2, 0);
+  EXPECT_TRUE(loop.gnc.rho0_changing());
+  EXPECT_LT(loop.gnc.config().fk.rho0, 2000.0);
+  EXPECT_EQ(loop.gnc.counters().gnc_failures, 0u);
+}
+
+TEST(NoAllocation, ExecutiveTickWithTheDdsGroundPort) {
+  // The executive's calls into the DDS ground port -- telecommand servicing, a telemetry sample
+  // every cycle, mode events -- on a bridge whose queues are not drained (not started): the
+  // control-thread side only, including the telemetry-queue overflow after 64 samples.
+  constexpr int kN = 200;
+  fsw::io::LcmBus bus;
+  ASSERT_TRUE(bus.open("memq://"));
+  fsw::io::LoopbackCanBus can;
+  const auto sc = fsw::test::paper_scenario();
+  const auto state = fsw::test::initial_plant_state(sc);
+  fsw::io::dds::DdsBridge bridge(fsw::io::dds::BridgeConfig{});
+  fsw::io::dds::DdsGroundPort port(&bridge);
+  fsw::executive::ExecutiveConfig cfg;
+  cfg.gnc = fsw::test::gnc_config(sc);
+  cfg.ground = &port;
+  cfg.ground_telemetry_every = 1;
+  fsw::executive::Executive exec(&bus, &bus, &can.endpoint(0), cfg);
+  ASSERT_TRUE(exec.init());
+  fsw::io::LcmOutbox<formation_sensor_t> out(&bus, "SIL_SENSOR", &formation_sensor_t_encode);
+  long allocs = 0;
+  for (std::int64_t k = 0; k < 2 * kN; ++k) {
+    const auto m = fsw::test::sensor_from(state, k, 0.1);
+    (void)out.publish(m);
+    const long a0 = heap_events();
+    Eigen::internal::set_is_malloc_allowed(false);
+    exec.tick_once(50000000);
+    Eigen::internal::set_is_malloc_allowed(true);
+    if (k >= 1) allocs += heap_events() - a0;  // the first tick is still initialisation
+    fsw::io::CanFrame f{};
+    while (can.endpoint(1).receive(&f, 0) == fsw::io::RxStatus::kFrame) {
+    }
+  }
+  EXPECT_EQ(allocs, 0);
+  EXPECT_EQ(bridge.counters().telemetry_dropped, static_cast<std::uint64_t>(2 * kN - 64));
+  EXPECT_EQ(port.telemetry_dropped(), static_cast<std::uint64_t>(2 * kN - 64));
 }
 
 TEST(NoAllocation, ExecutiveTickOverNAnd2NCycles) {

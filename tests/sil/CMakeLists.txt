@@ -16,3 +16,11 @@ add_test(NAME sil.ground_closed_loop
                  --bin $<TARGET_FILE_DIR:fsw> --out ${_sil_out}/ground_closed_loop)
 set_tests_properties(sil.ground_closed_loop PROPERTIES LABELS "sil;ground" TIMEOUT 1500 SKIP_RETURN_CODE 77
                      RUN_SERIAL TRUE)
+
+# Benchmark (reported, not asserted): the fsw cycle time without / with the ground link and the
+# console, and the telemetry latency flight -> console (tests/sil/bench_ground.py).
+add_test(NAME sil.ground_bench
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench_ground.py
+                 --bin $<TARGET_FILE_DIR:fsw> --out ${_sil_out}/ground_bench --steps 20000 --repeat 3)
+set_tests_properties(sil.ground_bench PROPERTIES LABELS "sil;ground;bench" TIMEOUT 1500 SKIP_RETURN_CODE 77
+                     RUN_SERIAL TRUE)

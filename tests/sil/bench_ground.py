@@ -1,0 +1,83 @@
+#!/usr/bin/env python3
+"""Benchmark of the ground link in the real SIL (reported, not asserted: the host is shared).
+
+Runs the lockstep paper scenario for --steps control steps in four set-ups, interleaved over
+--repeat rounds so that load changes hit every set-up alike:
+  off        fsw without the ground link (the baseline)
+  bridge     fsw --ground, no console
+  console    fsw --ground + ground-console (headless, recording), 1 sample per 10 steps
+  console-1  as console, a sample every step (10x the telemetry)
+and prints the fsw cycle time (tick start -> status published, measured by the fsw itself and
+logged by the plant) p50/p99 and its ratio to the baseline, and the telemetry latency flight ->
+console p50/p99 (CLOCK_MONOTONIC stamp at the push -> the console taking the sample).
+
+usage: bench_ground.py --bin BUILD/bin --out DIR [--steps N] [--repeat R]
+Writes DIR/bench.json. Exit status: 0, 77 without network namespaces, 1 if a run failed.
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SETUPS = {
+    "off": [],
+    "bridge": ["--ground"],
+    "console": ["--console", "--fsw-arg", "--telemetry-every", "--fsw-arg", "10"],
+    "console-1": ["--console", "--fsw-arg", "--telemetry-every", "--fsw-arg", "1"],
+}
+
+
+def run(a, name, k):
+    out = os.path.join(a.out, f"{name}-{k}")
+    os.makedirs(out, exist_ok=True)
+    extra = list(SETUPS[name])
+    if "--console" in extra:
+        extra += ["--console-arg", "--summary", "--console-arg", os.path.join(out, "console.json")]
+    cmd = [os.path.join(HERE, "sil_run.sh"), "--bin", a.bin, "--out", out, "--quiet"] + extra + \
+          ["--", "--max-steps", str(a.steps)]
+    rc = subprocess.call(cmd)
+    if rc == 77:
+        sys.exit(77)
+    if rc != 0:
+        print(f"FAIL: {name} run {k}: sim status {rc}")
+        sys.exit(1)
+    t = json.load(open(os.path.join(out, "timing.json")))
+    r = {"cycle_p50": t["fsw_cycle_us"]["p50"], "cycle_p99": t["fsw_cycle_us"]["p99"],
+         "rtf": t["real_time_factor"]}
+    if "--console" in extra:
+        c = json.load(open(os.path.join(out, "console.json")))
+        r.update(lat_p50=c["latency_us"]["p50"], lat_p99=c["latency_us"]["p99"],
+                 samples=c["telemetry_count"], gaps=c["telemetry_gaps"])
+    return r
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--bin", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--steps", type=int, default=20000)
+    ap.add_argument("--repeat", type=int, default=3)
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    res = {n: [] for n in SETUPS}
+    for k in range(a.repeat):
+        for n in SETUPS:
+            res[n].append(run(a, n, k))
+    med = {n: {key: statistics.median(r[key] for r in rs) for key in rs[0]} for n, rs in res.items()}
+    base = med["off"]
+    print(f"fsw cycle time over {a.steps} steps, median of {a.repeat} interleaved runs (us):")
+    print(f"  {'set-up':<10} {'p50':>8} {'p99':>8} {'p50/off':>8} {'p99/off':>8} {'RTF':>7}   latency p50 / p99 (us)")
+    for n, m in med.items():
+        lat = f"{m['lat_p50']:8.0f} / {m['lat_p99']:.0f}" if "lat_p50" in m else ""
+        print(f"  {n:<10} {m['cycle_p50']:8.2f} {m['cycle_p99']:8.2f} {m['cycle_p50'] / base['cycle_p50']:8.2f} "
+              f"{m['cycle_p99'] / base['cycle_p99']:8.2f} {m['rtf']:7.0f}   {lat}")
+    json.dump({"steps": a.steps, "repeat": a.repeat, "runs": res, "median": med}, open(os.path.join(a.out, "bench.json"), "w"),
+              indent=2)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
