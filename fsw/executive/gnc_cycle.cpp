@@ -4,7 +4,10 @@
 
 #include "gnc/attitude/quaternion.hpp"
 #include "gnc/common/finite.hpp"
+#include "gnc/formation_keeping/orbit_constraints.hpp"
+#include "gnc/orbit/hill_frame.hpp"
 #include "gnc/orbit/earth_gravity.hpp"
+#include "executive/reconfig_replan.hpp"
 #include "gnc/reconfiguration/hcw.hpp"
 
 namespace fsw::executive {
@@ -25,6 +28,7 @@ bool GncCycle::init(const GncConfig& config) {
   config_ = config;
   modes_ = ModeManager{};
   plan_ = gnc::reconfiguration::MinEnergyPlan{};
+  plan_epoch_ = 0.0;
   bool plan_ok = false;
   if (config_.reconfig.enabled) {
     // The plan of Sec. 4: the printed position at t = 0 on the leader-centred ellipse
@@ -48,6 +52,7 @@ bool GncCycle::init(const GncConfig& config) {
   failure_run_ = 0;
   pd_active_ = false;
   rho0_profile_.reset(SmoothProfile<1>::Vector(config_.fk.rho0));
+  phase_hold_ = false;
   target_profile_.reset(gnc::Vec3::Zero());
   target_ = SmoothProfile<3>::Sample{};
   (void)modes_.request(Mode::kStandby, ModeReason::kInit, 0);
@@ -261,6 +266,24 @@ bool GncCycle::set_rho0(double rho0_m) {
   if (!std::isfinite(rho0_m) || !(rho0_m > 0.0)) {
     return false;
   }
+  if (config_.rho0_change_keeps_phase && last_step_ >= 0 &&
+      config_.fk.orbit == gnc::fk::OrbitConstraintKind::kProjectedCircularOrbit) {
+    // The follower's phase angle on the circle and its rate, from the latest packet (Hill frame).
+    const gnc::Vec3 rL = to_vec(pending_.leader_r);
+    const gnc::LeaderKinematics lk = gnc::leader_kinematics_j2(rL, to_vec(pending_.leader_v), config_.fk.gravity);
+    const gnc::HillFrame hill = gnc::hill_frame(lk);
+    const gnc::fk::HillRelative rel = gnc::fk::hill_relative(hill, lk, to_vec(pending_.X), to_vec(pending_.Xd));
+    const double r2 = rel.p(1) * rel.p(1) + rel.p(2) * rel.p(2);
+    if (!(r2 > 0.0)) {
+      return false;
+    }
+    const double w0 = (rel.p(1) * rel.pd(2) - rel.p(2) * rel.pd(1)) / r2;
+    const double t = pending_.t;
+    config_.fk.omega0 = w0;
+    config_.fk.phase0 = std::atan2(rel.p(2), rel.p(1)) - w0 * t;
+    config_.fk.orbit = gnc::fk::OrbitConstraintKind::kThreeAxis;
+    phase_hold_ = true;
+  }
   rho0_profile_.command(SmoothProfile<1>::Vector(rho0_m), config_.rho0_rate);
   return true;
 }
@@ -284,6 +307,25 @@ bool GncCycle::set_target_offset(const gnc::Vec3& offset_eci) {
   return true;
 }
 
+bool GncCycle::start_reconfig(double size_m, double duration_s) {
+  if (!config_.reconfig.enabled || last_step_ < 0 ||
+      (modes_.mode() != Mode::kStandby && modes_.mode() != Mode::kKeep)) {
+    return false;
+  }
+  constexpr double kLeadS = 10.0;  // the command is acknowledged well before the thrusters start
+  ReplanResult r;
+  if (replan_reconfiguration(config_.reconfig, pending_, ReplanRequest{size_m, duration_s, kLeadS}, &r) !=
+      gnc::Status::kOk) {
+    ++counters_.replan_failures;
+    return false;
+  }
+  plan_ = r.plan;
+  plan_epoch_ = r.epoch;
+  ++counters_.replans;
+  modes_.set_reconfig_available(true);
+  return modes_.request(Mode::kReconfig, ModeReason::kCommand, static_cast<std::uint64_t>(last_step_));
+}
+
 void GncCycle::sample_parameters(double h) {
   const SmoothProfile<1>::Sample r = rho0_profile_.ahead(h);
   config_.fk.rho0 = r.value(0);
@@ -295,6 +337,10 @@ void GncCycle::sample_parameters(double h) {
 void GncCycle::advance_parameters(double dt) {
   rho0_profile_.advance(dt);
   target_profile_.advance(dt);
+  if (phase_hold_ && !rho0_profile_.active()) {
+    config_.fk.orbit = gnc::fk::OrbitConstraintKind::kProjectedCircularOrbit;  // change complete
+    phase_hold_ = false;
+  }
 }
 
 void GncCycle::law_failed(std::int64_t step) {
@@ -316,7 +362,8 @@ void GncCycle::compute_reconfig(const formation_sensor_t& m, CycleOutput* out, i
   cmd->thrust_n.fill(0.0);
   last_force_eci_.setZero();
   last_accel_u_.setZero();
-  if (m.t >= plan_.tf) {
+  const double tp = m.t - plan_epoch_;  // the plan's clock (0 for the scenario's own plan)
+  if (tp >= plan_.tf) {
     failure_run_ = 0;
     (void)modes_.request(Mode::kStandby, ModeReason::kComplete, static_cast<std::uint64_t>(m.step));
     return;
@@ -347,11 +394,11 @@ void GncCycle::compute_reconfig(const formation_sensor_t& m, CycleOutput* out, i
   }
   tel.psi = std::atan2(bx.dot(yh), bx.dot(xh));
   tel.psi_dot = gnc::body_rate(u, ud)(2) - omega_l;  // Eq. (30)
-  if (m.t < plan_.t0) {
+  if (tp < plan_.t0) {
     failure_run_ = 0;
     return;  // before the manoeuvre: hold (zero thrust)
   }
-  const gnc::Status s = rc::controller_step(plan_, r.vehicle, r.step, m.t, {tel.psi, tel.psi_dot}, tel.law);
+  const gnc::Status s = rc::controller_step(plan_, r.vehicle, r.step, tp, {tel.psi, tel.psi_dot}, tel.law);
   if (s != gnc::Status::kOk) {
     law_failed(m.step);
     return;

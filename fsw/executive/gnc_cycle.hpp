@@ -106,6 +106,16 @@ struct GncConfig {
   // rate is rho0_rate (parameter_profile.hpp), and its rate and acceleration are fed to the
   // law (FormationKeepingConfig::rho0_rate/rho0_accel): the constraint is then exact along the
   // whole change, with nothing left for the Baumgarte terms to correct.
+  // While rho0 changes, the PCO constraint alone leaves the rate at which the follower goes
+  // round the circle free, and the minimum-norm force does not keep it: after a 2 -> 1.5 km
+  // change the follower circulated off the natural rate and holding the circle cost 20x the
+  // force (8.6 mN mean against 0.42 mN). So the change is flown on the three-axis constraint
+  // of Section IV, y = rho0(t) cos(w0 t + f0), z = rho0(t) sin(w0 t + f0), 2x = z, with w0 and f0
+  // the follower's measured circulation rate and phase at the command, and the law returns to
+  // the PCO constraint when the change is complete (both agree there: same circle, same rates).
+  // The three-axis form takes gains rows 0-2 for the orbit, the PCO form rows 0-1: the shift
+  // is harmless when all rows share one gain pair (as the scenarios and `gains` set them).
+  bool rho0_change_keeps_phase = true;
   double rho0_rate = 0.2;           // m/s, peak rate of a commanded rho0 change (0: a step)
   double target_rate = 1.0;         // m/s, peak rate of a pointing-target offset change (0: a step)
   Mode initial_mode = Mode::kStandby;  // mode entered after BOOT
@@ -122,6 +132,8 @@ struct GncCounters {
   std::uint32_t reconfig_negative = 0;        // Eq. (35) asked for a negative thrust (clipped)
   std::uint32_t reconfig_torque_limited = 0;  // start-up clamp active
   std::uint32_t pd_resets = 0;                // PD reference (re)set from the measured state
+  std::uint32_t replans = 0;                  // reconfigurations planned by telecommand
+  std::uint32_t replan_failures = 0;          // ... that could not be planned (command FAILED)
   std::uint32_t sensor_rejected_total() const {
     std::uint32_t n = 0;
     for (auto v : sensor_rejected) n += v;
@@ -162,6 +174,13 @@ class GncCycle {
   bool set_gains(double alpha, double beta);
   // Pointing target = the leader's centre + offset (ECI, m; Section V points at the centre).
   bool set_target_offset(const gnc::Vec3& offset_eci);
+  // Plans a reconfiguration to a relative orbit of size_m lasting about duration_s from the
+  // latest accepted packet (reconfig_replan.hpp) and enters RECONFIG; the thrusters stay off
+  // until the planned start. Only with a reconfiguration vehicle configured, from STANDBY or
+  // KEEP. Returns false (nothing changed) if no plan exists.
+  bool start_reconfig(double size_m, double duration_s);
+  double plan_epoch() const { return plan_epoch_; }  // mission time of the plan clock's zero
+
   double rho0_commanded() const { return rho0_profile_.goal()(0); }
   bool rho0_changing() const { return rho0_profile_.active(); }
   const gnc::Vec3& target_offset() const { return target_.value; }
@@ -200,10 +219,12 @@ class GncCycle {
   gnc::Vec3 last_force_eci_ = gnc::Vec3::Zero();
   gnc::Vec4 last_accel_u_ = gnc::Vec4::Zero();
   gnc::reconfiguration::MinEnergyPlan plan_{};
+  double plan_epoch_ = 0.0;
   bool pd_active_ = false;
   PdRef pd_ref_{};
   gnc::fk::ControlOutput pd_scratch_{};
   SmoothProfile<1> rho0_profile_{};
+  bool phase_hold_ = false;  // a rho0 change is being flown on the three-axis constraint
   SmoothProfile<3> target_profile_{};
   SmoothProfile<3>::Sample target_{};  // offset, rate, acceleration used this cycle
 };

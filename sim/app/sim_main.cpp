@@ -192,6 +192,7 @@ int main(int argc, char** argv) {
   std::string log_path, summary_path, timing_path;
   double duration_periods = -1.0;
   std::int64_t max_steps = -1;
+  double start_t = -1.0;
   double realtime = 0.0;
   int noise = -1;
   int disturbance = -1;
@@ -208,6 +209,10 @@ int main(int argc, char** argv) {
   app.add_option("--timing", timing_path, "write the JSON timing report here");
   app.add_option("--duration-periods", duration_periods, "override [sil].duration_periods");
   app.add_option("--max-steps", max_steps, "stop after this many steps (tests)");
+  app.add_option("--start-t", start_t,
+                 "reconfiguration only: start the run at this time before [reconfiguration].t0, the follower "
+                 "coasting and its attitude inertially fixed on the planned start direction (for a "
+                 "reconfiguration started by telecommand)");
   app.add_option("--realtime", realtime, "free-running at this multiple of real time (0: lockstep)");
   app.add_option("--noise", noise, "override [sensors].noise (0/1)");
   app.add_option("--disturbance", disturbance, "override [sil].disturbance (0/1)");
@@ -238,11 +243,18 @@ int main(int argc, char** argv) {
   std::int64_t k0 = 0;
   if (sil.reconfig) {
     k0 = static_cast<std::int64_t>(std::llround(sil.rscenario.t0 / dt));
-    n_steps = static_cast<std::int64_t>(std::llround(sil.rscenario.tf / dt)) - k0;
     if (std::fabs(static_cast<double>(k0) * dt - sil.rscenario.t0) > 1e-9 * (1.0 + sil.rscenario.t0)) {
       std::fprintf(stderr, "sim: t0 = %.6f s is not a multiple of the step %.6f s\n", sil.rscenario.t0, dt);
       return 2;
     }
+    if (start_t >= 0.0) {
+      if (!(start_t < sil.rscenario.t0)) {
+        std::fprintf(stderr, "sim: --start-t %.3f must be before t0 = %.3f s\n", start_t, sil.rscenario.t0);
+        return 2;
+      }
+      k0 = static_cast<std::int64_t>(std::llround(start_t / dt));
+    }
+    n_steps = static_cast<std::int64_t>(std::llround(sil.rscenario.tf / dt)) - k0;
   }
   if (max_steps >= 0) n_steps = std::min(n_steps, max_steps);
   const std::int64_t last5_start = n_steps - n_steps / 20;
@@ -278,6 +290,17 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "sim: the reconfiguration scenario has no plan (initial state)\n");
       return 2;
     }
+    const fsw::gnc::Vec4 rel_at_t0 = r0.rel;  // the plan's (and the summary's target's) start state
+    if (start_t >= 0.0) {
+      // Back along the coast (Eq. 5) to the start, attitude held inertially: psi_dot = -Omega.
+      const double w0 = sil.rplant.omega;
+      const double ts = static_cast<double>(k0) * dt;
+      const fsw::gnc::Vec4 xi(sil.rscenario.x_i, sil.rscenario.y_i, 0.5 * w0 * sil.rscenario.y_i,
+                              -2.0 * w0 * sil.rscenario.x_i);
+      r0.rel = fsw::gnc::reconfiguration::to_physical(
+          fsw::gnc::reconfiguration::hcw_stm(w0, ts) * fsw::gnc::reconfiguration::to_scaled(xi, w0), w0);
+      r0.psi = std::remainder(r0.psi + w0 * (r0.t - ts), 2.0 * std::numbers::pi);
+    }
     r0.t = static_cast<double>(k0) * dt;
     rplant.emplace(sil.rplant, r0);
     // The exact attitude bound of the plan (Eq. 36, Newton-refined), for the summary.
@@ -291,7 +314,7 @@ int main(int argc, char** argv) {
     rc::MinEnergyPlan plan;
     if (rc::plan_for_times(pr, sil.rscenario.t0, sil.rscenario.tf, plan) != fsw::gnc::Status::kOk ||
         rc::attitude_bound(plan, sil.rscenario.psi_offset, rbound) != fsw::gnc::Status::kOk ||
-        rc::elliptic_final_state(w, sil.rscenario.t0, rc::to_scaled(r0.rel, w), sil.rscenario.tf,
+        rc::elliptic_final_state(w, sil.rscenario.t0, rc::to_scaled(rel_at_t0, w), sil.rscenario.tf,
                                  sil.rscenario.a_final, rtarget) != fsw::gnc::Status::kOk) {
       std::fprintf(stderr, "sim: the reconfiguration scenario has no plan\n");
       return 2;

@@ -151,7 +151,7 @@ def scenario_reject(e):
     check("CMD-ERROR rho0: 50000 m outside" in out, "console refuses the unchecked-range value locally")
     check(command(s, "rho0 50000") is None, "locally refused command is never sent")
     m = command(s, "mode reconfig")
-    check(m is not None and m["reason"] == "function not available in this build", f"reconfig refused: {m}")
+    check(m is not None and m["reason"] == "function not available in this configuration", f"reconfig refused: {m}")
     g = command(s, "!gains 0 0.1")
     check(g is not None and g["stages"][-1] == "REJECTED", "zero gain rejected")
     check(s["last"]["rho0"] == 2000.0 and s["last"]["alpha"] == 0.5, "rejected commands changed nothing")

@@ -204,8 +204,8 @@ TEST(ExecutiveLink, CommandsOverDdsWithStages) {
   EXPECT_EQ(stages[2], (std::vector<int>{0, 1, 3}));
   EXPECT_EQ(stages[3], (std::vector<int>{0, 2}));     // RECEIVED, REJECTED
   EXPECT_EQ(reasons[3], "argument out of range");
-  EXPECT_EQ(reasons[4], "function not available in this build");
-  EXPECT_EQ(reasons[5], "function not available in this build");
+  EXPECT_EQ(reasons[4], "function not available in this configuration");
+  EXPECT_EQ(reasons[5], "function not available in this configuration");
   EXPECT_EQ(gnc.modes().mode(), fsw::executive::Mode::kKeep);
   EXPECT_EQ(params.rho0, 1500.0);
   EXPECT_EQ(health.commands_accepted, 2u);

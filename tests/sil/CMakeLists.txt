@@ -8,14 +8,17 @@ target_compile_definitions(test_sil PRIVATE
   FSW_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/sim/scenarios")
 add_dependencies(test_sil fsw sim)
 
-# The ground link closed loop: telecommands from ground-console change rho0 (2 km -> 1.5 km) and
-# the pointing target of the running fsw; the formation follows (tests/sil/sil_ground.py).
+# The ground link closed loop (tests/sil/sil_ground.py): telecommands from ground-console change
+# rho0 (2 km -> 1.5 km) and the pointing target of the running fsw, and start a two-thruster
+# reconfiguration planned from the measured state; the formation follows.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-add_test(NAME sil.ground_closed_loop
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sil_ground.py
-                 --bin $<TARGET_FILE_DIR:fsw> --out ${_sil_out}/ground_closed_loop)
-set_tests_properties(sil.ground_closed_loop PROPERTIES LABELS "sil;ground" TIMEOUT 1500 SKIP_RETURN_CODE 77
-                     RUN_SERIAL TRUE)
+foreach(_case keep reconfig)
+  add_test(NAME sil.ground_closed_loop_${_case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sil_ground.py --case ${_case}
+                   --bin $<TARGET_FILE_DIR:fsw> --out ${_sil_out}/ground_closed_loop_${_case})
+  set_tests_properties(sil.ground_closed_loop_${_case} PROPERTIES LABELS "sil;ground" TIMEOUT 1500
+                       SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endforeach()
 
 # Benchmark (reported, not asserted): the fsw cycle time without / with the ground link and the
 # console, and the telemetry latency flight -> console (tests/sil/bench_ground.py).

@@ -130,6 +130,11 @@ ParameterHooks gnc_parameter_hooks(executive::GncCycle* gnc) noexcept {
   h.set_target = [](void* c, double x, double y, double z) {
     return static_cast<executive::GncCycle*>(c)->set_target_offset(gnc::Vec3(x, y, z));
   };
+  if (gnc->config().reconfig.enabled) {  // a two-thruster vehicle is configured
+    h.start_reconfig = [](void* c, double size, double duration) {
+      return static_cast<executive::GncCycle*>(c)->start_reconfig(size, duration);
+    };
+  }
   return h;
 }
 
@@ -137,6 +142,7 @@ void DdsGroundPort::service_commands(executive::GncCycle* gnc, std::uint64_t tic
   const double rho0 = gnc->rho0_commanded();
   const auto gains = gnc->config().fk.gains[0];
   const gnc::Vec3 target = gnc->target_offset_commanded();
+  const std::uint32_t replans = gnc->counters().replans;
   if (service_telecommands(bridge_, &gnc->modes(), gnc_parameter_hooks(gnc), tick, &health_) == 0) {
     return;
   }
@@ -158,6 +164,13 @@ void DdsGroundPort::service_commands(executive::GncCycle* gnc, std::uint64_t tic
   if (goal != target) {
     std::snprintf(text, sizeof text, "pointing target: leader centre + (%.1f, %.1f, %.1f) m ECI", goal(0), goal(1),
                   goal(2));
+    events_dropped_ += bridge_->push_event(Severity::kInfo, t, text) ? 0u : 1u;
+  }
+  if (gnc->counters().replans != replans) {
+    const auto& p = gnc->reconfig_plan();
+    const double e = gnc->plan_epoch();
+    std::snprintf(text, sizeof text, "reconfig planned: start t=%.1f s, end t=%.1f s (%.0f s), J=%.4e m^2/s^3",
+                  e + p.t0, e + p.tf, p.tf - p.t0, p.cost);
     events_dropped_ += bridge_->push_event(Severity::kInfo, t, text) ? 0u : 1u;
   }
 }

@@ -180,7 +180,7 @@ const char* to_string(RejectReason r) noexcept {
     case RejectReason::kUnknownMode: return "unknown mode";
     case RejectReason::kTransitionNotAllowed: return "mode transition not allowed";
     case RejectReason::kModePrecondition: return "not allowed in the current mode";
-    case RejectReason::kNotAvailable: return "function not available in this build";
+    case RejectReason::kNotAvailable: return "function not available in this configuration";
     case RejectReason::kMalformed: return "malformed command sample";
     case RejectReason::kQueueFull: return "flight command queue full";
     case RejectReason::kExecutionRefused: return "executive refused the command";

@@ -22,8 +22,8 @@ enum class CommandKind : std::uint8_t {
   kSetMode = 1,        // args[0]: mode (bus coding)
   kSetRho0 = 2,        // args[0]: PCO radius rho0, m
   kSetGains = 3,       // args[0]: alpha, args[1]: beta (Baumgarte, every constraint row)
-  kSetTarget = 4,      // args[0..2]: pointing target position, ECI, m
-  kStartReconfig = 5,  // args[0]: target ellipse size, m; args[1]: duration, s
+  kSetTarget = 4,      // args[0..2]: pointing target offset from the leader's centre, ECI, m
+  kStartReconfig = 5,  // args[0]: target ellipse size, m; args[1]: to end within this many s
   kCount = 6,
 };
 
@@ -45,7 +45,7 @@ enum class RejectReason : std::uint8_t {
   kUnknownMode,
   kTransitionNotAllowed,
   kModePrecondition,   // the command is not allowed in the current mode
-  kNotAvailable,       // the function does not exist in this build (e.g. reconfiguration)
+  kNotAvailable,       // not available in this configuration (e.g. reconfiguration without its vehicle)
   kMalformed,          // wire sample with an unterminated string
   kQueueFull,          // the flight command queue was full: the command was dropped
   kExecutionRefused,   // accepted, but the executive could not carry it out (failed stage)

@@ -1,0 +1,123 @@
+#include "executive/reconfig_replan.hpp"
+
+#include <cmath>
+
+#include "gnc/attitude/quaternion.hpp"
+#include "gnc/common/finite.hpp"
+#include "gnc/reconfiguration/elliptic_bc.hpp"
+#include "gnc/reconfiguration/hcw.hpp"
+
+namespace fsw::executive {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double wrap_pi(double a) {
+  const double w = std::remainder(a, 2.0 * kPi);  // [-pi, pi]
+  return w <= -kPi ? w + 2.0 * kPi : w;
+}
+
+template <int N>
+gnc::Vec<N> to_vec(const double (&a)[N]) {
+  gnc::Vec<N> v;
+  for (int i = 0; i < N; ++i) {
+    v(i) = a[i];
+  }
+  return v;
+}
+
+}  // namespace
+
+gnc::Status replan_reconfiguration(const ReconfigConfig& config, const formation_sensor_t& m,
+                                   const ReplanRequest& request, ReplanResult* out) {
+  namespace rc = gnc::reconfiguration;
+  const double w = config.omega;
+  if (!(w > 0.0) || !std::isfinite(request.size_m) || !(request.size_m > 0.0) ||
+      !std::isfinite(request.duration_s) || !(request.duration_s > 0.0) || !std::isfinite(request.lead_s) ||
+      request.lead_s < 0.0) {
+    return gnc::Status::kInvalidInput;
+  }
+  // Leader Hill frame (x radial, z orbit normal), as GncCycle::compute_reconfig.
+  const gnc::Vec3 rL = to_vec(m.leader_r);
+  const gnc::Vec3 vL = to_vec(m.leader_v);
+  const gnc::Vec3 hL = rL.cross(vL);
+  const double rn = rL.norm();
+  const double hn = hL.norm();
+  if (!(rn > 0.0) || !(hn > 0.0)) {
+    return gnc::Status::kInvalidInput;
+  }
+  const gnc::Vec3 xh = rL / rn;
+  const gnc::Vec3 zh = hL / hn;
+  const gnc::Vec3 yh = zh.cross(xh);
+  const double omega_l = hn / (rn * rn);
+  const gnc::Vec4 u = to_vec(m.u);
+  const gnc::Mat3 T = gnc::quat_T(u) / u.squaredNorm();
+  const gnc::Vec3 bx = T.row(0).transpose();
+  const gnc::Vec3 bz = T.row(2).transpose();
+  constexpr double kCosPlanarTolerance = 0.99984769515639127;  // cos(1 deg)
+  if (bz.dot(zh) < kCosPlanarTolerance || std::fabs(omega_l - w) > 0.01 * w) {
+    return gnc::Status::kInvalidInput;
+  }
+  // In-plane relative state in the rotating frame: rho' seen from the frame = rho' - w x rho.
+  const gnc::Vec3 rho = to_vec(m.X) - rL;
+  const gnc::Vec3 rho_rot = (to_vec(m.Xd) - vL) - (omega_l * zh).cross(rho);
+  const gnc::Vec4 x_c(rho.dot(xh), rho.dot(yh), rho_rot.dot(xh), rho_rot.dot(yh));
+  const double psi_c = std::atan2(bx.dot(yh), bx.dot(xh));
+  if (!gnc::all_finite(x_c) || !std::isfinite(m.t)) {
+    return gnc::Status::kInvalidInput;
+  }
+
+  const double period = 2.0 * kPi / w;
+  const double earliest = m.t + request.lead_s;
+  const double k_first = std::floor(earliest / period);
+  const double deadline = earliest + request.duration_s;
+  bool found = false;
+  double best_end = 0.0;
+  rc::ReconfigurationProblem best_pr{};
+  double best_t0 = 0.0, best_tf = 0.0, best_epoch = 0.0;
+  for (int j = 0; j < 2; ++j) {  // epochs k and k + 1
+    const double epoch = (k_first + static_cast<double>(j)) * period;
+    const double tau_c = m.t - epoch;
+    rc::ReconfigurationProblem pr;
+    pr.omega = w;
+    pr.x_initial = rc::hcw_stm(w, -tau_c) * rc::to_scaled(x_c, w);  // Eq. (5) backwards
+    pr.a_final = request.size_m;
+    pr.psi_offset = wrap_pi(-(psi_c + w * tau_c));
+    const double tau_min = earliest - epoch;
+    const double tf_lo = (tau_min > 0.0 ? tau_min : 0.0) + 60.0;
+    const double tf_hi = deadline - epoch;
+    rc::EndTimeSolution sol;
+    if (!(tf_hi > tf_lo) || rc::solve_end_time(pr, tf_lo, tf_hi, sol) != gnc::Status::kOk) {
+      continue;
+    }
+    for (std::size_t i = 0; i < sol.count; ++i) {
+      const double t0 = sol.t0[i];
+      const double tf = sol.tf[i];
+      if (t0 < tau_min || tf - t0 < 60.0 || tf > tf_hi) {
+        continue;
+      }
+      if (!found || epoch + tf > best_end) {  // the longest window that ends in time: least energy
+        found = true;
+        best_end = epoch + tf;
+        best_pr = pr;
+        best_t0 = t0;
+        best_tf = tf;
+        best_epoch = epoch;
+      }
+    }
+  }
+  if (!found) {
+    return gnc::Status::kNoSolution;
+  }
+  ReplanResult r;
+  if (rc::plan_for_times(best_pr, best_t0, best_tf, r.plan) != gnc::Status::kOk) {
+    return gnc::Status::kNoSolution;
+  }
+  r.epoch = best_epoch;
+  r.psi_offset = best_pr.psi_offset;
+  r.state_at_epoch = rc::to_physical(best_pr.x_initial, w);
+  *out = r;
+  return gnc::Status::kOk;
+}
+
+}  // namespace fsw::executive
