@@ -7,22 +7,11 @@
 #include "gnc/formation_keeping/orbit_constraints.hpp"
 #include "gnc/orbit/hill_frame.hpp"
 #include "gnc/orbit/earth_gravity.hpp"
+#include "executive/packet_geometry.hpp"
 #include "executive/reconfig_replan.hpp"
 #include "gnc/reconfiguration/hcw.hpp"
 
 namespace fsw::executive {
-namespace {
-
-template <int N>
-gnc::Vec<N> to_vec(const double (&a)[N]) {
-  gnc::Vec<N> v;
-  for (int i = 0; i < N; ++i) {
-    v(i) = a[i];
-  }
-  return v;
-}
-
-}  // namespace
 
 bool GncCycle::init(const GncConfig& config) {
   config_ = config;
@@ -368,32 +357,13 @@ void GncCycle::compute_reconfig(const formation_sensor_t& m, CycleOutput* out, i
     (void)modes_.request(Mode::kStandby, ModeReason::kComplete, static_cast<std::uint64_t>(m.step));
     return;
   }
-  // Leader Hill frame from the (validated) ECI state: x radial, z orbit normal.
-  const gnc::Vec3 rL = to_vec(m.leader_r);
-  const gnc::Vec3 vL = to_vec(m.leader_v);
-  const gnc::Vec3 hL = rL.cross(vL);
-  const double rn = rL.norm();
-  const double hn = hL.norm();
-  if (!(rn > 0.0) || !(hn > 0.0)) {
+  PlanarGeometry g;
+  if (!planar_geometry(m, &g) || !g.planar || std::fabs(g.omega_leader - r.omega) > 0.01 * r.omega) {
     law_failed(m.step);
     return;
   }
-  const gnc::Vec3 xh = rL / rn;
-  const gnc::Vec3 zh = hL / hn;
-  const gnc::Vec3 yh = zh.cross(xh);
-  const double omega_l = hn / (rn * rn);
-  const gnc::Vec4 u = to_vec(m.u);
-  const gnc::Vec4 ud = to_vec(m.ud);
-  const gnc::Mat3 T = gnc::quat_T(u) / u.squaredNorm();  // ECI -> body
-  const gnc::Vec3 bx = T.row(0).transpose();              // body axes in ECI
-  const gnc::Vec3 bz = T.row(2).transpose();
-  constexpr double kCosPlanarTolerance = 0.99984769515639127;  // cos(1 deg)
-  if (bz.dot(zh) < kCosPlanarTolerance || std::fabs(omega_l - r.omega) > 0.01 * r.omega) {
-    law_failed(m.step);
-    return;
-  }
-  tel.psi = std::atan2(bx.dot(yh), bx.dot(xh));
-  tel.psi_dot = gnc::body_rate(u, ud)(2) - omega_l;  // Eq. (30)
+  tel.psi = g.psi;
+  tel.psi_dot = gnc::body_rate(to_vec(m.u), to_vec(m.ud))(2) - g.omega_leader;  // Eq. (30)
   if (tp < plan_.t0) {
     failure_run_ = 0;
     return;  // before the manoeuvre: hold (zero thrust)
@@ -425,7 +395,7 @@ void GncCycle::compute_reconfig(const formation_sensor_t& m, CycleOutput* out, i
   tel.f2 = f2;
   cmd->thrust_n[kReconfigSlotF1] = f1;
   cmd->thrust_n[kReconfigSlotF2] = f2;
-  out->force_eci = (f1 + f2) * bx;
+  out->force_eci = (f1 + f2) * g.bx;
   out->torque_body = gnc::Vec3(0.0, 0.0, rc::thrust_torque(r.vehicle, f1, f2));
 }
 

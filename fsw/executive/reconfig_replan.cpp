@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "gnc/attitude/quaternion.hpp"
+#include "executive/packet_geometry.hpp"
 #include "gnc/common/finite.hpp"
 #include "gnc/reconfiguration/elliptic_bc.hpp"
 #include "gnc/reconfiguration/hcw.hpp"
@@ -17,15 +17,6 @@ double wrap_pi(double a) {
   return w <= -kPi ? w + 2.0 * kPi : w;
 }
 
-template <int N>
-gnc::Vec<N> to_vec(const double (&a)[N]) {
-  gnc::Vec<N> v;
-  for (int i = 0; i < N; ++i) {
-    v(i) = a[i];
-  }
-  return v;
-}
-
 }  // namespace
 
 gnc::Status replan_reconfiguration(const ReconfigConfig& config, const formation_sensor_t& m,
@@ -37,32 +28,21 @@ gnc::Status replan_reconfiguration(const ReconfigConfig& config, const formation
       request.lead_s < 0.0) {
     return gnc::Status::kInvalidInput;
   }
-  // Leader Hill frame (x radial, z orbit normal), as GncCycle::compute_reconfig.
+  PlanarGeometry g;
+  if (!planar_geometry(m, &g) || !g.planar || std::fabs(g.omega_leader - w) > 0.01 * w) {
+    return gnc::Status::kInvalidInput;
+  }
   const gnc::Vec3 rL = to_vec(m.leader_r);
   const gnc::Vec3 vL = to_vec(m.leader_v);
-  const gnc::Vec3 hL = rL.cross(vL);
-  const double rn = rL.norm();
-  const double hn = hL.norm();
-  if (!(rn > 0.0) || !(hn > 0.0)) {
-    return gnc::Status::kInvalidInput;
-  }
-  const gnc::Vec3 xh = rL / rn;
-  const gnc::Vec3 zh = hL / hn;
-  const gnc::Vec3 yh = zh.cross(xh);
-  const double omega_l = hn / (rn * rn);
-  const gnc::Vec4 u = to_vec(m.u);
-  const gnc::Mat3 T = gnc::quat_T(u) / u.squaredNorm();
-  const gnc::Vec3 bx = T.row(0).transpose();
-  const gnc::Vec3 bz = T.row(2).transpose();
-  constexpr double kCosPlanarTolerance = 0.99984769515639127;  // cos(1 deg)
-  if (bz.dot(zh) < kCosPlanarTolerance || std::fabs(omega_l - w) > 0.01 * w) {
-    return gnc::Status::kInvalidInput;
-  }
+  const gnc::Vec3& xh = g.xh;
+  const gnc::Vec3& yh = g.yh;
+  const double omega_l = g.omega_leader;
+  const gnc::Vec3& zh = g.zh;
   // In-plane relative state in the rotating frame: rho' seen from the frame = rho' - w x rho.
   const gnc::Vec3 rho = to_vec(m.X) - rL;
   const gnc::Vec3 rho_rot = (to_vec(m.Xd) - vL) - (omega_l * zh).cross(rho);
   const gnc::Vec4 x_c(rho.dot(xh), rho.dot(yh), rho_rot.dot(xh), rho_rot.dot(yh));
-  const double psi_c = std::atan2(bx.dot(yh), bx.dot(xh));
+  const double psi_c = g.psi;
   if (!gnc::all_finite(x_c) || !std::isfinite(m.t)) {
     return gnc::Status::kInvalidInput;
   }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <memory>
 #include <vector>
 
 #include "executive/executive.hpp"
@@ -110,127 +111,93 @@ TEST(NoAllocation, CommandedParameterChangesInTheCycle) {
   EXPECT_EQ(loop.gnc.counters().gnc_failures, 0u);
 }
 
+// The whole executive tick -- LCM dispatch into the inboxes, validation, rate groups, law,
+// CAN frames, status encoding and publication -- on an in-process LCM (memq). Only the tick is
+// counted; the test's own publication of the sensor packets is not. (memq itself, inside
+// liblcm.so, copies each message with malloc: that is the test bus, not the flight path, and is
+// not seen by the --wrap=malloc counter, which covers our own objects.)
+struct ExecutiveLoop {
+  fsw::io::LcmBus bus;
+  fsw::io::LoopbackCanBus can;
+  fsw::sim::Cho2013Scenario sc = fsw::test::paper_scenario();
+  fsw::sim::PlantState state = fsw::test::initial_plant_state(sc);
+  std::unique_ptr<fsw::executive::Executive> exec;
+  std::unique_ptr<fsw::io::LcmOutbox<formation_sensor_t>> sensors;
+  std::int64_t k = 0;
+
+  fsw::executive::ExecutiveConfig config() const {
+    fsw::executive::ExecutiveConfig cfg;
+    cfg.gnc = fsw::test::gnc_config(sc);
+    return cfg;
+  }
+  bool start(const fsw::executive::ExecutiveConfig& cfg) {
+    if (!bus.open("memq://")) return false;
+    exec = std::make_unique<fsw::executive::Executive>(&bus, &bus, &can.endpoint(0), cfg);
+    sensors = std::make_unique<fsw::io::LcmOutbox<formation_sensor_t>>(&bus, "SIL_SENSOR", &formation_sensor_t_encode);
+    return exec->init();
+  }
+  // Heap events during n ticks.
+  long cycles(int n) {
+    long allocs = 0;
+    for (int i = 0; i < n; ++i, ++k) {
+      (void)sensors->publish(fsw::test::sensor_from(state, k, 0.1));
+      const long a0 = heap_events();
+      Eigen::internal::set_is_malloc_allowed(false);
+      exec->tick_once(50000000);
+      Eigen::internal::set_is_malloc_allowed(true);
+      allocs += heap_events() - a0;
+      fsw::io::CanFrame f{};
+      while (can.endpoint(1).receive(&f, 0) == fsw::io::RxStatus::kFrame) {
+      }
+    }
+    return allocs;
+  }
+};
+
+TEST(NoAllocation, ExecutiveTickOverNAnd2NCycles) {
+  constexpr int kN = 300;
+  ExecutiveLoop loop;
+  ASSERT_TRUE(loop.start(loop.config()));
+  (void)loop.cycles(2);  // warm-up
+  EXPECT_EQ(loop.cycles(kN), 0);
+  EXPECT_EQ(loop.cycles(2 * kN), 0);
+  EXPECT_EQ(loop.exec->gnc().counters().sensor_accepted, static_cast<std::uint32_t>(3 * kN + 2));
+  EXPECT_EQ(loop.exec->gnc().counters().gnc_failures, 0u);
+}
+
+TEST(NoAllocation, ExecutiveTickWithPdAddonOverNAnd2NCycles) {
+  // In KEEP with the PD add-on of Eq. (89) (reference propagation by RK4).
+  constexpr int kN = 300;
+  ExecutiveLoop loop;
+  auto cfg = loop.config();
+  cfg.gnc.pd.enabled = true;
+  ASSERT_TRUE(loop.start(cfg));
+  (void)loop.cycles(2);  // warm-up
+  EXPECT_EQ(loop.cycles(kN), 0);
+  EXPECT_EQ(loop.cycles(2 * kN), 0);
+  EXPECT_EQ(loop.exec->gnc().counters().sensor_accepted, static_cast<std::uint32_t>(3 * kN + 2));
+  EXPECT_EQ(loop.exec->gnc().counters().gnc_failures, 0u);
+  EXPECT_EQ(loop.exec->gnc().counters().pd_resets, 1u);
+  EXPECT_EQ(loop.exec->gnc().modes().mode(), fsw::executive::Mode::kKeep);
+}
+
 TEST(NoAllocation, ExecutiveTickWithTheDdsGroundPort) {
   // The executive's calls into the DDS ground port -- telecommand servicing, a telemetry sample
   // every cycle, mode events -- on a bridge whose queues are not drained (not started): the
   // control-thread side only, including the telemetry-queue overflow after 64 samples.
   constexpr int kN = 200;
-  fsw::io::LcmBus bus;
-  ASSERT_TRUE(bus.open("memq://"));
-  fsw::io::LoopbackCanBus can;
-  const auto sc = fsw::test::paper_scenario();
-  const auto state = fsw::test::initial_plant_state(sc);
   fsw::io::dds::DdsBridge bridge(fsw::io::dds::BridgeConfig{});
   fsw::io::dds::DdsGroundPort port(&bridge);
-  fsw::executive::ExecutiveConfig cfg;
-  cfg.gnc = fsw::test::gnc_config(sc);
+  ExecutiveLoop loop;
+  auto cfg = loop.config();
   cfg.ground = &port;
   cfg.ground_telemetry_every = 1;
-  fsw::executive::Executive exec(&bus, &bus, &can.endpoint(0), cfg);
-  ASSERT_TRUE(exec.init());
-  fsw::io::LcmOutbox<formation_sensor_t> out(&bus, "SIL_SENSOR", &formation_sensor_t_encode);
-  long allocs = 0;
-  for (std::int64_t k = 0; k < 2 * kN; ++k) {
-    const auto m = fsw::test::sensor_from(state, k, 0.1);
-    (void)out.publish(m);
-    const long a0 = heap_events();
-    Eigen::internal::set_is_malloc_allowed(false);
-    exec.tick_once(50000000);
-    Eigen::internal::set_is_malloc_allowed(true);
-    if (k >= 1) allocs += heap_events() - a0;  // the first tick is still initialisation
-    fsw::io::CanFrame f{};
-    while (can.endpoint(1).receive(&f, 0) == fsw::io::RxStatus::kFrame) {
-    }
-  }
-  EXPECT_EQ(allocs, 0);
-  EXPECT_EQ(bridge.counters().telemetry_dropped, static_cast<std::uint64_t>(2 * kN - 64));
-  EXPECT_EQ(port.telemetry_dropped(), static_cast<std::uint64_t>(2 * kN - 64));
-}
-
-TEST(NoAllocation, ExecutiveTickOverNAnd2NCycles) {
-  // The whole executive tick -- LCM dispatch into the inboxes, validation, rate groups, law,
-  // CAN frames, status encoding and publication -- on an in-process LCM (memq). Only the
-  // tick is counted; the test's own publication of the sensor packets is not. (memq itself,
-  // inside liblcm.so, copies each message with malloc: that is the test bus, not the flight
-  // path, and is not seen by the --wrap=malloc counter, which covers our own objects.)
-  constexpr int kN = 300;
-  fsw::io::LcmBus bus;
-  ASSERT_TRUE(bus.open("memq://"));
-  fsw::io::LoopbackCanBus can;
-  const auto sc = fsw::test::paper_scenario();
-  const auto state = fsw::test::initial_plant_state(sc);
-  fsw::executive::ExecutiveConfig cfg;
-  cfg.gnc = fsw::test::gnc_config(sc);
-  fsw::executive::Executive exec(&bus, &bus, &can.endpoint(0), cfg);
-  ASSERT_TRUE(exec.init());
-  fsw::io::LcmOutbox<formation_sensor_t> out(&bus, "SIL_SENSOR", &formation_sensor_t_encode);
-  std::int64_t k = 0;
-  auto cycles = [&](int n) {
-    long allocs = 0;
-    for (int i = 0; i < n; ++i, ++k) {
-      const auto m = fsw::test::sensor_from(state, k, 0.1);
-      (void)out.publish(m);
-      const long a0 = heap_events();
-      Eigen::internal::set_is_malloc_allowed(false);
-      exec.tick_once(50000000);
-      Eigen::internal::set_is_malloc_allowed(true);
-      allocs += heap_events() - a0;
-      fsw::io::CanFrame f{};
-      while (can.endpoint(1).receive(&f, 0) == fsw::io::RxStatus::kFrame) {
-      }
-    }
-    return allocs;
-  };
-  (void)cycles(2);  // warm-up
-  EXPECT_EQ(cycles(kN), 0);
-  EXPECT_EQ(cycles(2 * kN), 0);
-  EXPECT_EQ(exec.gnc().counters().sensor_accepted, static_cast<std::uint32_t>(3 * kN + 2));
-  EXPECT_EQ(exec.gnc().counters().gnc_failures, 0u);
-}
-
-TEST(NoAllocation, ExecutiveTickWithPdAddonOverNAnd2NCycles) {
-  // As above, in KEEP with the PD add-on of Eq. (89) (reference propagation by RK4).
-  // The whole executive tick -- LCM dispatch into the inboxes, validation, rate groups, law,
-  // CAN frames, status encoding and publication -- on an in-process LCM (memq). Only the
-  // tick is counted; the test's own publication of the sensor packets is not. (memq itself,
-  // inside liblcm.so, copies each message with malloc: that is the test bus, not the flight
-  // path, and is not seen by the --wrap=malloc counter, which covers our own objects.)
-  constexpr int kN = 300;
-  fsw::io::LcmBus bus;
-  ASSERT_TRUE(bus.open("memq://"));
-  fsw::io::LoopbackCanBus can;
-  const auto sc = fsw::test::paper_scenario();
-  const auto state = fsw::test::initial_plant_state(sc);
-  fsw::executive::ExecutiveConfig cfg;
-  cfg.gnc = fsw::test::gnc_config(sc);
-  cfg.gnc.pd.enabled = true;
-  fsw::executive::Executive exec(&bus, &bus, &can.endpoint(0), cfg);
-  ASSERT_TRUE(exec.init());
-  fsw::io::LcmOutbox<formation_sensor_t> out(&bus, "SIL_SENSOR", &formation_sensor_t_encode);
-  std::int64_t k = 0;
-  auto cycles = [&](int n) {
-    long allocs = 0;
-    for (int i = 0; i < n; ++i, ++k) {
-      const auto m = fsw::test::sensor_from(state, k, 0.1);
-      (void)out.publish(m);
-      const long a0 = heap_events();
-      Eigen::internal::set_is_malloc_allowed(false);
-      exec.tick_once(50000000);
-      Eigen::internal::set_is_malloc_allowed(true);
-      allocs += heap_events() - a0;
-      fsw::io::CanFrame f{};
-      while (can.endpoint(1).receive(&f, 0) == fsw::io::RxStatus::kFrame) {
-      }
-    }
-    return allocs;
-  };
-  (void)cycles(2);  // warm-up
-  EXPECT_EQ(cycles(kN), 0);
-  EXPECT_EQ(cycles(2 * kN), 0);
-  EXPECT_EQ(exec.gnc().counters().sensor_accepted, static_cast<std::uint32_t>(3 * kN + 2));
-  EXPECT_EQ(exec.gnc().counters().gnc_failures, 0u);
-  EXPECT_EQ(exec.gnc().counters().pd_resets, 1u);
-  EXPECT_EQ(exec.gnc().modes().mode(), fsw::executive::Mode::kKeep);
+  ASSERT_TRUE(loop.start(cfg));
+  (void)loop.cycles(1);  // the first tick is still initialisation
+  EXPECT_EQ(loop.cycles(kN), 0);
+  EXPECT_EQ(loop.cycles(2 * kN), 0);
+  EXPECT_EQ(bridge.counters().telemetry_dropped, static_cast<std::uint64_t>(3 * kN + 1 - 64));
+  EXPECT_EQ(port.telemetry_dropped(), static_cast<std::uint64_t>(3 * kN + 1 - 64));
 }
 
 // RECONFIG (Yoshimura 2018, case 1): closed loop against the reconfiguration plant. Only the

@@ -22,8 +22,14 @@ endforeach()
 
 # Benchmark (reported, not asserted): the fsw cycle time without / with the ground link and the
 # console, and the telemetry latency flight -> console (tests/sil/bench_ground.py).
+# Under the sanitizers the numbers mean nothing: one short round, only to keep the script working.
+if(FSW_SANITIZE)
+  set(_bench_args --steps 5000 --repeat 1)
+else()
+  set(_bench_args --steps 20000 --repeat 3)
+endif()
 add_test(NAME sil.ground_bench
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench_ground.py
-                 --bin $<TARGET_FILE_DIR:fsw> --out ${_sil_out}/ground_bench --steps 20000 --repeat 3)
+                 --bin $<TARGET_FILE_DIR:fsw> --out ${_sil_out}/ground_bench ${_bench_args})
 set_tests_properties(sil.ground_bench PROPERTIES LABELS "sil;ground;bench" TIMEOUT 1500 SKIP_RETURN_CODE 77
                      RUN_SERIAL TRUE)

@@ -51,34 +51,45 @@ void check_second_derivative(F phi_rows, int n, double h) {
   }
 }
 
-TEST(OrbitConstraints, PcoRowsAreTheSecondDerivativeOfEq36) {
-  const fk::OrbitGains zero{{0, 0, 0}, {0, 0, 0}};
-  struct Rows {
-    fsw::gnc::Vec2 phi, phi_dot, acc;
-  };
-  auto rows = [&](double t) {
+// phi, phi' and A q'' - b of the orbit rows along the follower's trajectory, for a radius
+// profile radius_at(t) (constant for the paper's constraints).
+template <int S>
+struct OrbitRows {
+  fsw::gnc::Vec<S> phi, phi_dot, acc;
+};
+
+template <typename Radius>
+auto pco_rows(Radius radius_at) {
+  return [radius_at](double t) {
+    const fk::OrbitGains zero{{0, 0, 0}, {0, 0, 0}};
     const auto lk = leader_at(t);
     const auto hill = fsw::gnc::hill_frame(lk);
     const auto rel = fk::hill_relative(hill, lk, kFollower.at(t), kFollower.d1(t));
-    const auto o = fk::pco_constraints(hill, rel, {2000.0}, zero);
-    return Rows{o.phi, o.phi_dot, o.A11 * kFollower.d2(t) - o.b1};
+    const auto o = fk::pco_constraints(hill, rel, radius_at(t), zero);
+    return OrbitRows<2>{o.phi, o.phi_dot, o.A11 * kFollower.d2(t) - o.b1};
   };
-  check_second_derivative(rows, 2, 0.5);
+}
+
+template <typename Radius>
+auto three_axis_rows(Radius radius_at) {
+  return [radius_at](double t) {
+    const fk::OrbitGains zero{{0, 0, 0}, {0, 0, 0}};
+    const auto lk = leader_at(t);
+    const auto hill = fsw::gnc::hill_frame(lk);
+    const auto rel = fk::hill_relative(hill, lk, kFollower.at(t), kFollower.d1(t));
+    const auto o = fk::three_axis_constraints(hill, rel, t, radius_at(t), 1.03e-3, 0.3, zero);
+    return OrbitRows<3>{o.phi, o.phi_dot, o.A11 * kFollower.d2(t) - o.b1};
+  };
+}
+
+fk::RadiusProfile constant_radius(double) { return {2000.0}; }
+
+TEST(OrbitConstraints, PcoRowsAreTheSecondDerivativeOfEq36) {
+  check_second_derivative(pco_rows(constant_radius), 2, 0.5);
 }
 
 TEST(OrbitConstraints, ThreeAxisRowsAreTheSecondDerivativeOfTheirConstraints) {
-  const fk::OrbitGains zero{{0, 0, 0}, {0, 0, 0}};
-  struct Rows {
-    Vec3 phi, phi_dot, acc;
-  };
-  auto rows = [&](double t) {
-    const auto lk = leader_at(t);
-    const auto hill = fsw::gnc::hill_frame(lk);
-    const auto rel = fk::hill_relative(hill, lk, kFollower.at(t), kFollower.d1(t));
-    const auto o = fk::three_axis_constraints(hill, rel, t, {2000.0}, 1.03e-3, 0.3, zero);
-    return Rows{o.phi, o.phi_dot, o.A11 * kFollower.d2(t) - o.b1};
-  };
-  check_second_derivative(rows, 3, 0.5);
+  check_second_derivative(three_axis_rows(constant_radius), 3, 0.5);
 }
 
 // A commanded radius change: rho0(t) with its rates (orbit_constraints.hpp). The radius is a
@@ -99,19 +110,9 @@ RadiusCubic radius_about_follower() {
 }
 
 TEST(OrbitConstraints, PcoRowsWithAChangingRadiusAreTheSecondDerivative) {
-  const fk::OrbitGains zero{{0, 0, 0}, {0, 0, 0}};
   const RadiusCubic radius = radius_about_follower();
-  struct Rows {
-    fsw::gnc::Vec2 phi, phi_dot, acc;
-  };
-  auto rows = [&](double t) {
-    const auto lk = leader_at(t);
-    const auto hill = fsw::gnc::hill_frame(lk);
-    const auto rel = fk::hill_relative(hill, lk, kFollower.at(t), kFollower.d1(t));
-    const auto o = fk::pco_constraints(hill, rel, radius.at(t), zero);
-    return Rows{o.phi, o.phi_dot, o.A11 * kFollower.d2(t) - o.b1};
-  };
-  check_second_derivative(rows, 2, 0.5);
+  check_second_derivative(pco_rows([radius](double t) { return radius.at(t); }), 2, 0.5);
+  const fk::OrbitGains zero{{0, 0, 0}, {0, 0, 0}};
   // The feed-forward is what makes it pass: with the rates dropped, phi'' is off by
   // 2 (r'^2 + r r'') in row 0.
   const auto lk = leader_at(0.0);
@@ -125,19 +126,8 @@ TEST(OrbitConstraints, PcoRowsWithAChangingRadiusAreTheSecondDerivative) {
 }
 
 TEST(OrbitConstraints, ThreeAxisRowsWithAChangingRadiusAreTheSecondDerivative) {
-  const fk::OrbitGains zero{{0, 0, 0}, {0, 0, 0}};
   const RadiusCubic radius = radius_about_follower();
-  struct Rows {
-    Vec3 phi, phi_dot, acc;
-  };
-  auto rows = [&](double t) {
-    const auto lk = leader_at(t);
-    const auto hill = fsw::gnc::hill_frame(lk);
-    const auto rel = fk::hill_relative(hill, lk, kFollower.at(t), kFollower.d1(t));
-    const auto o = fk::three_axis_constraints(hill, rel, t, radius.at(t), 1.03e-3, 0.3, zero);
-    return Rows{o.phi, o.phi_dot, o.A11 * kFollower.d2(t) - o.b1};
-  };
-  check_second_derivative(rows, 3, 0.5);
+  check_second_derivative(three_axis_rows([radius](double t) { return radius.at(t); }), 3, 0.5);
 }
 
 TEST(OrbitConstraints, BaumgarteTermsEnterB1AsEq8) {
