@@ -29,8 +29,9 @@ bool in(double v, double lo, double hi) { return v >= lo && v <= hi; }
 }  // namespace
 
 std::string command_help() {
-  return "noop | mode standby|keep|safe|reconfig | rho0 M | gains ALPHA BETA | target X Y Z | "
-         "reconfig SIZE_M DURATION_S | ack POINT|all | !<cmd> (skip ground range check) | quit";
+  return "noop | mode standby|keep|safe|reconfig | rho0 M | gains ALPHA BETA | "
+         "target DX DY DZ (m off the leader's centre, ECI) | reconfig SIZE_M WITHIN_S | ack POINT|all | "
+         "!<cmd> (skip ground range check) | quit";
 }
 
 bool parse_command_line(const std::string& raw, ParsedLine* out, std::string* error) {
