@@ -7,7 +7,7 @@
 #   sim/run_demo.sh [sim options...]      e.g.  sim/run_demo.sh --noise 1
 #
 # On a terminal the console's dashboard takes the screen (type telecommands at its prompt, e.g.
-# "rho0 1500"; "q" quits the dashboard, the run goes on to its end); without one it records
+# "rho0 1500"; "quit" leaves the dashboard, the run goes on to its end); without one it records
 # headless. Either way the recording becomes an HTML report with plots.
 # The CAN bus is SocketCAN vcan0 when the kernel supports vcan, otherwise the loopback transport
 # (the same frames carried over LCM). Needs root for the network namespace. Results:
@@ -37,7 +37,7 @@ console=(--console-arg --record --console-arg "$out/ground.csv"
          --console-arg --limits --console-arg ground/config/limits.toml
          --console-arg --summary --console-arg "$out/console.json")
 if [ -t 0 ] && [ -t 1 ] && [ "${SIL_DEMO_HEADLESS:-0}" != 1 ]; then
-  echo "== ground console on this terminal (q quits it; the run continues to its end)"
+  echo "== ground console on this terminal (type quit to leave it; the run continues to its end)"
   sleep 2
   console+=(--console-fg)
 else
