@@ -9,7 +9,7 @@
 #include "gnc/orbit/earth_gravity.hpp"
 #include "executive/packet_geometry.hpp"
 #include "executive/reconfig_replan.hpp"
-#include "gnc/reconfiguration/hcw.hpp"
+#include "gnc/reconfiguration/elliptic_bc.hpp"
 
 namespace fsw::executive {
 
@@ -20,16 +20,11 @@ bool GncCycle::init(const GncConfig& config) {
   plan_epoch_ = 0.0;
   bool plan_ok = false;
   if (config_.reconfig.enabled) {
-    // The plan of Sec. 4: the printed position at t = 0 on the leader-centred ellipse
-    // (xdot = Omega y / 2, ydot = -2 Omega x), Eqs. 61-73 target, Eqs. 56-57 input.
+    // The plan of Sec. 4: the printed position at t = 0 on the leader-centred ellipse,
+    // Eqs. 61-73 target, Eqs. 56-57 input.
     namespace rc = gnc::reconfiguration;
     const ReconfigConfig& r = config_.reconfig;
-    const gnc::Vec4 xi(r.x_i, r.y_i, 0.5 * r.omega * r.y_i, -2.0 * r.omega * r.x_i);
-    rc::ReconfigurationProblem pr;
-    pr.omega = r.omega;
-    pr.x_initial = rc::to_scaled(xi, r.omega);
-    pr.a_final = r.a_final;
-    pr.psi_offset = r.psi_offset;
+    const rc::ReconfigurationProblem pr = rc::centred_ellipse_problem(r.omega, r.x_i, r.y_i, r.a_final, r.psi_offset);
     plan_ok = std::isfinite(r.max_thrust) && r.max_thrust > 0.0 &&
               rc::plan_for_times(pr, r.t0, r.tf, plan_) == gnc::Status::kOk;
   }

@@ -183,7 +183,6 @@ class GncCycle {
 
   double rho0_commanded() const { return rho0_profile_.goal()(0); }
   bool rho0_changing() const { return rho0_profile_.active(); }
-  const gnc::Vec3& target_offset() const { return target_.value; }
   const gnc::Vec3& target_offset_commanded() const { return target_profile_.goal(); }
 
   ModeManager& modes() { return modes_; }

@@ -286,34 +286,24 @@ int main(int argc, char** argv) {
   if (sil.reconfig) {
     namespace rc = fsw::gnc::reconfiguration;
     fsw::sim::ReconfigState r0;
-    if (fsw::sim::reconfig_initial_state(sil.rplant, sil.rscenario, &r0) != fsw::gnc::Status::kOk) {
+    rc::MinEnergyPlan plan;
+    if (fsw::sim::reconfig_initial_state(sil.rplant, sil.rscenario, &r0, &plan) != fsw::gnc::Status::kOk) {
       std::fprintf(stderr, "sim: the reconfiguration scenario has no plan (initial state)\n");
       return 2;
     }
     const fsw::gnc::Vec4 rel_at_t0 = r0.rel;  // the plan's (and the summary's target's) start state
+    const double w = sil.rplant.omega;
     if (start_t >= 0.0) {
       // Back along the coast (Eq. 5) to the start, attitude held inertially: psi_dot = -Omega.
-      const double w0 = sil.rplant.omega;
+      const rc::ReconfigurationProblem pr = fsw::sim::reconfig_problem(sil.rplant, sil.rscenario);
       const double ts = static_cast<double>(k0) * dt;
-      const fsw::gnc::Vec4 xi(sil.rscenario.x_i, sil.rscenario.y_i, 0.5 * w0 * sil.rscenario.y_i,
-                              -2.0 * w0 * sil.rscenario.x_i);
-      r0.rel = fsw::gnc::reconfiguration::to_physical(
-          fsw::gnc::reconfiguration::hcw_stm(w0, ts) * fsw::gnc::reconfiguration::to_scaled(xi, w0), w0);
-      r0.psi = std::remainder(r0.psi + w0 * (r0.t - ts), 2.0 * std::numbers::pi);
+      r0.rel = rc::to_physical(rc::hcw_stm(w, ts) * pr.x_initial, w);
+      r0.psi = std::remainder(r0.psi + w * (r0.t - ts), 2.0 * std::numbers::pi);
     }
     r0.t = static_cast<double>(k0) * dt;
     rplant.emplace(sil.rplant, r0);
     // The exact attitude bound of the plan (Eq. 36, Newton-refined), for the summary.
-    rc::ReconfigurationProblem pr;
-    const double w = sil.rplant.omega;
-    pr.omega = w;
-    pr.x_initial = rc::to_scaled(fsw::gnc::Vec4(sil.rscenario.x_i, sil.rscenario.y_i, 0.5 * w * sil.rscenario.y_i,
-                                                -2.0 * w * sil.rscenario.x_i), w);
-    pr.a_final = sil.rscenario.a_final;
-    pr.psi_offset = sil.rscenario.psi_offset;
-    rc::MinEnergyPlan plan;
-    if (rc::plan_for_times(pr, sil.rscenario.t0, sil.rscenario.tf, plan) != fsw::gnc::Status::kOk ||
-        rc::attitude_bound(plan, sil.rscenario.psi_offset, rbound) != fsw::gnc::Status::kOk ||
+    if (rc::attitude_bound(plan, sil.rscenario.psi_offset, rbound) != fsw::gnc::Status::kOk ||
         rc::elliptic_final_state(w, sil.rscenario.t0, rc::to_scaled(rel_at_t0, w), sil.rscenario.tf,
                                  sil.rscenario.a_final, rtarget) != fsw::gnc::Status::kOk) {
       std::fprintf(stderr, "sim: the reconfiguration scenario has no plan\n");

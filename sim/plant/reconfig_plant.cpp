@@ -106,15 +106,15 @@ double ReconfigPlant::inertial_attitude(double psi_offset) const {
   return rc::inertial_attitude(c_.omega, s_.t, s_.psi, psi_offset);
 }
 
+gnc::reconfiguration::ReconfigurationProblem reconfig_problem(const ReconfigPlantConfig& c,
+                                                              const ReconfigScenario& sc) {
+  return rc::centred_ellipse_problem(c.omega, sc.x_i, sc.y_i, sc.a_final, sc.psi_offset);
+}
+
 gnc::Status reconfig_initial_state(const ReconfigPlantConfig& c, const ReconfigScenario& sc,
-                                   ReconfigState* out) {
+                                   ReconfigState* out, rc::MinEnergyPlan* plan_out) {
   const double w = c.omega;
-  const gnc::Vec4 xi(sc.x_i, sc.y_i, 0.5 * w * sc.y_i, -2.0 * w * sc.x_i);
-  rc::ReconfigurationProblem pr;
-  pr.omega = w;
-  pr.x_initial = rc::to_scaled(xi, w);
-  pr.a_final = sc.a_final;
-  pr.psi_offset = sc.psi_offset;
+  const rc::ReconfigurationProblem pr = reconfig_problem(c, sc);
   rc::MinEnergyPlan plan;
   gnc::Status st = rc::plan_for_times(pr, sc.t0, sc.tf, plan);
   if (st != gnc::Status::kOk) return st;
@@ -128,6 +128,9 @@ gnc::Status reconfig_initial_state(const ReconfigPlantConfig& c, const ReconfigS
   out->rel = rc::to_physical(rc::hcw_stm(w, sc.t0) * pr.x_initial, w);  // coast, Eq. (5)
   out->psi = ref0.psi;
   out->psi_dot = -w;  // inertially fixed
+  if (plan_out != nullptr) {
+    *plan_out = plan;
+  }
   return gnc::Status::kOk;
 }
 

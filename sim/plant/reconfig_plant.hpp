@@ -20,6 +20,7 @@
 
 #include "gnc/common/status.hpp"
 #include "gnc/common/types.hpp"
+#include "gnc/reconfiguration/elliptic_bc.hpp"
 #include "interfaces/thruster_layout.hpp"
 #include "plant/plant.hpp"
 
@@ -86,7 +87,12 @@ struct ReconfigScenario {
   double psi_offset = 0.0;            // rad
   double t0 = 7036.0, tf = 18396.0;   // s
 };
+// plan_out (optional) receives the scenario's plan the state was taken from.
 gnc::Status reconfig_initial_state(const ReconfigPlantConfig& c, const ReconfigScenario& sc,
-                                   ReconfigState* out);
+                                   ReconfigState* out,
+                                   gnc::reconfiguration::MinEnergyPlan* plan_out = nullptr);
+// The scenario's planning problem (state at t = 0, target size, Eq. 36 offset).
+gnc::reconfiguration::ReconfigurationProblem reconfig_problem(const ReconfigPlantConfig& c,
+                                                              const ReconfigScenario& sc);
 
 }  // namespace fsw::sim

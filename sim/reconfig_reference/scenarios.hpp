@@ -7,6 +7,7 @@
 
 #include "gnc/common/earth.hpp"
 #include "gnc/common/types.hpp"
+#include "gnc/reconfiguration/elliptic_bc.hpp"
 
 namespace reconfig_sim {
 
@@ -29,7 +30,7 @@ inline double leader_radius() {
 // (b = d = 0 in Eqs. 12-13: ydot = -2 Omega x, xdot = Omega y / 2). With the printed (rounded)
 // position the size of Eq. (11) is 1999.985 m rather than exactly 2000 m.
 inline fsw::gnc::Vec4 initial_physical_state() {
-  return fsw::gnc::Vec4(kXi, kYi, 0.5 * kOmega * kYi, -2.0 * kOmega * kXi);
+  return fsw::gnc::reconfiguration::centred_ellipse_state(kOmega, kXi, kYi);
 }
 
 struct PaperCase {

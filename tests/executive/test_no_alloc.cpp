@@ -197,7 +197,6 @@ TEST(NoAllocation, ExecutiveTickWithTheDdsGroundPort) {
   EXPECT_EQ(loop.cycles(kN), 0);
   EXPECT_EQ(loop.cycles(2 * kN), 0);
   EXPECT_EQ(bridge.counters().telemetry_dropped, static_cast<std::uint64_t>(3 * kN + 1 - 64));
-  EXPECT_EQ(port.telemetry_dropped(), static_cast<std::uint64_t>(3 * kN + 1 - 64));
 }
 
 // RECONFIG (Yoshimura 2018, case 1): closed loop against the reconfiguration plant. Only the

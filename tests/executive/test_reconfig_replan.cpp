@@ -25,13 +25,7 @@ constexpr double kPi = 3.14159265358979323846;
 struct Paper {
   fsw::executive::ReconfigConfig cfg{};  // case 1 defaults (Sec. 4)
   rc::ReconfigurationProblem pr{};
-  Paper() {
-    const double w = cfg.omega;
-    pr.omega = w;
-    pr.x_initial = rc::to_scaled(Vec4(cfg.x_i, cfg.y_i, 0.5 * w * cfg.y_i, -2.0 * w * cfg.x_i), w);
-    pr.a_final = cfg.a_final;
-    pr.psi_offset = 0.0;
-  }
+  Paper() { pr = rc::centred_ellipse_problem(cfg.omega, cfg.x_i, cfg.y_i, cfg.a_final, 0.0); }
   // The packet at t_c: HCW coast from t = 0, body on Psi = Omega t + psi + psi_offset = 0.
   formation_sensor_t packet_at(double t_c) const {
     const double w = cfg.omega;

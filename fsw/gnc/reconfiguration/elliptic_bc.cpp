@@ -59,6 +59,20 @@ Status start_time_eq76(double omega, double gamma_initial, double tf, double& t0
   return Status::kOk;
 }
 
+Vec4 centred_ellipse_state(double omega, double x, double y) {
+  return Vec4(x, y, 0.5 * omega * y, -2.0 * omega * x);
+}
+
+ReconfigurationProblem centred_ellipse_problem(double omega, double x, double y, double a_final,
+                                               double psi_offset) {
+  ReconfigurationProblem pr;
+  pr.omega = omega;
+  pr.x_initial = to_scaled(centred_ellipse_state(omega, x, y), omega);
+  pr.a_final = a_final;
+  pr.psi_offset = psi_offset;
+  return pr;
+}
+
 Status plan_for_times(const ReconfigurationProblem& pr, double t0, double tf, MinEnergyPlan& plan) {
   if (!all_finite(pr.x_initial) || !(pr.omega > 0.0) || !all_finite(t0) || !(t0 >= 0.0)) {
     return Status::kInvalidInput;

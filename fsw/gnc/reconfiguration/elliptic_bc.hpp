@@ -37,6 +37,14 @@ struct ReconfigurationProblem {
   double psi_offset = 0.0;   // rad, Eq. (36)
 };
 
+// The paper's starting point (Sec. 4): the follower at (x, y) at t = 0 on a leader-centred
+// relative ellipse, i.e. with the velocity of Eqs. (12)-(13) for b = d = 0:
+// xdot = Omega y / 2, ydot = -2 Omega x. Physical state [x, y, xdot, ydot].
+Vec4 centred_ellipse_state(double omega, double x, double y);
+// The problem that starts there (scaled state at t = 0, Eq. 3).
+ReconfigurationProblem centred_ellipse_problem(double omega, double x, double y, double a_final,
+                                               double psi_offset);
+
 // Modal polar angle gamma of Eqs. (62)-(63): atan2(xi2, xi1).
 double modal_angle(const Vec4& x_scaled);
 

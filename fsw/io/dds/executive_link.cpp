@@ -152,26 +152,26 @@ void DdsGroundPort::service_commands(executive::GncCycle* gnc, std::uint64_t tic
   const double slew = gnc->config().rho0_rate;
   if (gnc->rho0_commanded() != rho0) {
     std::snprintf(text, sizeof text, "rho0 %.1f m -> %.1f m (slew %.3g m/s)", rho0, gnc->rho0_commanded(), slew);
-    events_dropped_ += bridge_->push_event(Severity::kInfo, t, text) ? 0u : 1u;
+    (void)bridge_->push_event(Severity::kInfo, t, text);  // a full queue is counted by the bridge
   }
   const auto now = gnc->config().fk.gains[0];
   if (now.alpha != gains.alpha || now.beta != gains.beta) {
     std::snprintf(text, sizeof text, "gains alpha %.4g beta %.4g -> alpha %.4g beta %.4g", gains.alpha,
                   gains.beta, now.alpha, now.beta);
-    events_dropped_ += bridge_->push_event(Severity::kInfo, t, text) ? 0u : 1u;
+    (void)bridge_->push_event(Severity::kInfo, t, text);  // a full queue is counted by the bridge
   }
   const gnc::Vec3& goal = gnc->target_offset_commanded();
   if (goal != target) {
     std::snprintf(text, sizeof text, "pointing target: leader centre + (%.1f, %.1f, %.1f) m ECI", goal(0), goal(1),
                   goal(2));
-    events_dropped_ += bridge_->push_event(Severity::kInfo, t, text) ? 0u : 1u;
+    (void)bridge_->push_event(Severity::kInfo, t, text);  // a full queue is counted by the bridge
   }
   if (gnc->counters().replans != replans) {
     const auto& p = gnc->reconfig_plan();
     const double e = gnc->plan_epoch();
     std::snprintf(text, sizeof text, "reconfig planned: start t=%.1f s, end t=%.1f s (%.0f s), J=%.4e m^2/s^3",
                   e + p.t0, e + p.tf, p.tf - p.t0, p.cost);
-    events_dropped_ += bridge_->push_event(Severity::kInfo, t, text) ? 0u : 1u;
+    (void)bridge_->push_event(Severity::kInfo, t, text);  // a full queue is counted by the bridge
   }
 }
 
@@ -182,15 +182,12 @@ void DdsGroundPort::publish_telemetry(const executive::CycleOutput& out, const e
   health_.can_tx_errors = counters.can_tx_errors;
   health_.rx_errors = counters.rx_errors;
   fill_telemetry(out, gnc, scheduler, health_, &sample_);
-  if (!bridge_->push_telemetry(sample_)) {
-    ++telemetry_dropped_;  // a full queue is counted (and reported in the next sample), never waited on
-  }
+  // A full queue is counted by the bridge (and reported in the next sample), never waited on.
+  (void)bridge_->push_telemetry(sample_);
 }
 
 void DdsGroundPort::publish_mode_event(const executive::ModeEvent& e, double t) noexcept {
-  if (!push_mode_event(bridge_, e, t)) {
-    ++events_dropped_;
-  }
+  (void)push_mode_event(bridge_, e, t);  // a full queue is counted by the bridge
 }
 
 }  // namespace fsw::io::dds

@@ -62,15 +62,11 @@ class DdsGroundPort final : public executive::GroundPort {
   void publish_mode_event(const executive::ModeEvent& e, double t) noexcept override;
 
   const ExecutiveHealth& health() const noexcept { return health_; }
-  std::uint64_t events_dropped() const noexcept { return events_dropped_; }
-  std::uint64_t telemetry_dropped() const noexcept { return telemetry_dropped_; }
 
  private:
   DdsBridge* bridge_;
   ExecutiveHealth health_{};
   TelemetrySample sample_{};  // scratch: 400 bytes kept off the control thread's stack
-  std::uint64_t events_dropped_ = 0;
-  std::uint64_t telemetry_dropped_ = 0;
   double last_t_ = 0.0;  // mission time of the last telemetry sample (stamps parameter events)
 };
 
