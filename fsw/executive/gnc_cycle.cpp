@@ -306,7 +306,6 @@ bool GncCycle::start_reconfig(double size_m, double duration_s) {
   plan_ = r.plan;
   plan_epoch_ = r.epoch;
   ++counters_.replans;
-  modes_.set_reconfig_available(true);
   return modes_.request(Mode::kReconfig, ModeReason::kCommand, static_cast<std::uint64_t>(last_step_));
 }
 
