@@ -26,4 +26,6 @@ add_subdirectory(can_monitor)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/report/ground_report.py)
   configure_file(report/ground_report.py ${CMAKE_BINARY_DIR}/bin/ground-report COPYONLY
     FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+  # Its mode names come from the DBC's Mode value table, installed beside it.
+  configure_file(${FSW_DBC_FILE} ${CMAKE_BINARY_DIR}/bin/formation.dbc COPYONLY)
 endif()

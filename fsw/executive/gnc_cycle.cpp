@@ -387,8 +387,8 @@ void GncCycle::compute_reconfig(const formation_sensor_t& m, CycleOutput* out, i
   }
   tel.f1 = f1;
   tel.f2 = f2;
-  cmd->thrust_n[kReconfigSlotF1] = f1;
-  cmd->thrust_n[kReconfigSlotF2] = f2;
+  cmd->thrust_n[interfaces::kReconfigSlotF1] = f1;
+  cmd->thrust_n[interfaces::kReconfigSlotF2] = f2;
   out->force_eci = (f1 + f2) * g.bx;
   out->torque_body = gnc::Vec3(0.0, 0.0, rc::thrust_torque(r.vehicle, f1, f2));
 }

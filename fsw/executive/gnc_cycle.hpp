@@ -42,6 +42,7 @@
 #include "executive/allocation.hpp"
 #include "executive/modes.hpp"
 #include "executive/parameter_profile.hpp"
+#include "interfaces/thruster_layout.hpp"
 #include "gnc/formation_keeping/formation_keeping.hpp"
 #include "gnc/formation_keeping/pd_addon.hpp"
 #include "gnc/reconfiguration/controller_step.hpp"
@@ -50,9 +51,6 @@
 #include "io/message_validation.hpp"
 
 namespace fsw::executive {
-
-inline constexpr std::size_t kReconfigSlotF1 = 1;  // THR_CMD_0 signal B
-inline constexpr std::size_t kReconfigSlotF2 = 0;  // THR_CMD_0 signal A
 
 struct ReconfigConfig {
   bool enabled = false;          // a plan is configured (RECONFIG refused otherwise)

@@ -2,10 +2,6 @@
 
 namespace fsw::executive {
 
-const char* to_string(Mode m) {
-  return interfaces::can::bus_mode_name(m);
-}
-
 const char* to_string(ModeReason r) {
   switch (r) {
     case ModeReason::kInit: return "init";
@@ -18,16 +14,7 @@ const char* to_string(ModeReason r) {
   return "?";
 }
 
-bool ModeManager::allowed(Mode from, Mode to) {
-  switch (from) {
-    case Mode::kBoot: return to == Mode::kStandby || to == Mode::kSafe;
-    case Mode::kStandby: return to == Mode::kKeep || to == Mode::kReconfig || to == Mode::kSafe;
-    case Mode::kKeep: return to == Mode::kStandby || to == Mode::kReconfig || to == Mode::kSafe;
-    case Mode::kReconfig: return to == Mode::kStandby || to == Mode::kSafe;
-    case Mode::kSafe: return to == Mode::kStandby;
-  }
-  return false;
-}
+bool ModeManager::allowed(Mode from, Mode to) { return interfaces::transition_in_table(from, to); }
 
 bool ModeManager::request(Mode to, ModeReason why, std::uint64_t cycle) {
   if (to == mode_) {

@@ -14,12 +14,12 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "interfaces/can_bus.hpp"
+#include "interfaces/modes.hpp"
 
 namespace fsw::executive {
 
-using Mode = interfaces::can::BusMode;
-const char* to_string(Mode m);
+using Mode = interfaces::Mode;
+constexpr const char* to_string(Mode m) { return interfaces::mode_name(m); }
 
 enum class ModeReason : std::uint8_t {
   kInit = 0,

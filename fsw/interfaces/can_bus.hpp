@@ -1,10 +1,13 @@
 // The follower's CAN bus as the flight software and the thruster drive electronics see it.
-// This header is the C++ mirror of can/formation.dbc; tests/io/test_dbc_consistency checks
-// the two against each other (and against cantools when it is installed).
+// This header is the C++ mirror of can/formation.dbc; the DBC check (tests/io/check_dbc.py,
+// ctest io_dbc_matches_codec_cantools) decodes the codec's frames with cantools against it, and
+// tests/unit/test_modes checks the mode coding against the DBC's VAL_ tables.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+
+#include "interfaces/modes.hpp"
 
 namespace fsw::interfaces::can {
 
@@ -24,19 +27,7 @@ inline constexpr double kThrustMaxEncodableN = kThrustLsbN * static_cast<double>
 // THR_CMD byte 6: rolling counter in the low nibble, mode in the high nibble.
 inline constexpr std::uint8_t kSeqModulo = 16;
 
-enum class BusMode : std::uint8_t { kBoot = 0, kStandby = 1, kKeep = 2, kReconfig = 3, kSafe = 4 };
-
-// The one place mode names are spelled (executive events, telecommand acks, console, CAN monitor).
-constexpr const char* bus_mode_name(BusMode m) noexcept {
-  switch (m) {
-    case BusMode::kBoot: return "BOOT";
-    case BusMode::kStandby: return "STANDBY";
-    case BusMode::kKeep: return "KEEP";
-    case BusMode::kReconfig: return "RECONFIG";
-    case BusMode::kSafe: return "SAFE";
-  }
-  return "?";
-}
+// The Mode signals carry fsw::interfaces::Mode (interfaces/modes.hpp, the one home of modes).
 
 // CRC-8/SAE-J1850 parameters (see the Crc signal comments in the DBC).
 inline constexpr std::uint8_t kCrcPoly = 0x1D;

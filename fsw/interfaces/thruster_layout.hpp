@@ -19,6 +19,11 @@ namespace fsw::interfaces {
 inline constexpr std::size_t kNumThrusters = can::kNumThrusters;
 inline constexpr double kThrusterArmM = 0.15;     // m, moment arm of every thruster
 
+// The two-thruster vehicle of the reconfiguration law (Yoshimura 2018, Eq. 35) uses the two
+// +x_b thrusters of group x: f1 at -y_b (positive torque about z), f2 at +y_b.
+inline constexpr std::size_t kReconfigSlotF1 = 1;  // THR_CMD_0 signal B
+inline constexpr std::size_t kReconfigSlotF2 = 0;  // THR_CMD_0 signal A
+
 struct ThrusterGeometry {
   std::array<double, 3> position;   // m, body frame
   std::array<double, 3> direction;  // unit vector of the force on the spacecraft, body frame

@@ -95,7 +95,7 @@ CodecStatus quantise_thrust(double thrust_n, std::uint32_t* raw) {
 CodecStatus encode_thruster_command(const ThrusterCommand& cmd,
                                     std::array<CanFrame, bus::kThrCmdFrames>* out) {
   if (cmd.seq >= bus::kSeqModulo ||
-      static_cast<std::uint8_t>(cmd.mode) > static_cast<std::uint8_t>(bus::BusMode::kSafe)) {
+      !interfaces::is_valid_mode_code(static_cast<std::uint8_t>(cmd.mode))) {
     return CodecStatus::kBadValue;
   }
   std::array<std::uint32_t, bus::kNumThrusters> raw{};
@@ -127,19 +127,19 @@ CodecStatus decode_thruster_frame(const CanFrame& frame, ThrusterFrame* out) {
     return env;
   }
   const auto mode = static_cast<std::uint8_t>(frame.data[6] >> 4);
-  if (mode > static_cast<std::uint8_t>(bus::BusMode::kSafe)) {
+  if (!interfaces::is_valid_mode_code(mode)) {
     return CodecStatus::kBadValue;
   }
   out->index = static_cast<std::uint8_t>(frame.id - bus::kThrCmdBaseId);
   out->raw[0] = get_u24(frame.data, 0);
   out->raw[1] = get_u24(frame.data, 3);
   out->seq = static_cast<std::uint8_t>(frame.data[6] & 0x0Fu);
-  out->mode = static_cast<bus::BusMode>(mode);
+  out->mode = static_cast<interfaces::Mode>(mode);
   return CodecStatus::kOk;
 }
 
 CodecStatus encode_heartbeat(const Heartbeat& hb, CanFrame* out) {
-  if (static_cast<std::uint8_t>(hb.mode) > static_cast<std::uint8_t>(bus::BusMode::kSafe)) {
+  if (!interfaces::is_valid_mode_code(static_cast<std::uint8_t>(hb.mode))) {
     return CodecStatus::kBadValue;
   }
   CanFrame f{};
@@ -165,14 +165,14 @@ CodecStatus decode_heartbeat(const CanFrame& frame, Heartbeat* out) {
   if (env != CodecStatus::kOk) {
     return env;
   }
-  if (frame.data[4] > static_cast<std::uint8_t>(bus::BusMode::kSafe)) {
+  if (!interfaces::is_valid_mode_code(frame.data[4])) {
     return CodecStatus::kBadValue;
   }
   out->cycle = static_cast<std::uint32_t>(frame.data[0]) |
                (static_cast<std::uint32_t>(frame.data[1]) << 8) |
                (static_cast<std::uint32_t>(frame.data[2]) << 16) |
                (static_cast<std::uint32_t>(frame.data[3]) << 24);
-  out->mode = static_cast<bus::BusMode>(frame.data[4]);
+  out->mode = static_cast<interfaces::Mode>(frame.data[4]);
   out->fault_count = frame.data[5];
   out->seq = frame.data[6];
   return CodecStatus::kOk;

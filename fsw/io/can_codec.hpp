@@ -33,7 +33,7 @@ const char* to_string(CodecStatus s);
 struct ThrusterCommand {
   std::array<double, bus::kNumThrusters> thrust_n{};  // N, each in [0, kThrustMaxEncodableN]
   std::uint8_t seq = 0;                               // rolling counter, 0..15
-  bus::BusMode mode = bus::BusMode::kStandby;         // mode that computed the command
+  interfaces::Mode mode = interfaces::Mode::kStandby;         // mode that computed the command
 };
 
 // One decoded THR_CMD frame.
@@ -41,12 +41,12 @@ struct ThrusterFrame {
   std::uint8_t index = 0;                      // 0..5 (message THR_CMD_index)
   std::array<std::uint32_t, 2> raw{};          // thrust, LSB = kThrustLsbN
   std::uint8_t seq = 0;
-  bus::BusMode mode = bus::BusMode::kStandby;
+  interfaces::Mode mode = interfaces::Mode::kStandby;
 };
 
 struct Heartbeat {
   std::uint32_t cycle = 0;
-  bus::BusMode mode = bus::BusMode::kBoot;
+  interfaces::Mode mode = interfaces::Mode::kBoot;
   std::uint8_t fault_count = 0;
   std::uint8_t seq = 0;
 };

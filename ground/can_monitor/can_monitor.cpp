@@ -8,7 +8,7 @@ namespace bus = fsw::interfaces::can;
 using fsw::io::CodecStatus;
 
 namespace {
-const char* mode_name(bus::BusMode m) { return bus::bus_mode_name(m); }
+using fsw::interfaces::mode_name;
 
 std::string hex(const fsw::io::CanFrame& f) {
   char b[64];

@@ -82,11 +82,10 @@ bool parse_command_line(const std::string& raw, ParsedLine* out, std::string* er
     if (!want(1)) return false;
     p.cmd.kind = fd::CommandKind::kSetMode;
     const std::string& m = w[1];
-    if (m == "standby") p.cmd.args[0] = 1;
-    else if (m == "keep") p.cmd.args[0] = 2;
-    else if (m == "reconfig") p.cmd.args[0] = 3;
-    else if (m == "safe") p.cmd.args[0] = 4;
-    else if (!checked && parse_number(m, &p.cmd.args[0])) {
+    fsw::interfaces::Mode to{};
+    if (fsw::interfaces::mode_from_name(m, &to) && fsw::interfaces::mode_info(to).command_word != nullptr) {
+      p.cmd.args[0] = static_cast<double>(fsw::interfaces::mode_index(to));
+    } else if (!checked && parse_number(m, &p.cmd.args[0])) {
     } else {
       *error = "mode: expected standby, keep, safe or reconfig, got '" + m + "'";
       return false;

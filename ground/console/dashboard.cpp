@@ -91,7 +91,7 @@ void Dashboard::draw() {
   if (latest) {
     const auto mode = static_cast<fsw::io::dds::Mode>(latest->mode);
     printw("  sc %u  mode %s  t=%.1f s  samples %llu  lost %llu", latest->spacecraft_id,
-           fsw::io::dds::mode_name(mode), latest->t, static_cast<unsigned long long>(c_->telemetry_count()),
+           fsw::interfaces::mode_name(mode), latest->t, static_cast<unsigned long long>(c_->telemetry_count()),
            static_cast<unsigned long long>(c_->telemetry_gaps()));
   } else {
     printw("  waiting for telemetry...");

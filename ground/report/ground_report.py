@@ -13,8 +13,31 @@ import math
 import os
 import sys
 
-MODES = {0: "BOOT", 1: "STANDBY", 2: "KEEP", 3: "RECONFIG", 4: "SAFE"}
-MODE_COLOURS = {0: "#999999", 1: "#4c78a8", 2: "#54a24b", 3: "#f58518", 4: "#e45756"}
+MODE_COLOURS = {"BOOT": "#999999", "STANDBY": "#4c78a8", "KEEP": "#54a24b", "RECONFIG": "#f58518",
+                "SAFE": "#e45756"}
+
+
+def dbc_mode_names(path):
+    """Mode code -> name from the DBC's value table (VAL_ <id> Mode 0 "BOOT" 1 "STANDBY" ...),
+    the coding the flight software's telemetry uses (fsw/interfaces/modes.hpp mirrors it)."""
+    import re
+    with open(path, encoding="utf-8") as f:
+        for line in f:
+            if line.startswith("VAL_ ") and " Mode " in line:
+                return {int(c): n for c, n in re.findall(r'(\d+)\s+"([^"]*)"', line.split(" Mode ", 1)[1])}
+    raise ValueError(f"{path}: no VAL_ table for the Mode signal")
+
+
+def default_dbc():
+    here = os.path.dirname(os.path.abspath(__file__))
+    for p in (os.path.join(here, "formation.dbc"),
+              os.path.join(here, "..", "..", "fsw", "interfaces", "can", "formation.dbc")):
+        if os.path.exists(p):
+            return p
+    return os.path.join(here, "formation.dbc")
+
+
+MODES = {}
 PALETTE = ["#4c78a8", "#f58518", "#54a24b", "#e45756", "#72b7b2", "#b279a2", "#ff9da6", "#9d755d",
            "#bab0ac", "#eeca3b", "#1f77b4", "#8c564b"]
 W, H = 900, 300
@@ -138,7 +161,7 @@ def mode_timeline(ts, modes):
             m = modes[start]
             X0, X1 = sx(ts[start]), sx(ts[i - 1] if i == len(ts) else ts[i])
             out.append(f'<rect x="{X0:.1f}" y="30" width="{max(1.0, X1 - X0):.1f}" height="40" '
-                       f'fill="{MODE_COLOURS.get(m, "#000")}"><title>{MODES.get(m, m)}</title></rect>')
+                       f'fill="{MODE_COLOURS.get(MODES.get(m), "#000")}"><title>{MODES.get(m, m)}</title></rect>')
             if X1 - X0 > 50:
                 out.append(f'<text x="{(X0+X1)/2:.1f}" y="54" text-anchor="middle" fill="white">{MODES.get(m, m)}</text>')
             start = i
@@ -164,7 +187,13 @@ def main():
     ap.add_argument("recording")
     ap.add_argument("-o", "--output", default="report.html")
     ap.add_argument("--title", default=None)
+    ap.add_argument("--dbc", default=default_dbc(), help="the CAN DBC whose Mode value table names the modes")
     a = ap.parse_args()
+    try:
+        MODES.update(dbc_mode_names(a.dbc))
+    except (OSError, ValueError) as e:
+        print(f"ground-report: mode names: {e}", file=sys.stderr)
+        return 2
     tlm, evt, ack = [], [], []
     with open(a.recording, newline="") as f:
         reader = csv.DictReader(f)

@@ -395,12 +395,12 @@ int main(int argc, char** argv) {
       fsw_cycle_us.push_back(static_cast<double>(st.compute_ns) / 1e3);
       st.compute_ns = 0;  // wall-clock fields: zeroed in the log so that it is reproducible
       st.overruns = 0;
-      if (st.mode == 3 && st.gnc_status == 0 && (st.e1 != 0.0 || st.e2 != 0.0)) {
+      if (static_cast<fsw::interfaces::Mode>(st.mode) == fsw::interfaces::Mode::kReconfig && st.gnc_status == 0 && (st.e1 != 0.0 || st.e2 != 0.0)) {
         // RECONFIG status: e1, e2 are the raw Eq. (35) thrusts (fsw/executive/executive.cpp).
         min_raw_thrust = std::min({min_raw_thrust, st.e1, st.e2});
         ++raw_samples;
       }
-      if (st.mode == 3) ++reconfig_status_steps;
+      if (static_cast<fsw::interfaces::Mode>(st.mode) == fsw::interfaces::Mode::kReconfig) ++reconfig_status_steps;
       step_status.push_back(st);
     }
   };
@@ -560,8 +560,8 @@ int main(int argc, char** argv) {
       use.impulse = ru.impulse;
       use.limited = ru.limited;
       if (complete) {
-        const double f1 = thrust[fsw::sim::kReconfigSlotF1];
-        const double f2 = thrust[fsw::sim::kReconfigSlotF2];
+        const double f1 = thrust[fsw::interfaces::kReconfigSlotF1];
+        const double f2 = thrust[fsw::interfaces::kReconfigSlotF2];
         min_cmd_thrust = std::min({min_cmd_thrust, f1, f2});
         max_cmd_thrust = std::max({max_cmd_thrust, f1, f2});
         max_other_thrust = std::max(max_other_thrust, other);

@@ -29,11 +29,11 @@ ReconfigStepUse ReconfigPlant::advance(double dt, const std::array<double, inter
     use.limited = use.limited || r != f;
     return r;
   };
-  use.f1 = clip(thrust_in[kReconfigSlotF1]);
-  use.f2 = clip(thrust_in[kReconfigSlotF2]);
+  use.f1 = clip(thrust_in[interfaces::kReconfigSlotF1]);
+  use.f2 = clip(thrust_in[interfaces::kReconfigSlotF2]);
   double rest = 0.0;
   for (std::size_t i = 0; i < thrust_in.size(); ++i) {
-    if (i != kReconfigSlotF1 && i != kReconfigSlotF2) rest += std::fabs(thrust_in[i]);
+    if (i != interfaces::kReconfigSlotF1 && i != interfaces::kReconfigSlotF2) rest += std::fabs(thrust_in[i]);
   }
   if (other != nullptr) *other = rest;
   const double accel = (use.f1 + use.f2) / c_.mass;                        // Eq. (32)

@@ -26,9 +26,6 @@
 
 namespace fsw::sim {
 
-inline constexpr std::size_t kReconfigSlotF1 = 1;  // THR_CMD_0 signal B
-inline constexpr std::size_t kReconfigSlotF2 = 0;  // THR_CMD_0 signal A
-
 struct ReconfigPlantConfig {
   double omega = 6.313e-4;         // rad/s, leader orbital rate (Sec. 4)
   double mu = 3.986004418e14;      // m^3/s^2

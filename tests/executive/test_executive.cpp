@@ -247,8 +247,6 @@ TEST_F(GncCycleTest, StandbyCommandsZeroThrust) {
 }
 
 // The flight side and the plant agree on which bus slots carry f1 and f2.
-static_assert(fsw::executive::kReconfigSlotF1 == fsw::sim::kReconfigSlotF1);
-static_assert(fsw::executive::kReconfigSlotF2 == fsw::sim::kReconfigSlotF2);
 
 // RECONFIG: case 1 of Yoshimura 2018 against the reconfiguration plant, in process.
 class ReconfigCycleTest : public ::testing::Test {
@@ -292,15 +290,15 @@ TEST_F(ReconfigCycleTest, PlanAtInitAndOnlySlotsOfF1F2AreCommanded) {
   ASSERT_TRUE(out_.reconfig.active);
   EXPECT_EQ(out_.command.mode, Mode::kReconfig);
   for (std::size_t i = 0; i < thrust_.size(); ++i) {
-    if (i == fsw::executive::kReconfigSlotF1 || i == fsw::executive::kReconfigSlotF2) {
+    if (i == fsw::interfaces::kReconfigSlotF1 || i == fsw::interfaces::kReconfigSlotF2) {
       EXPECT_GT(thrust_[i], 0.0);
     } else {
       EXPECT_EQ(thrust_[i], 0.0) << "thruster " << i;
     }
   }
   // The bus carries the law's f1, f2 (1 nN resolution).
-  EXPECT_NEAR(thrust_[fsw::executive::kReconfigSlotF1], out_.reconfig.law.allocation.f1, 1e-9);
-  EXPECT_NEAR(thrust_[fsw::executive::kReconfigSlotF2], out_.reconfig.law.allocation.f2, 1e-9);
+  EXPECT_NEAR(thrust_[fsw::interfaces::kReconfigSlotF1], out_.reconfig.law.allocation.f1, 1e-9);
+  EXPECT_NEAR(thrust_[fsw::interfaces::kReconfigSlotF2], out_.reconfig.law.allocation.f2, 1e-9);
   // The measured psi (from the ECI quaternion) is the plant's, to rounding.
   EXPECT_NEAR(std::remainder(out_.reconfig.psi - psi_before_, 2.0 * M_PI), 0.0, 1e-12);
   // After the start-up transient the attitude tracks the reference direction.
@@ -332,7 +330,7 @@ TEST_F(ReconfigCycleTest, StandbyOnCommandAndBackIntoReconfig) {
   ASSERT_TRUE(gnc_.modes().request(Mode::kReconfig, ModeReason::kCommand, 2));
   cycle();
   EXPECT_EQ(out_.command.mode, Mode::kReconfig);
-  EXPECT_GT(out_.command.thrust_n[fsw::executive::kReconfigSlotF1] + out_.command.thrust_n[fsw::executive::kReconfigSlotF2], 0.0);
+  EXPECT_GT(out_.command.thrust_n[fsw::interfaces::kReconfigSlotF1] + out_.command.thrust_n[fsw::interfaces::kReconfigSlotF2], 0.0);
 }
 
 TEST_F(ReconfigCycleTest, NonPlanarAttitudeIsALawFailureAndRepeatedGoesSafe) {
@@ -378,8 +376,8 @@ TEST(ReconfigInit, ImpossiblePlanFailsInitAndRefusesReconfig) {
 TEST(ReconfigPlant, EciStateIsTheLeaderFrameState) {
   fsw::sim::ReconfigPlant p = fsw::test::reconfig_plant_at_t0(0.1);
   std::array<double, fsw::interfaces::kNumThrusters> thr{};
-  thr[fsw::sim::kReconfigSlotF1] = 0.004;
-  thr[fsw::sim::kReconfigSlotF2] = 0.003;
+  thr[fsw::interfaces::kReconfigSlotF1] = 0.004;
+  thr[fsw::interfaces::kReconfigSlotF2] = 0.003;
   for (int i = 0; i < 50; ++i) (void)p.advance(0.1, thr);
   const auto& c = p.config();
   const auto e = p.eci_state();
@@ -409,8 +407,8 @@ TEST(ReconfigPlant, EciStateIsTheLeaderFrameState) {
 TEST(ReconfigPlant, ThrustIsClippedAndOtherThrustersReported) {
   fsw::sim::ReconfigPlant p = fsw::test::reconfig_plant_at_t0(0.1);
   std::array<double, fsw::interfaces::kNumThrusters> thr{};
-  thr[fsw::sim::kReconfigSlotF1] = -0.001;
-  thr[fsw::sim::kReconfigSlotF2] = 1.0;
+  thr[fsw::interfaces::kReconfigSlotF1] = -0.001;
+  thr[fsw::interfaces::kReconfigSlotF2] = 1.0;
   thr[5] = 0.002;
   double other = 0.0;
   const auto use = p.advance(0.1, thr, &other);

@@ -153,12 +153,12 @@ TEST(ExecutiveLoopReconfig, ModeCommandEntersReconfigAndCommandsTwoThrusters) {
   EXPECT_EQ(a.command().mode, Mode::kReconfig);
   const auto& thr = a.command().thrust_n;
   for (std::size_t i = 2; i < thr.size(); ++i) EXPECT_EQ(thr[i], 0.0);
-  EXPECT_GT(thr[fsw::executive::kReconfigSlotF1] + thr[fsw::executive::kReconfigSlotF2], 0.0);
+  EXPECT_GT(thr[fsw::interfaces::kReconfigSlotF1] + thr[fsw::interfaces::kReconfigSlotF2], 0.0);
   (void)bus.poll(10000);
   formation_fsw_status_t st{};
   ASSERT_TRUE(status.pop(&st));
   EXPECT_EQ(st.mode, static_cast<std::int8_t>(Mode::kReconfig));
-  EXPECT_NEAR(st.e1, thr[fsw::executive::kReconfigSlotF1], 1e-6);
+  EXPECT_NEAR(st.e1, thr[fsw::interfaces::kReconfigSlotF1], 1e-6);
   EXPECT_GT(st.e2, 0.0);
   std::rewind(log);
   char buf[4096] = {};

@@ -23,7 +23,7 @@ std::vector<CanFrame> sequence() {
   for (std::uint8_t i = 0; i < 3; ++i) {
     fsw::io::Heartbeat hb{};
     hb.cycle = 10u * i;
-    hb.mode = bus::BusMode::kKeep;
+    hb.mode = fsw::interfaces::Mode::kKeep;
     hb.seq = i;
     CanFrame f{};
     fsw::io::encode_heartbeat(hb, &f);
@@ -33,7 +33,7 @@ std::vector<CanFrame> sequence() {
   for (std::size_t k = 0; k < sizeof seqs; ++k) {
     fsw::io::ThrusterCommand c{};
     c.seq = seqs[k];
-    c.mode = bus::BusMode::kKeep;
+    c.mode = fsw::interfaces::Mode::kKeep;
     for (std::size_t i = 0; i < bus::kNumThrusters; ++i) c.thrust_n[i] = 1e-3 * static_cast<double>(i % 4);
     std::array<CanFrame, bus::kThrCmdFrames> f{};
     fsw::io::encode_thruster_command(c, &f);

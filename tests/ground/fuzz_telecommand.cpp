@@ -38,7 +38,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     case fd::CommandKind::kSetMode: {
       const auto to = static_cast<fd::Mode>(static_cast<int>(c.args[0]));
       if (c.args[0] != std::floor(c.args[0]) || to == fd::Mode::kBoot) std::abort();
-      if (to != st.mode && !fd::mode_transition_allowed(st.mode, to, st.reconfig_available)) std::abort();
+      if (to != st.mode && !fsw::interfaces::commanded_transition_allowed(st.mode, to, st.reconfig_available)) std::abort();
       break;
     }
     case fd::CommandKind::kStartReconfig:

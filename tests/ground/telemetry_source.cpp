@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
     std::snprintf(text, sizeof text, "startup event %d of %d", i + 1, startup_events);
     bridge.push_event(fd::Severity::kInfo, t, text);
   }
-  std::snprintf(text, sizeof text, "mode BOOT -> %s (init)", fd::mode_name(state.mode));
+  std::snprintf(text, sizeof text, "mode BOOT -> %s (init)", fsw::interfaces::mode_name(state.mode));
   bridge.push_event(fd::Severity::kInfo, t, text);
 
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate_hz));
@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
         case fd::CommandKind::kSetMode: {
           const auto to = static_cast<fd::Mode>(static_cast<int>(cmd.args[0]));
           if (to != state.mode) {
-            std::snprintf(text, sizeof text, "mode %s -> %s (command)", fd::mode_name(state.mode), fd::mode_name(to));
+            std::snprintf(text, sizeof text, "mode %s -> %s (command)", fsw::interfaces::mode_name(state.mode), fsw::interfaces::mode_name(to));
             bridge.push_event(fd::Severity::kInfo, t, text);
             state.mode = to;
             ++mode_changes;

@@ -27,7 +27,7 @@ TEST(BridgeAllocation, ControlThreadCallsAreAllocationFree) {
       ok += bridge.push_event(fd::Severity::kWarning, 1.0 * i, "a fairly long event text that is truncated if needed") ? 1u : 0u;
       ok += bridge.acknowledge(cmd, fd::Stage::kAccepted, fd::RejectReason::kNone) ? 1u : 0u;
       ok += bridge.poll_telecommand(&out) ? 1u : 0u;
-      const fd::Verdict v = fd::validate_telecommand(cmd, fd::FlightState{fd::Mode::kKeep, false, nullptr});
+      const fd::Verdict v = fd::validate_telecommand(cmd, fd::FlightState{fd::Mode::kKeep, false});
       ok += v.accepted ? 1u : 0u;
     }
     EXPECT_EQ(scope.allocations(), 0u);

@@ -14,7 +14,7 @@ void send_set(fsw::io::LoopbackCanEndpoint& tx, std::uint8_t seq, std::size_t fr
               bool corrupt_first = false) {
   fsw::io::ThrusterCommand c{};
   c.seq = seq;
-  c.mode = bus::BusMode::kKeep;
+  c.mode = fsw::interfaces::Mode::kKeep;
   for (std::size_t i = 0; i < bus::kNumThrusters; ++i) c.thrust_n[i] = 0.001 * static_cast<double>(i % 5);
   std::array<CanFrame, bus::kThrCmdFrames> f{};
   ASSERT_EQ(fsw::io::encode_thruster_command(c, &f), fsw::io::CodecStatus::kOk);
@@ -86,7 +86,7 @@ TEST(CanMonitor, HeartbeatGaps) {
   for (std::uint8_t s : {std::uint8_t{254}, std::uint8_t{255}, std::uint8_t{0}, std::uint8_t{3}}) {
     fsw::io::Heartbeat hb{};
     hb.cycle = s;
-    hb.mode = bus::BusMode::kKeep;
+    hb.mode = fsw::interfaces::Mode::kKeep;
     hb.seq = s;
     CanFrame f{};
     ASSERT_EQ(fsw::io::encode_heartbeat(hb, &f), fsw::io::CodecStatus::kOk);

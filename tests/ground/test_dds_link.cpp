@@ -111,7 +111,7 @@ TEST(DdsLink, TelecommandRoundTripWithStages) {
   fd::Telecommand c{};
   ASSERT_TRUE(wait_for([&] { return bridge.poll_telecommand(&c); }, 5s));
   EXPECT_EQ(c.cmd_id, 4242u);
-  const fd::Verdict v = fd::validate_telecommand(c, fd::FlightState{fd::Mode::kKeep, false, nullptr});
+  const fd::Verdict v = fd::validate_telecommand(c, fd::FlightState{fd::Mode::kKeep, false});
   ASSERT_FALSE(v.accepted);
   bridge.acknowledge(c, fd::Stage::kRejected, v.reason);
   std::vector<ground::CommandAck> acks;

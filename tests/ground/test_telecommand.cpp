@@ -23,7 +23,7 @@ fd::Telecommand make(CommandKind k, double a0 = 0, double a1 = 0, double a2 = 0)
   return c;
 }
 fd::Verdict check(const fd::Telecommand& c, Mode m, bool reconfig = false) {
-  return fd::validate_telecommand(c, fd::FlightState{m, reconfig, nullptr});
+  return fd::validate_telecommand(c, fd::FlightState{m, reconfig});
 }
 }  // namespace
 
@@ -70,12 +70,12 @@ TEST(Telecommand, ModeTransitions) {
 }
 
 TEST(Telecommand, BuiltInTransitionTable) {
-  EXPECT_TRUE(fd::mode_transition_allowed(Mode::kStandby, Mode::kKeep, false));
-  EXPECT_FALSE(fd::mode_transition_allowed(Mode::kSafe, Mode::kKeep, false));
-  EXPECT_TRUE(fd::mode_transition_allowed(Mode::kStandby, Mode::kReconfig, true));
-  EXPECT_FALSE(fd::mode_transition_allowed(Mode::kStandby, Mode::kReconfig, false));
-  EXPECT_FALSE(fd::mode_transition_allowed(Mode::kReconfig, Mode::kKeep, true));
-  EXPECT_FALSE(fd::mode_transition_allowed(Mode::kBoot, Mode::kStandby, true));
+  EXPECT_TRUE(fsw::interfaces::commanded_transition_allowed(Mode::kStandby, Mode::kKeep, false));
+  EXPECT_FALSE(fsw::interfaces::commanded_transition_allowed(Mode::kSafe, Mode::kKeep, false));
+  EXPECT_TRUE(fsw::interfaces::commanded_transition_allowed(Mode::kStandby, Mode::kReconfig, true));
+  EXPECT_FALSE(fsw::interfaces::commanded_transition_allowed(Mode::kStandby, Mode::kReconfig, false));
+  EXPECT_FALSE(fsw::interfaces::commanded_transition_allowed(Mode::kReconfig, Mode::kKeep, true));
+  EXPECT_FALSE(fsw::interfaces::commanded_transition_allowed(Mode::kBoot, Mode::kStandby, true));
 }
 
 namespace {

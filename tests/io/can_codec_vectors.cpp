@@ -17,7 +17,7 @@ int main() {
       t = fsw::io::raw_to_thrust(next());
     }
     c.seq = static_cast<std::uint8_t>((n * 7) % 16);
-    c.mode = static_cast<bus::BusMode>(n % 5);
+    c.mode = static_cast<fsw::interfaces::Mode>(n % 5);
     std::array<fsw::io::CanFrame, bus::kThrCmdFrames> frames{};
     if (fsw::io::encode_thruster_command(c, &frames) != fsw::io::CodecStatus::kOk) {
       return 1;
@@ -31,7 +31,7 @@ int main() {
                   c.thrust_n[2 * k], c.thrust_n[2 * k + 1], c.seq, static_cast<unsigned>(c.mode));
     }
   }
-  fsw::io::Heartbeat hb{0xDEADBEEFu, bus::BusMode::kSafe, 3, 9};
+  fsw::io::Heartbeat hb{0xDEADBEEFu, fsw::interfaces::Mode::kSafe, 3, 9};
   fsw::io::CanFrame f{};
   if (fsw::io::encode_heartbeat(hb, &f) != fsw::io::CodecStatus::kOk) {
     return 1;

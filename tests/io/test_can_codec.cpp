@@ -20,7 +20,7 @@ ThrusterCommand sample_command(std::uint8_t seq) {
     c.thrust_n[i] = 1e-4 * static_cast<double>(i) + 3.3e-9;
   }
   c.seq = seq;
-  c.mode = bus::BusMode::kKeep;
+  c.mode = fsw::interfaces::Mode::kKeep;
   return c;
 }
 
@@ -45,7 +45,7 @@ TEST(CanCodec, ThrusterCommandRoundTripWithinHalfLsb) {
     EXPECT_NEAR(asm_.command().thrust_n[i], cmd.thrust_n[i], 0.5 * bus::kThrustLsbN);
   }
   EXPECT_EQ(asm_.command().seq, 12);
-  EXPECT_EQ(asm_.command().mode, bus::BusMode::kKeep);
+  EXPECT_EQ(asm_.command().mode, fsw::interfaces::Mode::kKeep);
   EXPECT_EQ(asm_.counters().sets_complete, 1u);
 }
 
@@ -55,7 +55,7 @@ TEST(CanCodec, KnownFrameLayout) {
   c.thrust_n[0] = 0.01;
   c.thrust_n[1] = 2e-9;
   c.seq = 3;
-  c.mode = bus::BusMode::kKeep;
+  c.mode = fsw::interfaces::Mode::kKeep;
   std::array<CanFrame, bus::kThrCmdFrames> frames{};
   ASSERT_EQ(fsw::io::encode_thruster_command(c, &frames), CodecStatus::kOk);
   const std::array<std::uint8_t, 7> expect{0x80, 0x96, 0x98, 0x02, 0x00, 0x00, 0x23};
@@ -83,7 +83,7 @@ TEST(CanCodec, RejectsInvalidThrusts) {
   c.seq = 16;
   EXPECT_EQ(fsw::io::encode_thruster_command(c, &frames), CodecStatus::kBadValue);
   c.seq = 0;
-  c.mode = static_cast<bus::BusMode>(9);
+  c.mode = static_cast<fsw::interfaces::Mode>(9);
   EXPECT_EQ(fsw::io::encode_thruster_command(c, &frames), CodecStatus::kBadValue);
 }
 
@@ -153,20 +153,20 @@ TEST(CanCodec, AssemblerNeverMixesSequences) {
 }
 
 TEST(CanCodec, HeartbeatRoundTripAndRangeCheck) {
-  fsw::io::Heartbeat hb{0xA1B2C3D4u, bus::BusMode::kKeep, 17, 200};
+  fsw::io::Heartbeat hb{0xA1B2C3D4u, fsw::interfaces::Mode::kKeep, 17, 200};
   CanFrame f{};
   ASSERT_EQ(fsw::io::encode_heartbeat(hb, &f), CodecStatus::kOk);
   EXPECT_EQ(f.id, bus::kHeartbeatId);
   fsw::io::Heartbeat back{};
   ASSERT_EQ(fsw::io::decode_heartbeat(f, &back), CodecStatus::kOk);
   EXPECT_EQ(back.cycle, hb.cycle);
-  EXPECT_EQ(back.mode, bus::BusMode::kKeep);
+  EXPECT_EQ(back.mode, fsw::interfaces::Mode::kKeep);
   EXPECT_EQ(back.fault_count, 17);
   EXPECT_EQ(back.seq, 200);
   f.data[4] = 9;
   f.data[7] = fsw::io::frame_crc(f.id, f.data);
   EXPECT_EQ(fsw::io::decode_heartbeat(f, &back), CodecStatus::kBadValue);
-  hb.mode = static_cast<bus::BusMode>(5);
+  hb.mode = static_cast<fsw::interfaces::Mode>(5);
   EXPECT_EQ(fsw::io::encode_heartbeat(hb, &f), CodecStatus::kBadValue);
 }
 

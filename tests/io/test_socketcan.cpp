@@ -89,7 +89,7 @@ TEST_F(SocketCan, ThrusterCommandSetOverTheBus) {
     c.thrust_n[i] = 1e-3 * static_cast<double>(i + 1);
   }
   c.seq = 7;
-  c.mode = fsw::interfaces::can::BusMode::kKeep;
+  c.mode = fsw::interfaces::Mode::kKeep;
   std::array<CanFrame, fsw::interfaces::can::kThrCmdFrames> frames{};
   ASSERT_EQ(fsw::io::encode_thruster_command(c, &frames), fsw::io::CodecStatus::kOk);
   for (const auto& f : frames) {

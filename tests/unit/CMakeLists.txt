@@ -14,3 +14,6 @@ target_compile_options(fsw_gnc_checked PUBLIC -UNDEBUG PRIVATE -fno-exceptions)
 fsw_add_gtest(test_gnc_formation_keeping_allocations
   SOURCES test_formation_keeping_allocations.cpp LIBS fsw_gnc_checked LABELS unit)
 fsw_count_allocations(test_gnc_formation_keeping_allocations)
+# The one mode table against the DBC's value tables and the designed transition matrix.
+fsw_add_gtest(test_modes SOURCES test_modes.cpp LIBS fsw_interfaces LABELS unit TIMEOUT 30)
+target_compile_definitions(test_modes PRIVATE FSW_DBC_FILE="${FSW_DBC_FILE}")

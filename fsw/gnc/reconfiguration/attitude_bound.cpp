@@ -3,14 +3,13 @@
 #include <cmath>
 #include <numbers>
 
+#include "gnc/common/angles.hpp"
 #include "gnc/common/finite.hpp"
 #include "gnc/reconfiguration/reference_angle.hpp"
 
 namespace fsw::gnc::reconfiguration {
 
 namespace {
-constexpr double kPi = std::numbers::pi;
-double wrap_pi(double a) { return std::remainder(a, 2.0 * kPi); }
 constexpr int kMaxPeriodIndex = 32;  // bounded search over k in Eq. (79)
 }  // namespace
 

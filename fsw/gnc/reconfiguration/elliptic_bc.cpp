@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "gnc/common/angles.hpp"
 #include "gnc/common/finite.hpp"
 #include "gnc/reconfiguration/hcw.hpp"
 #include "gnc/reconfiguration/modal.hpp"
@@ -10,8 +11,6 @@
 namespace fsw::gnc::reconfiguration {
 
 namespace {
-constexpr double kPi = std::numbers::pi;
-double wrap_pi(double a) { return std::remainder(a, 2.0 * kPi); }
 constexpr double kMinDuration = 60.0;  // s; shorter manoeuvres are rejected
 constexpr int kGoldenIterations = 60;
 }  // namespace

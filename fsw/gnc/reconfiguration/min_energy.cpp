@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "gnc/common/angles.hpp"
 #include "gnc/common/finite.hpp"
 #include "gnc/reconfiguration/modal.hpp"
 
@@ -12,7 +13,6 @@ namespace fsw::gnc::reconfiguration {
 namespace {
 constexpr double kMinBeta = 1e-3;  // rad; below this the Gramian is numerically singular
 
-double wrap_pi(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 }  // namespace
 
 Mat4 scaled_modal_gramian(double b) {

@@ -88,7 +88,6 @@ int service_telecommands(DdsBridge* bridge, executive::ModeManager* modes, const
     FlightState st{};
     st.mode = modes->mode();
     st.reconfig_available = hooks.start_reconfig != nullptr;
-    st.transition_allowed = &executive::ModeManager::allowed;
     Verdict v = validate_telecommand(c, st);
     if (v.accepted && !has_hook(hooks, c.kind)) {
       v = Verdict{false, RejectReason::kNotAvailable};

@@ -21,12 +21,6 @@ bool in_range(double v, double lo, double hi) noexcept { return v >= lo && v <= 
 Verdict accept() noexcept { return Verdict{true, RejectReason::kNone}; }
 Verdict reject(RejectReason r) noexcept { return Verdict{false, r}; }
 
-// Parameter changes (rho0, gains, target) are allowed once booted, except during a
-// reconfiguration (the reconfiguration law owns the geometry then).
-bool parameter_change_allowed(Mode m) noexcept {
-  return m == Mode::kStandby || m == Mode::kKeep || m == Mode::kSafe;
-}
-
 std::size_t args_used(CommandKind k) noexcept {
   switch (k) {
     case CommandKind::kNoop: return 0;
@@ -41,19 +35,6 @@ std::size_t args_used(CommandKind k) noexcept {
 }
 
 }  // namespace
-
-bool mode_transition_allowed(Mode from, Mode to, bool reconfig_available) noexcept {
-  switch (from) {
-    case Mode::kBoot: return false;  // BOOT ends by itself; the ground cannot command it
-    case Mode::kStandby:
-      return to == Mode::kKeep || to == Mode::kSafe || (reconfig_available && to == Mode::kReconfig);
-    case Mode::kKeep:
-      return to == Mode::kStandby || to == Mode::kSafe || (reconfig_available && to == Mode::kReconfig);
-    case Mode::kReconfig: return to == Mode::kStandby || to == Mode::kSafe;
-    case Mode::kSafe: return to == Mode::kStandby;
-  }
-  return false;
-}
 
 Verdict validate_telecommand(const Telecommand& cmd, const FlightState& state,
                              const CommandLimits& limits) noexcept {
@@ -71,7 +52,7 @@ Verdict validate_telecommand(const Telecommand& cmd, const FlightState& state,
       if (a[0] != std::floor(a[0])) {
         return reject(RejectReason::kNotInteger);
       }
-      if (!in_range(a[0], 0.0, 4.0)) {
+      if (!in_range(a[0], 0.0, static_cast<double>(interfaces::kModeCount - 1))) {
         return reject(RejectReason::kUnknownMode);
       }
       const auto to = static_cast<Mode>(static_cast<std::uint8_t>(a[0]));
@@ -84,10 +65,7 @@ Verdict validate_telecommand(const Telecommand& cmd, const FlightState& state,
       if (to == state.mode) {
         return accept();  // already there: accepted, executes as a no-op
       }
-      const bool allowed = state.mode != Mode::kBoot &&
-                           (state.transition_allowed != nullptr
-                                ? state.transition_allowed(state.mode, to)
-                                : mode_transition_allowed(state.mode, to, state.reconfig_available));
+      const bool allowed = interfaces::commanded_transition_allowed(state.mode, to, state.reconfig_available);
       if (!allowed) {
         return reject(state.mode == Mode::kBoot ? RejectReason::kModePrecondition
                                                 : RejectReason::kTransitionNotAllowed);
@@ -98,18 +76,18 @@ Verdict validate_telecommand(const Telecommand& cmd, const FlightState& state,
       if (!in_range(a[0], limits.rho0_min_m, limits.rho0_max_m)) {
         return reject(RejectReason::kOutOfRange);
       }
-      return parameter_change_allowed(state.mode) ? accept() : reject(RejectReason::kModePrecondition);
+      return interfaces::accepts_parameter_changes(state.mode) ? accept() : reject(RejectReason::kModePrecondition);
     case CommandKind::kSetGains:
       if (!in_range(a[0], limits.gain_min, limits.gain_max) || !in_range(a[1], limits.gain_min, limits.gain_max)) {
         return reject(RejectReason::kOutOfRange);
       }
-      return parameter_change_allowed(state.mode) ? accept() : reject(RejectReason::kModePrecondition);
+      return interfaces::accepts_parameter_changes(state.mode) ? accept() : reject(RejectReason::kModePrecondition);
     case CommandKind::kSetTarget: {
       const double r = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
       if (!(r <= limits.target_max_m)) {
         return reject(RejectReason::kOutOfRange);
       }
-      return parameter_change_allowed(state.mode) ? accept() : reject(RejectReason::kModePrecondition);
+      return interfaces::accepts_parameter_changes(state.mode) ? accept() : reject(RejectReason::kModePrecondition);
     }
     case CommandKind::kStartReconfig:
       if (!state.reconfig_available) {
@@ -187,10 +165,6 @@ const char* to_string(RejectReason r) noexcept {
     case RejectReason::kCount: break;
   }
   return "unknown reason";
-}
-
-const char* mode_name(Mode m) noexcept {
-  return interfaces::can::bus_mode_name(m);
 }
 
 }  // namespace fsw::io::dds

@@ -7,7 +7,7 @@
 #include <array>
 #include <cstdint>
 
-#include "interfaces/can_bus.hpp"
+#include "interfaces/modes.hpp"
 
 extern "C" {
 #include "formation_ground.h"
@@ -15,7 +15,7 @@ extern "C" {
 
 namespace fsw::io::dds {
 
-using Mode = interfaces::can::BusMode;
+using Mode = interfaces::Mode;
 
 enum class CommandKind : std::uint8_t {
   kNoop = 0,
@@ -65,9 +65,6 @@ struct Telecommand {
 struct FlightState {
   Mode mode = Mode::kBoot;
   bool reconfig_available = false;  // the reconfiguration law is wired into the executive
-  // The executive's own transition table (executive::ModeManager::allowed); null: the built-in
-  // copy mode_transition_allowed() is used.
-  bool (*transition_allowed)(Mode from, Mode to) = nullptr;
 };
 
 // Accepted ranges (inclusive).
@@ -88,12 +85,6 @@ struct Verdict {
   RejectReason reason = RejectReason::kNone;
 };
 
-// Built-in copy of the executive's commanded transitions (fsw/executive/modes.hpp), used when
-// FlightState::transition_allowed is null: STANDBY <-> KEEP, STANDBY/KEEP -> SAFE,
-// SAFE -> STANDBY; STANDBY/KEEP -> RECONFIG -> STANDBY/SAFE when reconfiguration is available.
-// BOOT is never left by command.
-bool mode_transition_allowed(Mode from, Mode to, bool reconfig_available) noexcept;
-
 Verdict validate_telecommand(const Telecommand& cmd, const FlightState& state,
                              const CommandLimits& limits = CommandLimits{}) noexcept;
 
@@ -104,6 +95,5 @@ RejectReason decode_telecommand(const formation_ground_Telecommand& wire, Teleco
 const char* to_string(CommandKind k) noexcept;
 const char* to_string(Stage s) noexcept;
 const char* to_string(RejectReason r) noexcept;
-const char* mode_name(Mode m) noexcept;
 
 }  // namespace fsw::io::dds
