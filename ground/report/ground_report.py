@@ -161,16 +161,16 @@ def mode_timeline(ts, modes):
             m = modes[start]
             X0, X1 = sx(ts[start]), sx(ts[i - 1] if i == len(ts) else ts[i])
             out.append(f'<rect x="{X0:.1f}" y="30" width="{max(1.0, X1 - X0):.1f}" height="40" '
-                       f'fill="{MODE_COLOURS.get(MODES.get(m), "#000")}"><title>{MODES.get(m, m)}</title></rect>')
+                       f'fill="{MODE_COLOURS.get(MODES.get(m), "#000")}"><title>{html.escape(str(MODES.get(m, m)))}</title></rect>')
             if X1 - X0 > 50:
-                out.append(f'<text x="{(X0+X1)/2:.1f}" y="54" text-anchor="middle" fill="white">{MODES.get(m, m)}</text>')
+                out.append(f'<text x="{(X0+X1)/2:.1f}" y="54" text-anchor="middle" fill="white">{html.escape(str(MODES.get(m, m)))}</text>')
             start = i
     for t in nice_ticks(x0, x1):
         out.append(f'<text x="{sx(t):.1f}" y="86" text-anchor="middle">{fmt(t)}</text>')
     out.append(f'<text x="{ML+pw/2}" y="104" text-anchor="middle">mission time t [s]</text>')
-    for i, (m, c) in enumerate(MODE_COLOURS.items()):
-        out.append(f'<rect x="{ML+pw+10}" y="{28+14*i}" width="12" height="10" fill="{c}"/>'
-                   f'<text x="{ML+pw+26}" y="{37+14*i}">{MODES[m]}</text>')
+    for i, name in enumerate(MODES[c] for c in sorted(MODES)):
+        out.append(f'<rect x="{ML+pw+10}" y="{28+14*i}" width="12" height="10" fill="{MODE_COLOURS.get(name, "#000")}"/>'
+                   f'<text x="{ML+pw+26}" y="{37+14*i}">{html.escape(name)}</text>')
     return "".join(out) + "</svg>"
 
 

@@ -78,16 +78,24 @@ TEST(Telecommand, BuiltInTransitionTable) {
   EXPECT_FALSE(fsw::interfaces::commanded_transition_allowed(Mode::kBoot, Mode::kStandby, true));
 }
 
-namespace {
-bool only_keep_to_safe(Mode from, Mode to) { return from == Mode::kKeep && to == Mode::kSafe; }
-}  // namespace
-
-TEST(Telecommand, UsesTheExecutivesTableWhenGiven) {
-  fd::FlightState st{Mode::kKeep, false, &only_keep_to_safe};
-  EXPECT_TRUE(fd::validate_telecommand(make(CommandKind::kSetMode, 4), st).accepted);
-  EXPECT_EQ(fd::validate_telecommand(make(CommandKind::kSetMode, 1), st).reason, RejectReason::kTransitionNotAllowed);
-  st.mode = Mode::kBoot;  // BOOT is never left by command, whatever the table says
-  EXPECT_EQ(fd::validate_telecommand(make(CommandKind::kSetMode, 4), st).reason, RejectReason::kModePrecondition);
+// The validator has no table of its own: for every pair of modes it accepts exactly the
+// commanded transitions of fsw/interfaces/modes.hpp (or a request for the current mode).
+TEST(Telecommand, FollowsTheOneModeTable) {
+  for (bool avail : {false, true}) {
+    for (const auto& from : fsw::interfaces::kModeTable) {
+      for (const auto& to : fsw::interfaces::kModeTable) {
+        const fd::FlightState st{from.mode, avail};
+        const fd::Verdict v =
+            fd::validate_telecommand(make(CommandKind::kSetMode, static_cast<double>(fsw::interfaces::mode_index(to.mode))), st);
+        const bool same = from.mode == to.mode && to.mode != Mode::kBoot && (to.mode != Mode::kReconfig || avail);
+        EXPECT_EQ(v.accepted, same || fsw::interfaces::commanded_transition_allowed(from.mode, to.mode, avail))
+            << from.name << " -> " << to.name << " reconfig " << avail;
+      }
+    }
+  }
+  // BOOT is never left by command: the reason says the mode is the obstacle.
+  EXPECT_EQ(fd::validate_telecommand(make(CommandKind::kSetMode, 4), fd::FlightState{Mode::kBoot, true}).reason,
+            RejectReason::kModePrecondition);
 }
 
 TEST(Telecommand, ReconfigurationNeedsTheLawAndKeep) {
