@@ -3,25 +3,84 @@
 #include <poll.h>
 
 #include <cstring>
+#include <string_view>
 #include <ctime>
 
 namespace fsw::io {
+
+namespace {
+
+constexpr std::size_t kMaxUrlLength = 256;
+
+bool all_digits(std::string_view v) {
+  if (v.empty() || v.size() > 9) {
+    return false;
+  }
+  for (char c : v) {
+    if (c < '0' || c > '9') {
+      return false;
+    }
+  }
+  return true;
+}
+
+// The udpm query string, parsed the way LCM applies it (key=value pairs separated by '&', a
+// later pair overriding an earlier one): only the keys LCM's udpm provider knows, each at most
+// once, and ttl given explicitly as exactly "0". A substring search ("ttl=0" anywhere) would
+// let "?ttl=0&ttl=1" or "?xttl=0&ttl=5" through with an effective TTL of 1 or 5.
+bool udpm_query_is_local(std::string_view query) {
+  bool have_ttl = false;
+  bool have_buf = false;
+  for (std::size_t pairs = 0; pairs < 8; ++pairs) {  // bounded: LCM knows two keys
+    const std::size_t amp = query.find('&');
+    const std::string_view pair = query.substr(0, amp);
+    const std::size_t eq = pair.find('=');
+    if (eq == std::string_view::npos) {
+      return false;
+    }
+    const std::string_view key = pair.substr(0, eq);
+    const std::string_view value = pair.substr(eq + 1);
+    if (key == "ttl" && !have_ttl && value == "0") {
+      have_ttl = true;
+    } else if (key == "recv_buf_size" && !have_buf && all_digits(value)) {
+      have_buf = true;
+    } else {
+      return false;  // unknown key, repeated key, or a ttl other than 0
+    }
+    if (amp == std::string_view::npos) {
+      return have_ttl;  // LCM's default TTL is 0, but we insist on saying so explicitly
+    }
+    query.remove_prefix(amp + 1);
+  }
+  return false;
+}
+
+}  // namespace
 
 bool lcm_url_is_local(const char* url) {
   if (url == nullptr) {
     return false;
   }
-  if (std::strncmp(url, "memq://", 7) == 0) {
-    return true;
-  }
-  if (std::strncmp(url, "udpm://", 7) != 0) {
+  const std::string_view u(url, ::strnlen(url, kMaxUrlLength + 1));
+  if (u.size() > kMaxUrlLength) {
     return false;
   }
-  const char* ttl = std::strstr(url, "ttl=");
-  if (ttl == nullptr) {
-    return false;  // LCM's default TTL is 0, but we insist on saying so explicitly
+  if (u == "memq://") {
+    return true;
   }
-  return ttl[4] == '0' && (ttl[5] == '\0' || ttl[5] == '&');
+  constexpr std::string_view kUdpm = "udpm://";
+  if (u.substr(0, kUdpm.size()) != kUdpm) {
+    return false;
+  }
+  const std::size_t q = u.find('?');
+  if (q == std::string_view::npos) {
+    return false;
+  }
+  const std::string_view address = u.substr(kUdpm.size(), q - kUdpm.size());
+  if (address.find_first_of("&=?#") != std::string_view::npos) {
+    return false;
+  }
+  return udpm_query_is_local(u.substr(q + 1));
 }
 
 LcmBus::~LcmBus() { close(); }

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include <cmath>
 #include <limits>
 
@@ -87,6 +89,27 @@ TEST(LcmBus, RefusesUrlsThatCouldLeaveTheHost) {
   EXPECT_FALSE(fsw::io::lcm_url_is_local("udpm://239.255.76.67:7667"));
   EXPECT_FALSE(fsw::io::lcm_url_is_local("tcpq://localhost:7700"));
   EXPECT_FALSE(fsw::io::lcm_url_is_local(nullptr));
+}
+
+// The effective TTL is what LCM applies, a later key overriding an earlier one: every URL whose
+// effective TTL is not 0 (or that LCM would read differently from us) is refused.
+TEST(LcmBus, TtlGuardParsesTheQueryAsLcmDoes) {
+  using fsw::io::lcm_url_is_local;
+  EXPECT_FALSE(lcm_url_is_local("udpm://239.255.76.67:7667?ttl=0&ttl=1"));    // later ttl wins in LCM
+  EXPECT_FALSE(lcm_url_is_local("udpm://239.255.76.67:7667?xttl=0&ttl=5"));   // "ttl=0" inside a key
+  EXPECT_FALSE(lcm_url_is_local("udpm://239.255.76.67:7667?ttl=0&xttl=0"));   // unknown key
+  EXPECT_FALSE(lcm_url_is_local("udpm://239.255.76.67:7667?ttl=0&ttl=0"));    // repeated key
+  EXPECT_FALSE(lcm_url_is_local("udpm://239.255.76.67:7667?ttl=0&"));
+  EXPECT_FALSE(lcm_url_is_local("udpm://239.255.76.67:7667?ttl= 0"));
+  EXPECT_FALSE(lcm_url_is_local("udpm://239.255.76.67:7667?ttl"));
+  EXPECT_FALSE(lcm_url_is_local("udpm://239.255.76.67:7667?ttl=0x0"));
+  EXPECT_FALSE(lcm_url_is_local("udpm://239.255.76.67:7667?recv_buf_size=1&ttl=2"));
+  EXPECT_FALSE(lcm_url_is_local("udpm://239.255.76.67:7667&ttl=1?ttl=0"));
+  EXPECT_FALSE(lcm_url_is_local("memq://?ttl=1"));
+  EXPECT_TRUE(lcm_url_is_local("udpm://239.255.76.67:7667?recv_buf_size=2097152&ttl=0"));
+  EXPECT_TRUE(lcm_url_is_local("udpm://239.255.76.67:7667?ttl=0&recv_buf_size=2097152"));
+  const std::string long_url = "udpm://239.255.76.67:7667?ttl=0" + std::string(300, '0');
+  EXPECT_FALSE(lcm_url_is_local(long_url.c_str()));
   fsw::io::LcmBus bus;
   EXPECT_FALSE(bus.open("udpm://239.255.76.67:7667?ttl=1"));
 }
