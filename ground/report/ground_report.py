@@ -45,6 +45,9 @@ ML, MR, MT, MB = 80, 170, 30, 45
 
 
 def nice_ticks(lo, hi, n=6):
+    """At most n + 2 round tick values in [lo, hi]; bounded even where lo + step == lo."""
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        return []
     if hi <= lo:
         hi = lo + 1.0
     span = hi - lo
@@ -54,11 +57,14 @@ def nice_ticks(lo, hi, n=6):
             step *= m
             break
     start = math.ceil(lo / step) * step
+    if start + step == start:  # the step is below the resolution of the values: ends only
+        return [lo, hi]
     ticks = []
-    v = start
-    while v <= hi + 1e-12 * span:
+    for i in range(n + 2):
+        v = start + i * step
+        if v > hi + 1e-12 * span:
+            break
         ticks.append(0.0 if abs(v) < 1e-12 * span else v)
-        v += step
     return ticks
 
 
@@ -182,6 +188,114 @@ def num(r, k):
         return None
 
 
+# Bounds of what a recording may hold: a field longer than MAX_FIELD, a number beyond MAX_ABS or
+# a mission time outside [0, MAX_T] is not something the console writes, so the row is skipped
+# and reported (with its line number) instead of being plotted.
+MAX_FIELD = 4096
+MAX_ABS = 1e30
+MAX_T = 1e10          # s, three centuries of mission time
+MAX_SEQ = 2.0 ** 53   # sequence numbers and command ids are exact integers below this
+MAX_LISTED = 50       # skipped rows listed one by one in the report (all are counted)
+
+
+def _finite(v, lo=-MAX_ABS, hi=MAX_ABS):
+    try:
+        x = float(v)
+    except (TypeError, ValueError):
+        return None
+    return x if math.isfinite(x) and lo <= x <= hi else None
+
+
+def _check_tlm(r, numeric):
+    for k in numeric:
+        if r[k] == "" or _finite(r[k]) is None:
+            return f"{k} = {r[k][:40]!r} is not a finite number within +/-{MAX_ABS:g}"
+    if _finite(r["t"], 0.0, MAX_T) is None:
+        return f"t = {r['t'][:40]!r} outside [0, {MAX_T:g}] s"
+    seq = float(r["seq"])
+    if seq != int(seq) or not 0 <= seq < MAX_SEQ:
+        return f"seq = {r['seq'][:40]!r} is not a sequence number"
+    mode = float(r["mode"])
+    if mode != int(mode) or int(mode) not in MODES:
+        return f"mode = {r['mode'][:40]!r} is not a mode code of the DBC"
+    return None
+
+
+def _check_tail(r):
+    seq = _finite(r.get("seq"), 0.0, MAX_SEQ)
+    if seq is None or seq != int(seq):
+        return f"seq = {str(r.get('seq'))[:40]!r} is not a sequence number or command id"
+    if r.get("t", "") != "" and _finite(r["t"], 0.0, MAX_T) is None:
+        return f"t = {r['t'][:40]!r} outside [0, {MAX_T:g}] s"
+    sev = _finite(r.get("severity"), 0.0, 255.0)
+    if sev is None or sev != int(sev):
+        return f"severity = {str(r.get('severity'))[:40]!r} is not a small whole number"
+    return None
+
+
+def read_recording(path):
+    """Returns (tlm, evt, ack, skipped, mid_row): valid rows of each kind, the (line, reason)
+    of every row skipped, and whether the file ends part-way through a row (a console killed
+    mid-write, or a full disk). Raises ValueError if it is not a ground-console recording."""
+    csv.field_size_limit(MAX_FIELD)
+    with open(path, "rb") as fb:
+        fb.seek(0, os.SEEK_END)
+        size = fb.tell()
+        mid_row = False
+        if size > 0:
+            fb.seek(-1, os.SEEK_END)
+            mid_row = fb.read(1) != b"\n"
+    tlm, evt, ack, skipped = [], [], [], []
+    with open(path, newline="", encoding="utf-8", errors="replace") as f:
+        reader = csv.reader(f)
+        try:
+            header = next(reader)
+        except (StopIteration, csv.Error):
+            header = None
+        if not header or header[0] != "kind" or "t" not in header or "seq" not in header or "mode" not in header:
+            raise ValueError("not a ground-console recording")
+        numeric = [k for k in header if k not in ("kind", "severity", "text")]
+        while True:
+            try:
+                row = next(reader)
+            except StopIteration:
+                break
+            except csv.Error as e:
+                skipped.append((reader.line_num, f"unreadable: {e}"))
+                continue
+            line = reader.line_num
+            if len(row) != len(header):
+                skipped.append((line, f"{len(row)} fields, expected {len(header)}"))
+                continue
+            r = dict(zip(header, row))
+            kind = r["kind"]
+            why = _check_tlm(r, numeric) if kind == "TLM" else _check_tail(r) if kind in ("EVT", "ACK") else \
+                f"unknown row kind {kind[:20]!r}"
+            if why is not None:
+                skipped.append((line, why))
+            elif kind == "TLM":
+                tlm.append(r)
+            else:
+                (evt if kind == "EVT" else ack).append(r)
+    return tlm, evt, ack, skipped, mid_row
+
+
+def skipped_html(skipped, mid_row):
+    if not skipped and not mid_row:
+        return ""
+    parts = ["<h2>Rows not used</h2>"]
+    if mid_row:
+        parts.append("<p class='sev3'><b>The recording ends part-way through a row</b> (the console was stopped "
+                     "mid-write or its disk was full): that row is not shown.</p>")
+    if skipped:
+        parts.append(f"<p>{len(skipped)} row(s) skipped; the first {min(len(skipped), MAX_LISTED)}:</p>"
+                     "<table><tr><th>line</th><th>reason</th></tr>")
+        for line, why in skipped[:MAX_LISTED]:
+            parts.append(f"<tr><td>{line}</td><td>{html.escape(why)}</td></tr>")
+        parts.append("</table>")
+    return "".join(parts)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("recording")
@@ -194,21 +308,17 @@ def main():
     except (OSError, ValueError) as e:
         print(f"ground-report: mode names: {e}", file=sys.stderr)
         return 2
-    tlm, evt, ack = [], [], []
-    with open(a.recording, newline="") as f:
-        reader = csv.DictReader(f)
-        if reader.fieldnames is None or "kind" not in reader.fieldnames:
-            print(f"ground-report: {a.recording}: not a ground-console recording", file=sys.stderr)
-            return 2
-        for r in reader:
-            if r.get("kind") == "TLM":
-                if num(r, "t") is None or None in r.values():
-                    continue  # incomplete last row (console killed mid-write)
-                tlm.append(r)
-            elif r.get("kind") == "EVT":
-                evt.append(r)
-            elif r.get("kind") == "ACK":
-                ack.append(r)
+    try:
+        tlm, evt, ack, skipped, mid_row = read_recording(a.recording)
+    except (OSError, ValueError) as e:
+        print(f"ground-report: {a.recording}: {e}", file=sys.stderr)
+        return 2
+    for line, why in skipped[:MAX_LISTED]:
+        print(f"ground-report: {a.recording}:{line}: row skipped: {why}", file=sys.stderr)
+    if len(skipped) > MAX_LISTED:
+        print(f"ground-report: {a.recording}: {len(skipped) - MAX_LISTED} more rows skipped", file=sys.stderr)
+    if mid_row:
+        print(f"ground-report: {a.recording}: the recording ends part-way through a row", file=sys.stderr)
     if not tlm:
         print(f"ground-report: {a.recording}: no telemetry rows", file=sys.stderr)
         return 1
@@ -230,7 +340,7 @@ def main():
         ("Thruster commands", plot("Thruster commands", [(f"thr{i} [mN]", t, col(f"thr{i}")) for i in range(12)], "mN", step=True)),
         ("Radius", plot("PCO radius in use", [("rho0 [m]", t, col("rho0"))], "m", step=True)),
     ]
-    modes = [int(num(r, "mode") or 0) for r in tlm]
+    modes = [int(num(r, "mode")) for r in tlm]
     title = a.title or f"Formation run report: {os.path.basename(a.recording)}"
     seqs = [num(r, "seq") for r in tlm]
     lost = int(seqs[-1] - seqs[0] + 1 - len(seqs)) if len(seqs) > 1 else 0
@@ -246,12 +356,13 @@ def main():
              f"<tr><td>{len(tlm)}</td><td>{lost}</td><td>{t[0]:.1f} .. {t[-1]:.1f} s</td>"
              f"<td>{MODES.get(modes[-1], modes[-1])}</td><td>{num(last,'e1'):.4g}</td><td>{num(last,'e2'):.4g}</td>"
              f"<td>{num(last,'e3_deg'):.4g}</td><td>{num(last,'rho0'):.1f}</td></tr></table>"]
+    parts.append(skipped_html(skipped, mid_row))
     for name, svg in figs:
         parts.append(f"<h2>{html.escape(name)}</h2>{svg}")
     parts.append(f"<h2>Mode timeline</h2>{mode_timeline(t, modes)}")
     parts.append("<h2>Events</h2><table><tr><th>t [s]</th><th>severity</th><th>text</th></tr>")
     for r in evt:
-        sev = int(num(r, "severity") or 0)
+        sev = int(num(r, "severity"))
         parts.append(f"<tr class='sev{sev}'><td>{num(r, 't') or 0:.1f}</td><td>{sev}</td><td>{html.escape(r['text'])}</td></tr>")
     parts.append("</table><h2>Command verification</h2><table><tr><th>command id</th><th>stage</th></tr>")
     for r in ack:
@@ -259,7 +370,9 @@ def main():
     parts.append("</table></body></html>\n")
     with open(a.output, "w") as f:
         f.write("\n".join(parts))
-    print(f"ground-report: {len(tlm)} samples, {len(evt)} events -> {a.output}")
+    note = f", {len(skipped)} rows skipped" if skipped else ""
+    note += ", recording ends mid-row" if mid_row else ""
+    print(f"ground-report: {len(tlm)} samples, {len(evt)} events{note} -> {a.output}")
     return 0
 
 

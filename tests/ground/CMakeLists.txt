@@ -57,3 +57,9 @@ add_test(NAME ground.can.monitor_lcm
          COMMAND ${GROUND_NETNS} ${CMAKE_CURRENT_SOURCE_DIR}/can_inspection.sh monitor ${CMAKE_BINARY_DIR}/bin ${FSW_DBC_FILE})
 set_tests_properties(ground.can.cantools_decode ground.can.monitor_lcm PROPERTIES
   LABELS ground TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# ground-report against crafted and truncated recordings (bad rows skipped with line numbers).
+add_test(NAME ground.report_hostile_recordings
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_ground_report.py
+                 ${CMAKE_BINARY_DIR}/bin/ground-report ${CMAKE_CURRENT_BINARY_DIR}/report_hostile)
+set_tests_properties(ground.report_hostile_recordings PROPERTIES LABELS ground TIMEOUT 300)

@@ -1,0 +1,97 @@
+#!/usr/bin/env python3
+"""ground-report against crafted and broken recordings: every bad row is skipped and reported with
+its line number, a recording cut mid-row says so, and nothing raises or loops without bound.
+usage: test_ground_report.py GROUND_REPORT WORKDIR"""
+import os
+import subprocess
+import sys
+
+REPORT, WORK = sys.argv[1], sys.argv[2]
+os.makedirs(WORK, exist_ok=True)
+POINTS = (["seq", "step", "t", "mode", "gnc_status", "e1", "e2", "e3_deg", "e4"]
+          + [f"force_{c}" for c in "xyz"] + [f"torque_{c}" for c in "xyz"]
+          + [f"thr{i}" for i in range(12)] + ["rho0", "alpha", "beta"])
+HEADER = ",".join(["kind", "recv_ns"] + POINTS + ["severity", "text"])
+
+
+def tlm(seq, t, mode=2, e1="5e-07", override=None):
+    v = {p: "0" for p in POINTS}
+    v.update(seq=str(seq), step=str(seq * 10), t=str(t), mode=str(mode), e1=e1, rho0="2000")
+    v.update(override or {})
+    return ",".join(["TLM", str(1000 + seq)] + [v[p] for p in POINTS] + ["", ""])
+
+
+def evt(seq, t, sev="1", text="mode STANDBY -> KEEP"):
+    cols = {p: "" for p in POINTS}
+    cols.update(seq=str(seq), t=str(t))
+    return ",".join(["EVT", "5"] + [cols[p] for p in POINTS] + [sev, text])
+
+
+def run(name, lines, ending="\n"):
+    path = os.path.join(WORK, name + ".csv")
+    with open(path, "w") as f:
+        f.write("\n".join([HEADER] + lines) + ending)
+    out = os.path.join(WORK, name + ".html")
+    # The timeout only guards the test run against a hang (the defect being tested for).
+    p = subprocess.run([sys.executable, REPORT, path, "-o", out], capture_output=True, text=True, timeout=120)
+    assert "Traceback" not in p.stderr, (name, p.stderr)
+    html = open(out).read() if os.path.exists(out) else ""
+    return p, html
+
+
+good = [tlm(k, float(k)) for k in range(5)]
+# Each crafted row goes to line 7 (header = line 1, five good rows = lines 2..6).
+crafted = {
+    "nan": tlm(5, 5.0, e1="nan"),
+    "inf": tlm(5, 5.0, override={"force_x": "inf"}),
+    "overflow": tlm(5, 5.0, override={"torque_y": "1e999"}),
+    "huge_value": tlm(5, 5.0, override={"thr3": "1e300"}),
+    "wrong_type": tlm(5, 5.0, override={"e2": "abc"}),
+    "long_field": tlm(5, 5.0, override={"rho0": "1" * 131072}),
+    "bad_mode": tlm(5, 5.0, mode=99),
+    "negative_seq": tlm(-5, 5.0),
+    "fraction_seq": tlm(5, 5.0, override={"seq": "5.5"}),
+    "far_time": tlm(5, 1e16),
+    "short_row": "TLM,1,2,3",
+    "unknown_kind": "XYZ," + ",".join([""] * (len(POINTS) + 3)),
+    "evt_bad_severity": evt(1, 1.0, sev="zz"),
+}
+for name, row in crafted.items():
+    p, html = run(name, good + [row] + [tlm(6, 6.0)])
+    assert p.returncode == 0, (name, p.returncode, p.stderr)
+    assert ":7: row skipped" in p.stderr, (name, p.stderr)
+    assert "6 samples" in p.stdout, (name, p.stdout)  # 5 good + the one after the bad row
+    assert "<td>7</td>" in html and "1 row(s) skipped" in html, name
+
+# Two rows at t = 1e16 and 1e16 + 4 made the tick generator loop until it had 1.46 GB: now both
+# are out of range, and even a span below the resolution of the values gives a bounded result.
+p, html = run("tick_loop", [tlm(0, 1e16), tlm(1, 1e16 + 4)] + good)
+assert p.returncode == 0 and "2 row(s) skipped" in html, p.stderr
+sys.path.insert(0, os.path.dirname(REPORT))
+import importlib.util
+spec = importlib.util.spec_from_loader("ground_report", loader=None)
+module = importlib.util.module_from_spec(spec)
+exec(open(REPORT).read(), module.__dict__)
+assert module.nice_ticks(1e16, 1e16 + 4) == [1e16, 1e16 + 4]
+assert len(module.nice_ticks(0.0, 1.0)) <= 8 and module.nice_ticks(0.0, 1.0)[0] == 0.0
+assert module.nice_ticks(float("nan"), 1.0) == []
+
+# A recording cut part-way through a row (full disk, killed console): the report says so and
+# keeps every complete row.
+cut = "\n".join([HEADER] + good) + "\n" + tlm(5, 5.0)[:57]
+with open(os.path.join(WORK, "cut.csv"), "w") as f:
+    f.write(cut)
+p = subprocess.run([sys.executable, REPORT, os.path.join(WORK, "cut.csv"), "-o", os.path.join(WORK, "cut.html")],
+                   capture_output=True, text=True, timeout=120)
+html = open(os.path.join(WORK, "cut.html")).read()
+assert p.returncode == 0 and "ends part-way through a row" in html and "5 samples" in p.stdout, (p.stdout, p.stderr)
+assert "ends mid-row" in p.stdout
+
+# Not a recording at all, and an empty file: a clear error, exit 2.
+for name, text in (("not_csv", "hello\x00world\n"), ("empty", "")):
+    path = os.path.join(WORK, name + ".csv")
+    with open(path, "w") as f:
+        f.write(text)
+    p = subprocess.run([sys.executable, REPORT, path, "-o", path + ".html"], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2 and "not a ground-console recording" in p.stderr and "Traceback" not in p.stderr, (name, p.stderr)
+print(f"OK: {len(crafted)} crafted rows skipped with their line numbers; cut recording reported")
