@@ -9,6 +9,7 @@ Exit status: 0 pass, 1 fail, 77 skipped (with the reason on stdout).
 import argparse
 import csv
 import json
+import select
 import os
 import shutil
 import signal
@@ -350,6 +351,40 @@ def scenario_bench(e, rate=100.0, seconds=10.0):
         # Losses and queue overflows depend on the host's load and on sanitizers: reported only
         # (the rate scenario asserts no gaps at 20 Hz).
         print(f"{k}: {r['lost']} samples lost after the first one, {r['dropped']} queue overflows")
+
+
+def scenario_crowded_domain(e, foreign=30):
+    """Idle foreign participants on the host (here 30, more than the 21 an automatic participant
+    index allowed) must not lock the flight link out: the source (the flight side of the bridge)
+    and the console both start and the telemetry flows."""
+    try:
+        import cyclonedds.domain  # noqa: F401
+    except ImportError as ex:
+        skip(f"Python cyclonedds not installed ({ex})")
+    idle = ("import sys, time\nfrom cyclonedds.domain import DomainParticipant\n"
+            "p = DomainParticipant(0)\nprint('up', flush=True)\ntime.sleep(60)\n")
+    crowd = []
+    try:
+        up = 0
+        for i in range(foreign):  # one at a time, so that each either gets its ports or fails
+            p = subprocess.Popen([sys.executable, "-c", idle], stdout=subprocess.PIPE, text=True,
+                                 stderr=open(e.path(f"idle{i}.err"), "w"))
+            crowd.append(p)
+            ready, _, _ = select.select([p.stdout], [], [], 20.0)  # bounded: a failed one may hang
+            up += bool(ready) and p.stdout.readline().strip() == "up"  # EOF if it failed
+        check(up == foreign, f"{up} of {foreign} foreign participants joined the domain")
+        con = e.console("--duration", "8")
+        time.sleep(1)
+        src = e.source("--rate", "10", "--duration", "4")
+        wait(src, 60, "ground-test-source")
+        wait(con, 60, "ground-console")
+        s = e.load("console.json")
+        check(s["telemetry_count"] >= 30, f"console received {s['telemetry_count']} samples (40 sent)")
+        check("participant index" not in e.text("console.out"), "no participant-index error")
+    finally:
+        for p in crowd:
+            p.kill()
+            p.wait()
 
 
 def main():
