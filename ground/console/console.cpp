@@ -38,6 +38,14 @@ bool Console::stale(std::int64_t now) const {
   return !latest_ || static_cast<double>(now - latest_recv_ns_) > opt_.stale_s * 1e9;
 }
 
+// The first row the recorder cannot write is an error on the console (once: a full disk fails
+// every later row too; the count is in the summary).
+void Console::record(bool written) {
+  if (written || record_error_reported_) return;
+  record_error_reported_ = true;
+  add_log(3, "REC-ERROR recording stopped: " + recorder_.error() + " (rows already written are kept)");
+}
+
 void Console::on_telemetry(const Telemetry& t) {
   if (t.spacecraft_id != opt_.spacecraft_id) return;
   const std::int64_t now = now_ns();
@@ -48,7 +56,7 @@ void Console::on_telemetry(const Telemetry& t) {
   latencies_.push_back(now - t.stamp_ns);
   latest_ = t;
   latest_recv_ns_ = now;
-  recorder_.telemetry(t, now);
+  record(recorder_.telemetry(t, now));
   for (const auto& tr : limits_.update(t)) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "LIMIT %s %s -> %s value=%.6g (latched until ack)", tr.point.c_str(),
@@ -61,7 +69,7 @@ void Console::on_event(const Event& e) {
   if (e.spacecraft_id != opt_.spacecraft_id) return;
   ++evt_count_;
   event_texts_.emplace_back(e.text);
-  recorder_.event(e, now_ns());
+  record(recorder_.event(e, now_ns()));
   char buf[200];
   std::snprintf(buf, sizeof buf, "EVT t=%.1f %s", e.t, e.text);
   add_log(e.severity, buf);
@@ -69,7 +77,7 @@ void Console::on_event(const Event& e) {
 
 void Console::on_ack(const CommandAck& a) {
   if (a.spacecraft_id != opt_.spacecraft_id) return;
-  recorder_.ack(a, now_ns());
+  record(recorder_.ack(a, now_ns()));
   if (!verification_.on_ack(a, now_ns())) return;
   const auto stage = static_cast<fd::Stage>(a.stage);
   char buf[200];

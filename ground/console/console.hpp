@@ -59,6 +59,7 @@ class Console {
 
  private:
   void add_log(int severity, const std::string& text);
+  void record(bool written);
   void on_telemetry(const Telemetry& t);
   void on_event(const Event& e);
   void on_ack(const CommandAck& a);
@@ -67,6 +68,7 @@ class Console {
   GroundLink link_;
   LimitsMonitor limits_;
   Recorder recorder_;
+  bool record_error_reported_ = false;
   VerificationTracker verification_;
   std::optional<Telemetry> latest_;
   std::int64_t latest_recv_ns_ = 0;

@@ -55,6 +55,11 @@ nlohmann::json summary(const ground::Console& c, double rate_hz) {
                    {"latched", ground::to_string(s.latched)}, {"value", s.value}});
   }
   j["limits"] = lim;
+  const auto& rec = const_cast<ground::Console&>(c).recorder();
+  if (rec.is_open()) {
+    j["recording"] = {{"rows", rec.rows()}, {"rows_lost", rec.rows_lost()}, {"failed", rec.failed()},
+                      {"error", rec.error()}};
+  }
   if (c.latest()) {
     nlohmann::json last;
     for (const auto& p : ground::telemetry_points()) last[p.name] = p.get(*c.latest());
@@ -164,13 +169,23 @@ int main(int argc, char** argv) {
            (static_cast<double>(console.latest_recv_ns() - console.first_recv_ns()) / 1e9);
   }
   const auto j = summary(console, rate);
+  bool summary_failed = false;
   if (!summary_path.empty()) {
-    std::ofstream(summary_path) << j.dump(2) << "\n";
+    std::ofstream out(summary_path);
+    out << j.dump(2) << "\n";
+    out.close();
+    summary_failed = !out;
+    if (summary_failed) std::fprintf(stderr, "ground-console: cannot write the summary %s\n", summary_path.c_str());
   }
   std::fprintf(stderr, "ground-console: %llu telemetry samples (%.2f Hz, %llu lost), %llu events, latency p50 %.1f us p99 %.1f us\n",
                static_cast<unsigned long long>(console.telemetry_count()), rate,
                static_cast<unsigned long long>(console.telemetry_gaps()),
                static_cast<unsigned long long>(console.event_count()),
                j["latency_us"]["p50"].get<double>(), j["latency_us"]["p99"].get<double>());
-  return 0;
+  if (console.recorder().failed()) {
+    std::fprintf(stderr, "ground-console: recording failed: %s; %zu rows written, %zu not written\n",
+                 console.recorder().error().c_str(), console.recorder().rows(), console.recorder().rows_lost());
+    return 4;
+  }
+  return summary_failed ? 4 : 0;
 }

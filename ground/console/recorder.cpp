@@ -23,51 +23,70 @@ Recorder::~Recorder() {
 }
 
 bool Recorder::open(const std::string& path, std::string* error) {
+  path_ = path;
   f_ = std::fopen(path.c_str(), "w");
   if (f_ == nullptr) {
     *error = path + ": " + std::strerror(errno);
     return false;
   }
-  std::fputs("kind,recv_ns", f_);
-  for (const auto& p : telemetry_points()) std::fprintf(f_, ",%s", p.name.c_str());
-  std::fputs(",severity,text\n", f_);
-  std::fflush(f_);
+  bool ok = std::fputs("kind,recv_ns", f_) >= 0;
+  for (const auto& p : telemetry_points()) ok = ok && std::fprintf(f_, ",%s", p.name.c_str()) >= 0;
+  ok = ok && std::fputs(",severity,text\n", f_) >= 0;
+  if (!finish_row(ok)) {
+    *error = error_;
+    return false;
+  }
+  --rows_;  // the header is not a row
   return true;
 }
 
-void Recorder::telemetry(const Telemetry& t, std::int64_t recv_ns) {
-  if (f_ == nullptr) return;
-  std::fprintf(f_, "TLM,%lld", static_cast<long long>(recv_ns));
-  for (const auto& p : telemetry_points()) std::fprintf(f_, ",%.17g", p.get(t));
-  std::fputs(",,\n", f_);
-  std::fflush(f_);
-  ++rows_;
-}
-
-void Recorder::tail_row(const char* kind, std::int64_t recv_ns, double seq, double t, int sev, const std::string& text) {
-  std::fprintf(f_, "%s,%lld", kind, static_cast<long long>(recv_ns));
-  for (const auto& p : telemetry_points()) {
-    if (p.name == "seq") std::fprintf(f_, ",%.17g", seq);
-    else if (p.name == "t") std::fprintf(f_, ",%.17g", t);
-    else std::fputc(',', f_);
+bool Recorder::finish_row(bool printed) {
+  if (printed && std::fflush(f_) == 0 && std::ferror(f_) == 0) {
+    ++rows_;
+    return true;
   }
-  std::fprintf(f_, ",%d,%s\n", sev, csv_quote(text).c_str());
-  std::fflush(f_);
-  ++rows_;
+  const int e = errno != 0 ? errno : EIO;
+  failed_ = true;
+  error_ = path_ + ": " + std::strerror(e);
+  ++rows_lost_;
+  return false;
 }
 
-void Recorder::event(const Event& e, std::int64_t recv_ns) {
-  if (f_ == nullptr) return;
-  tail_row("EVT", recv_ns, static_cast<double>(e.seq), e.t, e.severity, e.text);
+bool Recorder::telemetry(const Telemetry& t, std::int64_t recv_ns) {
+  if (f_ == nullptr) return true;
+  if (failed_) return ++rows_lost_, false;
+  errno = 0;
+  bool ok = std::fprintf(f_, "TLM,%lld", static_cast<long long>(recv_ns)) >= 0;
+  for (const auto& p : telemetry_points()) ok = ok && std::fprintf(f_, ",%.17g", p.get(t)) >= 0;
+  ok = ok && std::fputs(",,\n", f_) >= 0;
+  return finish_row(ok);
 }
 
-void Recorder::ack(const CommandAck& a, std::int64_t recv_ns) {
-  if (f_ == nullptr) return;
+bool Recorder::tail_row(const char* kind, std::int64_t recv_ns, double seq, double t, int sev, const std::string& text) {
+  if (failed_) return ++rows_lost_, false;
+  errno = 0;
+  bool ok = std::fprintf(f_, "%s,%lld", kind, static_cast<long long>(recv_ns)) >= 0;
+  for (const auto& p : telemetry_points()) {
+    if (p.name == "seq") ok = ok && std::fprintf(f_, ",%.17g", seq) >= 0;
+    else if (p.name == "t") ok = ok && std::fprintf(f_, ",%.17g", t) >= 0;
+    else ok = ok && std::fputc(',', f_) != EOF;
+  }
+  ok = ok && std::fprintf(f_, ",%d,%s\n", sev, csv_quote(text).c_str()) >= 0;
+  return finish_row(ok);
+}
+
+bool Recorder::event(const Event& e, std::int64_t recv_ns) {
+  if (f_ == nullptr) return true;
+  return tail_row("EVT", recv_ns, static_cast<double>(e.seq), e.t, e.severity, e.text);
+}
+
+bool Recorder::ack(const CommandAck& a, std::int64_t recv_ns) {
+  if (f_ == nullptr) return true;
   namespace fd = fsw::io::dds;
   std::string text = std::string(fd::to_string(static_cast<fd::CommandKind>(a.kind))) + " " +
                      fd::to_string(static_cast<fd::Stage>(a.stage));
   if (a.text[0] != '\0') text += std::string(": ") + a.text;
-  tail_row("ACK", recv_ns, static_cast<double>(a.cmd_id), 0.0, a.stage, text);
+  return tail_row("ACK", recv_ns, static_cast<double>(a.cmd_id), 0.0, a.stage, text);
 }
 
 }  // namespace ground

@@ -1,5 +1,7 @@
 // CSV recording of every telemetry sample, event and acknowledgement, one row each, flushed
-// after every row (a killed console loses at most the row being written).
+// after every row (a killed console loses at most the row being written). Every write is
+// checked: on the first failure (a full disk, an I/O error) the recorder stops, keeps the error
+// text and counts every row it could not write; what was already recorded stays on disk.
 // Columns: kind (TLM/EVT/ACK), recv_ns (console CLOCK_MONOTONIC), then every telemetry point
 // (telemetry_points() order), then severity, text. EVT rows fill seq, t; ACK rows fill seq
 // (= command id) and severity (= stage).
@@ -20,15 +22,24 @@ class Recorder {
   ~Recorder();
   bool open(const std::string& path, std::string* error);
   bool is_open() const { return f_ != nullptr; }
-  void telemetry(const Telemetry& t, std::int64_t recv_ns);
-  void event(const Event& e, std::int64_t recv_ns);
-  void ack(const CommandAck& a, std::int64_t recv_ns);
+  // Each returns false if the row could not be written (then failed() is true).
+  bool telemetry(const Telemetry& t, std::int64_t recv_ns);
+  bool event(const Event& e, std::int64_t recv_ns);
+  bool ack(const CommandAck& a, std::int64_t recv_ns);
   std::size_t rows() const { return rows_; }
+  bool failed() const { return failed_; }
+  const std::string& error() const { return error_; }  // "<path>: <strerror>" of the first failure
+  std::size_t rows_lost() const { return rows_lost_; }  // rows not written since the failure
 
  private:
-  void tail_row(const char* kind, std::int64_t recv_ns, double seq, double t, int severity, const std::string& text);
+  bool tail_row(const char* kind, std::int64_t recv_ns, double seq, double t, int severity, const std::string& text);
+  bool finish_row(bool printed);  // flush and check; records the first failure
   std::FILE* f_ = nullptr;
+  std::string path_;
+  std::string error_;
   std::size_t rows_ = 0;
+  std::size_t rows_lost_ = 0;
+  bool failed_ = false;
 };
 
 std::string csv_quote(const std::string& s);

@@ -387,6 +387,42 @@ def scenario_crowded_domain(e, foreign=30):
             p.wait()
 
 
+def scenario_full_disk(e):
+    """Recording onto a 64 KiB file system: the console says so on its log, in its summary and
+    its exit status; every row written before the disk filled is intact, and ground-report says
+    the recording ends mid-row."""
+    mnt = e.path("tiny")
+    os.makedirs(mnt)
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", mnt]).returncode != 0:
+        skip("cannot mount a tmpfs (needs root)")
+    try:
+        rec = os.path.join(mnt, "rec.csv")
+        con = e.console("--record", rec, "--duration", "12")
+        time.sleep(1)
+        src = e.source("--rate", "20", "--duration", "9")  # ~180 rows of ~700 bytes: > 64 KiB
+        wait(src, 60, "ground-test-source")
+        rc = con.wait(timeout=60)
+        check(rc == 4, f"console exit status {rc} (4: recording failed)")
+        out = e.text("console.out")
+        check("REC-ERROR" in out and "No space left" in out, "the failure is an error on the console")
+        s = e.load("console.json")
+        r = s["recording"]
+        check(r["failed"] and r["rows_lost"] > 0 and "No space left" in r["error"],
+              f"summary: {r['rows']} rows written, {r['rows_lost']} lost: {r['error']}")
+        size = os.path.getsize(rec)
+        with open(rec, "rb") as f:
+            data = f.read()
+        complete = data.count(b"\n") - 1  # rows after the header
+        check(complete >= r["rows"] - 1 and complete > 50, f"{complete} complete rows on disk ({size} bytes)")
+        rep = subprocess.run([sys.executable, os.path.join(e.bin, "ground-report"), rec, "-o", e.path("r.html")],
+                             capture_output=True, text=True, timeout=120)
+        check(rep.returncode == 0, "ground-report reads the truncated recording")
+        if not data.endswith(b"\n"):
+            check("ends mid-row" in rep.stdout, "ground-report says the recording ends mid-row")
+    finally:
+        subprocess.run(["umount", "-l", mnt])
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--bin", required=True)
