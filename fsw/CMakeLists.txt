@@ -2,6 +2,7 @@
 add_subdirectory(gnc)
 # SIL: interface definitions (DBC, LCM types), I/O adapters, executive and the fsw program.
 add_subdirectory(interfaces)
+add_subdirectory(config)
 add_subdirectory(io)
 add_subdirectory(executive)
 add_subdirectory(app)

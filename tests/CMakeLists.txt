@@ -21,6 +21,7 @@ function(fsw_count_allocations target)
 endfunction()
 
 add_subdirectory(unit)
+add_subdirectory(config)
 add_subdirectory(paper)
 add_subdirectory(bench)
 # SIL: I/O, executive, plant, lockstep SIL, VM (vcan) harness and fuzz targets.

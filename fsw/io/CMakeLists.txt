@@ -7,6 +7,7 @@ add_library(fsw_io STATIC
   lcm_bus.cpp
   lcm_can_transport.cpp
   message_validation.cpp
+  transport_factory.cpp
 )
 target_include_directories(fsw_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(fsw_io PUBLIC fsw_interfaces fsw_lcm_types PRIVATE project_warnings)

@@ -9,7 +9,6 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <toml++/toml.h>
 
 #include <algorithm>
 #include <chrono>
@@ -26,11 +25,11 @@
 #include <thread>
 #include <vector>
 
+#include "config/scenario.hpp"
 #include "gnc/attitude/quaternion.hpp"
 #include "io/can_codec.hpp"
 #include "io/lcm_bus.hpp"
-#include "io/lcm_can_transport.hpp"
-#include "io/socketcan_transport.hpp"
+#include "io/transport_factory.hpp"
 #include "gnc/reconfiguration/attitude_bound.hpp"
 #include "gnc/reconfiguration/elliptic_bc.hpp"
 #include "gnc/reconfiguration/hcw.hpp"
@@ -50,6 +49,8 @@ volatile std::sig_atomic_t g_stop = 0;
 extern "C" void on_signal(int) { g_stop = 1; }
 
 using Clock = std::chrono::steady_clock;
+// sim listens to the CAN frames over LCM as node 2 (the fsw sends as node 1).
+constexpr fsw::io::LcmCanEndpoint kLcmCanEndpoint{2, true, nullptr};
 namespace bus = fsw::interfaces::can;
 
 struct SilConfig {
@@ -69,56 +70,53 @@ struct SilConfig {
   double max_thrust = 0.01;
 };
 
+fsw::sim::ReconfigPlantConfig reconfig_plant_config(const fsw::config::SilScenario& f) {
+  fsw::sim::ReconfigPlantConfig p;
+  p.omega = f.reconfiguration->omega;
+  p.mu = f.reconfiguration->mu;
+  p.mass = f.vehicle->mass;
+  p.jz = f.vehicle->jz;
+  p.beta1 = f.vehicle->beta1;
+  p.beta2 = f.vehicle->beta2;
+  p.max_thrust = f.thrusters.max_thrust;
+  p.substeps = f.sil.substeps;
+  return p;
+}
+
+fsw::sim::ReconfigScenario reconfig_scenario(const fsw::config::ReconfigurationTable& r) {
+  fsw::sim::ReconfigScenario sc;
+  sc.x_i = r.x_initial;
+  sc.y_i = r.y_initial;
+  sc.a_final = r.a_final;
+  sc.psi_offset = r.psi_offset_deg * std::numbers::pi / 180.0;
+  sc.t0 = r.t0;
+  sc.tf = r.tf;
+  return sc;
+}
+
+// The scenario file (checked by fsw/config) mapped onto the sim's configuration.
 SilConfig load_sil(const std::string& path) {
-  const toml::table t = toml::parse_file(path);
+  const fsw::config::SilScenario f = fsw::config::load_sil_scenario(path);
   SilConfig c;
-  const std::string kind = t["scenario"]["kind"].value_or(std::string("cho2013"));
-  if (kind == "reconfiguration") {
-    c.reconfig = true;
-    auto& p = c.rplant;
-    auto& r = c.rscenario;
-    p.omega = t["reconfiguration"]["omega"].value_or(p.omega);
-    p.mu = t["reconfiguration"]["mu"].value_or(p.mu);
-    r.x_i = t["reconfiguration"]["x_initial"].value_or(r.x_i);
-    r.y_i = t["reconfiguration"]["y_initial"].value_or(r.y_i);
-    r.a_final = t["reconfiguration"]["a_final"].value_or(r.a_final);
-    r.psi_offset = t["reconfiguration"]["psi_offset_deg"].value_or(0.0) * std::numbers::pi / 180.0;
-    r.t0 = t["reconfiguration"]["t0"].value_or(r.t0);
-    r.tf = t["reconfiguration"]["tf"].value_or(r.tf);
-    p.mass = t["vehicle"]["mass"].value_or(p.mass);
-    p.jz = t["vehicle"]["jz"].value_or(p.jz);
-    p.beta1 = t["vehicle"]["beta1"].value_or(p.beta1);
-    p.beta2 = t["vehicle"]["beta2"].value_or(p.beta2);
-    const double v[] = {p.omega, p.mu, r.x_i, r.y_i, r.a_final, r.psi_offset, r.t0, r.tf,
-                        p.mass, p.jz, p.beta1, p.beta2};
-    bool ok = p.omega > 0.0 && p.mu > 0.0 && r.a_final > 0.0 && r.t0 >= 0.0 && r.tf > r.t0 &&
-              p.mass > 0.0 && p.jz > 0.0 && p.beta1 != p.beta2;
-    for (double x : v) ok = ok && std::isfinite(x);
-    if (!ok) throw std::runtime_error(path + ": invalid [reconfiguration]/[vehicle] values");
-  } else if (kind != "cho2013") {
-    throw std::runtime_error(path + ": unknown [scenario].kind '" + kind + "'");
+  c.reconfig = f.scenario.is_reconfiguration();
+  if (c.reconfig) {
+    c.rplant = reconfig_plant_config(f);
+    c.rscenario = reconfig_scenario(*f.reconfiguration);
   }
-  const std::string paper = t["scenario"]["paper"].value_or(std::string("cho2013.toml"));
-  c.paper_path = (std::filesystem::path(path).parent_path() / paper).string();
-  c.rate_hz = t["sil"]["rate_hz"].value_or(c.rate_hz);
-  c.duration_periods = t["sil"]["duration_periods"].value_or(c.duration_periods);
-  c.substeps = static_cast<int>(t["sil"]["substeps"].value_or(std::int64_t{10}));
-  c.step_timeout_ms = static_cast<int>(t["sil"]["step_timeout_ms"].value_or(std::int64_t{2000}));
-  c.max_missed = static_cast<int>(t["sil"]["max_consecutive_missed"].value_or(std::int64_t{20}));
-  c.disturbance = t["sil"]["disturbance"].value_or(false);
-  c.seed = static_cast<std::uint64_t>(t["sil"]["seed"].value_or(std::int64_t{1}));
-  c.noise = t["sensors"]["noise"].value_or(false);
-  c.pos_sigma = t["sensors"]["position_sigma"].value_or(c.pos_sigma);
-  c.vel_sigma = t["sensors"]["velocity_sigma"].value_or(c.vel_sigma);
-  c.att_sigma = t["sensors"]["attitude_sigma"].value_or(c.att_sigma);
-  c.rate_sigma = t["sensors"]["rate_sigma"].value_or(c.rate_sigma);
-  c.max_thrust = t["thrusters"]["max_thrust"].value_or(c.max_thrust);
-  c.rplant.max_thrust = c.max_thrust;
-  c.rplant.substeps = c.substeps;
-  if (!(c.rate_hz > 0.0 && c.duration_periods > 0.0 && c.substeps > 0 && c.step_timeout_ms > 0 &&
-        c.max_missed > 0 && c.max_thrust > 0.0)) {
-    throw std::runtime_error(path + ": invalid [sil]/[thrusters] values");
-  }
+  c.paper_path = f.paper_path();
+  c.rate_hz = f.sil.rate_hz;
+  c.duration_periods = f.sil.duration_periods;
+  c.substeps = f.sil.substeps;
+  c.step_timeout_ms = f.sil.step_timeout_ms;
+  c.max_missed = f.sil.max_consecutive_missed;
+  c.disturbance = f.sil.disturbance;
+  c.seed = f.sil.seed;
+  c.noise = f.sensors.noise;
+  c.pos_sigma = f.sensors.position_sigma;
+  c.vel_sigma = f.sensors.velocity_sigma;
+  c.att_sigma = f.sensors.attitude_sigma;
+  c.rate_sigma = f.sensors.rate_sigma;
+  c.max_thrust = f.thrusters.max_thrust;
   return c;
 }
 
@@ -313,37 +311,14 @@ int main(int argc, char** argv) {
     plant_opt.emplace(pc, s0);
   }
 
-  fsw::io::LcmBus lcm;      // what we receive: fsw status, CAN over LCM
-  fsw::io::LcmBus lcm_out;  // what we send: sensor packets
-  if (!lcm.open(lcm_url_in.c_str())) {
-    std::fprintf(stderr, "sim: cannot open LCM '%s' (only ttl=0 udpm or memq are accepted)\n", lcm_url_in.c_str());
-    return 2;
-  }
-  fsw::io::LcmBus* out_bus = &lcm;
-  if (lcm_url != lcm_url_in) {
-    if (!lcm_out.open(lcm_url.c_str())) {
-      std::fprintf(stderr, "sim: cannot open LCM '%s' (only ttl=0 udpm or memq are accepted)\n", lcm_url.c_str());
-      return 2;
-    }
-    out_bus = &lcm_out;
-  }
-  std::unique_ptr<fsw::io::CanTransport> transport;
-  bool socketcan = false;
-  if (can == "lcm") {
-    auto t = std::make_unique<fsw::io::LcmCanTransport>(&lcm, "CAN0", 2);
-    if (!t->start()) return 2;
-    transport = std::move(t);
-  } else {
-    auto t = std::make_unique<fsw::io::SocketCanTransport>();
-    const auto st = t->open(can.c_str());
-    if (st != fsw::io::OpenStatus::kOk) {
-      std::fprintf(stderr, "sim: cannot open CAN '%s': %s (use --can lcm on kernels without CAN)\n",
-                   can.c_str(), fsw::io::to_string(st));
-      return 3;
-    }
-    transport = std::move(t);
-    socketcan = true;
-  }
+  fsw::io::LcmBusPair buses;  // in: fsw status, CAN over LCM; out: sensor packets
+  if (!buses.open("sim", lcm_url_in, lcm_url)) return fsw::io::kExitLcmOpenFailed;
+  fsw::io::LcmBus& lcm = buses.in();
+  fsw::io::LcmBus* out_bus = &buses.out();
+  const fsw::io::CanOpenResult can_open = fsw::io::open_can("sim", can, &lcm, kLcmCanEndpoint);
+  if (!can_open.transport) return can_open.exit_code;
+  fsw::io::CanTransport* const transport = can_open.transport.get();
+  const bool socketcan = can_open.socketcan;
   fsw::io::LcmInbox<formation_fsw_status_t, 16> status_in;
   if (!status_in.subscribe(&lcm, "FSW_STATUS", &formation_fsw_status_t_decode,
                            &formation_fsw_status_t_encoded_size)) {

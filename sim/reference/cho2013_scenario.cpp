@@ -2,40 +2,17 @@
 
 #include <cmath>
 #include <numbers>
-#include <stdexcept>
-#include <toml++/toml.h>
 
+#include "config/scenario.hpp"
 #include "gnc/orbit/hill_frame.hpp"
 
 namespace fsw::sim {
 namespace {
 
-double get(const toml::table& t, const std::string& path, const std::string& file) {
-  const auto v = t.at_path(path).value<double>();
-  if (!v) {
-    throw std::runtime_error(file + ": missing or non-numeric '" + path + "'");
-  }
-  return *v;
-}
-
-template <int N>
-gnc::Vec<N> get_vec(const toml::table& t, const std::string& path, const std::string& file) {
-  const toml::array* a = t.at_path(path).as_array();
-  if (a == nullptr || a->size() != static_cast<std::size_t>(N)) {
-    throw std::runtime_error(file + ": '" + path + "' must be an array of " + std::to_string(N));
-  }
-  gnc::Vec<N> v;
-  for (int i = 0; i < N; ++i) {
-    const auto x = (*a)[static_cast<std::size_t>(i)].value<double>();
-    if (!x) {
-      throw std::runtime_error(file + ": '" + path + "' has a non-numeric entry");
-    }
-    v(i) = *x;
-  }
-  return v;
-}
-
 constexpr double kDeg = std::numbers::pi / 180.0;
+
+gnc::Vec3 vec3(const std::array<double, 3>& a) { return gnc::Vec3(a[0], a[1], a[2]); }
+gnc::Vec4 vec4(const std::array<double, 4>& a) { return gnc::Vec4(a[0], a[1], a[2], a[3]); }
 
 }  // namespace
 
@@ -48,40 +25,31 @@ double Cho2013Scenario::period() const { return 2.0 * std::numbers::pi / mean_mo
 std::string default_cho2013_scenario_path() { return FSW_SCENARIO_DIR "/cho2013.toml"; }
 
 Cho2013Scenario load_cho2013_scenario(const std::string& path) {
-  toml::table t;
-  try {
-    t = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw std::runtime_error(path + ": " + std::string(e.description()));
-  }
+  const config::PaperScenario p = config::load_paper_scenario(path);
   Cho2013Scenario s;
-  s.earth.gm = get(t, "earth.gm", path);
-  s.earth.radius = get(t, "earth.radius", path);
-  s.earth.j2 = get(t, "earth.j2", path);
-  s.leader_radius = get(t, "leader.radius", path);
-  s.raan_rad = get(t, "leader.raan_deg", path) * kDeg;
-  s.inclination_rad = get(t, "leader.inclination_deg", path) * kDeg;
-  s.arg_latitude_rad = get(t, "leader.argument_of_latitude_deg", path) * kDeg;
-  s.mass = get(t, "follower.mass", path);
-  s.inertia = get_vec<3>(t, "follower.inertia", path);
-  s.j0 = get(t, "follower.j0", path);
-  s.rho0 = get(t, "formation.rho0", path);
-  s.position_error_hill = get_vec<3>(t, "formation.position_error_hill", path);
-  s.velocity_error_hill = get_vec<3>(t, "formation.velocity_error_hill", path);
-  s.u0 = get_vec<4>(t, "attitude.u", path);
-  s.ud0 = get_vec<4>(t, "attitude.ud", path);
-  s.alpha = get(t, "control.alpha", path);
-  s.beta = get(t, "control.beta", path);
-  s.disturbance_fd = get(t, "pd.disturbance_fd", path);
-  s.kd = get(t, "pd.kd", path);
-  s.kp = get(t, "pd.kp", path);
-  s.duration_periods = get(t, "run.duration_periods", path);
-  s.rel_tol = get(t, "run.rel_tol", path);
-  s.abs_tol = get(t, "run.abs_tol", path);
-  if (!(s.leader_radius > 0.0 && s.mass > 0.0 && s.inertia.minCoeff() > 0.0 && s.rho0 > 0.0 &&
-        s.duration_periods > 0.0)) {
-    throw std::runtime_error(path + ": radius, mass, inertia, rho0 and duration must be > 0");
-  }
+  s.earth.gm = p.earth.gm;
+  s.earth.radius = p.earth.radius;
+  s.earth.j2 = p.earth.j2;
+  s.leader_radius = p.leader.radius;
+  s.raan_rad = p.leader.raan_deg * kDeg;
+  s.inclination_rad = p.leader.inclination_deg * kDeg;
+  s.arg_latitude_rad = p.leader.argument_of_latitude_deg * kDeg;
+  s.mass = p.follower.mass;
+  s.inertia = vec3(p.follower.inertia);
+  s.j0 = p.follower.j0;
+  s.rho0 = p.formation.rho0;
+  s.position_error_hill = vec3(p.formation.position_error_hill);
+  s.velocity_error_hill = vec3(p.formation.velocity_error_hill);
+  s.u0 = vec4(p.attitude.u);
+  s.ud0 = vec4(p.attitude.ud);
+  s.alpha = p.control.alpha;
+  s.beta = p.control.beta;
+  s.disturbance_fd = p.pd.disturbance_fd;
+  s.kd = p.pd.kd;
+  s.kp = p.pd.kp;
+  s.duration_periods = p.run.duration_periods;
+  s.rel_tol = p.run.rel_tol;
+  s.abs_tol = p.run.abs_tol;
   return s;
 }
 

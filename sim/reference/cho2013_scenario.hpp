@@ -35,7 +35,8 @@ struct Cho2013Scenario {
   double period() const;       // P_L = 2 pi / n_L, Eq. (84)
 };
 
-// Throws std::runtime_error with the file and key on a missing or malformed entry.
+// Parsed and checked by fsw/config; throws config::ConfigError (a std::runtime_error) naming
+// the file, key, value and accepted range on a missing or malformed entry.
 Cho2013Scenario load_cho2013_scenario(const std::string& path);
 
 // The scenario file shipped with the project (path fixed at configure time).

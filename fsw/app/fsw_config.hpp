@@ -1,0 +1,25 @@
+// The fsw's executive configuration from a scenario file (fsw/config): the [fsw], [fsw.pd],
+// [reconfiguration] and [vehicle] tables mapped onto ExecutiveConfig. Every number comes from
+// the file, or, for a key the file leaves out (or without a file), from the fallbacks in
+// fsw_config.cpp -- never from the executive's own struct defaults.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "config/scenario.hpp"
+#include "executive/executive.hpp"
+
+namespace fsw::app {
+
+struct FswScenario {
+  executive::ExecutiveConfig cfg{};
+  std::optional<std::string> mode;  // [fsw].mode, if given
+};
+
+// Throws config::ConfigError (file, key, value, accepted range) on a bad file.
+FswScenario load_fsw_scenario(const std::string& path);
+// No scenario file (-c not given): the fallbacks only.
+FswScenario fsw_scenario_without_file();
+
+}  // namespace fsw::app

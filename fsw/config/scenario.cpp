@@ -1,0 +1,184 @@
+#include "config/scenario.hpp"
+
+#include <filesystem>
+#include <limits>
+
+#include "config/table_reader.hpp"
+#include "interfaces/can_bus.hpp"
+
+namespace fsw::config {
+namespace {
+
+// Per-thruster limit: positive and encodable on the bus (fsw/interfaces/can_bus.hpp).
+Range thrust_range() { return open_closed(0.0, interfaces::can::kThrustMaxEncodableN); }
+Range rate_range() { return open_closed(0.0, kMaxRateHz); }
+
+TableReader reader(const std::string& file, const toml::table& root, const char* name) {
+  return TableReader(file, name, root[name].as_table());
+}
+
+// A table that is present must be a table.
+void require_table_type(const std::string& file, const toml::table& root, const char* name) {
+  const toml::node* n = root.get(name);
+  if (n != nullptr && !n->is_table()) {
+    throw ConfigError(file + ": [" + name + "] must be a table");
+  }
+}
+
+int to_int(std::int64_t v) { return static_cast<int>(v); }
+
+ScenarioTable parse_scenario(const TableReader& r) {
+  ScenarioTable s;
+  s.kind = r.optional_string("kind").value_or(s.kind);
+  if (s.kind != "cho2013" && !s.is_reconfiguration()) {
+    r.fail("kind", "unknown scenario kind (accepted: \"cho2013\", \"reconfiguration\")");
+  }
+  s.paper = r.optional_string("paper").value_or(s.paper);
+  return s;
+}
+
+SilTable parse_sil(const TableReader& r) {
+  SilTable s;
+  s.rate_hz = r.optional_number("rate_hz", rate_range()).value_or(s.rate_hz);
+  s.duration_periods = r.optional_number("duration_periods", positive()).value_or(s.duration_periods);
+  s.substeps = to_int(r.optional_integer("substeps", closed(1, 100000)).value_or(s.substeps));
+  s.step_timeout_ms = to_int(r.optional_integer("step_timeout_ms", closed(1, 3600000)).value_or(s.step_timeout_ms));
+  s.max_consecutive_missed =
+      to_int(r.optional_integer("max_consecutive_missed", closed(1, 1e9)).value_or(s.max_consecutive_missed));
+  s.disturbance = r.optional_boolean("disturbance").value_or(s.disturbance);
+  s.seed = static_cast<std::uint64_t>(
+      r.optional_integer("seed", non_negative()).value_or(static_cast<std::int64_t>(s.seed)));
+  return s;
+}
+
+SensorsTable parse_sensors(const TableReader& r) {
+  SensorsTable s;
+  s.noise = r.optional_boolean("noise").value_or(s.noise);
+  s.position_sigma = r.optional_number("position_sigma", non_negative()).value_or(s.position_sigma);
+  s.velocity_sigma = r.optional_number("velocity_sigma", non_negative()).value_or(s.velocity_sigma);
+  s.attitude_sigma = r.optional_number("attitude_sigma", non_negative()).value_or(s.attitude_sigma);
+  s.rate_sigma = r.optional_number("rate_sigma", non_negative()).value_or(s.rate_sigma);
+  return s;
+}
+
+ThrustersTable parse_thrusters(const TableReader& r) {
+  ThrustersTable s;
+  s.max_thrust = r.optional_number("max_thrust", thrust_range()).value_or(s.max_thrust);
+  return s;
+}
+
+FswPdTable parse_fsw_pd(const TableReader& r) {  // Eq. (89) gains
+  return FswPdTable{r.optional_boolean("enabled"), r.optional_number("kd", non_negative()),
+                    r.optional_number("kp", non_negative())};
+}
+
+void check_mode(const TableReader& r, const std::optional<std::string>& mode) {
+  if (mode && *mode != "standby" && *mode != "keep" && *mode != "reconfig") {
+    r.fail("mode", "unknown mode (accepted: \"standby\", \"keep\", \"reconfig\")");
+  }
+}
+
+FswTable parse_fsw(const TableReader& r, const toml::table* fsw_table, const std::string& file) {
+  FswTable f;
+  f.mode = r.optional_string("mode");
+  check_mode(r, f.mode);
+  f.rate_hz = r.optional_number("rate_hz", rate_range());
+  f.mass = r.optional_number("mass", positive());
+  f.inertia = r.optional_numbers<3>("inertia", positive());
+  f.j0 = r.optional_number("j0", positive());
+  f.rho0 = r.optional_number("rho0", positive());
+  f.alpha = r.optional_number("alpha", non_negative());
+  f.beta = r.optional_number("beta", non_negative());
+  f.max_thrust = r.optional_number("max_thrust", thrust_range());
+  if (const auto n = r.optional_integer("stale_limit", closed(1, std::numeric_limits<std::uint32_t>::max()))) {
+    f.stale_limit = static_cast<std::uint32_t>(*n);
+  }
+  f.midpoint_hold = r.optional_boolean("midpoint_hold");
+  f.rho0_rate = r.optional_number("rho0_rate", non_negative());
+  f.target_rate = r.optional_number("target_rate", non_negative());
+  f.k_angle = r.optional_number("k_angle", positive());
+  f.k_rate = r.optional_number("k_rate", positive());
+  f.torque_margin = r.optional_number("torque_margin", open_closed(0.0, 1.0));
+  if (fsw_table != nullptr && fsw_table->contains("pd")) {
+    const toml::table* pd = (*fsw_table)["pd"].as_table();
+    if (pd == nullptr) throw ConfigError(file + ": [fsw.pd] must be a table");
+    f.pd = parse_fsw_pd(TableReader(file, "fsw.pd", pd));
+  }
+  return f;
+}
+
+// The one parser of [reconfiguration] (Yoshimura 2018, Sec. 4).
+ReconfigurationTable parse_reconfiguration(const TableReader& r) {
+  ReconfigurationTable c;
+  c.omega = r.number("omega", positive());
+  c.mu = r.number("mu", positive());
+  c.x_initial = r.number("x_initial", any_finite());
+  c.y_initial = r.number("y_initial", any_finite());
+  c.a_initial = r.optional_number("a_initial", positive());
+  c.a_final = r.number("a_final", positive());
+  c.psi_offset_deg = r.optional_number("psi_offset_deg", closed(-360.0, 360.0)).value_or(0.0);
+  c.t0 = r.number("t0", non_negative());
+  c.tf = r.number("tf", positive());
+  if (!(c.tf > c.t0)) r.fail("tf", "must be after t0 = " + std::to_string(c.t0) + " s (accepted: > t0)");
+  return c;
+}
+
+// [vehicle]: Eqs. (31)-(34); thruster 1 on the +torque side (beta1 > 0 > beta2).
+VehicleTable parse_vehicle(const TableReader& r) {
+  return VehicleTable{r.number("mass", positive()), r.number("jz", positive()), r.number("beta1", positive()),
+                      r.number("beta2", negative())};
+}
+
+}  // namespace
+
+std::string SilScenario::paper_path() const {
+  return (std::filesystem::path(path).parent_path() / scenario.paper).string();
+}
+
+SilScenario load_sil_scenario(const std::string& path) {
+  const toml::table root = parse_toml_file(path);
+  for (const char* t : {"scenario", "sil", "sensors", "thrusters", "fsw", "reconfiguration", "vehicle"}) {
+    require_table_type(path, root, t);
+  }
+  SilScenario s;
+  s.path = path;
+  s.scenario = parse_scenario(reader(path, root, "scenario"));
+  s.sil = parse_sil(reader(path, root, "sil"));
+  s.sensors = parse_sensors(reader(path, root, "sensors"));
+  s.thrusters = parse_thrusters(reader(path, root, "thrusters"));
+  s.fsw = parse_fsw(reader(path, root, "fsw"), root["fsw"].as_table(), path);
+  if (s.scenario.is_reconfiguration() || root.contains("reconfiguration")) {
+    s.reconfiguration = parse_reconfiguration(reader(path, root, "reconfiguration"));
+    s.vehicle = parse_vehicle(reader(path, root, "vehicle"));
+  }
+  return s;
+}
+
+PaperScenario load_paper_scenario(const std::string& path) {
+  const toml::table root = parse_toml_file(path);
+  PaperScenario p;
+  p.path = path;
+  const TableReader earth = reader(path, root, "earth");
+  p.earth = {earth.number("gm", positive()), earth.number("radius", positive()), earth.number("j2", any_finite())};
+  const TableReader leader = reader(path, root, "leader");
+  p.leader = {leader.number("radius", positive()), leader.number("raan_deg", any_finite()),
+              leader.number("inclination_deg", any_finite()), leader.number("argument_of_latitude_deg", any_finite())};
+  const TableReader follower = reader(path, root, "follower");
+  p.follower = {follower.number("mass", positive()), follower.numbers<3>("inertia", positive()),
+                follower.number("j0", positive())};
+  const TableReader formation = reader(path, root, "formation");
+  p.formation = {formation.number("rho0", positive()), formation.numbers<3>("position_error_hill", any_finite()),
+                 formation.numbers<3>("velocity_error_hill", any_finite())};
+  const TableReader attitude = reader(path, root, "attitude");
+  p.attitude = {attitude.numbers<4>("u", any_finite()), attitude.numbers<4>("ud", any_finite())};
+  const TableReader control = reader(path, root, "control");
+  p.control = {control.number("alpha", non_negative()), control.number("beta", non_negative())};
+  const TableReader pd = reader(path, root, "pd");
+  p.pd = {pd.number("disturbance_fd", non_negative()), pd.number("kd", non_negative()), pd.number("kp", non_negative())};
+  const TableReader run = reader(path, root, "run");
+  p.run = {run.number("duration_periods", positive()), run.number("rel_tol", positive()),
+           run.number("abs_tol", positive())};
+  return p;
+}
+
+}  // namespace fsw::config

@@ -1,0 +1,197 @@
+// fsw/config: one set of checks for every scenario file. Each bad value is rejected with an
+// error naming the file, the key, the value and the accepted range; the shipped files load
+// with the numbers Cho & Udwadia 2013 (Section V) and Yoshimura 2018 (Section 4) print.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "config/scenario.hpp"
+#include "interfaces/can_bus.hpp"
+
+namespace {
+
+namespace cfg = fsw::config;
+const std::string kDir = FSW_SCENARIO_DIR;
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The shipped file `name` with the first `key = ...` line of `table` replaced by `key = value`
+// (or removed when value is empty), written to a temporary file; returns its path.
+std::string variant(const std::string& name, const std::string& table, const std::string& key,
+                    const std::string& value) {
+  std::string text = read_text(kDir + "/" + name);
+  const std::size_t at = text.find("[" + table + "]\n");
+  EXPECT_NE(at, std::string::npos) << table;
+  const std::regex line("\n" + key + " *=[^\n]*");
+  std::smatch m;
+  const std::string tail = text.substr(at);
+  EXPECT_TRUE(std::regex_search(tail, m, line)) << key;
+  const std::string replacement = value.empty() ? std::string() : "\n" + key + " = " + value;
+  text.replace(at + static_cast<std::size_t>(m.position(0)), static_cast<std::size_t>(m.length(0)), replacement);
+  const auto dir = std::filesystem::temp_directory_path() / "fsw_config_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / (table + "." + key + "." + std::to_string(std::hash<std::string>{}(value)) + ".toml")).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+// Loading fails with a ConfigError whose message has the file, "[table].key" and every part.
+void expect_rejected(const std::string& name, const std::string& table, const std::string& key,
+                     const std::string& value, const std::string& shown, const std::string& reason) {
+  const std::string path = variant(name, table, key, value);
+  try {
+    if (name == "cho2013.toml") {
+      (void)cfg::load_paper_scenario(path);
+    } else {
+      (void)cfg::load_sil_scenario(path);
+    }
+    ADD_FAILURE() << "accepted " << table << "." << key << " = " << value;
+  } catch (const cfg::ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(path), std::string::npos) << msg;
+    EXPECT_NE(msg.find("[" + table + "]." + key), std::string::npos) << msg;
+    EXPECT_NE(msg.find(shown), std::string::npos) << msg;
+    EXPECT_NE(msg.find(reason), std::string::npos) << msg;
+  }
+}
+
+constexpr const char* kKeep = "cho2013_sil.toml";
+constexpr const char* kCase1 = "yoshimura2018_case1_sil.toml";
+
+TEST(ScenarioChecks, RateMustBePositiveAndBounded) {
+  expect_rejected(kKeep, "sil", "rate_hz", "0.0", "= 0", "(0, 1000]");
+  expect_rejected(kKeep, "sil", "rate_hz", "-10.0", "= -10", "out of range");
+  expect_rejected(kKeep, "sil", "rate_hz", "1e9", "= 1000000000", "(0, 1000]");
+  expect_rejected(kKeep, "fsw", "rate_hz", "0", "= 0", "(0, 1000]");
+  expect_rejected(kKeep, "fsw", "rate_hz", "nan", "= nan", "not a finite number");
+}
+
+TEST(ScenarioChecks, StaleLimitIsAPositiveInteger) {
+  expect_rejected(kKeep, "fsw", "stale_limit", "-1", "= -1", "[1, 4294967295]");
+  expect_rejected(kKeep, "fsw", "stale_limit", "0", "= 0", "out of range");
+  expect_rejected(kKeep, "fsw", "stale_limit", "2.5", "= 2.5", "expected an integer");
+}
+
+TEST(ScenarioChecks, MassAndDurationMustBeFinitePositive) {
+  expect_rejected(kKeep, "fsw", "mass", "nan", "= nan", "not a finite number");
+  expect_rejected(kKeep, "fsw", "mass", "-6.5", "= -6.5", "> 0");
+  expect_rejected(kCase1, "vehicle", "mass", "nan", "= nan", "not a finite number");
+  expect_rejected(kKeep, "sil", "duration_periods", "inf", "= inf", "not a finite number");
+  expect_rejected(kKeep, "sil", "duration_periods", "0.0", "= 0", "> 0");
+  expect_rejected("cho2013.toml", "follower", "mass", "nan", "= nan", "not a finite number");
+  expect_rejected("cho2013.toml", "run", "duration_periods", "inf", "= inf", "not a finite number");
+}
+
+TEST(ScenarioChecks, MomentArmsOnEitherSide) {  // beta1 > 0 > beta2 (Eq. 34)
+  expect_rejected(kCase1, "vehicle", "beta2", "0.0", "= 0", "< 0");
+  expect_rejected(kCase1, "vehicle", "beta2", "0.5", "= 0.5", "< 0");
+  expect_rejected(kCase1, "vehicle", "beta1", "-0.5", "= -0.5", "> 0");
+}
+
+TEST(ScenarioChecks, ThrustLimitWithinTheBusMaximum) {
+  const std::string above = "0.0168";
+  ASSERT_GT(std::stod(above), fsw::interfaces::can::kThrustMaxEncodableN);
+  expect_rejected(kCase1, "fsw", "max_thrust", above, "= 0.0168", "out of range");
+  expect_rejected(kCase1, "thrusters", "max_thrust", above, "= 0.0168", "out of range");
+  expect_rejected(kKeep, "fsw", "max_thrust", "0.0", "= 0", "out of range");
+}
+
+TEST(ScenarioChecks, ManoeuvreTimes) {
+  expect_rejected(kCase1, "reconfiguration", "t0", "-1.0", "= -1", ">= 0");
+  expect_rejected(kCase1, "reconfiguration", "tf", "7000.0", "= 7000", "after t0");
+  expect_rejected(kCase1, "reconfiguration", "omega", "0.0", "= 0", "> 0");
+}
+
+TEST(ScenarioChecks, MissingKeysAndWrongTypes) {
+  expect_rejected(kCase1, "reconfiguration", "omega", "", "omega", "missing (required: a number, > 0)");
+  expect_rejected(kCase1, "vehicle", "jz", "", "jz", "missing");
+  expect_rejected(kCase1, "reconfiguration", "a_final", "\"1000\"", "= \"1000\"", "wrong type, expected a number");
+  expect_rejected(kKeep, "fsw", "midpoint_hold", "1", "= 1", "expected true or false");
+  expect_rejected(kKeep, "fsw", "inertia", "[1.88, 1.88]", "inertia", "array of 3 numbers");
+  expect_rejected(kKeep, "fsw", "inertia", "[1.88, -1.0, 1.1]", "= -1", "out of range");
+  expect_rejected(kKeep, "fsw.pd", "kd", "-0.02", "= -0.02", ">= 0");
+  expect_rejected(kCase1, "fsw", "mode", "\"hover\"", "= \"hover\"", "unknown mode");
+  expect_rejected(kCase1, "fsw", "torque_margin", "1.5", "= 1.5", "(0, 1]");
+  expect_rejected(kCase1, "scenario", "kind", "\"docking\"", "= \"docking\"", "unknown scenario kind");
+  expect_rejected("cho2013.toml", "formation", "rho0", "", "rho0", "missing");
+}
+
+TEST(ScenarioChecks, SyntaxErrorNamesTheFile) {
+  const auto path = std::filesystem::temp_directory_path() / "fsw_config_test_syntax.toml";
+  std::ofstream(path) << "[sil]\nrate_hz = = 10\n";
+  try {
+    (void)cfg::load_sil_scenario(path.string());
+    ADD_FAILURE() << "accepted a syntax error";
+  } catch (const cfg::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string() + ":"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos) << e.what();
+  }
+}
+
+// Yoshimura 2018, Section 4: case 1 t0 = 7036 s, tf = 18396 s, Omega = 6.313e-4 rad/s.
+TEST(ShippedScenarios, YoshimuraCasesAsPrinted) {
+  const cfg::SilScenario c1 = cfg::load_sil_scenario(kDir + "/" + kCase1);
+  ASSERT_TRUE(c1.scenario.is_reconfiguration());
+  ASSERT_TRUE(c1.reconfiguration && c1.vehicle);
+  EXPECT_EQ(c1.reconfiguration->t0, 7036.0);
+  EXPECT_EQ(c1.reconfiguration->tf, 18396.0);
+  EXPECT_EQ(c1.reconfiguration->omega, 6.313e-4);
+  EXPECT_EQ(c1.reconfiguration->x_initial, 347.3);
+  EXPECT_EQ(c1.reconfiguration->y_initial, -3939.2);
+  EXPECT_EQ(c1.reconfiguration->a_final, 1000.0);
+  EXPECT_EQ(c1.vehicle->mass, 200.0);
+  EXPECT_EQ(c1.vehicle->jz, 60.0);
+  EXPECT_EQ(c1.vehicle->beta1, 0.5);
+  EXPECT_EQ(c1.vehicle->beta2, -0.5);
+  EXPECT_EQ(c1.fsw.mode, std::optional<std::string>("reconfig"));
+  const cfg::SilScenario c2 = cfg::load_sil_scenario(kDir + "/yoshimura2018_case2_sil.toml");
+  EXPECT_EQ(c2.reconfiguration->psi_offset_deg, -30.0);
+  EXPECT_EQ(c2.reconfiguration->t0, 8734.0);
+  EXPECT_EQ(c2.reconfiguration->tf, 16699.0);
+  const cfg::SilScenario c3 = cfg::load_sil_scenario(kDir + "/yoshimura2018_case3_sil.toml");
+  EXPECT_EQ(c3.reconfiguration->t0, 7036.0);
+  EXPECT_EQ(c3.reconfiguration->tf, 28348.0);
+}
+
+// Cho & Udwadia 2013, Section V: rho0 = 2 km, m = 6.5 kg, J = diag(1.88, 1.88, 1.1) kg m^2,
+// alpha = beta = 0.002, 2 P_L, Eq. (90) f_d = 2.418e-6 N, Eq. (89) K_D = 0.02, K_P = 0.5.
+TEST(ShippedScenarios, ChoUdwadiaExampleAsPrinted) {
+  const cfg::PaperScenario p = cfg::load_paper_scenario(kDir + "/cho2013.toml");
+  EXPECT_EQ(p.formation.rho0, 2000.0);
+  EXPECT_EQ(p.follower.mass, 6.5);
+  EXPECT_EQ(p.follower.inertia, (std::array<double, 3>{1.88, 1.88, 1.1}));
+  EXPECT_EQ(p.leader.radius, 7.1781363e6);
+  EXPECT_EQ(p.leader.inclination_deg, 80.0);
+  EXPECT_EQ(p.control.alpha, 0.002);
+  EXPECT_EQ(p.control.beta, 0.002);
+  EXPECT_EQ(p.pd.disturbance_fd, 2.418e-6);
+  EXPECT_EQ(p.pd.kd, 0.02);
+  EXPECT_EQ(p.pd.kp, 0.5);
+  EXPECT_EQ(p.run.duration_periods, 2.0);
+  EXPECT_EQ(p.attitude.u[0], 0.07073720);
+
+  const cfg::SilScenario s = cfg::load_sil_scenario(kDir + "/" + kKeep);
+  EXPECT_FALSE(s.scenario.is_reconfiguration());
+  EXPECT_FALSE(s.reconfiguration.has_value());
+  EXPECT_EQ(s.paper_path(), kDir + "/cho2013.toml");
+  EXPECT_EQ(s.sil.rate_hz, 10.0);
+  EXPECT_EQ(s.sil.seed, 20130101u);
+  EXPECT_EQ(s.fsw.mass, std::optional<double>(6.5));
+  EXPECT_EQ(s.fsw.rho0, std::optional<double>(2000.0));
+  EXPECT_EQ(s.fsw.stale_limit, std::optional<std::uint32_t>(100));
+  ASSERT_TRUE(s.fsw.pd.has_value());
+  EXPECT_EQ(s.fsw.pd->kd, std::optional<double>(0.02));
+  EXPECT_EQ(s.fsw.pd->kp, std::optional<double>(0.5));
+}
+
+}  // namespace
