@@ -67,7 +67,10 @@ void map_reconfiguration(const config::SilScenario& s, executive::ReconfigConfig
   rc.psi_offset = r.psi_offset_deg * std::numbers::pi / 180.0;
   rc.t0 = r.t0;
   rc.tf = r.tf;
-  rc.vehicle = {v.mass, v.jz, v.beta1, v.beta2};
+  rc.vehicle.mass = v.mass;
+  rc.vehicle.jz = v.jz;
+  rc.vehicle.beta1 = v.beta1;
+  rc.vehicle.beta2 = v.beta2;
   rc.step.gains.k_angle = s.fsw.k_angle.value_or(kFallback.k_angle);
   rc.step.gains.k_rate = s.fsw.k_rate.value_or(kFallback.k_rate);
   rc.step.torque_margin = s.fsw.torque_margin.value_or(kFallback.torque_margin);

@@ -26,14 +26,16 @@
 
 namespace fsw::sim {
 
+// Neutral defaults: the numbers come from the scenario file ([reconfiguration], [vehicle],
+// [thrusters], [sil]; sim/app/sim_setup.cpp), e.g. sim/scenarios/yoshimura2018_case1_sil.toml.
 struct ReconfigPlantConfig {
-  double omega = 6.313e-4;         // rad/s, leader orbital rate (Sec. 4)
-  double mu = 3.986004418e14;      // m^3/s^2
-  double mass = 200.0;             // kg (Sec. 4)
-  double jz = 60.0;                // kg m^2 (Sec. 4)
-  double beta1 = 0.5;              // m, moment arm of thruster 1 (Sec. 4)
-  double beta2 = -0.5;             // m, moment arm of thruster 2 (Sec. 4)
-  double max_thrust = 0.01677;     // N per thruster
+  double omega = 0.0;              // rad/s, leader orbital rate
+  double mu = 0.0;                 // m^3/s^2
+  double mass = 0.0;               // kg
+  double jz = 0.0;                 // kg m^2
+  double beta1 = 0.0;              // m, moment arm of thruster 1 (> 0)
+  double beta2 = 0.0;              // m, moment arm of thruster 2 (< 0)
+  double max_thrust = 0.0;         // N per thruster
   int substeps = 10;               // RK4 sub-steps per control step
   double leader_radius() const;    // (mu / Omega^2)^(1/3)
 };
@@ -78,11 +80,11 @@ class ReconfigPlant {
 // Initial state of the paper's run: the printed position at t = 0 on the leader-centred
 // ellipse (Sec. 4; xdot = Omega y / 2, ydot = -2 Omega x), coasted to t0 with Eq. (5), the
 // attitude on the reference direction psi_d(t0) and inertially fixed (omega_z = 0, Sec. 4).
-struct ReconfigScenario {
-  double x_i = 347.3, y_i = -3939.2;  // m at t = 0
-  double a_final = 1000.0;            // m
+struct ReconfigScenario {  // neutral defaults; from [reconfiguration]
+  double x_i = 0.0, y_i = 0.0;        // m at t = 0
+  double a_final = 0.0;               // m
   double psi_offset = 0.0;            // rad
-  double t0 = 7036.0, tf = 18396.0;   // s
+  double t0 = 0.0, tf = 0.0;          // s
 };
 // plan_out (optional) receives the scenario's plan the state was taken from.
 gnc::Status reconfig_initial_state(const ReconfigPlantConfig& c, const ReconfigScenario& sc,

@@ -62,7 +62,8 @@ inline formation_sensor_t sensor_from(const sim::PlantState& s, std::int64_t ste
   return m;
 }
 
-// RECONFIG: case 1 of Yoshimura 2018 (the defaults of ReconfigConfig / ReconfigPlantConfig).
+// RECONFIG: case 1 of Yoshimura 2018 (the defaults of ReconfigConfig; the plant's numbers as
+// sim/scenarios/yoshimura2018_case1_sil.toml gives them, Sec. 4).
 inline executive::GncConfig reconfig_gnc_config() {
   executive::GncConfig c;
   c.reconfig.enabled = true;
@@ -70,16 +71,38 @@ inline executive::GncConfig reconfig_gnc_config() {
   return c;
 }
 
+inline sim::ReconfigPlantConfig case1_plant_config() {
+  sim::ReconfigPlantConfig c;
+  c.omega = 6.313e-4;     // rad/s (Sec. 4)
+  c.mu = 3.986004418e14;  // m^3/s^2
+  c.mass = 200.0;         // kg (Sec. 4)
+  c.jz = 60.0;            // kg m^2 (Sec. 4)
+  c.beta1 = 0.5;          // m (Sec. 4)
+  c.beta2 = -0.5;         // m (Sec. 4)
+  c.max_thrust = 0.01677; // N ([thrusters].max_thrust)
+  return c;
+}
+
+inline sim::ReconfigScenario case1_scenario() {
+  sim::ReconfigScenario sc;
+  sc.x_i = 347.3;     // m (Sec. 4)
+  sc.y_i = -3939.2;   // m (Sec. 4)
+  sc.a_final = 1000.0;  // m (Sec. 4)
+  sc.t0 = 7036.0;     // s (Sec. 4)
+  sc.tf = 18396.0;    // s (Sec. 4)
+  return sc;
+}
+
 inline sim::ReconfigPlant reconfig_plant_at_t0(double dt) {
   sim::ReconfigState s0;
-  const sim::ReconfigScenario sc{};
-  (void)sim::reconfig_initial_state(sim::ReconfigPlantConfig{}, sc, &s0);
+  const sim::ReconfigScenario sc = case1_scenario();
+  (void)sim::reconfig_initial_state(case1_plant_config(), sc, &s0);
   s0.t = static_cast<double>(static_cast<std::int64_t>(std::llround(sc.t0 / dt))) * dt;
-  return sim::ReconfigPlant(sim::ReconfigPlantConfig{}, s0);
+  return sim::ReconfigPlant(case1_plant_config(), s0);
 }
 
 inline std::int64_t reconfig_first_step(double dt) {
-  return static_cast<std::int64_t>(std::llround(sim::ReconfigScenario{}.t0 / dt));
+  return static_cast<std::int64_t>(std::llround(case1_scenario().t0 / dt));
 }
 
 }  // namespace fsw::test

@@ -34,7 +34,7 @@ struct Paper {
     s.rel = rc::to_physical(rc::hcw_stm(w, t_c) * pr.x_initial, w);
     s.psi = std::remainder(-w * t_c, 2.0 * kPi);
     s.psi_dot = -w;
-    const fsw::sim::ReconfigPlant plant(fsw::sim::ReconfigPlantConfig{}, s);
+    const fsw::sim::ReconfigPlant plant(fsw::test::case1_plant_config(), s);
     auto m = fsw::test::sensor_from(plant.eci_state(), std::llround(t_c / 0.1), 0.1);
     m.t = t_c;
     return m;
