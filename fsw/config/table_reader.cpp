@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <limits>
 #include <utility>
 
@@ -143,6 +144,7 @@ std::array<double, 4> TableReader::array_of(const char* key, std::size_t count, 
 }
 
 toml::table parse_toml_file(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw ConfigError(path + ": cannot open the scenario file");
   try {
     return toml::parse_file(path);
   } catch (const toml::parse_error& e) {

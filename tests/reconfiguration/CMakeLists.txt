@@ -9,8 +9,9 @@ fsw_add_gtest(test_reconfig_reference_run SOURCES test_reference_run.cpp LIBS ${
 fsw_add_gtest(test_reconfig_replanning SOURCES test_replanning.cpp LIBS ${_rc_libs} LABELS reconfiguration)
 fsw_add_gtest(test_reconfig_no_alloc SOURCES test_no_alloc.cpp LIBS ${_rc_libs} LABELS reconfiguration)
 fsw_count_allocations(test_reconfig_no_alloc)
+fsw_add_gtest(test_reconfig_scenario_cases SOURCES test_scenario_cases.cpp LIBS ${_rc_libs} LABELS reconfiguration TIMEOUT 60)
 
 # Benchmark (not a ctest test): bench-reconfig in <build>/bin.
 add_executable(bench-reconfig bench_reconfig.cpp)
 target_link_libraries(bench-reconfig PRIVATE fsw_gnc_reconfiguration benchmark::benchmark project_warnings)
-target_include_directories(bench-reconfig PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../sim)
+target_include_directories(bench-reconfig PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../sim ${CMAKE_CURRENT_SOURCE_DIR}/..)

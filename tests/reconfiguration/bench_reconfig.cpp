@@ -5,7 +5,7 @@
 #include "gnc/reconfiguration/attitude_bound.hpp"
 #include "gnc/reconfiguration/controller_step.hpp"
 #include "gnc/reconfiguration/elliptic_bc.hpp"
-#include "reconfig_reference/scenarios.hpp"
+#include "reconfiguration/paper_numbers.hpp"
 
 namespace rc = fsw::gnc::reconfiguration;
 namespace rs = reconfig_sim;

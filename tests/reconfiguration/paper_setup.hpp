@@ -3,7 +3,7 @@
 
 #include "gnc/reconfiguration/elliptic_bc.hpp"
 #include "gnc/reconfiguration/hcw.hpp"
-#include "reconfig_reference/scenarios.hpp"
+#include "reconfiguration/paper_numbers.hpp"
 #include "reconfig_reference/simulation.hpp"
 
 namespace reconfig_test {
