@@ -1,7 +1,6 @@
 #include "app/fsw_config.hpp"
 
 #include <cstdint>
-#include <numbers>
 
 namespace fsw::app {
 namespace {
@@ -64,7 +63,7 @@ void map_reconfiguration(const config::SilScenario& s, executive::ReconfigConfig
   rc.x_i = r.x_initial;
   rc.y_i = r.y_initial;
   rc.a_final = r.a_final;
-  rc.psi_offset = r.psi_offset_deg * std::numbers::pi / 180.0;
+  rc.psi_offset = r.psi_offset_rad();
   rc.t0 = r.t0;
   rc.tf = r.tf;
   rc.vehicle.mass = v.mass;

@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cstdint>
+#include <numbers>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -99,6 +100,7 @@ struct ReconfigurationTable {
   double psi_offset_deg = 0.0;  // deg, Eq. (36)
   double t0 = 0.0;          // s
   double tf = 0.0;          // s
+  double psi_offset_rad() const { return psi_offset_deg * std::numbers::pi / 180.0; }
 };
 
 // [vehicle] (Yoshimura 2018, Sec. 4, Eqs. 31-34). All keys required.

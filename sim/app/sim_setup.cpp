@@ -31,7 +31,7 @@ ReconfigScenario reconfig_scenario(const config::ReconfigurationTable& r) {
   sc.x_i = r.x_initial;
   sc.y_i = r.y_initial;
   sc.a_final = r.a_final;
-  sc.psi_offset = r.psi_offset_deg * std::numbers::pi / 180.0;
+  sc.psi_offset = r.psi_offset_rad();
   sc.t0 = r.t0;
   sc.tf = r.tf;
   return sc;
