@@ -5,7 +5,6 @@ add_library(fsw_executive STATIC
   modes.cpp
   rate_groups.cpp
   gnc_cycle.cpp
-  reconfig_replan.cpp
   executive.cpp
 )
 target_include_directories(fsw_executive PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

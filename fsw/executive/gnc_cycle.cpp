@@ -7,9 +7,12 @@
 #include "gnc/formation_keeping/orbit_constraints.hpp"
 #include "gnc/orbit/hill_frame.hpp"
 #include "gnc/orbit/earth_gravity.hpp"
-#include "executive/packet_geometry.hpp"
-#include "executive/reconfig_replan.hpp"
+#include "executive/sensor_boundary.hpp"
+#include "gnc/formation_keeping/hold_predictor.hpp"
+#include "gnc/formation_keeping/pd_reference.hpp"
 #include "gnc/reconfiguration/elliptic_bc.hpp"
+#include "gnc/reconfiguration/planar_geometry.hpp"
+#include "gnc/reconfiguration/replan.hpp"
 
 namespace fsw::executive {
 
@@ -38,7 +41,7 @@ bool GncCycle::init(const GncConfig& config) {
   rho0_profile_.reset(SmoothProfile<1>::Vector(config_.fk.rho0));
   phase_hold_ = false;
   target_profile_.reset(gnc::Vec3::Zero());
-  target_ = SmoothProfile<3>::Sample{};
+  target_ = gnc::fk::TargetOffset{};
   (void)modes_.request(Mode::kStandby, ModeReason::kInit, 0);
   if (config_.initial_mode != Mode::kStandby) {
     (void)modes_.request(config_.initial_mode, ModeReason::kCommand, 0);
@@ -54,7 +57,7 @@ io::SensorCheck GncCycle::offer_sensor(const formation_sensor_t& m) {
   }
   ++counters_.sensor_accepted;
   last_step_ = m.step;
-  pending_ = m;
+  pending_ = to_measurement(m);
   have_pending_ = true;
   return c;
 }
@@ -74,7 +77,7 @@ void GncCycle::step(std::uint64_t tick, CycleOutput* out) {
   }
   have_pending_ = false;
   stale_run_ = 0;
-  const formation_sensor_t& m = pending_;
+  const gnc::Measurement& m = pending_;
   out->step = m.step;
   out->t = m.t;
   out->law = gnc::fk::ControlOutput{};
@@ -98,8 +101,7 @@ void GncCycle::step(std::uint64_t tick, CycleOutput* out) {
     compute_reconfig(m, out, &cmd);
   } else {
     pd_active_ = false;
-    last_force_eci_.setZero();
-    last_accel_u_.setZero();
+    held_ = gnc::fk::HeldCommand{};
   }
   cmd.seq = static_cast<std::uint8_t>(m.step % interfaces::can::kSeqModulo);
   cmd.mode = modes_.mode();
@@ -113,32 +115,13 @@ void GncCycle::step(std::uint64_t tick, CycleOutput* out) {
   out->command_ready = true;
 }
 
-void GncCycle::compute_keep(const formation_sensor_t& m, CycleOutput* out) {
+void GncCycle::compute_keep(const gnc::Measurement& m, CycleOutput* out) {
   const double h = config_.midpoint_hold ? 0.5 * m.dt : 0.0;
-  const double mass = config_.fk.mass;
-  gnc::fk::LeaderState leader;
-  gnc::fk::FollowerState follower;
-  const gnc::Vec3 rL = to_vec(m.leader_r);
-  const gnc::Vec3 vL = to_vec(m.leader_v);
-  const gnc::Vec3 X = to_vec(m.X);
-  const gnc::Vec3 Xd = to_vec(m.Xd);
-  const gnc::Vec4 u = to_vec(m.u);
-  const gnc::Vec4 ud = to_vec(m.ud);
-  const gnc::Vec3 aL = gnc::gravity_j2(rL);
-  const gnc::Vec3 aF = gnc::gravity_j2(X) + last_force_eci_ / mass;
-  leader.r = rL + vL * h + 0.5 * h * h * aL;
-  leader.v = vL + aL * h;
-  follower.X = X + Xd * h + 0.5 * h * h * aF;
-  follower.Xd = Xd + aF * h;
-  follower.u = u + ud * h + 0.5 * h * h * last_accel_u_;
-  follower.ud = ud + last_accel_u_ * h;
-  gnc::fk::TargetState target;  // the leader's centre (Section V), plus the commanded offset
-  target.pos = leader.r + target_.value;
-  target.vel = leader.v + target_.rate;
-  target.acc = gnc::gravity_j2(leader.r) + target_.accel;
-
-  const gnc::Status s = gnc::fk::evaluate_formation_keeping(config_.fk, m.t + h, leader, follower,
-                                                            target, &out->law);
+  const gnc::fk::HoldPrediction p = gnc::fk::predict_hold(m, h, config_.fk.mass, held_);
+  const gnc::fk::TargetState target =  // the leader's centre (Section V), plus the commanded offset
+      gnc::fk::target_from_leader(p.leader, gnc::gravity_j2(p.leader.r), target_);
+  const gnc::Status s =
+      gnc::fk::evaluate_formation_keeping(config_.fk, m.t + h, p.leader, p.follower, target, &out->law);
   if (s != gnc::Status::kOk) {
     law_failed(m.step);
     out->force_body_for_allocation.setZero();
@@ -148,102 +131,32 @@ void GncCycle::compute_keep(const formation_sensor_t& m, CycleOutput* out) {
   failure_run_ = 0;
   out->force_eci = out->law.force_eci + pd_step(m, h, out);
   out->torque_body = out->law.torque_body;
-  out->force_body_for_allocation = gnc::quat_T(follower.u) * out->force_eci;
-  last_force_eci_ = out->force_eci;
-  last_accel_u_ = out->law.accel_u;
+  out->force_body_for_allocation = gnc::quat_T(p.follower.u) * out->force_eci;
+  held_.force_eci = out->force_eci;
+  held_.accel_u = out->law.accel_u;
 }
 
-gnc::Vec3 GncCycle::pd_step(const formation_sensor_t& m, double h, CycleOutput* out) {
+gnc::Vec3 GncCycle::pd_step(const gnc::Measurement& m, double h, CycleOutput* out) {
   if (!config_.pd.enabled) {
     return gnc::Vec3::Zero();
   }
-  const gnc::Vec3 rL = to_vec(m.leader_r);
-  const gnc::Vec3 vL = to_vec(m.leader_v);
-  const gnc::Vec3 dX = to_vec(m.X) - rL;   // measured, relative to the leader
-  const gnc::Vec3 dXd = to_vec(m.Xd) - vL;
   if (!pd_active_) {  // KEEP entry (or a reset): the reference starts at the measured state
-    pd_ref_.d = dX;
-    pd_ref_.dd = dXd;
-    pd_ref_.u = to_vec(m.u);
-    pd_ref_.ud = to_vec(m.ud);
+    pd_ref_ = gnc::fk::pd_reference_at(m);
     pd_active_ = true;
     ++counters_.pd_resets;
   }
-  // One RK4 step of [r_L, v_L, d, d', u, u'] over m.dt; the law at the reference state gives
-  // the controlled accelerations of Eq. (70) (d'' = X'' - r_L'').
-  struct Rate {
-    gnc::Vec3 r, v, d, dd;
-    gnc::Vec4 u, ud;
-  };
-  struct State {
-    gnc::Vec3 r, v, d, dd;
-    gnc::Vec4 u, ud;
-  };
-  const auto rate = [this](double t, const State& x, Rate* k) {
-    const gnc::Vec3 aL = gnc::gravity_j2(x.r);
-    gnc::fk::LeaderState leader;
-    leader.r = x.r;
-    leader.v = x.v;
-    gnc::fk::FollowerState f;
-    f.X = x.r + x.d;
-    f.Xd = x.v + x.dd;
-    f.u = x.u;
-    f.ud = x.ud;
-    gnc::fk::TargetState target;
-    target.pos = x.r + target_.value;
-    target.vel = x.v + target_.rate;
-    target.acc = aL + target_.accel;
-    const gnc::Status s =
-        gnc::fk::evaluate_formation_keeping(config_.fk, t, leader, f, target, &pd_scratch_);
-    k->r = x.v;
-    k->v = aL;
-    k->d = x.dd;
-    k->dd = pd_scratch_.accel_X - aL;
-    k->u = x.ud;
-    k->ud = pd_scratch_.accel_u;
-    return s == gnc::Status::kOk;
-  };
-  const auto add = [](const State& x, const Rate& k, double s) {
-    return State{x.r + s * k.r, x.v + s * k.v, x.d + s * k.d, x.dd + s * k.dd, x.u + s * k.u,
-                 x.ud + s * k.ud};
-  };
-  const double dt = m.dt;
-  const State x0{rL, vL, pd_ref_.d, pd_ref_.dd, pd_ref_.u, pd_ref_.ud};
-  Rate k1, k2, k3, k4;
-  bool ok = rate(m.t, x0, &k1);
-  ok = ok && rate(m.t + 0.5 * dt, add(x0, k1, 0.5 * dt), &k2);
-  ok = ok && rate(m.t + 0.5 * dt, add(x0, k2, 0.5 * dt), &k3);
-  ok = ok && rate(m.t + dt, add(x0, k3, dt), &k4);
-
-  // Error at t, and (midpoint hold) predicted at t + h: the reference with its controlled
-  // acceleration, the follower with gravity and the previous command.
-  gnc::Vec3 e = pd_ref_.d - dX;
-  gnc::Vec3 ed = pd_ref_.dd - dXd;
-  out->pd.error = e;
-  out->pd.error_rate = ed;
-  if (h > 0.0) {
-    const gnc::Vec3 X = to_vec(m.X);
-    const gnc::Vec3 aF = gnc::gravity_j2(X) + last_force_eci_ / config_.fk.mass;
-    const gnc::Vec3 a_rel = k1.dd - (aF - k1.v);  // (X_ref'' - r_L'') - (X'' - r_L'')
-    e += h * ed;
-    ed += h * a_rel;
-  }
-  const gnc::Vec3 f = gnc::fk::pd_addon_force(config_.pd.gains, e, ed, gnc::Vec3::Zero(),
-                                              gnc::Vec3::Zero());
-  if (!ok) {  // the law failed at the reference: restart it from the next measured state
+  gnc::fk::PdResult r;
+  const gnc::Status s = gnc::fk::pd_reference_step(config_.fk, config_.pd.gains, target_, m, h, held_, &pd_ref_,
+                                                   &r, &pd_scratch_);
+  out->pd.error = r.error;
+  out->pd.error_rate = r.error_rate;
+  if (s != gnc::Status::kOk) {  // the law failed at the reference: restart it from the next measured state
     pd_active_ = false;
     return gnc::Vec3::Zero();
   }
-  constexpr double k6 = 1.0 / 6.0;
-  pd_ref_.d += dt * k6 * (k1.d + 2.0 * k2.d + 2.0 * k3.d + k4.d);
-  pd_ref_.dd += dt * k6 * (k1.dd + 2.0 * k2.dd + 2.0 * k3.dd + k4.dd);
-  pd_ref_.u += dt * k6 * (k1.u + 2.0 * k2.u + 2.0 * k3.u + k4.u);
-  pd_ref_.ud += dt * k6 * (k1.ud + 2.0 * k2.ud + 2.0 * k3.ud + k4.ud);
-  // The reference stays relative to the leader: the next cycle adds it to the measured leader
-  // (the leader's own RK4 step above only feeds the stages).
   out->pd.active = true;
-  out->pd.force_eci = f;
-  return f;
+  out->pd.force_eci = r.force;
+  return r.force;
 }
 
 bool GncCycle::set_rho0(double rho0_m) {
@@ -253,10 +166,9 @@ bool GncCycle::set_rho0(double rho0_m) {
   if (config_.rho0_change_keeps_phase && last_step_ >= 0 &&
       config_.fk.orbit == gnc::fk::OrbitConstraintKind::kProjectedCircularOrbit) {
     // The follower's phase angle on the circle and its rate, from the latest packet (Hill frame).
-    const gnc::Vec3 rL = to_vec(pending_.leader_r);
-    const gnc::LeaderKinematics lk = gnc::leader_kinematics_j2(rL, to_vec(pending_.leader_v), config_.fk.gravity);
+    const gnc::LeaderKinematics lk = gnc::leader_kinematics_j2(pending_.leader_r, pending_.leader_v, config_.fk.gravity);
     const gnc::HillFrame hill = gnc::hill_frame(lk);
-    const gnc::fk::HillRelative rel = gnc::fk::hill_relative(hill, lk, to_vec(pending_.X), to_vec(pending_.Xd));
+    const gnc::fk::HillRelative rel = gnc::fk::hill_relative(hill, lk, pending_.X, pending_.Xd);
     const double r2 = rel.p(1) * rel.p(1) + rel.p(2) * rel.p(2);
     if (!(r2 > 0.0)) {
       return false;
@@ -297,9 +209,10 @@ bool GncCycle::start_reconfig(double size_m, double duration_s) {
     return false;
   }
   constexpr double kLeadS = 10.0;  // the command is acknowledged well before the thrusters start
-  ReplanResult r;
-  if (replan_reconfiguration(config_.reconfig, pending_, ReplanRequest{size_m, duration_s, kLeadS}, &r) !=
-      gnc::Status::kOk) {
+  namespace rc = gnc::reconfiguration;
+  rc::ReplanResult r;
+  if (rc::replan_reconfiguration(config_.reconfig.omega, pending_, rc::ReplanRequest{size_m, duration_s, kLeadS},
+                                 &r) != gnc::Status::kOk) {
     ++counters_.replan_failures;
     return false;
   }
@@ -314,7 +227,8 @@ void GncCycle::sample_parameters(double h) {
   config_.fk.rho0 = r.value(0);
   config_.fk.rho0_rate = r.rate(0);
   config_.fk.rho0_accel = r.accel(0);
-  target_ = target_profile_.ahead(h);
+  const SmoothProfile<3>::Sample t = target_profile_.ahead(h);
+  target_ = gnc::fk::TargetOffset{t.value, t.rate, t.accel};
 }
 
 void GncCycle::advance_parameters(double dt) {
@@ -330,34 +244,32 @@ void GncCycle::law_failed(std::int64_t step) {
   ++counters_.gnc_failures;
   ++failure_run_;
   pd_active_ = false;  // the reference was not advanced: restart it from the next measured state
-  last_force_eci_.setZero();
-  last_accel_u_.setZero();
+  held_ = gnc::fk::HeldCommand{};
   if (failure_run_ >= config_.failure_limit) {
     (void)modes_.request(Mode::kSafe, ModeReason::kGncFailure, static_cast<std::uint64_t>(step));
   }
 }
 
-void GncCycle::compute_reconfig(const formation_sensor_t& m, CycleOutput* out, io::ThrusterCommand* cmd) {
+void GncCycle::compute_reconfig(const gnc::Measurement& m, CycleOutput* out, io::ThrusterCommand* cmd) {
   namespace rc = gnc::reconfiguration;
   const ReconfigConfig& r = config_.reconfig;
   ReconfigTelemetry& tel = out->reconfig;
   tel.t = m.t;
   cmd->thrust_n.fill(0.0);
-  last_force_eci_.setZero();
-  last_accel_u_.setZero();
+  held_ = gnc::fk::HeldCommand{};
   const double tp = m.t - plan_epoch_;  // the plan's clock (0 for the scenario's own plan)
   if (tp >= plan_.tf) {
     failure_run_ = 0;
     (void)modes_.request(Mode::kStandby, ModeReason::kComplete, static_cast<std::uint64_t>(m.step));
     return;
   }
-  PlanarGeometry g;
-  if (!planar_geometry(m, &g) || !g.planar || std::fabs(g.omega_leader - r.omega) > 0.01 * r.omega) {
+  rc::PlanarGeometry g;
+  if (!rc::flyable_geometry(m.leader_r, m.leader_v, m.u, r.omega, &g)) {
     law_failed(m.step);
     return;
   }
   tel.psi = g.psi;
-  tel.psi_dot = gnc::body_rate(to_vec(m.u), to_vec(m.ud))(2) - g.omega_leader;  // Eq. (30)
+  tel.psi_dot = gnc::body_rate(m.u, m.ud)(2) - g.omega_leader;  // Eq. (30)
   if (tp < plan_.t0) {
     failure_run_ = 0;
     return;  // before the manoeuvre: hold (zero thrust)

@@ -44,7 +44,9 @@
 #include "executive/parameter_profile.hpp"
 #include "interfaces/thruster_layout.hpp"
 #include "gnc/formation_keeping/formation_keeping.hpp"
+#include "gnc/formation_keeping/hold_predictor.hpp"
 #include "gnc/formation_keeping/pd_addon.hpp"
+#include "gnc/formation_keeping/pd_reference.hpp"
 #include "gnc/reconfiguration/controller_step.hpp"
 #include "gnc/reconfiguration/elliptic_bc.hpp"
 #include "io/can_codec.hpp"
@@ -190,40 +192,32 @@ class GncCycle {
   const gnc::reconfiguration::MinEnergyPlan& reconfig_plan() const { return plan_; }
 
  private:
-  void compute_keep(const formation_sensor_t& m, CycleOutput* out);
-  void compute_reconfig(const formation_sensor_t& m, CycleOutput* out, io::ThrusterCommand* cmd);
+  void compute_keep(const gnc::Measurement& m, CycleOutput* out);
+  void compute_reconfig(const gnc::Measurement& m, CycleOutput* out, io::ThrusterCommand* cmd);
   void law_failed(std::int64_t step);
   void sample_parameters(double h);  // profiles at t + h into the law's inputs
   void advance_parameters(double dt);
   // Eq. (89): the PD force for this cycle (zero if off), and the reference advanced by m.dt.
-  gnc::Vec3 pd_step(const formation_sensor_t& m, double h, CycleOutput* out);
-
-  struct PdRef {                          // the reference, relative to the leader
-    gnc::Vec3 d = gnc::Vec3::Zero();      // X_ref - r_L, m
-    gnc::Vec3 dd = gnc::Vec3::Zero();     // Xd_ref - v_L, m/s
-    gnc::Vec4 u = gnc::Vec4(1, 0, 0, 0);
-    gnc::Vec4 ud = gnc::Vec4::Zero();
-  };
+  gnc::Vec3 pd_step(const gnc::Measurement& m, double h, CycleOutput* out);
 
   GncConfig config_{};
   ModeManager modes_{};
   GncCounters counters_{};
-  formation_sensor_t pending_{};
+  gnc::Measurement pending_{};
   bool have_pending_ = false;
   std::int64_t last_step_ = -1;
   std::uint32_t stale_run_ = 0;
   std::uint32_t failure_run_ = 0;
-  gnc::Vec3 last_force_eci_ = gnc::Vec3::Zero();
-  gnc::Vec4 last_accel_u_ = gnc::Vec4::Zero();
+  gnc::fk::HeldCommand held_{};
   gnc::reconfiguration::MinEnergyPlan plan_{};
   double plan_epoch_ = 0.0;
   bool pd_active_ = false;
-  PdRef pd_ref_{};
+  gnc::fk::PdReference pd_ref_{};
   gnc::fk::ControlOutput pd_scratch_{};
   SmoothProfile<1> rho0_profile_{};
   bool phase_hold_ = false;  // a rho0 change is being flown on the three-axis constraint
   SmoothProfile<3> target_profile_{};
-  SmoothProfile<3>::Sample target_{};  // offset, rate, acceleration used this cycle
+  gnc::fk::TargetOffset target_{};  // offset, rate, acceleration used this cycle
 };
 
 }  // namespace fsw::executive

@@ -8,6 +8,8 @@ set(FSW_GNC_SOURCES
   formation_keeping/attitude_constraints.cpp
   formation_keeping/control_law.cpp
   formation_keeping/formation_keeping.cpp
+  formation_keeping/hold_predictor.cpp
+  formation_keeping/pd_reference.cpp
 )
 list(TRANSFORM FSW_GNC_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 # Also built once more, with assertions on, by the allocation test (tests/unit).

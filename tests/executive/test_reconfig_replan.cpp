@@ -1,4 +1,4 @@
-// Re-planning a reconfiguration from the measured state (fsw/executive/reconfig_replan.hpp),
+// Re-planning a reconfiguration from the measured state (fsw/gnc/reconfiguration/replan.hpp),
 // against the paper's own planning done directly: the case-1 initial state (Sec. 4) coasted by
 // HCW to the command time, with the body inertially fixed on Psi = 0 (Eq. 36 with the paper's
 // psi_offset = 0), is the measured state. Going back to the epoch, deriving psi_offset from the
@@ -7,7 +7,8 @@
 
 #include <cmath>
 
-#include "executive/reconfig_replan.hpp"
+#include "executive/sensor_boundary.hpp"
+#include "gnc/reconfiguration/replan.hpp"
 #include "gnc/reconfiguration/elliptic_bc.hpp"
 #include "gnc/reconfiguration/hcw.hpp"
 #include "gnc/reconfiguration/reference_angle.hpp"
@@ -46,8 +47,8 @@ double wrap(double a) { return std::remainder(a, 2.0 * kPi); }
 TEST(ReconfigReplan, FromTheCoastedPaperStateFindsThePapersWindow) {
   const Paper p;
   const double t_c = 5000.0;
-  fsw::executive::ReplanResult r;
-  ASSERT_EQ(fsw::executive::replan_reconfiguration(p.cfg, p.packet_at(t_c), {1000.0, 13400.0, 10.0}, &r),
+  rc::ReplanResult r;
+  ASSERT_EQ(rc::replan_reconfiguration(p.cfg.omega, fsw::executive::to_measurement(p.packet_at(t_c)), {1000.0, 13400.0, 10.0}, &r),
             fsw::gnc::Status::kOk);
   EXPECT_EQ(r.epoch, 0.0);
   EXPECT_NEAR(wrap(r.psi_offset), 0.0, 1e-9);
@@ -83,8 +84,8 @@ TEST(ReconfigReplan, ThePlannedThrustStartsAlongTheHeldAttitude) {
   const double period = 2 * kPi / p.cfg.omega;
   for (double t_c : {5000.0, 5000.0 + period, 3.0 * period - 500.0}) {
     const auto m = p.packet_at(t_c);
-    fsw::executive::ReplanResult r;
-    ASSERT_EQ(fsw::executive::replan_reconfiguration(p.cfg, m, {1500.0, 20000.0, 10.0}, &r), fsw::gnc::Status::kOk)
+    rc::ReplanResult r;
+    ASSERT_EQ(rc::replan_reconfiguration(p.cfg.omega, fsw::executive::to_measurement(m), {1500.0, 20000.0, 10.0}, &r), fsw::gnc::Status::kOk)
         << t_c;
     EXPECT_EQ(std::fmod(r.epoch, period) < 1e-6 || period - std::fmod(r.epoch, period) < 1e-6, true);
     const double t0_abs = r.epoch + r.plan.t0;
@@ -100,13 +101,13 @@ TEST(ReconfigReplan, ThePlannedThrustStartsAlongTheHeldAttitude) {
 
 TEST(ReconfigReplan, RefusesWhatItCannotPlan) {
   const Paper p;
-  fsw::executive::ReplanResult r;
+  rc::ReplanResult r;
   auto m = p.packet_at(5000.0);
-  EXPECT_EQ(fsw::executive::replan_reconfiguration(p.cfg, m, {0.0, 9000.0, 10.0}, &r), fsw::gnc::Status::kInvalidInput);
-  EXPECT_EQ(fsw::executive::replan_reconfiguration(p.cfg, m, {1000.0, NAN, 10.0}, &r), fsw::gnc::Status::kInvalidInput);
+  EXPECT_EQ(rc::replan_reconfiguration(p.cfg.omega, fsw::executive::to_measurement(m), {0.0, 9000.0, 10.0}, &r), fsw::gnc::Status::kInvalidInput);
+  EXPECT_EQ(rc::replan_reconfiguration(p.cfg.omega, fsw::executive::to_measurement(m), {1000.0, NAN, 10.0}, &r), fsw::gnc::Status::kInvalidInput);
   fsw::executive::ReconfigConfig other = p.cfg;
   other.omega *= 1.05;  // the leader does not move at the configured rate
-  EXPECT_EQ(fsw::executive::replan_reconfiguration(other, m, {1000.0, 9000.0, 10.0}, &r), fsw::gnc::Status::kInvalidInput);
+  EXPECT_EQ(rc::replan_reconfiguration(other.omega, fsw::executive::to_measurement(m), {1000.0, 9000.0, 10.0}, &r), fsw::gnc::Status::kInvalidInput);
 }
 
 TEST(ReconfigReplan, TheTelecommandPathEntersReconfigWithoutAllocating) {

@@ -11,6 +11,7 @@ add_library(fsw_gnc_reconfiguration STATIC
   tracker.cpp
   allocation.cpp
   controller_step.cpp
+  replan.cpp
 )
 target_include_directories(fsw_gnc_reconfiguration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 target_link_libraries(fsw_gnc_reconfiguration PUBLIC fsw_gnc Eigen3::Eigen PRIVATE project_warnings)

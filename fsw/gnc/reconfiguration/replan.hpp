@@ -17,13 +17,11 @@
 // Bounded work (two scans of kEndTimeScanSamples plus bisections), no heap.
 #pragma once
 
-#include "executive/gnc_cycle.hpp"
+#include "gnc/common/measurement.hpp"
+#include "gnc/common/status.hpp"
+#include "gnc/reconfiguration/min_energy.hpp"
 
-extern "C" {
-#include "formation_sensor_t.h"
-}
-
-namespace fsw::executive {
+namespace fsw::gnc::reconfiguration {
 
 struct ReplanRequest {
   double size_m = 0.0;      // target relative-orbit size a_f (Eq. 11)
@@ -32,15 +30,16 @@ struct ReplanRequest {
 };
 
 struct ReplanResult {
-  gnc::reconfiguration::MinEnergyPlan plan{};  // times on the plan clock tau = t - epoch
-  double epoch = 0.0;                          // s, mission time of tau = 0 (a whole number of orbits)
-  double psi_offset = 0.0;                     // rad, Eq. (36)
-  gnc::Vec4 state_at_epoch = gnc::Vec4::Zero();  // physical [x, y, xdot, ydot] at tau = 0
+  MinEnergyPlan plan{};                // times on the plan clock tau = t - epoch
+  double epoch = 0.0;                  // s, mission time of tau = 0 (a whole number of orbits)
+  double psi_offset = 0.0;             // rad, Eq. (36)
+  Vec4 state_at_epoch = Vec4::Zero();  // physical [x, y, xdot, ydot] at tau = 0
 };
 
-// kInvalidInput: not planar / leader rate off the configured Omega / bad request;
+// omega: the planned leader rate Omega, rad/s.
+// kInvalidInput: not planar / leader rate off Omega / bad request;
 // kNoSolution: no Eq. (77) root starts after the lead.
-gnc::Status replan_reconfiguration(const ReconfigConfig& config, const formation_sensor_t& m,
-                                   const ReplanRequest& request, ReplanResult* out);
+Status replan_reconfiguration(double omega, const Measurement& m, const ReplanRequest& request,
+                              ReplanResult* out);
 
-}  // namespace fsw::executive
+}  // namespace fsw::gnc::reconfiguration
