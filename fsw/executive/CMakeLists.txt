@@ -4,6 +4,9 @@ add_library(fsw_executive STATIC
   allocation.cpp
   modes.cpp
   rate_groups.cpp
+  actuation.cpp
+  modes/keep_mode.cpp
+  modes/reconfig_mode.cpp
   gnc_cycle.cpp
   executive.cpp
 )
