@@ -254,8 +254,8 @@ int main(int argc, char** argv) {
                  static_cast<unsigned long long>(bc.telemetry_dropped),
                  static_cast<unsigned long long>(bc.events_written),
                  static_cast<unsigned long long>(bc.events_dropped),
-                 static_cast<unsigned long long>(bc.commands_received), ground_port.health().commands_accepted,
-                 ground_port.health().commands_rejected, static_cast<unsigned long long>(bc.commands_malformed));
+                 static_cast<unsigned long long>(bc.commands_received), exec.counters().commands_accepted,
+                 exec.counters().commands_rejected, static_cast<unsigned long long>(bc.commands_malformed));
   }
 
   const auto& c = exec.gnc().counters();

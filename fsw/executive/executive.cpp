@@ -1,5 +1,6 @@
 #include "executive/executive.hpp"
 
+#include "gnc/common/angles.hpp"
 #include "io/can_codec.hpp"
 
 namespace fsw::executive {
@@ -15,6 +16,7 @@ bool Executive::init() {
   if (!gnc_.init(config_.gnc)) {
     return false;  // a configured reconfiguration plan could not be computed
   }
+  commands_ = CommandAvailability::for_cycle(gnc_);
   if (!sensors_.subscribe(bus_, config_.sensor_channel, &formation_sensor_t_decode,
                           &formation_sensor_t_encoded_size) ||
       !mode_cmds_.subscribe(bus_, config_.mode_channel, &formation_mode_cmd_t_decode,
@@ -64,7 +66,7 @@ void Executive::drain_inputs() {
     }
   }
   if (config_.ground != nullptr) {
-    config_.ground->service_commands(&gnc_, counters_.ticks);
+    (void)service_telecommands(config_.ground, &gnc_, commands_, counters_.ticks, out_.t, &counters_);
   }
   counters_.rx_errors = sensors_.counters().decode_errors + sensors_.counters().overflows +
                         mode_cmds_.counters().decode_errors + mode_cmds_.counters().overflows;
@@ -99,13 +101,14 @@ void Executive::run_gnc(std::uint64_t tick) {
     // request would show), e3_deg the measured psi (deg), e4 the count of negative requests.
     s.e1 = out_.reconfig.law.allocation.f1_raw;
     s.e2 = out_.reconfig.law.allocation.f2_raw;
-    s.e3_deg = out_.reconfig.psi * (180.0 / 3.14159265358979323846);
+    s.e3_deg = out_.reconfig.psi * gnc::kDegPerRad;
     s.e4 = static_cast<double>(gc.reconfig_negative);
   }
   // Ground telemetry first, so that compute_ns (the cycle time the plant logs) includes its cost.
   const std::uint32_t every = config_.ground_telemetry_every == 0 ? 1u : config_.ground_telemetry_every;
   if (config_.ground != nullptr && out_.step % static_cast<std::int64_t>(every) == 0) {
-    config_.ground->publish_telemetry(out_, gnc_, scheduler_, counters_);
+    fill_telemetry(out_, gnc_, scheduler_, counters_, &sample_);
+    (void)config_.ground->publish_telemetry(sample_);  // a full queue is counted, never waited on
   }
   s.compute_ns = monotonic_ns() - tick_start_ns_;
   s.sensor_accepted = static_cast<std::int32_t>(gc.sensor_accepted);
@@ -145,7 +148,7 @@ void Executive::take_mode_events() {
                    to_string(e.reason));
     }
     if (config_.ground != nullptr) {
-      config_.ground->publish_mode_event(e, out_.t);
+      (void)publish_mode_event(config_.ground, e, out_.t);
     }
   }
 }

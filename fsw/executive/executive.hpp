@@ -10,9 +10,11 @@
 #include <cstdio>
 
 #include "executive/executive_counters.hpp"
+#include "executive/gnc_config.hpp"
 #include "executive/gnc_cycle.hpp"
-#include "executive/ground_port.hpp"
+#include "executive/ground_service.hpp"
 #include "executive/rate_groups.hpp"
+#include "interfaces/ground_port.hpp"
 #include "io/can_transport.hpp"
 #include "io/lcm_bus.hpp"
 
@@ -34,7 +36,7 @@ struct ExecutiveConfig {
   std::int64_t gnc_budget_ns = 2000000;     // overrun threshold of the GNC group
   std::uint64_t max_ticks = 0;              // 0: run until the last-tick flag or stop()
   std::FILE* event_log = nullptr;           // mode events and housekeeping lines (nullable)
-  GroundPort* ground = nullptr;             // telemetry / telecommand port (nullable)
+  interfaces::GroundPort* ground = nullptr;  // telemetry / telecommand port (nullable)
   // Telemetry to the ground every this many control steps (mission time, so a lockstep run at
   // any speed gives the same samples): 10 = 1 Hz at the 10 Hz base rate.
   std::uint32_t ground_telemetry_every = 10;
@@ -77,6 +79,8 @@ class Executive {
   io::LcmOutbox<formation_fsw_status_t, 512> status_out_;
   CycleOutput out_{};
   ExecutiveCounters counters_{};
+  CommandAvailability commands_{};          // what the ground may command (set at init)
+  interfaces::TelemetrySample sample_{};   // scratch: kept off the control thread's stack
   std::int64_t last_mode_seq_ = -1;
   std::int64_t tick_start_ns_ = 0;
   std::uint8_t heartbeat_seq_ = 0;

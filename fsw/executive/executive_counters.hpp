@@ -1,4 +1,5 @@
-// Counters the executive keeps outside the GNC cycle (I/O failures, mode commands, ticks).
+// Counters the executive keeps outside the GNC cycle (I/O failures, mode commands and
+// telecommands, ticks).
 #pragma once
 
 #include <cstdint>
@@ -11,6 +12,8 @@ struct ExecutiveCounters {
   std::uint32_t mode_cmd_accepted = 0;
   std::uint32_t mode_cmd_rejected = 0;
   std::uint32_t rx_errors = 0;        // LCM decode errors/overflows on our inboxes
+  std::uint32_t commands_accepted = 0;  // ground telecommands
+  std::uint32_t commands_rejected = 0;
   std::uint64_t ticks = 0;
 };
 

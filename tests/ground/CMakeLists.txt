@@ -18,7 +18,7 @@ fsw_add_gtest(test_ground_can_monitor SOURCES test_can_monitor.cpp LIBS ground_c
 
 # Real DDS participants, in a network namespace (the binary skips itself outside one).
 add_executable(test_ground_dds_link test_dds_link.cpp)
-target_link_libraries(test_ground_dds_link PRIVATE ground_core fsw_dds_bridge fsw_dds_executive_link GTest::gtest GTest::gtest_main test_warnings)
+target_link_libraries(test_ground_dds_link PRIVATE ground_core fsw_dds_bridge fsw_dds_executive_link fsw_executive GTest::gtest GTest::gtest_main test_warnings)
 target_include_directories(test_ground_dds_link PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 add_test(NAME ground.dds_link COMMAND ${GROUND_NETNS} $<TARGET_FILE:test_ground_dds_link>)
 set_tests_properties(ground.dds_link PROPERTIES LABELS ground TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
@@ -44,7 +44,7 @@ add_test(NAME ground.fuzz_libfuzzer_telecommand
                  ${CMAKE_BINARY_DIR}/fsw/interfaces/dds ${CMAKE_CURRENT_BINARY_DIR}/libfuzzer_telecommand)
 set_tests_properties(ground.fuzz_libfuzzer_telecommand PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "ground;fuzz")
 
-fsw_add_gtest(test_ground_executive_link SOURCES test_executive_link.cpp LIBS fsw_dds_executive_link LABELS ground TIMEOUT 60)
+fsw_add_gtest(test_ground_executive_link SOURCES test_executive_link.cpp LIBS fsw_dds_executive_link fsw_executive LABELS ground TIMEOUT 60)
 fsw_count_allocations(test_ground_executive_link)
 
 # CAN inspection: known frames from the project's codec, decoded by cantools (the documented

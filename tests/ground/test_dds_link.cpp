@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "io/dds/dds_bridge.hpp"
+#include "executive/ground_service.hpp"
 #include "io/dds/executive_link.hpp"
 #include "io/dds/topics.hpp"
 #include "link/ground_link.hpp"
@@ -139,18 +140,9 @@ TEST(DdsLink, TelecommandRoundTripWithStages) {
   EXPECT_FALSE(bridge.poll_telecommand(&c));
 }
 
-namespace {
-struct Params {
-  double rho0 = 2000.0;
-  static bool set_rho0(void* c, double v) {
-    static_cast<Params*>(c)->rho0 = v;
-    return true;
-  }
-};
-}  // namespace
-
-// The executive glue over real DDS: a console sends mode and rho0 commands, the control loop
-// services them against a real ModeManager, and every command's stages come back.
+// The executive's telecommand handling over real DDS (the DdsGroundPort): a console sends mode
+// and rho0 commands, the control loop services them against a real GncCycle, and every
+// command's stages come back.
 TEST(ExecutiveLink, CommandsOverDdsWithStages) {
   REQUIRE_SANDBOX();
   fd::DdsBridge bridge(fd::BridgeConfig{});
@@ -161,11 +153,10 @@ TEST(ExecutiveLink, CommandsOverDdsWithStages) {
   ASSERT_TRUE(wait_for([&] { return link.command_readers() > 0; }, 10s));
   fsw::executive::GncCycle gnc;
   gnc.init(fsw::executive::GncConfig{});  // STANDBY after init
-  Params params;
-  fd::ParameterHooks hooks{};
-  hooks.context = &params;
-  hooks.set_rho0 = &Params::set_rho0;
-  fd::ExecutiveHealth health{};
+  fd::DdsGroundPort port(&bridge);
+  auto available = fsw::executive::CommandAvailability::for_cycle(gnc);
+  available.set(fd::CommandKind::kSetGains, false);  // as if this executive had no gains to change
+  fsw::executive::ExecutiveCounters health{};
   auto send = [&](std::uint64_t id, fd::CommandKind k, double a0, double a1 = 0.0) {
     formation_ground_Telecommand w{};
     w.spacecraft_id = 1;
@@ -177,14 +168,14 @@ TEST(ExecutiveLink, CommandsOverDdsWithStages) {
     ASSERT_TRUE(link.send(w));
   };
   send(1, fd::CommandKind::kSetMode, 2.0);        // STANDBY -> KEEP: executed
-  send(2, fd::CommandKind::kSetRho0, 1500.0);     // executed through the hook
+  send(2, fd::CommandKind::kSetRho0, 1500.0);     // executed by the GNC cycle
   send(3, fd::CommandKind::kSetRho0, 50000.0);    // out of range: rejected, nothing changes
-  send(4, fd::CommandKind::kSetGains, 0.01, 0.01);  // valid, but no hook: not available
+  send(4, fd::CommandKind::kSetGains, 0.01, 0.01);  // valid, but not available here
   send(5, fd::CommandKind::kSetMode, 3.0);        // RECONFIG: not available in this build
   std::map<std::uint64_t, std::vector<int>> stages;
   std::map<std::uint64_t, std::string> reasons;
   ASSERT_TRUE(wait_for([&] {
-    fd::service_telecommands(&bridge, &gnc.modes(), hooks, 7, &health);
+    fsw::executive::service_telecommands(&port, &gnc, available, 7, 0.0, &health);
     link.poll([](const ground::Telemetry&) {}, [](const ground::Event&) {}, [&](const ground::CommandAck& a) {
       stages[a.cmd_id].push_back(a.stage);
       if (a.text[0]) reasons[a.cmd_id] = a.text;
@@ -207,7 +198,7 @@ TEST(ExecutiveLink, CommandsOverDdsWithStages) {
   EXPECT_EQ(reasons[4], "function not available in this configuration");
   EXPECT_EQ(reasons[5], "function not available in this configuration");
   EXPECT_EQ(gnc.modes().mode(), fsw::executive::Mode::kKeep);
-  EXPECT_EQ(params.rho0, 1500.0);
+  EXPECT_EQ(gnc.rho0_commanded(), 1500.0);
   EXPECT_EQ(health.commands_accepted, 2u);
   EXPECT_EQ(health.commands_rejected, 3u);
 }

@@ -11,7 +11,7 @@ add_library(fsw_dds_bridge STATIC dds_bridge.cpp topics.cpp)
 target_link_libraries(fsw_dds_bridge PUBLIC fsw_telecommand fsw_dds_types Threads::Threads PRIVATE project_warnings)
 target_compile_options(fsw_dds_bridge PRIVATE -fno-exceptions)
 
-# Glue for the executive (telemetry from a GNC cycle, telecommand servicing, mode events).
+# The executive's ground port (fsw/interfaces/ground_port.hpp) over the bridge.
 add_library(fsw_dds_executive_link STATIC executive_link.cpp)
-target_link_libraries(fsw_dds_executive_link PUBLIC fsw_dds_bridge fsw_executive PRIVATE project_warnings)
+target_link_libraries(fsw_dds_executive_link PUBLIC fsw_dds_bridge fsw_interfaces PRIVATE project_warnings)
 target_compile_options(fsw_dds_executive_link PRIVATE -fno-exceptions)

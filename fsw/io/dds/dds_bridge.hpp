@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <thread>
 
+#include "interfaces/ground_port.hpp"
 #include "io/dds/spsc_queue.hpp"
 #include "io/dds/telecommand.hpp"
 
@@ -25,7 +26,7 @@ namespace fsw::io::dds {
 
 using TelemetrySample = formation_ground_Telemetry;
 
-enum class Severity : std::uint8_t { kDebug = 0, kInfo, kWarning, kError, kCritical };
+using Severity = interfaces::Severity;
 
 struct BridgeConfig {
   std::uint32_t spacecraft_id = 1;

@@ -123,48 +123,4 @@ RejectReason decode_telecommand(const formation_ground_Telecommand& wire, Teleco
   return RejectReason::kNone;
 }
 
-const char* to_string(CommandKind k) noexcept {
-  switch (k) {
-    case CommandKind::kNoop: return "NOOP";
-    case CommandKind::kSetMode: return "SET_MODE";
-    case CommandKind::kSetRho0: return "SET_RHO0";
-    case CommandKind::kSetGains: return "SET_GAINS";
-    case CommandKind::kSetTarget: return "SET_TARGET";
-    case CommandKind::kStartReconfig: return "START_RECONFIG";
-    case CommandKind::kCount: break;
-  }
-  return "UNKNOWN";
-}
-
-const char* to_string(Stage s) noexcept {
-  switch (s) {
-    case Stage::kReceived: return "RECEIVED";
-    case Stage::kAccepted: return "ACCEPTED";
-    case Stage::kRejected: return "REJECTED";
-    case Stage::kExecuted: return "EXECUTED";
-    case Stage::kFailed: return "FAILED";
-    case Stage::kTimedOut: return "TIMED_OUT";
-  }
-  return "UNKNOWN";
-}
-
-const char* to_string(RejectReason r) noexcept {
-  switch (r) {
-    case RejectReason::kNone: return "ok";
-    case RejectReason::kUnknownKind: return "unknown command";
-    case RejectReason::kNotFinite: return "argument is NaN or infinite";
-    case RejectReason::kOutOfRange: return "argument out of range";
-    case RejectReason::kNotInteger: return "mode must be a whole number";
-    case RejectReason::kUnknownMode: return "unknown mode";
-    case RejectReason::kTransitionNotAllowed: return "mode transition not allowed";
-    case RejectReason::kModePrecondition: return "not allowed in the current mode";
-    case RejectReason::kNotAvailable: return "function not available in this configuration";
-    case RejectReason::kMalformed: return "malformed command sample";
-    case RejectReason::kQueueFull: return "flight command queue full";
-    case RejectReason::kExecutionRefused: return "executive refused the command";
-    case RejectReason::kCount: break;
-  }
-  return "unknown reason";
-}
-
 }  // namespace fsw::io::dds
