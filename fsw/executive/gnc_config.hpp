@@ -13,23 +13,25 @@
 
 namespace fsw::executive {
 
+// Neutral defaults: no manoeuvre until a scenario gives its numbers ([reconfiguration],
+// [vehicle] and [fsw] tables; sim/scenarios/yoshimura2018_case*_sil.toml).
 struct ReconfigConfig {
   bool enabled = false;          // a plan is configured (RECONFIG refused otherwise)
-  double omega = 6.313e-4;       // rad/s (Sec. 4)
-  double x_i = 347.3;            // m, radial position at t = 0 (Sec. 4)
-  double y_i = -3939.2;          // m, along-track position at t = 0 (Sec. 4)
-  double a_final = 1000.0;       // m (Sec. 4)
+  double omega = 0.0;            // rad/s, leader orbital rate
+  double x_i = 0.0;              // m, radial position at t = 0
+  double y_i = 0.0;              // m, along-track position at t = 0
+  double a_final = 0.0;          // m, target relative-orbit size (Eq. 11)
   double psi_offset = 0.0;       // rad, Eq. (36)
-  double t0 = 7036.0;            // s (Sec. 4)
-  double tf = 18396.0;           // s (Sec. 4)
+  double t0 = 0.0;               // s, manoeuvre start (Eq. 76)
+  double tf = 0.0;               // s, manoeuvre end (Eq. 77)
   gnc::reconfiguration::VehicleParams vehicle{};
   gnc::reconfiguration::StepConfig step{};
-  double max_thrust = 0.01677;   // N per thruster (bus maximum 16.777 mN)
+  double max_thrust = 0.0;       // N per thruster, at most interfaces::kThrustMaxEncodableN
 };
 
 struct PdConfig {
   bool enabled = false;                      // Eq. (89) add-on in KEEP
-  gnc::fk::PdGains gains{0.02, 0.5};         // K_D kg/s, K_P kg/s^2 (Section V)
+  gnc::fk::PdGains gains{};                  // K_D kg/s, K_P kg/s^2 (the scenario's [fsw.pd])
 };
 
 struct GncConfig {

@@ -1,9 +1,14 @@
-// Shared set-up for executive tests: the paper's scenario, the plant's initial state, and a
-// sensor packet built from a plant state.
+// Shared set-up for executive tests: the papers' scenarios (sim/scenarios/*.toml), the plant's
+// initial state, and a sensor packet built from a plant state. The flight configuration has
+// neutral defaults: every number of a law comes from a scenario file here.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
+#include <numbers>
+#include <string>
+
+#include <toml++/toml.h>
 
 #include "executive/gnc_cycle.hpp"
 #include "gnc/attitude/quaternion.hpp"
@@ -39,6 +44,7 @@ inline executive::GncConfig gnc_config(const sim::Cho2013Scenario& sc) {
     g.alpha = sc.alpha;
     g.beta = sc.beta;
   }
+  c.pd.gains = {sc.kd, sc.kp};  // Eq. (89) gains of the scenario's [pd] table (Section V)
   c.initial_mode = executive::Mode::kKeep;
   return c;
 }
@@ -62,10 +68,34 @@ inline formation_sensor_t sensor_from(const sim::PlantState& s, std::int64_t ste
   return m;
 }
 
-// RECONFIG: case 1 of Yoshimura 2018 (the defaults of ReconfigConfig / ReconfigPlantConfig).
-inline executive::GncConfig reconfig_gnc_config() {
+inline std::string scenario_path(const char* file) {
+  const std::string cho = sim::default_cho2013_scenario_path();  // <dir>/cho2013.toml
+  return cho.substr(0, cho.rfind('/') + 1) + file;
+}
+
+// RECONFIG: case 1 of Yoshimura 2018, the [reconfiguration], [vehicle] and [fsw] tables of the
+// scenario file (read as fsw reads them).
+inline executive::GncConfig reconfig_gnc_config(const char* file = "yoshimura2018_case1_sil.toml") {
+  const toml::table t = toml::parse_file(scenario_path(file));
   executive::GncConfig c;
-  c.reconfig.enabled = true;
+  auto& r = c.reconfig;
+  const auto num = [&](const char* table, const char* key) { return t[table][key].value_or(0.0); };
+  r.enabled = true;
+  r.omega = num("reconfiguration", "omega");
+  r.x_i = num("reconfiguration", "x_initial");
+  r.y_i = num("reconfiguration", "y_initial");
+  r.a_final = num("reconfiguration", "a_final");
+  r.psi_offset = num("reconfiguration", "psi_offset_deg") * std::numbers::pi / 180.0;
+  r.t0 = num("reconfiguration", "t0");
+  r.tf = num("reconfiguration", "tf");
+  r.vehicle.mass = num("vehicle", "mass");
+  r.vehicle.jz = num("vehicle", "jz");
+  r.vehicle.beta1 = num("vehicle", "beta1");
+  r.vehicle.beta2 = num("vehicle", "beta2");
+  r.step.gains.k_angle = num("fsw", "k_angle");
+  r.step.gains.k_rate = num("fsw", "k_rate");
+  r.step.torque_margin = num("fsw", "torque_margin");
+  r.max_thrust = num("fsw", "max_thrust");
   c.initial_mode = executive::Mode::kReconfig;
   return c;
 }

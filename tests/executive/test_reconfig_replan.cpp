@@ -24,7 +24,7 @@ using fsw::gnc::Vec4;
 constexpr double kPi = 3.14159265358979323846;
 
 struct Paper {
-  fsw::executive::ReconfigConfig cfg{};  // case 1 defaults (Sec. 4)
+  fsw::executive::ReconfigConfig cfg = fsw::test::reconfig_gnc_config().reconfig;  // case 1 (Sec. 4)
   rc::ReconfigurationProblem pr{};
   Paper() { pr = rc::centred_ellipse_problem(cfg.omega, cfg.x_i, cfg.y_i, cfg.a_final, 0.0); }
   // The packet at t_c: HCW coast from t = 0, body on Psi = Omega t + psi + psi_offset = 0.
