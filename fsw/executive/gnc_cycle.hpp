@@ -21,6 +21,10 @@ namespace fsw::executive {
 
 class GncCycle {
  public:
+  GncCycle() = default;
+  GncCycle(const GncCycle&) = delete;  // the dispatch table points into this object
+  GncCycle& operator=(const GncCycle&) = delete;
+
   // Returns false if a configured reconfiguration plan cannot be computed.
   bool init(const GncConfig& config);
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "executive/executive.hpp"
+#include "interfaces/ground_port.hpp"
 #include "io/dds/dds_bridge.hpp"
 #include "io/dds/executive_link.hpp"
 #include "io/loopback_can.hpp"
@@ -197,6 +198,60 @@ TEST(NoAllocation, ExecutiveTickWithTheDdsGroundPort) {
   EXPECT_EQ(loop.cycles(kN), 0);
   EXPECT_EQ(loop.cycles(2 * kN), 0);
   EXPECT_EQ(bridge.counters().telemetry_dropped, static_cast<std::uint64_t>(3 * kN + 1 - 64));
+}
+
+namespace {
+// In memory: hands out one telecommand every `every` polls (rho0, gains, target in turn) and
+// counts what the executive publishes; fixed-size, no heap.
+class MemoryGroundPort final : public fsw::interfaces::GroundPort {
+ public:
+  int every = 10;
+  int polls = 0;
+  std::uint64_t next_id = 1;
+  std::uint64_t telemetry = 0, events = 0, acks = 0;
+  bool publish_telemetry(const fsw::interfaces::TelemetrySample&) noexcept override { return ++telemetry, true; }
+  bool publish_event(const fsw::interfaces::GroundEvent&) noexcept override { return ++events, true; }
+  bool acknowledge(const fsw::interfaces::Telecommand&, const fsw::interfaces::CommandOutcome&) noexcept override {
+    return ++acks, true;
+  }
+  bool poll_telecommand(fsw::interfaces::Telecommand* out) noexcept override {
+    if (++polls % every != 0) return false;
+    using K = fsw::interfaces::CommandKind;
+    constexpr K kinds[] = {K::kSetRho0, K::kSetGains, K::kSetTarget};
+    *out = fsw::interfaces::Telecommand{};
+    out->cmd_id = next_id++;
+    out->kind = kinds[out->cmd_id % 3];
+    const double w = static_cast<double>(out->cmd_id % 2);
+    out->args = {1990.0 + 10.0 * w, 0.0, 0.0, 0.0, 0.0, 0.0};
+    if (out->kind == K::kSetGains) out->args = {0.003 + 1e-4 * w, 0.003, 0.0, 0.0, 0.0, 0.0};
+    if (out->kind == K::kSetTarget) out->args = {0.0, 0.0, 10.0 * w, 0.0, 0.0, 0.0};
+    return true;
+  }
+};
+}  // namespace
+
+TEST(NoAllocation, ExecutiveTickServicingTelecommandsThroughAnInMemoryPort) {
+  // The whole cycle with the ground port in use: a telecommand (rho0, gains or target) serviced
+  // every few ticks -- validated, applied, acknowledged, its parameter-change event raised --
+  // and a telemetry sample every cycle.
+  constexpr int kN = 200;
+  MemoryGroundPort port;
+  ExecutiveLoop loop;
+  auto cfg = loop.config();
+  cfg.ground = &port;
+  cfg.ground_telemetry_every = 1;
+  ASSERT_TRUE(loop.start(cfg));
+  (void)loop.cycles(1);  // the first tick is still initialisation
+  EXPECT_EQ(loop.cycles(kN), 0);
+  EXPECT_EQ(loop.cycles(2 * kN), 0);
+  EXPECT_GT(loop.exec->counters().commands_accepted, static_cast<std::uint32_t>(kN / 10));
+  EXPECT_EQ(loop.exec->counters().commands_rejected, 0u);
+  EXPECT_EQ(port.acks, 2u * loop.exec->counters().commands_accepted);
+  // One event per parameter change, plus the mode events (BOOT -> STANDBY -> KEEP at init).
+  EXPECT_EQ(port.events, static_cast<std::uint64_t>(loop.exec->counters().commands_accepted +
+                                                    loop.exec->gnc().modes().transitions()));
+  EXPECT_EQ(port.telemetry, static_cast<std::uint64_t>(3 * kN + 1));
+  EXPECT_EQ(loop.exec->gnc().counters().gnc_failures, 0u);
 }
 
 // RECONFIG (Yoshimura 2018, case 1): closed loop against the reconfiguration plant. Only the

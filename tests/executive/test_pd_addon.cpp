@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <numbers>
 
+#include "executive/sensor_boundary.hpp"
+#include "gnc/formation_keeping/pd_reference.hpp"
 #include "io/loopback_can.hpp"
 #include "sil_fixture.hpp"
 
@@ -109,3 +111,32 @@ TEST(PdAddon, HoldsTheUndisturbedReferenceAndShrinksTheConstraintErrors) {
 }
 
 }  // namespace
+
+// The Eq. (89) reference propagation alone (gnc/formation_keeping/pd_reference.hpp): started at
+// the measured state the error is zero; offset by (e, e') the force is K_D e' + K_P e; one RK4
+// step moves the reference along its rate.
+TEST(PdReference, StartsAtTheMeasurementAndGivesTheEq89Force) {
+  namespace fk = fsw::gnc::fk;
+  const fsw::sim::Cho2013Scenario sc = fsw::test::paper_scenario();
+  const fsw::executive::GncConfig cfg = fsw::test::gnc_config(sc);
+  const fsw::gnc::Measurement m =
+      fsw::executive::to_measurement(fsw::test::sensor_from(fsw::test::initial_plant_state(sc), 0, 0.1));
+  static fk::ControlOutput scratch;
+  fk::PdReference ref = fk::pd_reference_at(m);
+  fk::PdResult r;
+  ASSERT_EQ(fk::pd_reference_step(cfg.fk, cfg.pd.gains, {}, m, 0.0, {}, &ref, &r, &scratch), fsw::gnc::Status::kOk);
+  EXPECT_EQ(r.error.norm(), 0.0);
+  EXPECT_EQ(r.force.norm(), 0.0);
+  const fsw::gnc::Vec3 d0 = m.X - m.leader_r, dd0 = m.Xd - m.leader_v;
+  EXPECT_LT((ref.d - (d0 + 0.1 * dd0)).norm(), 1e-3);  // moved by ~dt d' (plus dt^2/2 d'')
+
+  ref = fk::pd_reference_at(m);
+  const fsw::gnc::Vec3 e(1.0, -2.0, 0.5), ed(0.01, 0.0, -0.02);
+  ref.d += e;
+  ref.dd += ed;
+  ASSERT_EQ(fk::pd_reference_step(cfg.fk, cfg.pd.gains, {}, m, 0.0, {}, &ref, &r, &scratch), fsw::gnc::Status::kOk);
+  EXPECT_LT((r.error - e).norm(), 1e-9);
+  EXPECT_LT((r.error_rate - ed).norm(), 1e-12);
+  EXPECT_LT((r.force - (sc.kd * ed + sc.kp * e)).norm(), 1e-9);
+  EXPECT_GT(r.force.norm(), 0.0);
+}

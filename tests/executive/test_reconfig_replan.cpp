@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "executive/sensor_boundary.hpp"
+#include "gnc/common/angles.hpp"
 #include "gnc/reconfiguration/replan.hpp"
 #include "gnc/reconfiguration/elliptic_bc.hpp"
 #include "gnc/reconfiguration/hcw.hpp"
@@ -21,7 +22,7 @@ namespace {
 
 namespace rc = fsw::gnc::reconfiguration;
 using fsw::gnc::Vec4;
-constexpr double kPi = 3.14159265358979323846;
+using fsw::gnc::kPi;
 
 struct Paper {
   fsw::executive::ReconfigConfig cfg = fsw::test::reconfig_gnc_config().reconfig;  // case 1 (Sec. 4)

@@ -78,14 +78,11 @@ TEST(Telecommand, BuiltInTransitionTable) {
   EXPECT_FALSE(fsw::interfaces::commanded_transition_allowed(Mode::kBoot, Mode::kStandby, true));
 }
 
-namespace {
-bool only_keep_to_safe(Mode from, Mode to) { return from == Mode::kKeep && to == Mode::kSafe; }
-}  // namespace
-
-TEST(Telecommand, UsesTheExecutivesTableWhenGiven) {
-  fd::FlightState st{Mode::kKeep, false, &only_keep_to_safe};
-  EXPECT_TRUE(fd::validate_telecommand(make(CommandKind::kSetMode, 4), st).accepted);
-  EXPECT_EQ(fd::validate_telecommand(make(CommandKind::kSetMode, 1), st).reason, RejectReason::kTransitionNotAllowed);
+TEST(Telecommand, UsesTheOneModeTable) {
+  fd::FlightState st{Mode::kKeep, false};
+  EXPECT_TRUE(fd::validate_telecommand(make(CommandKind::kSetMode, 4), st).accepted);  // KEEP -> SAFE
+  st.mode = Mode::kSafe;  // SAFE -> KEEP is not in interfaces/modes.hpp
+  EXPECT_EQ(fd::validate_telecommand(make(CommandKind::kSetMode, 2), st).reason, RejectReason::kTransitionNotAllowed);
   st.mode = Mode::kBoot;  // BOOT is never left by command, whatever the table says
   EXPECT_EQ(fd::validate_telecommand(make(CommandKind::kSetMode, 4), st).reason, RejectReason::kModePrecondition);
 }

@@ -4,6 +4,7 @@ fsw_add_gtest(test_gnc_orbit SOURCES test_earth_gravity.cpp test_hill_frame.cpp
 fsw_add_gtest(test_gnc_attitude SOURCES test_quaternion.cpp LIBS fsw_gnc Boost::headers LABELS unit)
 fsw_add_gtest(test_gnc_formation_keeping SOURCES test_constraints.cpp test_control_law.cpp
   LIBS fsw_gnc LABELS unit)
+fsw_add_gtest(test_gnc_hold_prediction SOURCES test_hold_prediction.cpp LIBS fsw_gnc LABELS unit)
 # The allocation test links its own build of the GNC library with assertions on, so that
 # Eigen's EIGEN_RUNTIME_NO_MALLOC guard (an eigen_assert, compiled out under NDEBUG) is live.
 add_library(fsw_gnc_checked STATIC ${FSW_GNC_SOURCES})
