@@ -14,6 +14,7 @@
 #include "executive/modes/keep_mode.hpp"
 #include "executive/modes/mode_law.hpp"
 #include "executive/modes/reconfig_mode.hpp"
+#include "executive/modes/zero_thrust_mode.hpp"
 #include "gnc/common/measurement.hpp"
 #include "io/message_validation.hpp"
 

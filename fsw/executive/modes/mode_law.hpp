@@ -52,13 +52,4 @@ class ModeLaw {
   ModeLaw& operator=(const ModeLaw&) = default;
 };
 
-// BOOT, STANDBY and SAFE: thrusters off.
-class ZeroThrustMode final : public ModeLaw {
- public:
-  LawOutcome step(const gnc::Measurement&, CycleOutput&, GncCounters&, ModeCommand& cmd) noexcept override {
-    cmd.actuation = Actuation::kZero;
-    return LawOutcome::kIdle;
-  }
-};
-
 }  // namespace fsw::executive
