@@ -136,7 +136,7 @@ TEST(ExecutiveLink, TelecommandsAreAppliedWithTheirEventsWithoutAllocating) {
   port.push(fi::CommandKind::kSetTarget, 1.0, 2.0, 3.0);
   port.push(fi::CommandKind::kSetRho0, 50000.0);       // out of range: rejected
   port.push(fi::CommandKind::kStartReconfig, 1000.0, 9000.0);  // no vehicle: not available
-  port.push(fi::CommandKind::kSetMode, 2.0);           // STANDBY -> KEEP
+  port.push(fi::CommandKind::kSetMode, static_cast<double>(fi::mode_index(ex::Mode::kKeep)));  // STANDBY -> KEEP
   ex::ExecutiveCounters h{};
   int handled = 0;
   {

@@ -79,12 +79,15 @@ TEST(Telecommand, BuiltInTransitionTable) {
 }
 
 TEST(Telecommand, UsesTheOneModeTable) {
+  const auto code = [](Mode m) { return static_cast<double>(fsw::interfaces::mode_index(m)); };
   fd::FlightState st{Mode::kKeep, false};
-  EXPECT_TRUE(fd::validate_telecommand(make(CommandKind::kSetMode, 4), st).accepted);  // KEEP -> SAFE
+  EXPECT_TRUE(fd::validate_telecommand(make(CommandKind::kSetMode, code(Mode::kSafe)), st).accepted);
   st.mode = Mode::kSafe;  // SAFE -> KEEP is not in interfaces/modes.hpp
-  EXPECT_EQ(fd::validate_telecommand(make(CommandKind::kSetMode, 2), st).reason, RejectReason::kTransitionNotAllowed);
+  EXPECT_EQ(fd::validate_telecommand(make(CommandKind::kSetMode, code(Mode::kKeep)), st).reason,
+            RejectReason::kTransitionNotAllowed);
   st.mode = Mode::kBoot;  // BOOT is never left by command, whatever the table says
-  EXPECT_EQ(fd::validate_telecommand(make(CommandKind::kSetMode, 4), st).reason, RejectReason::kModePrecondition);
+  EXPECT_EQ(fd::validate_telecommand(make(CommandKind::kSetMode, code(Mode::kSafe)), st).reason,
+            RejectReason::kModePrecondition);
 }
 
 TEST(Telecommand, ReconfigurationNeedsTheLawAndKeep) {
