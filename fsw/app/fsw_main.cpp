@@ -102,8 +102,7 @@ int run_gnc_thread(fsw::executive::Executive& exec) {
 }
 
 // Last event to the ground, the bridge drained and stopped, its counters on stderr.
-void stop_ground(fsw::io::dds::DdsBridge& bridge, const fsw::io::dds::DdsGroundPort& port,
-                 const fsw::executive::Executive& exec) {
+void stop_ground(fsw::io::dds::DdsBridge& bridge, const fsw::executive::Executive& exec) {
   char text[120];
   std::snprintf(text, sizeof text, "fsw: run ended after %llu ticks, mode %s",
                 static_cast<unsigned long long>(exec.counters().ticks),
@@ -118,8 +117,8 @@ void stop_ground(fsw::io::dds::DdsBridge& bridge, const fsw::io::dds::DdsGroundP
                static_cast<unsigned long long>(bc.telemetry_dropped),
                static_cast<unsigned long long>(bc.events_written),
                static_cast<unsigned long long>(bc.events_dropped),
-               static_cast<unsigned long long>(bc.commands_received), port.health().commands_accepted,
-               port.health().commands_rejected, static_cast<unsigned long long>(bc.commands_malformed));
+               static_cast<unsigned long long>(bc.commands_received), exec.counters().commands_accepted,
+               exec.counters().commands_rejected, static_cast<unsigned long long>(bc.commands_malformed));
 }
 
 void print_up(const fsw::executive::Executive& exec, const Options& o, std::int64_t base_period_ns) {
@@ -183,7 +182,7 @@ int main(int argc, char** argv) {
   }
   print_up(exec, opt, cfg.base_period_ns);
   const int rc = run_gnc_thread(exec);
-  if (opt.ground) stop_ground(bridge, ground_port, exec);
+  if (opt.ground) stop_ground(bridge, exec);
   print_done(exec);
   return rc;
 }
