@@ -5,22 +5,19 @@
 namespace fsw::app {
 namespace {
 
-// Fallbacks for a key the scenario file leaves out, or for no file at all: the values fsw has
-// always used then (those of sim/scenarios/cho2013.toml and cho2013_sil.toml, except
-// stale_limit, which the SIL files raise to 100).
+// Fallbacks for a key the scenario file leaves out, or for no file at all. They are the flight
+// software's own design values (rates, limits, slews, tracker gains), never a vehicle's or a
+// formation's numbers: mass, inertia, rho0, the Baumgarte gains and the PD gains are neutral
+// (zero) unless the scenario gives them, and KEEP is refused at start-up without them
+// (vehicle_numbers_missing). J0 of Eq. (19) is arbitrary (the motion does not depend on it).
 struct Fallback {
   double rate_hz = 10.0;                        // base rate
-  double mass = 6.5;                            // kg
-  std::array<double, 3> inertia{1.88, 1.88, 1.1};  // kg m^2
   double j0 = 1.0;                              // kg m^2, J0 of Eq. (19)
-  double rho0 = 2000.0;                         // m
-  double alpha = 0.002, beta = 0.002;           // Eq. (88) gains
   double max_thrust = 0.01;                     // N, formation-keeping allocation limit
   std::uint32_t stale_limit = 5;                // ticks
   bool midpoint_hold = true;
   double rho0_rate = 0.2, target_rate = 1.0;    // m/s
   bool pd_enabled = false;
-  double pd_kd = 0.02, pd_kp = 0.5;             // Eq. (89)
   double k_angle = 1.0, k_rate = 2.0;           // Eqs. (37), (39)
   double torque_margin = 0.95;                  // Eq. (35) start-up clamp
   double reconfig_max_thrust = 0.01677;         // N, reconfiguration allocation limit
@@ -31,14 +28,14 @@ std::int64_t period_ns(double rate_hz) { return static_cast<std::int64_t>(1e9 / 
 
 void map_formation_keeping(const config::FswTable& f, executive::GncConfig& g) {
   auto& fk = g.fk;
-  fk.mass = f.mass.value_or(kFallback.mass);
-  const std::array<double, 3> inertia = f.inertia.value_or(kFallback.inertia);
+  fk.mass = f.mass.value_or(0.0);
+  const std::array<double, 3> inertia = f.inertia.value_or(std::array<double, 3>{});
   fk.inertia = gnc::Vec3(inertia[0], inertia[1], inertia[2]);
   fk.j0 = f.j0.value_or(kFallback.j0);
-  fk.rho0 = f.rho0.value_or(kFallback.rho0);
+  fk.rho0 = f.rho0.value_or(0.0);
   for (auto& gain : fk.gains) {
-    gain.alpha = f.alpha.value_or(kFallback.alpha);
-    gain.beta = f.beta.value_or(kFallback.beta);
+    gain.alpha = f.alpha.value_or(0.0);
+    gain.beta = f.beta.value_or(0.0);
   }
   g.max_thrust = f.max_thrust.value_or(kFallback.max_thrust);
   g.stale_limit = f.stale_limit.value_or(kFallback.stale_limit);
@@ -50,8 +47,24 @@ void map_formation_keeping(const config::FswTable& f, executive::GncConfig& g) {
 void map_pd(const std::optional<config::FswPdTable>& pd, executive::PdConfig& p) {  // Eq. (89)
   const config::FswPdTable t = pd.value_or(config::FswPdTable{});
   p.enabled = t.enabled.value_or(kFallback.pd_enabled);
-  p.gains.kd = t.kd.value_or(kFallback.pd_kd);
-  p.gains.kp = t.kp.value_or(kFallback.pd_kp);
+  p.gains.kd = t.kd.value_or(0.0);
+  p.gains.kp = t.kp.value_or(0.0);
+}
+
+// The first formation-keeping key the scenario leaves out ("" when it gives them all).
+std::string first_missing_vehicle_key(const config::FswTable& f) {
+  if (!f.mass) return "[fsw].mass";
+  if (!f.inertia) return "[fsw].inertia";
+  if (!f.rho0) return "[fsw].rho0";
+  if (!f.alpha) return "[fsw].alpha";
+  if (!f.beta) return "[fsw].beta";
+  return "";
+}
+
+std::string first_missing_pd_key(const std::optional<config::FswPdTable>& pd) {
+  if (!pd || !pd->kd) return "[fsw.pd].kd";
+  if (!pd->kp) return "[fsw.pd].kp";
+  return "";
 }
 
 // Two-thruster reconfiguration (Yoshimura 2018): the plan is computed in init().
@@ -86,6 +99,10 @@ FswScenario load_fsw_scenario(const std::string& path) {
   if (s.reconfiguration) map_reconfiguration(s, out.cfg.gnc.reconfig);
   out.cfg.base_period_ns = period_ns(s.fsw.rate_hz.value_or(kFallback.rate_hz));
   out.mode = s.fsw.mode;
+  const std::string vehicle = first_missing_vehicle_key(s.fsw);
+  const std::string pd = first_missing_pd_key(s.fsw.pd);
+  out.keep_missing = vehicle.empty() ? "" : path + ": " + vehicle + " is missing";
+  out.pd_missing = pd.empty() ? "" : path + ": " + pd + " is missing";
   return out;
 }
 
@@ -94,6 +111,8 @@ FswScenario fsw_scenario_without_file() {
   map_formation_keeping(config::FswTable{}, out.cfg.gnc);
   map_pd(std::nullopt, out.cfg.gnc.pd);
   out.cfg.base_period_ns = period_ns(kFallback.rate_hz);
+  out.keep_missing = "no scenario file (-c) gives them";
+  out.pd_missing = out.keep_missing;
   return out;
 }
 

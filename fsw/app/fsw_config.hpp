@@ -15,6 +15,10 @@ namespace fsw::app {
 struct FswScenario {
   executive::ExecutiveConfig cfg{};
   std::optional<std::string> mode;  // [fsw].mode, if given
+  // Why KEEP cannot fly this configuration ("" if it can): the first of mass, inertia, rho0,
+  // alpha, beta the scenario leaves out. Likewise for the PD add-on's kd, kp.
+  std::string keep_missing;
+  std::string pd_missing;
 };
 
 // Throws config::ConfigError (file, key, value, accepted range) on a bad file.

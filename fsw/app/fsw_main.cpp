@@ -81,6 +81,15 @@ bool make_config(const Options& o, fsw::executive::ExecutiveConfig* cfg) {
     std::fprintf(stderr, "fsw: --mode reconfig needs a scenario with a [reconfiguration] table\n");
     return false;
   }
+  if (boot_mode == fsw::interfaces::Mode::kKeep && !sc.keep_missing.empty()) {
+    std::fprintf(stderr, "fsw: KEEP needs the vehicle and formation numbers of a scenario: %s\n",
+                 sc.keep_missing.c_str());
+    return false;
+  }
+  if (cfg->gnc.pd.enabled && !sc.pd_missing.empty()) {
+    std::fprintf(stderr, "fsw: the PD add-on needs its gains from the scenario: %s\n", sc.pd_missing.c_str());
+    return false;
+  }
   cfg->gnc.initial_mode = boot_mode;
   cfg->max_ticks = o.max_ticks;
   cfg->event_log = o.quiet ? nullptr : stderr;

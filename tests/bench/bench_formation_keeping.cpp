@@ -26,13 +26,7 @@ const std::vector<fsw::test::RandomFormationState>& states() {
   return s;
 }
 
-fk::FormationKeepingConfig config() {
-  fk::FormationKeepingConfig c;
-  for (auto& g : c.gains) {
-    g = {0.002, 0.002};
-  }
-  return c;
-}
+fk::FormationKeepingConfig config() { return fsw::test::section_v_config(); }
 
 void BM_ClosedFormEq63(benchmark::State& st) {
   const auto cfg = config();

@@ -33,6 +33,8 @@ TEST(FswConfig, FormationKeepingScenario) {
   EXPECT_FALSE(g.reconfig.enabled);
   EXPECT_EQ(s.cfg.base_period_ns, 100000000);
   EXPECT_FALSE(s.mode.has_value());
+  EXPECT_EQ(s.keep_missing, "");  // KEEP can fly it
+  EXPECT_EQ(s.pd_missing, "");
 }
 
 TEST(FswConfig, ReconfigurationScenario) {
@@ -57,21 +59,24 @@ TEST(FswConfig, ReconfigurationScenario) {
   EXPECT_EQ(s.cfg.gnc.max_thrust, 0.01677);  // [fsw].max_thrust serves both laws
   EXPECT_EQ(s.cfg.gnc.stale_limit, 100u);
   EXPECT_EQ(s.mode, std::optional<std::string>("reconfig"));
-  // Formation-keeping keys the file leaves out: the fallbacks.
-  EXPECT_EQ(s.cfg.gnc.fk.mass, 6.5);
-  EXPECT_EQ(s.cfg.gnc.fk.rho0, 2000.0);
-  EXPECT_EQ(s.cfg.gnc.fk.gains[0].alpha, 0.002);
+  // Formation-keeping numbers the file leaves out: neutral, and KEEP is refused without them.
+  EXPECT_EQ(s.cfg.gnc.fk.mass, 0.0);
+  EXPECT_EQ(s.cfg.gnc.fk.rho0, 0.0);
+  EXPECT_EQ(s.cfg.gnc.fk.gains[0].alpha, 0.0);
+  EXPECT_NE(s.keep_missing.find("[fsw].mass is missing"), std::string::npos) << s.keep_missing;
+  EXPECT_NE(s.pd_missing.find("[fsw.pd].kd is missing"), std::string::npos) << s.pd_missing;
 }
 
-TEST(FswConfig, WithoutAFileTheFallbacks) {
+TEST(FswConfig, WithoutAFileOnlyDesignFallbacksAndNoKeep) {
   const fsw::app::FswScenario s = fsw::app::fsw_scenario_without_file();
   const auto& g = s.cfg.gnc;
-  EXPECT_EQ(g.fk.mass, 6.5);
-  EXPECT_EQ(g.fk.rho0, 2000.0);
+  EXPECT_EQ(g.fk.mass, 0.0);  // no vehicle's numbers in the flight software
+  EXPECT_EQ(g.fk.rho0, 0.0);
   for (const auto& gain : g.fk.gains) {
-    EXPECT_EQ(gain.alpha, 0.002);
-    EXPECT_EQ(gain.beta, 0.002);
+    EXPECT_EQ(gain.alpha, 0.0);
+    EXPECT_EQ(gain.beta, 0.0);
   }
+  EXPECT_FALSE(s.keep_missing.empty());
   EXPECT_EQ(g.max_thrust, 0.01);
   EXPECT_EQ(g.stale_limit, 5u);
   EXPECT_FALSE(g.pd.enabled);

@@ -11,6 +11,21 @@
 
 namespace fsw::test {
 
+// The follower of Cho & Udwadia 2013, Section V (m = 6.5 kg, J = diag(1.88, 1.88, 1.1) kg m^2,
+// rho0 = 2 km, alpha_i = beta_i = 0.002; J0 = 1 kg m^2, arbitrary), the vehicle the property
+// tests exercise the law with.
+inline gnc::fk::FormationKeepingConfig section_v_config() {
+  gnc::fk::FormationKeepingConfig c;
+  c.mass = 6.5;
+  c.inertia = gnc::Vec3(1.88, 1.88, 1.1);
+  c.j0 = 1.0;
+  c.rho0 = 2000.0;
+  for (auto& g : c.gains) {
+    g = {0.002, 0.002};
+  }
+  return c;
+}
+
 struct RandomFormationState {
   gnc::fk::LeaderState leader;
   gnc::fk::FollowerState follower;

@@ -155,11 +155,7 @@ struct Case {
 
 Case nominal() {
   fsw::test::FormationStateGenerator gen(11);
-  Case c{fk::FormationKeepingConfig{}, gen.next()};
-  for (auto& g : c.config.gains) {
-    g = {0.002, 0.002};
-  }
-  return c;
+  return Case{fsw::test::section_v_config(), gen.next()};
 }
 
 fsw::gnc::Status run(const Case& c, fk::ControlOutput* out) {

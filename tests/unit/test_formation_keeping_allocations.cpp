@@ -28,12 +28,9 @@ Counts allocations_over(int cycles, fk::OrbitConstraintKind kind) {
   for (int i = 0; i < cycles; ++i) {
     states.push_back(gen.next());
   }
-  fk::FormationKeepingConfig cfg;
+  fk::FormationKeepingConfig cfg = fsw::test::section_v_config();
   cfg.orbit = kind;
   cfg.omega0 = 1.0381e-3;
-  for (auto& g : cfg.gains) {
-    g = {0.002, 0.002};
-  }
   fk::ControlOutput out;
   int ok = 0;
   const fsw::test::AllocationScope scope;

@@ -21,16 +21,23 @@ int separation_rank(const Mat3& P1, const Mat3& A21) {
   }
 }
 
+// The orbit constraints' projector P1 (Eq. 57) and the acceleration alpha0 that meets them
+// (Eq. 58), shared by the general and the simplified closed forms.
+struct OrbitProjection {
+  Mat3 P1;
+  Vec3 alpha0;
+};
+
 template <int S>
-bool orbit_projectors(const OrbitConstraintRows<S>& orbit, const Vec3& a1, Mat3* P1, Vec3* alpha0) {
+bool orbit_projectors(const OrbitConstraintRows<S>& orbit, const Vec3& a1, OrbitProjection* op) {
   Mat<S, S> gram_inv;
   const Mat<S, S> gram = orbit.A11 * orbit.A11.transpose();
   if (!spd_inverse<S>(gram, &gram_inv)) {
     return false;
   }
   const Mat<3, S> a11_pinv = orbit.A11.transpose() * gram_inv;  // A11^+ (full row rank)
-  *P1 = Mat3::Identity() - a11_pinv * orbit.A11;                 // Eq. (57)
-  *alpha0 = a11_pinv * (orbit.b1 - orbit.A11 * a1);             // Eq. (58)
+  op->P1 = Mat3::Identity() - a11_pinv * orbit.A11;              // Eq. (57)
+  op->alpha0 = a11_pinv * (orbit.b1 - orbit.A11 * a1);          // Eq. (58)
   return true;
 }
 
@@ -55,12 +62,13 @@ void fill_result(const UnconstrainedPlant& plant, const Mat3& P1, const Vec3& al
 template <int S>
 Status closed_form_control(const OrbitConstraintRows<S>& orbit, const AttitudeConstraintRows& att,
                            const UnconstrainedPlant& plant, ControlLawResult* out) {
-  const double m = plant.mass;
-  Mat3 P1;
-  Vec3 alpha0;
-  if (!orbit_projectors<S>(orbit, plant.a1, &P1, &alpha0)) {
+  OrbitProjection op;
+  if (!orbit_projectors<S>(orbit, plant.a1, &op)) {
     return Status::kSingularOrbitConstraints;
   }
+  const double m = plant.mass;
+  const Mat3& P1 = op.P1;
+  const Vec3& alpha0 = op.alpha0;
   // Eq. (58): D = (A21 P1 A21^T + m A22 Mu^-1 A22^T)^-1
   const Mat3 d_inv = att.A21 * P1 * att.A21.transpose() +
                      m * att.A22 * plant.Mu_inv * att.A22.transpose();
@@ -82,12 +90,13 @@ template <int S>
 Status closed_form_control_attitude_met(const OrbitConstraintRows<S>& orbit,
                                         const AttitudeConstraintRows& att,
                                         const UnconstrainedPlant& plant, ControlLawResult* out) {
-  const double m = plant.mass;
-  Mat3 P1;
-  Vec3 alpha0;
-  if (!orbit_projectors<S>(orbit, plant.a1, &P1, &alpha0)) {
+  OrbitProjection op;
+  if (!orbit_projectors<S>(orbit, plant.a1, &op)) {
     return Status::kSingularOrbitConstraints;
   }
+  const double m = plant.mass;
+  const Mat3& P1 = op.P1;
+  const Vec3& alpha0 = op.alpha0;
   const Mat<2, 3> A21b = att.A21.topRows<2>();
   const Mat<2, 4> A22b = att.A22.topRows<2>();
   const Vec2 b2b = att.b2.head<2>();

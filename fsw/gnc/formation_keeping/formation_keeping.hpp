@@ -45,13 +45,15 @@ enum class OrbitConstraintKind : std::uint8_t {
 };
 
 
+// Neutral defaults: the vehicle and the formation come from a scenario (the law refuses a
+// non-positive mass, inertia or radius with kInvalidInput).
 struct FormationKeepingConfig {
   GravityModel gravity{};                // Eq. (15) constants
-  double mass = 6.5;                     // kg
-  Vec3 inertia = Vec3(1.88, 1.88, 1.1);  // principal moments, kg m^2 (Eq. 19)
+  double mass = 0.0;                     // kg
+  Vec3 inertia = Vec3::Zero();           // principal moments, kg m^2 (Eq. 19)
   double j0 = 1.0;                       // arbitrary positive J0 of Eq. (19), kg m^2
   OrbitConstraintKind orbit = OrbitConstraintKind::kProjectedCircularOrbit;
-  double rho0 = 2000.0;                  // m
+  double rho0 = 0.0;                     // m
   double rho0_rate = 0.0;                // m/s, d(rho0)/dt during a commanded change (paper: 0)
   double rho0_accel = 0.0;               // m/s^2, d2(rho0)/dt2
   double omega0 = 0.0;                   // rad/s, three-axis case only

@@ -17,12 +17,8 @@ HillRelative hill_relative(const HillFrame& hill, const LeaderKinematics& leader
 
 OrbitConstraintRows<2> pco_constraints(const HillFrame& hill, const HillRelative& rel,
                                        const RadiusProfile& radius, const OrbitGains& gains) {
-  const double rho0 = radius.rho0;
-  const double r1 = radius.rate;
-  const double r2 = radius.accel;
-  const Vec3& p = rel.p;
-  const Vec3& pd = rel.pd;
-  const Vec3& c = rel.c;
+  const auto& [rho0, r1, r2] = radius;  // rho0 and its first two time derivatives
+  const auto& [p, pd, c] = rel;         // Hill position, rate and p'' - R X'' (see header)
   OrbitConstraintRows<2> o;
   // phi1: y^2 + z^2 = rho0^2 (Eqs. 34a, 36a, 37a, 41 corrected; see header)
   o.phi(0) = p(1) * p(1) + p(2) * p(2) - rho0 * rho0;
@@ -41,12 +37,8 @@ OrbitConstraintRows<2> pco_constraints(const HillFrame& hill, const HillRelative
 OrbitConstraintRows<3> three_axis_constraints(const HillFrame& hill, const HillRelative& rel,
                                               double t, const RadiusProfile& radius, double omega0,
                                               double phase0, const OrbitGains& gains) {
-  const double rho0 = radius.rho0;
-  const double r1 = radius.rate;
-  const double r2 = radius.accel;
-  const Vec3& p = rel.p;
-  const Vec3& pd = rel.pd;
-  const Vec3& c = rel.c;
+  const auto& [rho0, r1, r2] = radius;  // rho0 and its first two time derivatives
+  const auto& [p, pd, c] = rel;         // Hill position, rate and p'' - R X'' (see header)
   const double ang = omega0 * t + phase0;
   const double cy = std::cos(ang);
   const double sy = std::sin(ang);
