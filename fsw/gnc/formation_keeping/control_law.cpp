@@ -41,6 +41,17 @@ bool orbit_projectors(const OrbitConstraintRows<S>& orbit, const Vec3& a1, Orbit
   return true;
 }
 
+// Runs body(P1, alpha0) when the orbit rows have full rank, the common first step of both
+// closed forms.
+template <int S, typename Body>
+Status with_orbit_projection(const OrbitConstraintRows<S>& orbit, const UnconstrainedPlant& plant, Body body) {
+  OrbitProjection op;
+  if (!orbit_projectors<S>(orbit, plant.a1, &op)) {
+    return Status::kSingularOrbitConstraints;
+  }
+  return body(op.P1, op.alpha0);
+}
+
 // Common tail of Eqs. (55)-(56) / (65)-(66) and the accelerations of Eqs. (70) / (71).
 template <int S>
 void fill_result(const UnconstrainedPlant& plant, const Mat3& P1, const Vec3& alpha0,
@@ -62,59 +73,51 @@ void fill_result(const UnconstrainedPlant& plant, const Mat3& P1, const Vec3& al
 template <int S>
 Status closed_form_control(const OrbitConstraintRows<S>& orbit, const AttitudeConstraintRows& att,
                            const UnconstrainedPlant& plant, ControlLawResult* out) {
-  OrbitProjection op;
-  if (!orbit_projectors<S>(orbit, plant.a1, &op)) {
-    return Status::kSingularOrbitConstraints;
-  }
-  const double m = plant.mass;
-  const Mat3& P1 = op.P1;
-  const Vec3& alpha0 = op.alpha0;
-  // Eq. (58): D = (A21 P1 A21^T + m A22 Mu^-1 A22^T)^-1
-  const Mat3 d_inv = att.A21 * P1 * att.A21.transpose() +
-                     m * att.A22 * plant.Mu_inv * att.A22.transpose();
-  Mat3 D;
-  if (!spd_inverse<3>(d_inv, &D)) {
-    return Status::kPointingSingular;
-  }
-  // Eq. (59)
-  const Vec3 alpha0A = D * (att.b2 - att.A21 * plant.a1 - att.A22 * plant.a2 - att.A21 * alpha0);
-  const Vec3 sep = P1 * att.A21.transpose() * alpha0A;
-  // Eq. (70) is written here with the unbarred A21, A22 of Eq. (63) (the print mixes barred and
-  // unbarred matrices): X'' = a1 + alpha0 + P1 A21^T alpha0A, u'' = a2 + Mu^-1 Gamma_u^C.
-  fill_result<S>(plant, P1, alpha0, sep, m * att.A22.transpose() * alpha0A, att.A21, out);
-  out->alpha0A = alpha0A;
-  return Status::kOk;
+  return with_orbit_projection<S>(orbit, plant, [&](const Mat3& P1, const Vec3& alpha0) {
+    const double m = plant.mass;
+    // Eq. (58): D = (A21 P1 A21^T + m A22 Mu^-1 A22^T)^-1
+    const Mat3 d_inv = att.A21 * P1 * att.A21.transpose() +
+                       m * att.A22 * plant.Mu_inv * att.A22.transpose();
+    Mat3 D;
+    if (!spd_inverse<3>(d_inv, &D)) {
+      return Status::kPointingSingular;
+    }
+    // Eq. (59)
+    const Vec3 alpha0A = D * (att.b2 - att.A21 * plant.a1 - att.A22 * plant.a2 - att.A21 * alpha0);
+    const Vec3 sep = P1 * att.A21.transpose() * alpha0A;
+    // Eq. (70) is written here with the unbarred A21, A22 of Eq. (63) (the print mixes barred and
+    // unbarred matrices): X'' = a1 + alpha0 + P1 A21^T alpha0A, u'' = a2 + Mu^-1 Gamma_u^C.
+    fill_result<S>(plant, P1, alpha0, sep, m * att.A22.transpose() * alpha0A, att.A21, out);
+    out->alpha0A = alpha0A;
+    return Status::kOk;
+  });
 }
 
 template <int S>
 Status closed_form_control_attitude_met(const OrbitConstraintRows<S>& orbit,
                                         const AttitudeConstraintRows& att,
                                         const UnconstrainedPlant& plant, ControlLawResult* out) {
-  OrbitProjection op;
-  if (!orbit_projectors<S>(orbit, plant.a1, &op)) {
-    return Status::kSingularOrbitConstraints;
-  }
-  const double m = plant.mass;
-  const Mat3& P1 = op.P1;
-  const Vec3& alpha0 = op.alpha0;
-  const Mat<2, 3> A21b = att.A21.topRows<2>();
-  const Mat<2, 4> A22b = att.A22.topRows<2>();
-  const Vec2 b2b = att.b2.head<2>();
-  const Mat<2, 3> A22E1t = A22b * plant.E1.transpose();
-  // Eq. (67): Dbar = (A21b P1 A21b^T + m/4 A22b E1^T J^-1 E1 A22b^T)^-1
-  const Mat2 d_inv = A21b * P1 * A21b.transpose() +
-                     0.25 * m * A22E1t * plant.inertia.cwiseInverse().asDiagonal() *
-                         A22E1t.transpose();
-  Mat2 Db;
-  if (!spd_inverse<2>(d_inv, &Db)) {
-    return Status::kPointingSingular;
-  }
-  const Vec2 alpha0Ab = Db * (b2b - A21b * plant.a1 - A22b * plant.a2 - A21b * alpha0);  // Eq. (67)
-  const Vec3 sep = P1 * A21b.transpose() * alpha0Ab;
-  // Eq. (66): Gamma^C = m/2 E1 A22b^T alpha0Ab, i.e. Eq. (32) of Gamma_u = m A22b^T alpha0Ab.
-  fill_result<S>(plant, P1, alpha0, sep, m * A22b.transpose() * alpha0Ab, att.A21, out);
-  out->alpha0A << alpha0Ab, 0.0;
-  return Status::kOk;
+  return with_orbit_projection<S>(orbit, plant, [&](const Mat3& P1, const Vec3& alpha0) {
+    const double m = plant.mass;
+    const Mat<2, 3> A21b = att.A21.topRows<2>();
+    const Mat<2, 4> A22b = att.A22.topRows<2>();
+    const Vec2 b2b = att.b2.head<2>();
+    const Mat<2, 3> A22E1t = A22b * plant.E1.transpose();
+    // Eq. (67): Dbar = (A21b P1 A21b^T + m/4 A22b E1^T J^-1 E1 A22b^T)^-1
+    const Mat2 d_inv = A21b * P1 * A21b.transpose() +
+                       0.25 * m * A22E1t * plant.inertia.cwiseInverse().asDiagonal() *
+                           A22E1t.transpose();
+    Mat2 Db;
+    if (!spd_inverse<2>(d_inv, &Db)) {
+      return Status::kPointingSingular;
+    }
+    const Vec2 alpha0Ab = Db * (b2b - A21b * plant.a1 - A22b * plant.a2 - A21b * alpha0);  // Eq. (67)
+    const Vec3 sep = P1 * A21b.transpose() * alpha0Ab;
+    // Eq. (66): Gamma^C = m/2 E1 A22b^T alpha0Ab, i.e. Eq. (32) of Gamma_u = m A22b^T alpha0Ab.
+    fill_result<S>(plant, P1, alpha0, sep, m * A22b.transpose() * alpha0Ab, att.A21, out);
+    out->alpha0A << alpha0Ab, 0.0;
+    return Status::kOk;
+  });
 }
 
 template <int S>
