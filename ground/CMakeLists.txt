@@ -5,6 +5,7 @@ find_package(Curses REQUIRED)
 
 add_library(ground_core STATIC
   link/ground_link.cpp
+  console/format.cpp
   console/points.cpp
   console/limits.cpp
   console/commands.cpp

@@ -1,13 +1,16 @@
 // Console logic without DDS: command-line parsing and argument checking, limits latching and
-// acknowledgement, command verification stages and time-outs, CSV recording.
+// acknowledgement, command verification stages and time-outs, CSV recording, and engineering notation.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <fstream>
 #include <sstream>
 #include <string>
 
 #include "console/commands.hpp"
+#include "console/format.hpp"
 #include "console/limits.hpp"
 #include "console/points.hpp"
 #include "console/recorder.hpp"
@@ -202,4 +205,90 @@ TEST(Points, NamesAreUnique) {
     EXPECT_EQ(point_index(p[i].name), static_cast<int>(i));
   }
   EXPECT_EQ(point_index("nope"), -1);
+}
+
+namespace {
+std::string eng(double v, const char* unit = "m", int digits = 4) {
+  char buf[64];
+  return engineering(v, unit, buf, sizeof buf, digits);
+}
+}  // namespace
+
+TEST(Engineering, MantissaInOneToThousandAndExponentMultipleOfThree) {
+  EXPECT_EQ(eng(5e-7), "500.0e-9 m");
+  EXPECT_EQ(eng(512.3e-9), "512.3e-9 m");
+  EXPECT_EQ(eng(-3.2168e-6), "-3.217e-6 m");
+  EXPECT_EQ(eng(0.01), "10.00e-3 m");
+  EXPECT_EQ(eng(-0.001), "-1.000e-3 m");
+  EXPECT_EQ(eng(0.5), "500.0e-3 m");
+  EXPECT_EQ(eng(1.0), "1.000 m");
+  EXPECT_EQ(eng(12.346, "s"), "12.35 s");
+  EXPECT_EQ(eng(-999.9), "-999.9 m");
+  EXPECT_EQ(eng(1000.0), "1.000e3 m");
+  EXPECT_EQ(eng(2000.0), "2.000e3 m");
+  EXPECT_EQ(eng(123456.0), "123.5e3 m");
+  EXPECT_EQ(eng(7e6), "7.000e6 m");
+}
+
+TEST(Engineering, ZeroNonFiniteAndNoUnit) {
+  EXPECT_EQ(eng(0.0), "0.000 m");
+  EXPECT_EQ(eng(-0.0), "0.000 m");
+  EXPECT_EQ(eng(std::nan(""), "m"), "nan m");
+  EXPECT_EQ(eng(std::numeric_limits<double>::infinity(), "m"), "inf m");
+  EXPECT_EQ(eng(-std::numeric_limits<double>::infinity(), "N"), "-inf N");
+  EXPECT_EQ(eng(3.5e-5, ""), "35.00e-6");
+  EXPECT_EQ(eng(3.5e-5, nullptr), "35.00e-6");
+  EXPECT_EQ(eng(0.0, ""), "0.000");
+  EXPECT_EQ(eng(std::nan(""), nullptr), "nan");
+}
+
+TEST(Engineering, RoundingAcrossADecadeMovesTheExponent) {
+  EXPECT_EQ(eng(999.96e-9), "1.000e-6 m");
+  EXPECT_EQ(eng(999.95e-9), "1.000e-6 m");
+  EXPECT_EQ(eng(999.94e-9), "999.9e-9 m");
+  EXPECT_EQ(eng(99.996e-9), "100.0e-9 m");
+  EXPECT_EQ(eng(9.9996e-9), "10.00e-9 m");
+  EXPECT_EQ(eng(999.96), "1.000e3 m");
+  EXPECT_EQ(eng(-999.96e-3), "-1.000 m");
+}
+
+TEST(Engineering, HugeAndTinyValues) {
+  EXPECT_EQ(eng(1e300, ""), "1.000e300");
+  EXPECT_EQ(eng(std::numeric_limits<double>::max(), ""), "179.8e306");
+  EXPECT_EQ(eng(-std::numeric_limits<double>::max(), ""), "-179.8e306");
+  EXPECT_EQ(eng(1e-300, ""), "1.000e-300");
+  EXPECT_EQ(eng(std::numeric_limits<double>::min(), ""), "22.25e-309");            // 2.225e-308
+  EXPECT_EQ(eng(std::numeric_limits<double>::denorm_min(), ""), "4.941e-324");
+}
+
+TEST(Engineering, DigitsAndBufferSize) {
+  EXPECT_EQ(eng(12345.6, "s", 6), "12.3456e3 s");
+  EXPECT_EQ(eng(0.5, "s", 6), "500.000e-3 s");
+  EXPECT_EQ(eng(12000.0, "m", 1), "10e3 m");   // one digit, the shift pads with zeros
+  EXPECT_EQ(eng(5e-7, "m", 1), "500e-9 m");
+  EXPECT_EQ(eng(5e-7, "m", 0), "500e-9 m");    // clamped to 1
+  EXPECT_EQ(eng(1.0 / 3.0, "", 17), "333.33333333333331e-3");
+  char small[6];
+  EXPECT_STREQ(engineering(5e-7, "m", small, sizeof small), "500.0");  // truncated, terminated
+  char none[1] = {'x'};
+  EXPECT_EQ(engineering(5e-7, "m", none, 0), none);                     // n = 0: nothing written
+  EXPECT_EQ(none[0], 'x');
+}
+
+TEST(Recorder, KeepsFullPrecision) {
+  const std::string path = ::testing::TempDir() + "/ground_recorder_precision.csv";
+  {
+    Recorder r;
+    std::string err;
+    ASSERT_TRUE(r.open(path, &err)) << err;
+    Telemetry t{};
+    t.e1 = 5.123456789012345e-7;
+    r.telemetry(t, 1);
+  }
+  std::ifstream in(path);
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  EXPECT_NE(row.find(",5.1234567890123453e-07,"), std::string::npos) << row;
+  std::remove(path.c_str());
 }
