@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <ctime>
 
+#include "console/format.hpp"
 #include "console/points.hpp"
 
 namespace ground {
@@ -50,9 +51,13 @@ void Console::on_telemetry(const Telemetry& t) {
   latest_recv_ns_ = now;
   recorder_.telemetry(t, now);
   for (const auto& tr : limits_.update(t)) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "LIMIT %s %s -> %s value=%.6g (latched until ack)", tr.point.c_str(),
-                  to_string(tr.from_latched), to_string(tr.to_latched), tr.value);
+    char value[48];
+    const int idx = point_index(tr.point);
+    if (idx >= 0) show_with_unit(telemetry_points()[static_cast<std::size_t>(idx)], tr.value, value, sizeof value);
+    else std::snprintf(value, sizeof value, "%.17g", tr.value);
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "LIMIT %s %s -> %s value=%s (latched until ack)", tr.point.c_str(),
+                  to_string(tr.from_latched), to_string(tr.to_latched), value);
     add_log(severity(tr.to_latched) >= 2 ? 3 : 2, buf);
   }
 }
@@ -62,8 +67,9 @@ void Console::on_event(const Event& e) {
   ++evt_count_;
   event_texts_.emplace_back(e.text);
   recorder_.event(e, now_ns());
+  char t[32];
   char buf[200];
-  std::snprintf(buf, sizeof buf, "EVT t=%.1f %s", e.t, e.text);
+  std::snprintf(buf, sizeof buf, "EVT t=%s %s", engineering(e.t, "s", t, sizeof t, 6), e.text);
   add_log(e.severity, buf);
 }
 

@@ -13,6 +13,7 @@
 
 #include "console/console.hpp"
 #include "console/dashboard.hpp"
+#include "console/format.hpp"
 #include "console/points.hpp"
 
 namespace {
@@ -167,10 +168,12 @@ int main(int argc, char** argv) {
   if (!summary_path.empty()) {
     std::ofstream(summary_path) << j.dump(2) << "\n";
   }
-  std::fprintf(stderr, "ground-console: %llu telemetry samples (%.2f Hz, %llu lost), %llu events, latency p50 %.1f us p99 %.1f us\n",
-               static_cast<unsigned long long>(console.telemetry_count()), rate,
+  char hz[32], p50[32], p99[32];
+  std::fprintf(stderr, "ground-console: %llu telemetry samples (%s, %llu lost), %llu events, latency p50 %s p99 %s\n",
+               static_cast<unsigned long long>(console.telemetry_count()), ground::engineering(rate, "Hz", hz, sizeof hz),
                static_cast<unsigned long long>(console.telemetry_gaps()),
                static_cast<unsigned long long>(console.event_count()),
-               j["latency_us"]["p50"].get<double>(), j["latency_us"]["p99"].get<double>());
+               ground::engineering(j["latency_us"]["p50"].get<double>() * 1e-6, "s", p50, sizeof p50),
+               ground::engineering(j["latency_us"]["p99"].get<double>() * 1e-6, "s", p99, sizeof p99));
   return 0;
 }

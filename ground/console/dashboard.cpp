@@ -4,6 +4,7 @@
 
 #include <cstdio>
 
+#include "console/format.hpp"
 #include "console/points.hpp"
 #include "io/dds/telecommand.hpp"
 
@@ -90,8 +91,10 @@ void Dashboard::draw() {
   attroff(A_BOLD);
   if (latest) {
     const auto mode = static_cast<fsw::io::dds::Mode>(latest->mode);
-    printw("  sc %u  mode %s  t=%.1f s  samples %llu  lost %llu", latest->spacecraft_id,
-           fsw::interfaces::mode_name(mode), latest->t, static_cast<unsigned long long>(c_->telemetry_count()),
+    char t[32];
+    printw("  sc %u  mode %s  t=%s  samples %llu  lost %llu", latest->spacecraft_id,
+           fsw::interfaces::mode_name(mode), engineering(latest->t, "s", t, sizeof t, 6),
+           static_cast<unsigned long long>(c_->telemetry_count()),
            static_cast<unsigned long long>(c_->telemetry_gaps()));
   } else {
     printw("  waiting for telemetry...");
@@ -101,10 +104,11 @@ void Dashboard::draw() {
     printw("  STALE");
     attroff(COLOR_PAIR(kRed) | A_BOLD);
   }
-  // Telemetry table: two columns of points.
+  // Telemetry table: two columns of points, each "name  value unit" with the values in
+  // engineering notation right-aligned so that their exponents line up.
   const auto& pts = telemetry_points();
   const int table_rows = std::max(4, rows - 4);
-  const int col_w = 34;
+  const int col_w = 36;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const int r = 2 + static_cast<int>(i) % table_rows;
     const int cx = (static_cast<int>(i) / table_rows) * col_w;
@@ -115,10 +119,11 @@ void Dashboard::draw() {
     if (ls) attr |= COLOR_PAIR(limit_colour(ls->current));
     attron(attr);
     if (latest) {
-      mvprintw(r, cx, "%c%-16s %12.*f %s", (ls && severity(ls->latched) > 0) ? '!' : ' ', pts[i].name.c_str(),
-               pts[i].precision, pts[i].get(*latest), pts[i].unit.c_str());
+      char v[32];
+      mvprintw(r, cx, "%c%-17s %11s %-3s", (ls && severity(ls->latched) > 0) ? '!' : ' ', pts[i].name.c_str(),
+               show_value(pts[i], pts[i].get(*latest), v, sizeof v), show_unit(pts[i]));
     } else {
-      mvprintw(r, cx, " %-16s %12s", pts[i].name.c_str(), "---");
+      mvprintw(r, cx, " %-17s %11s", pts[i].name.c_str(), "---");
     }
     attroff(attr);
   }

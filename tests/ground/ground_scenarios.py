@@ -259,21 +259,129 @@ def scenario_python_subscriber(e):
     check(r.returncode == 0, "Python subscriber read the telemetry topic using only the IDL")
 
 
+def render_screen(data, rows, cols):
+    """The screen a terminal shows after `data` (the output of ncurses for xterm-256color): a
+    small emulator of the control sequences ncurses uses (cursor addressing and motion, erase,
+    insert/delete, repeat, scroll region), so that assertions see the text where it is drawn and
+    not the byte stream's partial updates. Attributes and colours are ignored."""
+    import re
+    scr = [[" "] * cols for _ in range(rows)]
+    r = c = 0
+    top, bot = 0, rows - 1
+    last = " "
+
+    def scroll(up, n=1, first=None):
+        first = top if first is None else first
+        for _ in range(n):
+            if up:
+                del scr[first]
+                scr.insert(bot, [" "] * cols)
+            else:
+                del scr[bot]
+                scr.insert(first, [" "] * cols)
+
+    tok = re.compile(rb"\x1b\[([?>=]?)([0-9;]*)([ -/]*)([@-~])|\x1b[()*+][ -~]|\x1b([ -~])|([\x00-\x1f])|([^\x00-\x1f\x1b]+)")
+    for m in tok.finditer(bytes(data)):
+        if m.group(4) is not None:  # CSI
+            priv, args, fin = m.group(1), m.group(2).decode(), m.group(4).decode()
+            ps = [int(x) if x else 0 for x in args.split(";")] if args else []
+            n = ps[0] if ps and ps[0] > 0 else 1
+            if priv:
+                continue
+            if fin in "Hf":
+                r = min(rows - 1, max(0, (ps[0] if ps and ps[0] else 1) - 1))
+                c = min(cols - 1, max(0, (ps[1] if len(ps) > 1 and ps[1] else 1) - 1))
+            elif fin == "A": r = max(0, r - n)
+            elif fin == "B": r = min(rows - 1, r + n)
+            elif fin == "C": c = min(cols - 1, c + n)
+            elif fin == "D": c = max(0, c - n)
+            elif fin == "G": c = min(cols - 1, n - 1)
+            elif fin == "d": r = min(rows - 1, n - 1)
+            elif fin == "K":
+                mode = ps[0] if ps else 0
+                span = range(c, cols) if mode == 0 else range(0, c + 1) if mode == 1 else range(cols)
+                for x in span: scr[r][x] = " "
+            elif fin == "J":
+                mode = ps[0] if ps else 0
+                if mode == 0:
+                    for x in range(c, cols): scr[r][x] = " "
+                    for y in range(r + 1, rows): scr[y] = [" "] * cols
+                elif mode in (2, 3):
+                    scr = [[" "] * cols for _ in range(rows)]
+            elif fin == "X":
+                for x in range(c, min(cols, c + n)): scr[r][x] = " "
+            elif fin == "b":
+                for _ in range(n):
+                    if c < cols: scr[r][c] = last
+                    c = min(cols - 1, c + 1)
+            elif fin == "@":
+                scr[r][c:c] = [" "] * n
+                del scr[r][cols:]
+            elif fin == "P":
+                del scr[r][c:c + n]
+                scr[r].extend([" "] * (cols - len(scr[r])))
+            elif fin == "L" and top <= r <= bot:
+                for _ in range(n):
+                    del scr[bot]
+                    scr.insert(r, [" "] * cols)
+            elif fin == "M" and top <= r <= bot:
+                for _ in range(n):
+                    del scr[r]
+                    scr.insert(bot, [" "] * cols)
+            elif fin == "S": scroll(True, n)
+            elif fin == "T": scroll(False, n)
+            elif fin == "r":
+                top = (ps[0] - 1) if ps and ps[0] else 0
+                bot = (ps[1] - 1) if len(ps) > 1 and ps[1] else rows - 1
+                r = c = 0
+        elif m.group(5) is not None:  # ESC x
+            k = m.group(5)
+            if k == b"M":
+                if r == top: scroll(False)
+                else: r = max(0, r - 1)
+            elif k == b"D":
+                if r == bot: scroll(True)
+                else: r = min(rows - 1, r + 1)
+            elif k == b"E":
+                c = 0
+                if r == bot: scroll(True)
+                else: r = min(rows - 1, r + 1)
+        elif m.group(6) is not None:  # control character
+            ch = m.group(6)
+            if ch == b"\r": c = 0
+            elif ch == b"\n":
+                if r == bot: scroll(True)
+                else: r = min(rows - 1, r + 1)
+            elif ch == b"\b": c = max(0, c - 1)
+            elif ch == b"\t": c = min(cols - 1, (c // 8 + 1) * 8)
+        elif m.group(7) is not None:  # text
+            for ch in m.group(7).decode(errors="replace"):
+                if c >= cols:  # ncurses avoids the auto-margin; clip
+                    continue
+                scr[r][c] = ch
+                last = ch
+                c += 1
+    return ["".join(line).rstrip() for line in scr]
+
+
 def scenario_dashboard(e):
-    """The interactive ncurses console on a pseudo-terminal: it draws, takes a typed command,
-    recalls it from history with the Up arrow, and quits on 'quit'."""
+    """The interactive ncurses console on a pseudo-terminal: it draws, shows values in engineering
+    notation and the mode by name, takes a typed command, recalls it from history with the Up
+    arrow, and quits on 'quit'. The source stays in STANDBY (no control) with a constant
+    5e-7 m radius error, so the value on the screen is steady until rho0 is commanded."""
     import pty
     import select
     import struct
     import fcntl
     import termios
-    src = e.source("--rate", "10", "--duration", "7", "--initial-error", "0")
+    rows, cols = 40, 160
+    src = e.source("--rate", "10", "--duration", "7", "--initial-error", "5e-7", "--mode", "standby")
     pid, fd = pty.fork()
     if pid == 0:
         os.environ["TERM"] = "xterm-256color"
         os.execv(os.path.join(e.bin, "ground-console"),
                  ["ground-console", "--summary", e.path("console.json"), "--duration", "20"])
-    fcntl.ioctl(fd, termios.TIOCSWINSZ, struct.pack("HHHH", 40, 160, 0, 0))
+    fcntl.ioctl(fd, termios.TIOCSWINSZ, struct.pack("HHHH", rows, cols, 0, 0))
     screen = bytearray()
 
     def pump(seconds):
@@ -292,6 +400,7 @@ def scenario_dashboard(e):
             pump(0.02)
 
     pump(3.0)
+    first = render_screen(screen, rows, cols)
     typed("rho0 1500\r")
     pump(1.0)
     typed(["\x1bOA".encode(), "\r"])   # history: Up (keypad mode), Enter -> the same command again
@@ -308,6 +417,20 @@ def scenario_dashboard(e):
     check(os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0, "console exited cleanly on 'quit'")
     check("FORMATION GROUND CONSOLE" in text, "dashboard drew its header")
     check("COMMANDS (verification)" in text and "EVENTS / LOG" in text, "dashboard drew its panels")
+    import re
+    print("\n".join(line for line in first if line.strip()))
+    table = [line[:80] for line in first]  # the telemetry columns (the panels are on the right)
+
+    def row(name):
+        for line in table:
+            m = re.search(r"(?:^|\s)[ !]" + re.escape(name) + r" +(\S+(?: \S+)?)", line)
+            if m:
+                return m.group(1)
+        return None
+    check(row("e1") == "500.0e-9 m", f"e1 = 5e-7 m shown as '500.0e-9 m' (shown: {row('e1')!r})")
+    check(row("mode") == "STANDBY", f"mode shown by name in the table (shown: {row('mode')!r})")
+    check(row("rho0") == "2.000e3 m", f"rho0 = 2000 m shown as '2.000e3 m' (shown: {row('rho0')!r})")
+    check(any("mode STANDBY" in line and "t=" in line for line in first[:1]), "header: mode by name")
     s = e.load("console.json")
     sent = [c for c in s["commands"] if c["text"].strip() == "rho0 1500"]
     check(len(sent) == 2, f"typed command and its history recall were both sent ({len(sent)})")

@@ -1,5 +1,6 @@
 // Console logic without DDS: command-line parsing and argument checking, limits latching and
-// acknowledgement, command verification stages and time-outs, CSV recording, and engineering notation.
+// acknowledgement, command verification stages and time-outs, CSV recording, and how values are
+// shown (engineering notation, mode names).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -273,6 +274,34 @@ TEST(Engineering, DigitsAndBufferSize) {
   char none[1] = {'x'};
   EXPECT_EQ(engineering(5e-7, "m", none, 0), none);                     // n = 0: nothing written
   EXPECT_EQ(none[0], 'x');
+}
+
+TEST(Points, ShownAsTheOperatorReadsThem) {
+  Telemetry t{};
+  t.e1 = 5e-7;
+  t.mode = 2;
+  t.thrust_n[0] = 0.0125;
+  t.cycle_last_ns = 85200;
+  t.commands_accepted = 12345;
+  t.t = 86400.3;
+  char buf[64];
+  auto shown = [&](const char* name) {
+    const auto& p = telemetry_points()[static_cast<std::size_t>(point_index(name))];
+    return std::string(show_with_unit(p, p.get(t), buf, sizeof buf));
+  };
+  EXPECT_EQ(shown("e1"), "500.0e-9 m");
+  EXPECT_EQ(shown("mode"), "KEEP");
+  EXPECT_EQ(shown("thr0"), "12.50e-3 N");        // recorded in mN, shown in N
+  EXPECT_EQ(shown("cycle_last_us"), "85.20e-6 s");  // recorded in us, shown in s
+  EXPECT_EQ(shown("commands_accepted"), "12345");
+  EXPECT_EQ(shown("t"), "86.4003e3 s");
+  t.mode = 4;
+  EXPECT_EQ(shown("mode"), "SAFE");
+  t.mode = 9;
+  EXPECT_EQ(shown("mode"), "?9");
+  const auto& e1 = telemetry_points()[static_cast<std::size_t>(point_index("e1"))];
+  EXPECT_STREQ(show_value(e1, -3.2168e-6, buf, sizeof buf), "-3.217e-6");
+  EXPECT_STREQ(show_unit(e1), "m");
 }
 
 TEST(Recorder, KeepsFullPrecision) {
