@@ -170,7 +170,7 @@ def mode_timeline(ts, modes):
     out.append(f'<text x="{ML+pw/2}" y="104" text-anchor="middle">mission time t [s]</text>')
     for i, (m, c) in enumerate(MODE_COLOURS.items()):
         out.append(f'<rect x="{ML+pw+10}" y="{28+14*i}" width="12" height="10" fill="{c}"/>'
-                   f'<text x="{ML+pw+26}" y="{37+14*i}">{MODES[m]}</text>')
+                   f'<text x="{ML+pw+26}" y="{37+14*i}">{m}</text>')
     return "".join(out) + "</svg>"
 
 
