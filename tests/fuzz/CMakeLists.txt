@@ -10,4 +10,5 @@ endforeach()
 add_test(NAME fuzz_libfuzzer_bounded
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_libfuzzer.sh 20
                  ${CMAKE_BINARY_DIR}/fsw/interfaces/lcmgen ${CMAKE_CURRENT_BINARY_DIR}/libfuzzer)
-set_tests_properties(fuzz_libfuzzer_bounded PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS fuzz)
+# Builds its own -fsanitize=fuzzer,address targets: once (Release preset) is enough.
+set_tests_properties(fuzz_libfuzzer_bounded PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS "fuzz;long")

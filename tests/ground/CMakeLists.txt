@@ -24,13 +24,14 @@ add_test(NAME ground.dds_link COMMAND ${GROUND_NETNS} $<TARGET_FILE:test_ground_
 set_tests_properties(ground.dds_link PROPERTIES LABELS ground TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 
 # End-to-end scenarios: ground-test-source + ground-console (+ report, Python subscriber).
+# Label scenario: Release only (tests/CMakeLists.txt).
 set(GROUND_SCENARIOS rate late_joiner rho0 reject limits kill9 report report_render dashboard bench python_subscriber)
 foreach(s IN LISTS GROUND_SCENARIOS)
   add_test(NAME ground.scenario.${s}
     COMMAND ${GROUND_NETNS} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ground_scenarios.py
             --bin ${CMAKE_BINARY_DIR}/bin --idl ${FSW_DDS_IDL_FILE}
             --work ${CMAKE_CURRENT_BINARY_DIR}/scenario_${s} ${s})
-  set_tests_properties(ground.scenario.${s} PROPERTIES LABELS ground TIMEOUT 180 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+  set_tests_properties(ground.scenario.${s} PROPERTIES LABELS "ground;scenario" TIMEOUT 180 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endforeach()
 
 # Fuzzing the telecommand decoder/validator: a seeded smoke run with any compiler (the driver of
@@ -42,7 +43,8 @@ set_tests_properties(ground.fuzz_smoke_telecommand PROPERTIES TIMEOUT 300 LABELS
 add_test(NAME ground.fuzz_libfuzzer_telecommand
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_libfuzzer_telecommand.sh 20
                  ${CMAKE_BINARY_DIR}/fsw/interfaces/dds ${CMAKE_CURRENT_BINARY_DIR}/libfuzzer_telecommand)
-set_tests_properties(ground.fuzz_libfuzzer_telecommand PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "ground;fuzz")
+# The libFuzzer run builds its own sanitized target: once (Release preset) is enough.
+set_tests_properties(ground.fuzz_libfuzzer_telecommand PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "ground;fuzz;long")
 
 fsw_add_gtest(test_ground_executive_link SOURCES test_executive_link.cpp LIBS fsw_dds_executive_link LABELS ground TIMEOUT 60)
 fsw_count_allocations(test_ground_executive_link)

@@ -1,6 +1,8 @@
-# Lockstep SIL tests (fsw + sim processes in a private network namespace).
+# Lockstep SIL tests (fsw + sim processes in a private network namespace). One short run (2000
+# steps) is the sanitizers' SIL test; the others are long and run in Release only.
 set(_sil_out ${CMAKE_CURRENT_BINARY_DIR}/out)
-fsw_add_gtest(test_sil SOURCES test_sil.cpp LIBS fsw_lcm_types nlohmann_json::nlohmann_json LABELS sil TIMEOUT 1500)
+fsw_add_gtest(test_sil SOURCES test_sil.cpp LIBS fsw_lcm_types nlohmann_json::nlohmann_json LABELS sil TIMEOUT 1500
+              SHORT_TESTS Sil.ControlThreadIsNamedGnc)
 target_compile_definitions(test_sil PRIVATE
   FSW_SIL_RUN="${CMAKE_CURRENT_SOURCE_DIR}/sil_run.sh"
   FSW_BIN_DIR="$<TARGET_FILE_DIR:fsw>"
@@ -16,7 +18,7 @@ foreach(_case keep reconfig)
   add_test(NAME sil.ground_closed_loop_${_case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sil_ground.py --case ${_case}
                    --bin $<TARGET_FILE_DIR:fsw> --out ${_sil_out}/ground_closed_loop_${_case})
-  set_tests_properties(sil.ground_closed_loop_${_case} PROPERTIES LABELS "sil;ground" TIMEOUT 1500
+  set_tests_properties(sil.ground_closed_loop_${_case} PROPERTIES LABELS "sil;ground;long" TIMEOUT 1500
                        SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endforeach()
 
