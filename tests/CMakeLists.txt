@@ -67,19 +67,6 @@ function(fsw_count_allocations target)
   target_link_options(${target} PRIVATE -Wl,--wrap=malloc)
 endfunction()
 
-add_subdirectory(unit)
-add_subdirectory(paper)
-add_subdirectory(bench)
-# SIL: I/O, executive, plant, lockstep SIL, VM (vcan) harness and fuzz targets.
-add_subdirectory(io)
-add_subdirectory(vm)
-add_subdirectory(plant)
-add_subdirectory(executive)
-add_subdirectory(sil)
-add_subdirectory(fuzz)
-add_subdirectory(reconfiguration)
-add_subdirectory(ground)
-
 # Benchmarks (Google Benchmark programs, not tests) are built by default; the asan preset turns
 # them off (FSW_BUILD_BENCHMARKS=OFF): sanitizer timings mean nothing. Any target linking
 # benchmark::benchmark counts, wherever it is defined.
@@ -104,3 +91,16 @@ if(NOT FSW_BUILD_BENCHMARKS)
   # At the end of the top-level directory, when every target exists.
   cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL fsw_exclude_benchmarks ${CMAKE_SOURCE_DIR})
 endif()
+
+add_subdirectory(unit)
+add_subdirectory(paper)
+add_subdirectory(bench)
+# SIL: I/O, executive, plant, lockstep SIL, VM (vcan) harness and fuzz targets.
+add_subdirectory(io)
+add_subdirectory(vm)
+add_subdirectory(plant)
+add_subdirectory(executive)
+add_subdirectory(sil)
+add_subdirectory(fuzz)
+add_subdirectory(reconfiguration)
+add_subdirectory(ground)
