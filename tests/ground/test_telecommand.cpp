@@ -78,16 +78,23 @@ TEST(Telecommand, BuiltInTransitionTable) {
   EXPECT_FALSE(fsw::interfaces::commanded_transition_allowed(Mode::kBoot, Mode::kStandby, true));
 }
 
-namespace {
-bool only_keep_to_safe(Mode from, Mode to) { return from == Mode::kKeep && to == Mode::kSafe; }
-}  // namespace
-
-TEST(Telecommand, UsesTheExecutivesTableWhenGiven) {
-  fd::FlightState st{Mode::kKeep, false, &only_keep_to_safe};
-  EXPECT_TRUE(fd::validate_telecommand(make(CommandKind::kSetMode, 4), st).accepted);
-  EXPECT_EQ(fd::validate_telecommand(make(CommandKind::kSetMode, 1), st).reason, RejectReason::kTransitionNotAllowed);
-  st.mode = Mode::kBoot;  // BOOT is never left by command, whatever the table says
-  EXPECT_EQ(fd::validate_telecommand(make(CommandKind::kSetMode, 4), st).reason, RejectReason::kModePrecondition);
+// The validator has no table of its own: for every pair of modes its verdict is the one of
+// fsw/interfaces/modes.hpp (plus: BOOT is never commanded, RECONFIG needs the law, the current
+// mode is a no-op).
+TEST(Telecommand, SetModeFollowsTheModeTableForEveryPair) {
+  namespace fi = fsw::interfaces;
+  for (std::size_t from = 0; from < fi::kModeCount; ++from) {
+    for (std::size_t to = 0; to < fi::kModeCount; ++to) {
+      for (const bool avail : {false, true}) {
+        const auto f = static_cast<Mode>(from);
+        const auto t = static_cast<Mode>(to);
+        const bool expected = t != Mode::kBoot && (t != Mode::kReconfig || avail) &&
+                              (t == f || fi::commanded_transition_allowed(f, t, avail));
+        EXPECT_EQ(check(make(CommandKind::kSetMode, static_cast<double>(to)), f, avail).accepted, expected)
+            << fi::mode_name(f) << " -> " << fi::mode_name(t) << (avail ? " (reconfig available)" : "");
+      }
+    }
+  }
 }
 
 TEST(Telecommand, ReconfigurationNeedsTheLawAndKeep) {
