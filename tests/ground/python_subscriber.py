@@ -8,6 +8,7 @@ Exit 0 when N valid samples were read, 1 on failure, 77 when the Python package 
 that can load its back end) is not available.
 """
 import argparse
+import re
 import os
 import shutil
 import subprocess
@@ -17,9 +18,21 @@ import time
 SKIP = 77
 
 
+def keep_code(dbc):
+    """The KEEP mode code from the DBC's Mode value table (the coding the telemetry uses)."""
+    with open(dbc) as f:
+        for line in f:
+            if line.startswith("VAL_ ") and " Mode " in line:
+                codes = dict((n, int(c)) for c, n in re.findall(r'(\d+)\s+"([^"]*)"', line))
+                return codes["KEEP"]
+    raise ValueError(f"{dbc}: no Mode value table")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--idl", required=True)
+    ap.add_argument("--dbc", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "fsw",
+                                                   "interfaces", "can", "formation.dbc"))
     ap.add_argument("--work", required=True)
     ap.add_argument("--samples", type=int, default=10)
     ap.add_argument("--timeout", type=float, default=10.0)
@@ -66,7 +79,7 @@ def main():
     print(f"read {len(got)} samples: seq {seqs[0]}..{seqs[-1]}, mode {last.mode}, e1 {last.e1:.4g} m, "
           f"rho0 {last.rho0} m, thrust[0] {last.thrust_n[0]:.3g} N")
     ok = (all(b > a_ for a_, b in zip(seqs, seqs[1:])) and last.spacecraft_id == 1 and len(last.thrust_n) == 12
-          and last.rho0 == 2000.0 and last.mode == 2)
+          and last.rho0 == 2000.0 and last.mode == keep_code(a.dbc))
     if not ok:
         print("FAIL: unexpected sample contents")
         return 1

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "interfaces/modes.hpp"
 #include "console/commands.hpp"
 #include "console/format.hpp"
 #include "console/limits.hpp"
@@ -279,7 +280,7 @@ TEST(Engineering, DigitsAndBufferSize) {
 TEST(Points, ShownAsTheOperatorReadsThem) {
   Telemetry t{};
   t.e1 = 5e-7;
-  t.mode = 2;
+  t.mode = static_cast<std::uint8_t>(fsw::interfaces::Mode::kKeep);
   t.thrust_n[0] = 0.0125;
   t.cycle_last_ns = 85200;
   t.commands_accepted = 12345;
@@ -295,9 +296,9 @@ TEST(Points, ShownAsTheOperatorReadsThem) {
   EXPECT_EQ(shown("cycle_last_us"), "85.20e-6 s");  // recorded in us, shown in s
   EXPECT_EQ(shown("commands_accepted"), "12345");
   EXPECT_EQ(shown("t"), "86.4003e3 s");
-  t.mode = 4;
+  t.mode = static_cast<std::uint8_t>(fsw::interfaces::Mode::kSafe);
   EXPECT_EQ(shown("mode"), "SAFE");
-  t.mode = 9;
+  t.mode = 9;  // not a mode code (kModeCount = 5)
   EXPECT_EQ(shown("mode"), "?9");
   const auto& e1 = telemetry_points()[static_cast<std::size_t>(point_index("e1"))];
   EXPECT_STREQ(show_value(e1, -3.2168e-6, buf, sizeof buf), "-3.217e-6");

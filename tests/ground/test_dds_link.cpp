@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "interfaces/modes.hpp"
 #include "io/dds/dds_bridge.hpp"
 #include "executive/ground_service.hpp"
 #include "io/dds/executive_link.hpp"
@@ -58,7 +59,7 @@ TEST(DdsLink, TelemetryArrives) {
   ASSERT_TRUE(wait_for([&] {
     fd::TelemetrySample s{};
     s.e1 = 12.5;
-    s.mode = 2;
+    s.mode = static_cast<std::uint8_t>(fsw::interfaces::Mode::kKeep);
     bridge.push_telemetry(s);
     link.poll([&](const ground::Telemetry& t) { got.push_back(t); }, [](const ground::Event&) {},
               [](const ground::CommandAck&) {});

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "interfaces/modes.hpp"
 #include "io/lcm_bus.hpp"
 #include "io/lcm_can_transport.hpp"
 #include "io/message_validation.hpp"
@@ -72,10 +73,10 @@ TEST(SensorValidation, RejectsEachFault) {
 TEST(ModeCmdValidation, SeqAndRange) {
   formation_mode_cmd_t c{};
   c.seq = 5;
-  c.mode = 2;
+  c.mode = static_cast<std::int8_t>(fsw::interfaces::Mode::kKeep);
   EXPECT_EQ(fsw::io::validate_mode_cmd(c, 4), fsw::io::ModeCmdCheck::kOk);
   EXPECT_EQ(fsw::io::validate_mode_cmd(c, 5), fsw::io::ModeCmdCheck::kStaleSeq);
-  c.mode = 7;
+  c.mode = static_cast<std::int8_t>(fsw::interfaces::kModeCount + 2);  // not a mode
   EXPECT_EQ(fsw::io::validate_mode_cmd(c, 4), fsw::io::ModeCmdCheck::kUnknownMode);
   c.mode = -1;
   EXPECT_EQ(fsw::io::validate_mode_cmd(c, 4), fsw::io::ModeCmdCheck::kUnknownMode);

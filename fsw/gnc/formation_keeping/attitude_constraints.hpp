@@ -10,7 +10,7 @@
 //   A21 row 1 = T2,  A22 row 1 = -d(T2 xi)/du                                     (Eqs. 50-51)
 //   b2 row 1  = 2 B2(u',u') xi + 2 T2' xi' + T2 X_t'' - alpha3 phi3' - beta3 phi3    (Eq. 52)
 // and the same with the sign flipped and T1 for phi4. Eqs. (50)-(52) as printed agree with
-// this derivation (checked term by term, and numerically in tests/unit/test_attitude_constraints).
+// this derivation (checked term by term, and numerically in tests/unit/test_constraints.cpp).
 #pragma once
 
 #include "gnc/common/types.hpp"
