@@ -1,5 +1,6 @@
 #include "console/commands.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -139,28 +140,93 @@ formation_ground_Telecommand to_wire(const fd::Telecommand& c, const std::string
   return w;
 }
 
-void VerificationTracker::sent(std::uint64_t cmd_id, const std::string& text, std::int64_t now_ns) {
+const char* to_string(AckRejection r) {
+  switch (r) {
+    case AckRejection::kNone: return "none";
+    case AckRejection::kUnknownCommand: return "unknown_command";
+    case AckRejection::kAfterFinal: return "after_final";
+    case AckRejection::kDuplicateStage: return "duplicate_stage";
+    case AckRejection::kOutOfOrder: return "out_of_order";
+    case AckRejection::kBadStage: return "bad_stage";
+    case AckRejection::kKindMismatch: return "kind_mismatch";
+    case AckRejection::kCount: break;
+  }
+  return "?";
+}
+
+void VerificationTracker::sent(std::uint64_t cmd_id, const std::string& text, std::int64_t now_ns, int kind) {
   CommandRecord r;
   r.cmd_id = cmd_id;
   r.text = text;
   r.sent_ns = now_ns;
-  records_[cmd_id] = r;
+  r.kind = kind;
+  const auto old = records_.find(cmd_id);
+  if (old != records_.end()) {  // an id used twice (not by this console): forget the old one
+    if (old->second.final) completed_.erase(std::find(completed_.begin(), completed_.end(), cmd_id));
+    records_.erase(old);
+  }
+  records_.emplace(cmd_id, std::move(r));
+  if (outstanding() > kMaxOutstanding) {
+    for (auto& [id, o] : records_) {
+      if (o.final) continue;
+      o.final = true;
+      o.last = fd::Stage::kTimedOut;
+      o.stages.push_back(fd::Stage::kTimedOut);
+      o.reason = "too many outstanding commands";
+      completed(id);
+      break;
+    }
+  }
 }
 
-bool VerificationTracker::on_ack(const CommandAck& ack, std::int64_t now_ns) {
-  auto it = records_.find(ack.cmd_id);
+void VerificationTracker::completed(std::uint64_t cmd_id) {
+  completed_.push_back(cmd_id);
+  while (completed_.size() > kKeepCompleted) {
+    records_.erase(completed_.front());
+    completed_.pop_front();
+    ++completed_dropped_;
+  }
+}
+
+std::uint64_t VerificationTracker::rejected_total() const {
+  std::uint64_t n = 0;
+  for (const auto c : rejected_) n += c;
+  return n;
+}
+
+namespace {
+// The stages the flight software sends, in order: RECEIVED, then ACCEPTED or REJECTED, then
+// (after ACCEPTED) EXECUTED or FAILED.
+AckRejection next_stage_check(const CommandRecord& r, fd::Stage s) {
+  if (s > fd::Stage::kFailed) return AckRejection::kBadStage;  // kTimedOut is the ground's
+  if (r.final) return AckRejection::kAfterFinal;
+  for (const auto seen : r.stages) {
+    if (seen == s) return AckRejection::kDuplicateStage;
+  }
+  const bool ok = r.any ? ((r.last == fd::Stage::kReceived && (s == fd::Stage::kAccepted || s == fd::Stage::kRejected)) ||
+                           (r.last == fd::Stage::kAccepted && (s == fd::Stage::kExecuted || s == fd::Stage::kFailed)))
+                        : s == fd::Stage::kReceived;
+  return ok ? AckRejection::kNone : AckRejection::kOutOfOrder;
+}
+}  // namespace
+
+bool VerificationTracker::on_ack(const CommandAck& ack, std::int64_t /*now_ns*/, AckRejection* why) {
+  AckRejection rej = AckRejection::kNone;
+  const auto it = records_.find(ack.cmd_id);
+  const auto stage = static_cast<fd::Stage>(ack.stage);
   if (it == records_.end()) {
-    CommandRecord r;
-    r.cmd_id = ack.cmd_id;
-    r.text = std::string(fd::to_string(static_cast<fd::CommandKind>(ack.kind))) + " (history)";
-    r.sent_ns = now_ns;
-    it = records_.emplace(ack.cmd_id, r).first;
+    rej = AckRejection::kUnknownCommand;
+  } else if (it->second.kind >= 0 && it->second.kind != static_cast<int>(ack.kind) && !it->second.final) {
+    rej = AckRejection::kKindMismatch;
+  } else {
+    rej = next_stage_check(it->second, stage);
+  }
+  if (why != nullptr) *why = rej;
+  if (rej != AckRejection::kNone) {
+    ++rejected_[static_cast<std::size_t>(rej)];
+    return false;
   }
   CommandRecord& r = it->second;
-  const auto stage = static_cast<fd::Stage>(ack.stage);
-  for (const auto s : r.stages) {
-    if (s == stage) return false;  // duplicate (transient-local replay)
-  }
   r.stages.push_back(stage);
   r.last = stage;
   r.any = true;
@@ -169,6 +235,7 @@ bool VerificationTracker::on_ack(const CommandAck& ack, std::int64_t now_ns) {
   }
   if (stage == fd::Stage::kRejected || stage == fd::Stage::kExecuted || stage == fd::Stage::kFailed) {
     r.final = true;
+    completed(r.cmd_id);
   }
   return true;
 }
@@ -183,6 +250,7 @@ std::vector<std::uint64_t> VerificationTracker::check_timeouts(std::int64_t now_
       out.push_back(id);
     }
   }
+  for (const auto id : out) completed(id);
   return out;
 }
 

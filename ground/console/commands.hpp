@@ -12,7 +12,9 @@
 // validates it); this exists to exercise the flight-side rejection.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <string>
 #include <vector>
@@ -46,21 +48,53 @@ struct CommandRecord {
   bool final = false;         // rejected, executed, failed or timed out
   fd::Stage last = fd::Stage::kReceived;
   bool any = false;           // at least one stage seen
+  int kind = -1;              // the CommandKind sent (-1: not known, not checked)
 };
+
+// Why an acknowledgement was not applied. Until telecommands are authenticated, anyone on the
+// domain can write an ack: only acks that continue a command this console sent and is still
+// waiting for, in the order the flight software sends its stages, change a record.
+enum class AckRejection : std::uint8_t {
+  kNone = 0,
+  kUnknownCommand,  // not sent by this console (or long since completed and forgotten)
+  kAfterFinal,      // the command already has a final stage (rejected/executed/failed/timed out)
+  kDuplicateStage,  // the stage it already has (e.g. RECEIVED twice)
+  kOutOfOrder,      // e.g. EXECUTED before ACCEPTED, ACCEPTED before RECEIVED
+  kBadStage,        // not a stage the flight sends (TIMED_OUT is the ground's, or no such code)
+  kKindMismatch,    // the command kind differs from the one sent under that id
+  kCount
+};
+const char* to_string(AckRejection r);
 
 class VerificationTracker {
  public:
-  void sent(std::uint64_t cmd_id, const std::string& text, std::int64_t now_ns);
-  // Applies one acknowledgement; returns true if it changed a known record. Acks for commands
-  // this console did not send (history from other consoles) are kept too.
-  bool on_ack(const CommandAck& ack, std::int64_t now_ns);
+  // Completed commands kept (for the dashboard and the summary) besides the outstanding ones.
+  static constexpr std::size_t kKeepCompleted = 256;
+  // Outstanding commands at most: beyond, the oldest is declared TIMED_OUT at once.
+  static constexpr std::size_t kMaxOutstanding = 1024;
+
+  void sent(std::uint64_t cmd_id, const std::string& text, std::int64_t now_ns, int kind = -1);
+  // Applies one acknowledgement; returns true if it changed a record. Returns false for acks
+  // that are not the next stage of an outstanding command of this console, with the reason in
+  // *why (counted in rejected()).
+  bool on_ack(const CommandAck& ack, std::int64_t now_ns, AckRejection* why = nullptr);
   // Marks commands without a final stage after timeout_ns as TIMED_OUT; returns their ids.
   std::vector<std::uint64_t> check_timeouts(std::int64_t now_ns, std::int64_t timeout_ns);
+  // The outstanding commands and the last kKeepCompleted completed ones, by id.
   const std::map<std::uint64_t, CommandRecord>& records() const { return records_; }
+  std::size_t outstanding() const { return records_.size() - completed_.size(); }
+  std::uint64_t completed_dropped() const { return completed_dropped_; }
+  std::uint64_t rejected(AckRejection r) const { return rejected_[static_cast<std::size_t>(r)]; }
+  std::uint64_t rejected_total() const;
   static std::string stages_text(const CommandRecord& r);
 
  private:
+  void completed(std::uint64_t cmd_id);
+
   std::map<std::uint64_t, CommandRecord> records_;
+  std::deque<std::uint64_t> completed_;  // ids of final records, oldest first
+  std::uint64_t completed_dropped_ = 0;
+  std::array<std::uint64_t, static_cast<std::size_t>(AckRejection::kCount)> rejected_{};
 };
 
 }  // namespace ground

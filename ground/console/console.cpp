@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 
@@ -22,6 +23,42 @@ double percentile(std::vector<std::int64_t> v, double p) {
   std::sort(v.begin(), v.end());
   const auto i = static_cast<std::size_t>(p / 100.0 * static_cast<double>(v.size() - 1) + 0.5);
   return static_cast<double>(v[std::min(i, v.size() - 1)]);
+}
+
+std::size_t LatencyStats::bin(std::uint64_t v) {
+  if (v < kSub) return static_cast<std::size_t>(v);
+  const int k = 63 - __builtin_clzll(v);  // >= kSubBits
+  const std::uint64_t sub = (v >> (k - kSubBits)) & (kSub - 1);
+  return kSub + static_cast<std::size_t>(k - kSubBits) * kSub + static_cast<std::size_t>(sub);
+}
+
+double LatencyStats::bin_mid(std::size_t b) {
+  if (b < kSub) return static_cast<double>(b);
+  const int k = static_cast<int>((b - kSub) / kSub) + kSubBits;
+  const double sub = static_cast<double>((b - kSub) % kSub);
+  const double width = std::ldexp(1.0, k - kSubBits);
+  return std::ldexp(1.0, k) + (sub + 0.5) * width;
+}
+
+void LatencyStats::add(std::int64_t v) {
+  if (n_ == 0 || v < min_) min_ = v;
+  if (n_ == 0 || v > max_) max_ = v;
+  ++n_;
+  ++bins_[bin(v < 0 ? 0u : static_cast<std::uint64_t>(v))];  // negative (clock skew): bin 0
+}
+
+double LatencyStats::percentile(double p) const {
+  if (n_ == 0) return 0.0;
+  if (p >= 100.0) return static_cast<double>(max_);
+  const auto rank = static_cast<std::uint64_t>(p / 100.0 * static_cast<double>(n_ - 1) + 0.5);
+  std::uint64_t seen = 0;
+  for (std::size_t b = 0; b < kBins; ++b) {
+    seen += bins_[b];
+    if (seen > rank) {
+      return std::clamp(bin_mid(b), static_cast<double>(min_), static_cast<double>(max_));
+    }
+  }
+  return static_cast<double>(max_);
 }
 
 Console::Console(const Options& o) : opt_(o) {
@@ -47,14 +84,13 @@ void Console::record(bool written) {
   add_log(3, "REC-ERROR recording stopped: " + recorder_.error() + " (rows already written are kept)");
 }
 
-void Console::on_telemetry(const Telemetry& t) {
+void Console::on_telemetry(const Telemetry& t, std::int64_t now) {
   if (t.spacecraft_id != opt_.spacecraft_id) return;
-  const std::int64_t now = now_ns();
   if (latest_ && t.seq > latest_->seq + 1) tlm_gaps_ += t.seq - latest_->seq - 1;
   if (tlm_count_ == 0) first_recv_ns_ = now;
   ++tlm_count_;
   // stamp_ns is the flight CLOCK_MONOTONIC: comparable on the same host only (the SIL).
-  latencies_.push_back(now - t.stamp_ns);
+  latency_.add(now - t.stamp_ns);
   latest_ = t;
   latest_recv_ns_ = now;
   record(recorder_.telemetry(t, now));
@@ -70,21 +106,22 @@ void Console::on_telemetry(const Telemetry& t) {
   }
 }
 
-void Console::on_event(const Event& e) {
+void Console::on_event(const Event& e, std::int64_t now) {
   if (e.spacecraft_id != opt_.spacecraft_id) return;
   ++evt_count_;
+  if (event_texts_.size() == kKeepEvents) event_texts_.pop_front();
   event_texts_.emplace_back(e.text);
-  record(recorder_.event(e, now_ns()));
+  record(recorder_.event(e, now));
   char t[32];
   char buf[200];
   std::snprintf(buf, sizeof buf, "EVT t=%s %s", engineering(e.t, "s", t, sizeof t, 6), e.text);
   add_log(e.severity, buf);
 }
 
-void Console::on_ack(const CommandAck& a) {
+void Console::on_ack(const CommandAck& a, std::int64_t now) {
   if (a.spacecraft_id != opt_.spacecraft_id) return;
-  record(recorder_.ack(a, now_ns()));
-  if (!verification_.on_ack(a, now_ns())) return;
+  record(recorder_.ack(a, now));
+  if (!verification_.on_ack(a, now)) return;
   const auto stage = static_cast<fd::Stage>(a.stage);
   char buf[200];
   std::snprintf(buf, sizeof buf, "ACK id=%llu %s %s%s%s", static_cast<unsigned long long>(a.cmd_id),
@@ -95,8 +132,9 @@ void Console::on_ack(const CommandAck& a) {
 }
 
 void Console::pump() {
-  link_.poll([this](const Telemetry& t) { on_telemetry(t); }, [this](const Event& e) { on_event(e); },
-             [this](const CommandAck& a) { on_ack(a); });
+  link_.poll([this](const Telemetry& t) { on_telemetry(t, now_ns()); },
+             [this](const Event& e) { on_event(e, now_ns()); },
+             [this](const CommandAck& a) { on_ack(a, now_ns()); });
   for (const auto id : verification_.check_timeouts(now_ns(), static_cast<std::int64_t>(opt_.command_timeout_s * 1e9))) {
     add_log(3, "ACK id=" + std::to_string(id) + " TIMED_OUT (no final stage in time)");
   }
@@ -131,7 +169,7 @@ std::string Console::execute(const std::string& line, bool* quit) {
     add_log(2, "CMD no flight command reader matched yet; sending anyway (will time out if lost)");
   }
   const bool ok = link_.send(to_wire(p.cmd, opt_.origin));
-  verification_.sent(p.cmd.cmd_id, line, now_ns());
+  verification_.sent(p.cmd.cmd_id, line, now_ns(), static_cast<int>(p.cmd.kind));
   const std::string m = std::string(ok ? "SENT id=" : "SEND-FAILED id=") + std::to_string(p.cmd.cmd_id) + " " + line;
   add_log(ok ? 1 : 3, m);
   return m;

@@ -2,6 +2,7 @@
 // event log, limits, command verification, recording and latency statistics.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <functional>
@@ -24,6 +25,30 @@ struct LogLine {
   std::string text;
 };
 
+// Latency statistics in constant memory: exact count, min and max; p50/p99 from a log-linear
+// histogram (32 bins per power of two: a quantile is within 1.6 % of the true sample value).
+class LatencyStats {
+ public:
+  static constexpr int kSubBits = 5;
+  static constexpr std::size_t kSub = std::size_t{1} << kSubBits;
+  static constexpr std::size_t kBins = kSub + (63 - kSubBits) * kSub;
+
+  void add(std::int64_t v);
+  std::uint64_t count() const { return n_; }
+  std::int64_t min() const { return n_ ? min_ : 0; }
+  std::int64_t max() const { return n_ ? max_ : 0; }
+  // The p-th percentile (0..100), with the rank rule of percentile() below; 100 is the max.
+  double percentile(double p) const;
+
+ private:
+  static std::size_t bin(std::uint64_t v);
+  static double bin_mid(std::size_t b);
+  std::array<std::uint64_t, kBins> bins_{};
+  std::uint64_t n_ = 0;
+  std::int64_t min_ = 0;
+  std::int64_t max_ = 0;
+};
+
 class Console {
  public:
   struct Options {
@@ -32,6 +57,8 @@ class Console {
     double command_timeout_s = 5.0; // no final stage by then: TIMED_OUT
     std::string origin = "ground-console";
   };
+  // Event texts kept for the summary (the newest; the count of older ones is events_dropped()).
+  static constexpr std::size_t kKeepEvents = 1000;
 
   explicit Console(const Options& o);
   GroundLink& link() { return link_; }
@@ -52,17 +79,20 @@ class Console {
   std::uint64_t telemetry_gaps() const { return tlm_gaps_; }
   std::uint64_t event_count() const { return evt_count_; }
   std::int64_t first_recv_ns() const { return first_recv_ns_; }
-  const std::vector<std::int64_t>& latencies_ns() const { return latencies_; }
-  const std::vector<std::string>& event_texts() const { return event_texts_; }
+  const LatencyStats& latency() const { return latency_; }
+  const std::deque<std::string>& event_texts() const { return event_texts_; }
+  std::uint64_t events_dropped() const { return evt_count_ - event_texts_.size(); }
   // Sink for log lines as they happen (headless mode prints them).
   std::function<void(const LogLine&)> on_log;
+
+  // What pump() does with each sample the link delivers, arrival time now (public for tests).
+  void on_telemetry(const Telemetry& t, std::int64_t now);
+  void on_event(const Event& e, std::int64_t now);
+  void on_ack(const CommandAck& a, std::int64_t now);
 
  private:
   void add_log(int severity, const std::string& text);
   void record(bool written);
-  void on_telemetry(const Telemetry& t);
-  void on_event(const Event& e);
-  void on_ack(const CommandAck& a);
 
   Options opt_;
   GroundLink link_;
@@ -78,8 +108,8 @@ class Console {
   std::uint64_t evt_count_ = 0;
   std::uint64_t next_cmd_ = 1;
   std::deque<LogLine> log_;
-  std::vector<std::int64_t> latencies_;
-  std::vector<std::string> event_texts_;
+  LatencyStats latency_;
+  std::deque<std::string> event_texts_;
 };
 
 double percentile(std::vector<std::int64_t> v, double p);

@@ -35,19 +35,21 @@ nlohmann::json summary(const ground::Console& c, double rate_hz) {
   j["telemetry_gaps"] = c.telemetry_gaps();
   j["telemetry_rate_hz"] = rate_hz;
   j["event_count"] = c.event_count();
-  j["events"] = c.event_texts();
-  const auto& lat = c.latencies_ns();
-  j["latency_us"] = {{"n", lat.size()},
-                     {"p50", ground::percentile(lat, 50) / 1e3},
-                     {"p99", ground::percentile(lat, 99) / 1e3},
-                     {"max", ground::percentile(lat, 100) / 1e3}};
+  j["events"] = c.event_texts();  // the newest Console::kKeepEvents
+  j["events_dropped"] = c.events_dropped();
+  const auto& lat = c.latency();
+  j["latency_us"] = {{"n", lat.count()},
+                     {"p50", lat.percentile(50) / 1e3},
+                     {"p99", lat.percentile(99) / 1e3},
+                     {"max", lat.percentile(100) / 1e3}};
   nlohmann::json cmds = nlohmann::json::array();
   for (const auto& [id, r] : c.verification().records()) {
     nlohmann::json s = nlohmann::json::array();
     for (const auto st : r.stages) s.push_back(fd::to_string(st));
     cmds.push_back({{"id", id}, {"text", r.text}, {"stages", s}, {"reason", r.reason}, {"final", r.final}});
   }
-  j["commands"] = cmds;
+  j["commands"] = cmds;  // outstanding, and the last VerificationTracker::kKeepCompleted completed
+  j["commands_dropped"] = c.verification().completed_dropped();
   nlohmann::json lim = nlohmann::json::array();
   const auto& m = const_cast<ground::Console&>(c).limits();
   for (std::size_t i = 0; i < m.defs().size(); ++i) {

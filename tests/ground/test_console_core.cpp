@@ -2,6 +2,7 @@
 // acknowledgement, command verification stages and time-outs, CSV recording, and how values are
 // shown (engineering notation, mode names).
 #include <gtest/gtest.h>
+#include <malloc.h>
 
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 
 #include "interfaces/modes.hpp"
 #include "console/commands.hpp"
+#include "console/console.hpp"
 #include "console/format.hpp"
 #include "console/limits.hpp"
 #include "console/points.hpp"
@@ -152,6 +154,8 @@ TEST(Verification, StagesAndTimeout) {
   // Rejection keeps its reason.
   v.sent(3, "!rho0 50000", 0);
   a.cmd_id = 3;
+  a.stage = static_cast<std::uint8_t>(fd::Stage::kReceived);  // the flight always sends it first
+  EXPECT_TRUE(v.on_ack(a, 1));
   a.stage = static_cast<std::uint8_t>(fd::Stage::kRejected);
   std::snprintf(a.text, sizeof a.text, "%s", "argument out of range");
   v.on_ack(a, 1);
@@ -321,4 +325,106 @@ TEST(Recorder, KeepsFullPrecision) {
   std::getline(in, row);
   EXPECT_NE(row.find(",5.1234567890123453e-07,"), std::string::npos) << row;
   std::remove(path.c_str());
+}
+
+namespace {
+Telemetry sample(std::uint64_t seq, std::int64_t stamp_ns) {
+  Telemetry t{};
+  t.spacecraft_id = 1;
+  t.seq = seq;
+  t.stamp_ns = stamp_ns;
+  t.t = static_cast<double>(seq) * 0.01;
+  return t;
+}
+
+CommandAck ack(std::uint64_t id, fd::Stage stage, int kind = 0) {
+  CommandAck a{};
+  a.spacecraft_id = 1;
+  a.cmd_id = id;
+  a.kind = static_cast<std::uint8_t>(kind);
+  a.stage = static_cast<std::uint8_t>(stage);
+  return a;
+}
+
+// Heap bytes in use (glibc): what the process holds, whichever allocator call made it.
+std::size_t heap_in_use() { return mallinfo2().uordblks; }
+
+// One hour at 100 Hz: telemetry with a spread of latencies, an event every second, and every
+// 10 s a burst of acks for commands this console never sent (a forger, or another console).
+void one_hour(Console* c, std::uint64_t* seq, std::int64_t* now) {
+  Event e{};
+  e.spacecraft_id = 1;
+  for (int i = 0; i < 360000; ++i) {
+    *now += 10'000'000;
+    c->on_telemetry(sample(++*seq, *now - 200'000 - (i % 997) * 1000), *now);
+    if (i % 100 == 0) {
+      e.seq = *seq;
+      std::snprintf(e.text, sizeof e.text, "event at seq %llu", static_cast<unsigned long long>(*seq));
+      c->on_event(e, *now);
+    }
+    if (i % 1000 == 0) {
+      for (int k = 0; k < 5; ++k) c->on_ack(ack(*seq * 10 + static_cast<std::uint64_t>(k), fd::Stage::kExecuted), *now);
+    }
+  }
+}
+}  // namespace
+
+TEST(ConsoleMemory, TwoHoursOf100HzUseNoMoreMemoryThanOne) {
+  Console c(Console::Options{});
+  std::uint64_t seq = 0;
+  std::int64_t now = 1'000'000'000'000;
+  one_hour(&c, &seq, &now);
+  const std::size_t after_one = heap_in_use();
+  one_hour(&c, &seq, &now);
+  const std::size_t after_two = heap_in_use();
+  EXPECT_EQ(c.telemetry_count(), 720000u);
+  EXPECT_EQ(c.event_count(), 7200u);
+  EXPECT_LE(c.event_texts().size(), Console::kKeepEvents);
+  EXPECT_EQ(c.events_dropped(), 7200u - c.event_texts().size());
+  EXPECT_EQ(c.event_texts().back(), "event at seq 719901");
+  EXPECT_LE(c.verification().records().size(),
+            VerificationTracker::kKeepCompleted + VerificationTracker::kMaxOutstanding);
+  EXPECT_LE(c.log().size(), 500u);
+  EXPECT_EQ(c.latency().count(), 720000u);
+  // An hour's samples alone were 2.9 MB of latencies: allow a few pages of allocator slack.
+  EXPECT_LT(after_two, after_one + 64 * 1024) << "heap grew from " << after_one << " to " << after_two << " bytes";
+}
+
+TEST(ConsoleMemory, CompletedCommandsAreBoundedAndOutstandingOnesKept) {
+  VerificationTracker v;
+  const std::size_t n = VerificationTracker::kKeepCompleted * 3;
+  for (std::uint64_t id = 1; id <= n; ++id) {
+    v.sent(id, "noop", 0, 0);
+    EXPECT_TRUE(v.on_ack(ack(id, fd::Stage::kReceived), 1));
+    if (id % 2 == 0) {  // even ids complete, odd ones stay outstanding
+      EXPECT_TRUE(v.on_ack(ack(id, fd::Stage::kAccepted), 2));
+      EXPECT_TRUE(v.on_ack(ack(id, fd::Stage::kExecuted), 3));
+    }
+  }
+  EXPECT_EQ(v.outstanding(), n / 2);
+  EXPECT_EQ(v.records().size(), n / 2 + VerificationTracker::kKeepCompleted);
+  EXPECT_EQ(v.completed_dropped(), n / 2 - VerificationTracker::kKeepCompleted);
+  EXPECT_EQ(v.records().count(1), 1u);                 // outstanding: kept however old
+  EXPECT_EQ(v.records().count(2), 0u);                 // an old completed one: forgotten
+  EXPECT_TRUE(v.records().at(n).final);                // the newest completed: kept
+  // Outstanding commands are bounded too: the oldest times out early.
+  for (std::uint64_t id = n + 1; id <= n + 2 * VerificationTracker::kMaxOutstanding; ++id) v.sent(id, "noop", 0, 0);
+  EXPECT_EQ(v.outstanding(), VerificationTracker::kMaxOutstanding);
+}
+
+TEST(ConsoleMemory, LatencyPercentilesFromTheHistogram) {
+  LatencyStats s;
+  EXPECT_EQ(s.percentile(50), 0.0);
+  for (std::int64_t v = 1; v <= 100000; ++v) s.add(v * 1000);  // 1 us .. 100 ms, uniform
+  EXPECT_EQ(s.count(), 100000u);
+  EXPECT_NEAR(s.percentile(50), 50e6, 50e6 * 0.02);
+  EXPECT_NEAR(s.percentile(99), 99e6, 99e6 * 0.02);
+  EXPECT_EQ(s.percentile(100), 100e6);
+  EXPECT_EQ(s.min(), 1000);
+  s.add(-5);  // clock skew: kept as the minimum, binned as 0
+  EXPECT_EQ(s.min(), -5);
+  LatencyStats one;
+  one.add(12345);
+  EXPECT_EQ(one.percentile(50), 12345.0);
+  EXPECT_EQ(one.percentile(99), 12345.0);
 }
