@@ -61,6 +61,23 @@ double LatencyStats::percentile(double p) const {
   return static_cast<double>(max_);
 }
 
+const char* to_string(TelemetryRejection r) {
+  switch (r) {
+    case TelemetryRejection::kNone: return "none";
+    case TelemetryRejection::kJumpAhead: return "jump_ahead";
+    case TelemetryRejection::kBackwards: return "backwards";
+    case TelemetryRejection::kDuplicate: return "duplicate";
+    case TelemetryRejection::kCount: break;
+  }
+  return "?";
+}
+
+std::uint64_t Console::telemetry_rejected_total() const {
+  std::uint64_t n = 0;
+  for (const auto c : tlm_rejected_) n += c;
+  return n;
+}
+
 Console::Console(const Options& o) : opt_(o) {
   next_cmd_ = (static_cast<std::uint64_t>(getpid()) << 32) | 1u;
 }
@@ -84,9 +101,51 @@ void Console::record(bool written) {
   add_log(3, "REC-ERROR recording stopped: " + recorder_.error() + " (rows already written are kept)");
 }
 
+void Console::log_rejection(std::uint64_t count, const std::string& text) {
+  if (count <= 10 || count % 1000 == 0) add_log(3, text + " (" + std::to_string(count) + " so far)");
+}
+
+TelemetryRejection Console::check_sequence(const Telemetry& t, std::int64_t now, bool* resync) {
+  *resync = false;
+  if (!latest_) return TelemetryRejection::kNone;  // the first sample (a late joiner's too)
+  const std::uint64_t last = latest_->seq;
+  TelemetryRejection r = TelemetryRejection::kNone;
+  if (t.seq == last) r = TelemetryRejection::kDuplicate;
+  else if (t.seq < last) r = TelemetryRejection::kBackwards;
+  else if (t.seq - last > kSeqWindow) r = TelemetryRejection::kJumpAhead;
+  if (r == TelemetryRejection::kNone) {
+    candidate_run_ = 0;
+    return r;
+  }
+  const bool follows = candidate_run_ > 0 && t.seq > candidate_seq_ && t.seq - candidate_seq_ <= kSeqWindow;
+  candidate_run_ = follows ? candidate_run_ + 1 : 1;
+  candidate_seq_ = t.seq;
+  const bool silent = static_cast<double>(now - latest_recv_ns_) > opt_.stale_s * 1e9;
+  if (candidate_run_ >= kResyncSamples && silent) {
+    candidate_run_ = 0;
+    *resync = true;
+    return TelemetryRejection::kNone;
+  }
+  return r;
+}
+
 void Console::on_telemetry(const Telemetry& t, std::int64_t now) {
   if (t.spacecraft_id != opt_.spacecraft_id) return;
-  if (latest_ && t.seq > latest_->seq + 1) tlm_gaps_ += t.seq - latest_->seq - 1;
+  bool resync = false;
+  const TelemetryRejection rej = check_sequence(t, now, &resync);
+  if (rej != TelemetryRejection::kNone) {
+    const auto n = ++tlm_rejected_[static_cast<std::size_t>(rej)];
+    log_rejection(n, "TLM-REJECTED seq=" + std::to_string(t.seq) + " after seq=" + std::to_string(latest_->seq) +
+                         " (" + to_string(rej) + ")");
+    return;
+  }
+  if (resync) {
+    ++tlm_resyncs_;
+    add_log(2, "TLM resynchronised: seq " + std::to_string(latest_->seq) + " -> " + std::to_string(t.seq) + " after " +
+                   std::to_string(kResyncSamples) + " consistent samples (stream silent before)");
+  } else if (latest_ && t.seq > latest_->seq + 1) {
+    tlm_gaps_ += t.seq - latest_->seq - 1;
+  }
   if (tlm_count_ == 0) first_recv_ns_ = now;
   ++tlm_count_;
   // stamp_ns is the flight CLOCK_MONOTONIC: comparable on the same host only (the SIL).
@@ -120,10 +179,16 @@ void Console::on_event(const Event& e, std::int64_t now) {
 
 void Console::on_ack(const CommandAck& a, std::int64_t now) {
   if (a.spacecraft_id != opt_.spacecraft_id) return;
-  record(recorder_.ack(a, now));
-  if (!verification_.on_ack(a, now)) return;
+  AckRejection why = AckRejection::kNone;
   const auto stage = static_cast<fd::Stage>(a.stage);
   char buf[200];
+  if (!verification_.on_ack(a, now, &why)) {
+    std::snprintf(buf, sizeof buf, "ACK-REJECTED id=%llu %s %s (%s)", static_cast<unsigned long long>(a.cmd_id),
+                  fd::to_string(static_cast<fd::CommandKind>(a.kind)), fd::to_string(stage), to_string(why));
+    log_rejection(verification_.rejected(why), buf);
+    return;
+  }
+  record(recorder_.ack(a, now));
   std::snprintf(buf, sizeof buf, "ACK id=%llu %s %s%s%s", static_cast<unsigned long long>(a.cmd_id),
                 fd::to_string(static_cast<fd::CommandKind>(a.kind)), fd::to_string(stage),
                 a.text[0] ? ": " : "", a.text);

@@ -49,6 +49,18 @@ class LatencyStats {
   std::int64_t max_ = 0;
 };
 
+// Why a telemetry sample was not taken as real. Until the link is authenticated anyone on the
+// domain can write a sample; one whose seq is not plausibly the next of the stream shown is
+// counted and dropped instead of being shown, latching limits or counting "lost" samples.
+enum class TelemetryRejection : std::uint8_t {
+  kNone = 0,
+  kJumpAhead,  // more than Console::kSeqWindow ahead of the last sample
+  kBackwards,  // behind the last sample
+  kDuplicate,  // the last sample's seq again
+  kCount
+};
+const char* to_string(TelemetryRejection r);
+
 class Console {
  public:
   struct Options {
@@ -59,6 +71,14 @@ class Console {
   };
   // Event texts kept for the summary (the newest; the count of older ones is events_dropped()).
   static constexpr std::size_t kKeepEvents = 1000;
+  // A sample up to this many seqs ahead of the last one continues the stream (the difference
+  // minus one is counted as lost); anything else is rejected.
+  static constexpr std::uint64_t kSeqWindow = 10000;
+  // Rejected samples become the new stream (a restarted source, an outage longer than the
+  // window) only when this many arrive in a row, each within the window of the one before, and
+  // the stream shown has been silent for Options::stale_s: a forger cannot take over a live
+  // stream, and a single sample never moves the reference.
+  static constexpr std::uint64_t kResyncSamples = 10;
 
   explicit Console(const Options& o);
   GroundLink& link() { return link_; }
@@ -82,6 +102,9 @@ class Console {
   const LatencyStats& latency() const { return latency_; }
   const std::deque<std::string>& event_texts() const { return event_texts_; }
   std::uint64_t events_dropped() const { return evt_count_ - event_texts_.size(); }
+  std::uint64_t telemetry_rejected(TelemetryRejection r) const { return tlm_rejected_[static_cast<std::size_t>(r)]; }
+  std::uint64_t telemetry_rejected_total() const;
+  std::uint64_t telemetry_resyncs() const { return tlm_resyncs_; }
   // Sink for log lines as they happen (headless mode prints them).
   std::function<void(const LogLine&)> on_log;
 
@@ -93,6 +116,9 @@ class Console {
  private:
   void add_log(int severity, const std::string& text);
   void record(bool written);
+  // Logs a rejection: the first ten of a kind, then every thousandth (the counts are exact).
+  void log_rejection(std::uint64_t count, const std::string& text);
+  TelemetryRejection check_sequence(const Telemetry& t, std::int64_t now, bool* resync);
 
   Options opt_;
   GroundLink link_;
@@ -106,6 +132,10 @@ class Console {
   std::uint64_t tlm_count_ = 0;
   std::uint64_t tlm_gaps_ = 0;
   std::uint64_t evt_count_ = 0;
+  std::array<std::uint64_t, static_cast<std::size_t>(TelemetryRejection::kCount)> tlm_rejected_{};
+  std::uint64_t tlm_resyncs_ = 0;
+  std::uint64_t candidate_seq_ = 0;  // the last rejected sample, and how many in a row led to it
+  std::uint64_t candidate_run_ = 0;
   std::uint64_t next_cmd_ = 1;
   std::deque<LogLine> log_;
   LatencyStats latency_;

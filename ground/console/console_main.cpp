@@ -50,6 +50,20 @@ nlohmann::json summary(const ground::Console& c, double rate_hz) {
   }
   j["commands"] = cmds;  // outstanding, and the last VerificationTracker::kKeepCompleted completed
   j["commands_dropped"] = c.verification().completed_dropped();
+  // Samples and acks not taken as real (see docs/ground.md, "Forged samples and acks").
+  nlohmann::json tr = {{"total", c.telemetry_rejected_total()}};
+  for (int r = 1; r < static_cast<int>(ground::TelemetryRejection::kCount); ++r) {
+    const auto k = static_cast<ground::TelemetryRejection>(r);
+    tr[ground::to_string(k)] = c.telemetry_rejected(k);
+  }
+  j["telemetry_rejected"] = tr;
+  j["telemetry_resyncs"] = c.telemetry_resyncs();
+  nlohmann::json ar = {{"total", c.verification().rejected_total()}};
+  for (int r = 1; r < static_cast<int>(ground::AckRejection::kCount); ++r) {
+    const auto k = static_cast<ground::AckRejection>(r);
+    ar[ground::to_string(k)] = c.verification().rejected(k);
+  }
+  j["acks_rejected"] = ar;
   nlohmann::json lim = nlohmann::json::array();
   const auto& m = const_cast<ground::Console&>(c).limits();
   for (std::size_t i = 0; i < m.defs().size(); ++i) {
@@ -181,10 +195,13 @@ int main(int argc, char** argv) {
     if (summary_failed) std::fprintf(stderr, "ground-console: cannot write the summary %s\n", summary_path.c_str());
   }
   char hz[32], p50[32], p99[32];
-  std::fprintf(stderr, "ground-console: %llu telemetry samples (%s, %llu lost), %llu events, latency p50 %s p99 %s\n",
+  std::fprintf(stderr, "ground-console: %llu telemetry samples (%s, %llu lost, %llu rejected), %llu events, "
+               "%llu acks rejected, latency p50 %s p99 %s\n",
                static_cast<unsigned long long>(console.telemetry_count()), ground::engineering(rate, "Hz", hz, sizeof hz),
                static_cast<unsigned long long>(console.telemetry_gaps()),
+               static_cast<unsigned long long>(console.telemetry_rejected_total()),
                static_cast<unsigned long long>(console.event_count()),
+               static_cast<unsigned long long>(console.verification().rejected_total()),
                ground::engineering(j["latency_us"]["p50"].get<double>() * 1e-6, "s", p50, sizeof p50),
                ground::engineering(j["latency_us"]["p99"].get<double>() * 1e-6, "s", p99, sizeof p99));
   if (console.recorder().failed()) {

@@ -99,6 +99,14 @@ void Dashboard::draw() {
   } else {
     printw("  waiting for telemetry...");
   }
+  const auto tlm_rej = c_->telemetry_rejected_total();
+  const auto ack_rej = c_->verification().rejected_total();
+  if (tlm_rej + ack_rej > 0) {  // not shown as real: see the log for each kind
+    attron(COLOR_PAIR(kRed));
+    printw("  rejected tlm %llu ack %llu", static_cast<unsigned long long>(tlm_rej),
+           static_cast<unsigned long long>(ack_rej));
+    attroff(COLOR_PAIR(kRed));
+  }
   if (stale) {
     attron(COLOR_PAIR(kRed) | A_BOLD);
     printw("  STALE");

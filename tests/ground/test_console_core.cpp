@@ -428,3 +428,159 @@ TEST(ConsoleMemory, LatencyPercentilesFromTheHistogram) {
   EXPECT_EQ(one.percentile(50), 12345.0);
   EXPECT_EQ(one.percentile(99), 12345.0);
 }
+
+namespace {
+constexpr std::int64_t kMs = 1'000'000;
+
+// A console that has shown `n` genuine samples at 100 Hz, seq 1..n; *now is the last arrival.
+void genuine(Console* c, std::uint64_t from, std::uint64_t n, std::int64_t* now) {
+  for (std::uint64_t s = from; s < from + n; ++s) {
+    *now += 10 * kMs;
+    c->on_telemetry(sample(s, *now - kMs), *now);
+  }
+}
+
+bool logged(const Console& c, const std::string& what) {
+  for (const auto& l : c.log()) {
+    if (l.text.find(what) != std::string::npos) return true;
+  }
+  return false;
+}
+}  // namespace
+
+TEST(ForgedTelemetry, AFarJumpIsRejectedNotCountedAsLostAndDoesNotLatchLimits) {
+  Console c(Console::Options{});
+  std::string err;
+  ASSERT_TRUE(c.limits().load_string("[limits.e1]\nred_low = -100.0\nyellow_low = -20.0\nyellow_high = 20.0\nred_high = 100.0\n", &err));
+  std::int64_t now = 1'000'000'000'000;
+  genuine(&c, 1, 100, &now);
+  // 20 forged samples far ahead, with a red e1, interleaved with the live stream.
+  for (std::uint64_t i = 0; i < 20; ++i) {
+    Telemetry f = sample(200'000'000 + i, now);
+    f.e1 = 5000.0;
+    c.on_telemetry(f, now + 1);
+    genuine(&c, 101 + i, 1, &now);
+  }
+  EXPECT_EQ(c.telemetry_gaps(), 0u);
+  EXPECT_EQ(c.latest()->seq, 120u);
+  EXPECT_EQ(c.telemetry_count(), 120u);
+  EXPECT_EQ(c.telemetry_rejected(TelemetryRejection::kJumpAhead), 20u);
+  EXPECT_EQ(c.telemetry_rejected_total(), 20u);
+  EXPECT_EQ(c.telemetry_resyncs(), 0u);
+  EXPECT_EQ(c.limits().status_of("e1")->latched, LimitState::kGreen);
+  EXPECT_TRUE(logged(c, "TLM-REJECTED seq=200000000 after seq=100 (jump_ahead)"));
+  // A forged burst of consecutive seqs while the live stream is up does not take over either.
+  for (std::uint64_t i = 0; i < 50; ++i) c.on_telemetry(sample(900'000'000 + i, now), now + 1 + static_cast<std::int64_t>(i));
+  EXPECT_EQ(c.latest()->seq, 120u);
+  genuine(&c, 121, 1, &now);
+  EXPECT_EQ(c.latest()->seq, 121u);
+  EXPECT_EQ(c.telemetry_gaps(), 0u);
+}
+
+TEST(ForgedTelemetry, BackwardsAndDuplicateSeqsAreRejected) {
+  Console c(Console::Options{});
+  std::int64_t now = 1'000'000'000'000;
+  genuine(&c, 1000, 10, &now);  // 1000..1009
+  c.on_telemetry(sample(1009, now), now + 1);
+  c.on_telemetry(sample(5, now), now + 2);
+  EXPECT_EQ(c.telemetry_rejected(TelemetryRejection::kDuplicate), 1u);
+  EXPECT_EQ(c.telemetry_rejected(TelemetryRejection::kBackwards), 1u);
+  EXPECT_EQ(c.latest()->seq, 1009u);
+  // Within the window ahead: genuine loss, counted.
+  genuine(&c, 1015, 1, &now);
+  EXPECT_EQ(c.telemetry_gaps(), 5u);
+  EXPECT_EQ(c.telemetry_count(), 11u);
+}
+
+TEST(ForgedTelemetry, ARestartedSourceIsFollowedOnceTheOldStreamIsSilent) {
+  Console::Options o;
+  o.stale_s = 1.0;
+  Console c(o);
+  std::int64_t now = 1'000'000'000'000;
+  genuine(&c, 1, 500, &now);
+  // The source restarts 2 s later from seq 0: its first samples are rejected (backwards), then
+  // after kResyncSamples in a row it is the stream, with no samples counted as lost.
+  now += 2'000'000'000;
+  genuine(&c, 0, Console::kResyncSamples + 5, &now);
+  EXPECT_EQ(c.telemetry_resyncs(), 1u);
+  EXPECT_EQ(c.latest()->seq, Console::kResyncSamples + 4);
+  EXPECT_EQ(c.telemetry_rejected(TelemetryRejection::kBackwards), Console::kResyncSamples - 1);
+  EXPECT_EQ(c.telemetry_gaps(), 0u);
+  EXPECT_TRUE(logged(c, "TLM resynchronised: seq 500 -> 9"));
+  // A single far sample after an outage never becomes the reference by itself.
+  now += 5'000'000'000;
+  c.on_telemetry(sample(1'000'000'000, now), now);
+  EXPECT_EQ(c.latest()->seq, Console::kResyncSamples + 4);
+  EXPECT_EQ(c.telemetry_gaps(), 0u);
+}
+
+TEST(ForgedAcks, AcksForCommandsNotSentAreRejectedAndCounted) {
+  VerificationTracker v;
+  AckRejection why{};
+  EXPECT_FALSE(v.on_ack(ack(42, fd::Stage::kExecuted), 1, &why));
+  EXPECT_EQ(why, AckRejection::kUnknownCommand);
+  EXPECT_TRUE(v.records().empty());  // nothing kept for an id this console never sent
+  EXPECT_EQ(v.rejected(AckRejection::kUnknownCommand), 1u);
+  EXPECT_EQ(v.rejected_total(), 1u);
+}
+
+TEST(ForgedAcks, OutOfOrderDuplicateAndAfterFinalStagesAreRejected) {
+  VerificationTracker v;
+  const int rho0 = static_cast<int>(fd::CommandKind::kSetRho0);
+  v.sent(7, "rho0 1500", 0, rho0);
+  AckRejection why{};
+  // EXECUTED or ACCEPTED before RECEIVED.
+  EXPECT_FALSE(v.on_ack(ack(7, fd::Stage::kExecuted, rho0), 1, &why));
+  EXPECT_EQ(why, AckRejection::kOutOfOrder);
+  EXPECT_FALSE(v.on_ack(ack(7, fd::Stage::kAccepted, rho0), 1, &why));
+  EXPECT_EQ(why, AckRejection::kOutOfOrder);
+  EXPECT_TRUE(v.on_ack(ack(7, fd::Stage::kReceived, rho0), 2, &why));
+  // RECEIVED twice; EXECUTED before ACCEPTED; a different kind under the same id; TIMED_OUT
+  // from the wire; a stage code that does not exist.
+  EXPECT_FALSE(v.on_ack(ack(7, fd::Stage::kReceived, rho0), 3, &why));
+  EXPECT_EQ(why, AckRejection::kDuplicateStage);
+  EXPECT_FALSE(v.on_ack(ack(7, fd::Stage::kExecuted, rho0), 3, &why));
+  EXPECT_EQ(why, AckRejection::kOutOfOrder);
+  EXPECT_FALSE(v.on_ack(ack(7, fd::Stage::kAccepted, static_cast<int>(fd::CommandKind::kSetMode)), 3, &why));
+  EXPECT_EQ(why, AckRejection::kKindMismatch);
+  EXPECT_FALSE(v.on_ack(ack(7, fd::Stage::kTimedOut, rho0), 3, &why));
+  EXPECT_EQ(why, AckRejection::kBadStage);
+  EXPECT_FALSE(v.on_ack(ack(7, static_cast<fd::Stage>(200), rho0), 3, &why));
+  EXPECT_EQ(why, AckRejection::kBadStage);
+  EXPECT_EQ(VerificationTracker::stages_text(v.records().at(7)), "RECEIVED");
+  // The genuine sequence still verifies.
+  EXPECT_TRUE(v.on_ack(ack(7, fd::Stage::kAccepted, rho0), 4));
+  EXPECT_TRUE(v.on_ack(ack(7, fd::Stage::kExecuted, rho0), 5));
+  // Anything after the final stage.
+  EXPECT_FALSE(v.on_ack(ack(7, fd::Stage::kFailed, rho0), 6, &why));
+  EXPECT_EQ(why, AckRejection::kAfterFinal);
+  EXPECT_EQ(VerificationTracker::stages_text(v.records().at(7)), "RECEIVED > ACCEPTED > EXECUTED");
+  // A forged EXECUTED after a time-out does not rewrite the record.
+  v.sent(8, "noop", 0, 0);
+  v.check_timeouts(10'000'000'000, 5'000'000'000);
+  EXPECT_FALSE(v.on_ack(ack(8, fd::Stage::kReceived), 11, &why));
+  EXPECT_EQ(why, AckRejection::kAfterFinal);
+  EXPECT_EQ(v.records().at(8).last, fd::Stage::kTimedOut);
+  EXPECT_EQ(v.rejected(AckRejection::kOutOfOrder), 3u);
+  EXPECT_EQ(v.rejected(AckRejection::kAfterFinal), 2u);
+  EXPECT_EQ(v.rejected(AckRejection::kDuplicateStage), 1u);
+  EXPECT_EQ(v.rejected(AckRejection::kBadStage), 2u);
+  EXPECT_EQ(v.rejected(AckRejection::kKindMismatch), 1u);
+  EXPECT_EQ(v.rejected_total(), 9u);
+}
+
+TEST(ForgedAcks, TheConsoleLogsRejectedAcksAndDoesNotRecordThem) {
+  const std::string path = ::testing::TempDir() + "/ground_forged_acks.csv";
+  {
+    Console c(Console::Options{});
+    std::string err;
+    ASSERT_TRUE(c.recorder().open(path, &err)) << err;
+    for (int i = 0; i < 30; ++i) c.on_ack(ack(1000 + static_cast<std::uint64_t>(i), fd::Stage::kExecuted), 1);
+    EXPECT_EQ(c.verification().rejected(AckRejection::kUnknownCommand), 30u);
+    EXPECT_TRUE(logged(c, "ACK-REJECTED id=1000 NOOP EXECUTED (unknown_command) (1 so far)"));
+    EXPECT_TRUE(logged(c, "(10 so far)"));
+    EXPECT_FALSE(logged(c, "(11 so far)"));  // rate-limited: the counts are exact
+    EXPECT_EQ(c.recorder().rows(), 0u);
+  }
+  std::remove(path.c_str());
+}
