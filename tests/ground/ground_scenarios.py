@@ -546,6 +546,84 @@ def scenario_full_disk(e):
         subprocess.run(["umount", "-l", mnt])
 
 
+FORGER = """
+import sys, time
+sys.path.insert(0, sys.argv[1])
+from cyclonedds.domain import DomainParticipant
+from cyclonedds.pub import DataWriter
+from cyclonedds.qos import Policy, Qos
+from cyclonedds.topic import Topic
+from formation.ground import Telemetry, CommandAck
+dp = DomainParticipant()
+tw = DataWriter(dp, Topic(dp, "formation/telemetry", Telemetry), qos=Qos(Policy.Reliability.BestEffort))
+aw = DataWriter(dp, Topic(dp, "formation/acks", CommandAck),
+                qos=Qos(Policy.Reliability.Reliable(0), Policy.Durability.TransientLocal, Policy.History.KeepLast(8)))
+time.sleep(float(sys.argv[2]))
+arrays = {"force_eci": 3, "torque_body": 3, "separation": 3, "thrust_n": 12}
+for i in range(20):
+    t = Telemetry(**{k: ([0.0] * arrays[k] if k in arrays else 0) for k in Telemetry.__annotations__})
+    t.spacecraft_id, t.seq, t.e1, t.mode = 1, 200000000 + i, 5000.0, 2
+    tw.write(t)
+    a = CommandAck(**{k: ("" if k == "text" else 0) for k in CommandAck.__annotations__})
+    a.spacecraft_id, a.cmd_id, a.stage, a.text = 1, 1000 + i, 3, "forged"
+    aw.write(a)
+    time.sleep(0.01)
+print("forged 20 samples and 20 acks", flush=True)
+time.sleep(3)
+"""
+
+
+def python_types(e):
+    """Python types for the IDL (idlc's Python back end) in WORK/pygen, or skip."""
+    try:
+        import cyclonedds  # noqa: F401
+    except ImportError:
+        skip("Python 'cyclonedds' package not installed (pip install cyclonedds)")
+    idlc = shutil.which("idlc")
+    if idlc is None:
+        skip("idlc (cyclonedds-tools) not installed")
+    plugin = subprocess.run([sys.executable, "-m", "cyclonedds.__idlc__"], capture_output=True, text=True).stdout.strip()
+    gen = e.path("pygen")
+    os.makedirs(gen, exist_ok=True)
+    if subprocess.run([idlc, "-l", plugin, e.idl], cwd=gen, capture_output=True).returncode != 0:
+        skip("idlc could not run the Python back end of cyclonedds")
+    return gen
+
+
+def scenario_forged(e):
+    """A forger on the domain writes 20 telemetry samples far ahead of the flight's seq (with a
+    red e1) and 20 EXECUTED acks for commands nobody sent, while a command is being verified:
+    the console drops and counts them; the lost count, the limits and the command's stages are
+    those of the genuine stream."""
+    gen = python_types(e)
+    lim = e.path("limits.toml")
+    with open(lim, "w") as f:  # above the genuine step of e1 (~500 m) when rho0 changes, below 5 km
+        f.write("[limits.e1]\nred_low = -1000.0\nyellow_low = -900.0\nyellow_high = 900.0\nred_high = 1000.0\n")
+    con = e.console("--duration", "8", "--limits", lim, "--at", "1.5 rho0 1500")
+    time.sleep(0.5)
+    src = e.source("--rate", "20", "--duration", "7", "--initial-error", "0")
+    forger = subprocess.Popen([sys.executable, "-c", FORGER, gen, "3"], stdout=open(e.path("forger.out"), "w"),
+                              stderr=subprocess.STDOUT)
+    wait(src, 30, "source")
+    wait(con, 30, "console")
+    forger.wait(timeout=30)
+    check("forged 20 samples" in e.text("forger.out"), "the forger wrote its samples: " + e.text("forger.out")[-300:])
+    s = e.load("console.json")
+    out = e.text("console.out")
+    print(json.dumps({k: s[k] for k in ("telemetry_count", "telemetry_gaps", "telemetry_rejected", "acks_rejected")}))
+    check(s["telemetry_rejected"]["jump_ahead"] >= 10, f"forged samples rejected: {s['telemetry_rejected']}")
+    check(s["telemetry_gaps"] <= 1, f"{s['telemetry_gaps']} samples counted lost (not ~200 million)")
+    check(s["telemetry_resyncs"] == 0, "the forged stream never became the reference")
+    e1 = next(x for x in s["limits"] if x["point"] == "e1")
+    check(e1["latched"] == "GREEN", f"no limit latched by the forged e1: {e1}")
+    check(s["acks_rejected"]["unknown_command"] >= 10, f"forged acks rejected: {s['acks_rejected']}")
+    check(all(c["id"] < 1000 or c["id"] >= 1020 for c in s["commands"]), "no forged command in the summary")
+    c = command(s, "rho0 1500")
+    check(c is not None and c["stages"] == ["RECEIVED", "ACCEPTED", "EXECUTED"], f"genuine command verified: {c}")
+    check("TLM-REJECTED" in out and "ACK-REJECTED" in out, "rejections on the console log")
+    check(s["last"]["rho0"] == 1500.0 and s["last"]["e1"] != 5000.0, "last values are the flight's")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--bin", required=True)

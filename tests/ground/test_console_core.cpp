@@ -346,8 +346,12 @@ CommandAck ack(std::uint64_t id, fd::Stage stage, int kind = 0) {
   return a;
 }
 
-// Heap bytes in use (glibc): what the process holds, whichever allocator call made it.
-std::size_t heap_in_use() { return mallinfo2().uordblks; }
+// Heap bytes in use (glibc): what the process holds, whichever allocator call made it (large
+// blocks, such as a long vector's, are mmapped and counted in hblkhd, not uordblks).
+std::size_t heap_in_use() {
+  const auto m = mallinfo2();
+  return m.uordblks + m.hblkhd;
+}
 
 // One hour at 100 Hz: telemetry with a spread of latencies, an event every second, and every
 // 10 s a burst of acks for commands this console never sent (a forger, or another console).
