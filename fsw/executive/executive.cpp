@@ -18,9 +18,7 @@ bool Executive::init() {
   }
   commands_ = CommandAvailability::for_cycle(gnc_);
   if (!sensors_.subscribe(bus_, config_.sensor_channel, &formation_sensor_t_decode,
-                          &formation_sensor_t_encoded_size) ||
-      !mode_cmds_.subscribe(bus_, config_.mode_channel, &formation_mode_cmd_t_decode,
-                            &formation_mode_cmd_t_encoded_size)) {
+                          &formation_sensor_t_encoded_size)) {
     return false;
   }
   RateGroupScheduler::Group g{};
@@ -52,24 +50,10 @@ void Executive::drain_inputs() {
       last_tick_flag_ = (m.flags & 1) != 0;
     }
   }
-  formation_mode_cmd_t c{};
-  while (mode_cmds_.pop(&c)) {
-    if (io::validate_mode_cmd(c, last_mode_seq_) != io::ModeCmdCheck::kOk) {
-      ++counters_.mode_cmd_rejected;
-      continue;
-    }
-    last_mode_seq_ = c.seq;
-    if (gnc_.modes().request(static_cast<Mode>(c.mode), ModeReason::kCommand, counters_.ticks)) {
-      ++counters_.mode_cmd_accepted;
-    } else {
-      ++counters_.mode_cmd_rejected;
-    }
-  }
   if (config_.ground != nullptr) {
     (void)service_telecommands(config_.ground, &gnc_, commands_, counters_.ticks, out_.t, &counters_);
   }
-  counters_.rx_errors = sensors_.counters().decode_errors + sensors_.counters().overflows +
-                        mode_cmds_.counters().decode_errors + mode_cmds_.counters().overflows;
+  counters_.rx_errors = sensors_.counters().decode_errors + sensors_.counters().overflows;
 }
 
 void Executive::run_gnc(std::uint64_t tick) {

@@ -20,7 +20,6 @@
 
 extern "C" {
 #include "formation_fsw_status_t.h"
-#include "formation_mode_cmd_t.h"
 #include "formation_sensor_t.h"
 }
 
@@ -30,7 +29,6 @@ struct ExecutiveConfig {
   GncConfig gnc{};
   const char* sensor_channel = "SIL_SENSOR";
   const char* status_channel = "FSW_STATUS";
-  const char* mode_channel = "FSW_MODE_CMD";
   std::int64_t base_period_ns = 100000000;  // 10 Hz
   std::uint32_t housekeeping_divider = 10;  // 1 Hz
   std::int64_t gnc_budget_ns = 2000000;     // overrun threshold of the GNC group
@@ -44,7 +42,7 @@ struct ExecutiveConfig {
 
 class Executive {
  public:
-  // in: bus the sensor packets and mode commands arrive on; out: bus the status goes to (may
+  // in: bus the sensor packets arrive on (mode changes come only from the ground port); out: bus the status goes to (may
   // be the same bus).
   Executive(io::LcmBus* in, io::LcmBus* out, io::CanTransport* can, const ExecutiveConfig& config);
   bool init();
@@ -75,13 +73,11 @@ class Executive {
   GncCycle gnc_{};
   RateGroupScheduler scheduler_;
   io::LcmInbox<formation_sensor_t, 8> sensors_{};
-  io::LcmInbox<formation_mode_cmd_t, 4> mode_cmds_{};
   io::LcmOutbox<formation_fsw_status_t, 512> status_out_;
   CycleOutput out_{};
   ExecutiveCounters counters_{};
   CommandAvailability commands_{};          // what the ground may command (set at init)
   interfaces::TelemetrySample sample_{};   // scratch: kept off the control thread's stack
-  std::int64_t last_mode_seq_ = -1;
   std::int64_t tick_start_ns_ = 0;
   std::uint8_t heartbeat_seq_ = 0;
   bool last_tick_flag_ = false;

@@ -1,5 +1,4 @@
-// Counters the executive keeps outside the GNC cycle (I/O failures, mode commands and
-// telecommands, ticks).
+// Counters the executive keeps outside the GNC cycle (I/O failures, telecommands, ticks).
 #pragma once
 
 #include <cstdint>
@@ -9,8 +8,6 @@ namespace fsw::executive {
 struct ExecutiveCounters {
   std::uint32_t can_tx_errors = 0;
   std::uint32_t status_tx_errors = 0;
-  std::uint32_t mode_cmd_accepted = 0;
-  std::uint32_t mode_cmd_rejected = 0;
   std::uint32_t rx_errors = 0;        // LCM decode errors/overflows on our inboxes
   std::uint32_t commands_accepted = 0;  // ground telecommands
   std::uint32_t commands_rejected = 0;

@@ -18,7 +18,7 @@ namespace fsw::io {
 
 // Loopback-only defaults: TTL 0 keeps every datagram on this host. One multicast group per
 // direction, so that each process receives only what it subscribes to (and not its own
-// publications): plant/ground -> fsw (SIL_SENSOR, FSW_MODE_CMD) on kDefaultLcmUrl,
+// publications): plant/ground -> fsw (SIL_SENSOR) on kDefaultLcmUrl,
 // fsw -> plant/ground (CAN0, FSW_STATUS) on kDefaultFswOutUrl.
 inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 inline constexpr const char* kDefaultFswOutUrl = "udpm://239.255.76.68:7668?ttl=0";

@@ -76,14 +76,4 @@ SensorCheck validate_sensor(const formation_sensor_t& m, const SensorLimits& lim
   return SensorCheck::kOk;
 }
 
-ModeCmdCheck validate_mode_cmd(const formation_mode_cmd_t& m, std::int64_t last_seq) {
-  if (m.seq <= last_seq) {
-    return ModeCmdCheck::kStaleSeq;
-  }
-  if (m.mode < 0 || m.mode > 4) {
-    return ModeCmdCheck::kUnknownMode;
-  }
-  return ModeCmdCheck::kOk;
-}
-
 }  // namespace fsw::io

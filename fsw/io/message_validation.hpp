@@ -5,7 +5,6 @@
 #include <cstdint>
 
 extern "C" {
-#include "formation_mode_cmd_t.h"
 #include "formation_sensor_t.h"
 }
 
@@ -40,7 +39,5 @@ struct SensorLimits {
 SensorCheck validate_sensor(const formation_sensor_t& m, const SensorLimits& lim,
                             std::int64_t last_step);
 
-enum class ModeCmdCheck : std::uint8_t { kOk = 0, kStaleSeq, kUnknownMode };
-ModeCmdCheck validate_mode_cmd(const formation_mode_cmd_t& m, std::int64_t last_seq);
 
 }  // namespace fsw::io

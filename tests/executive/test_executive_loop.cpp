@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include "executive/executive.hpp"
@@ -27,11 +28,16 @@ class ExecutiveLoop : public ::testing::Test {
                                   &formation_fsw_status_t_encoded_size));
   }
   void send_sensor(std::int64_t k) { ASSERT_TRUE(sensor_out_.publish(fsw::test::sensor_from(state_, k, 0.1))); }
+  // A mode request as the retired FSW_MODE_CMD channel carried it (formation.mode_cmd_t, LCM
+  // encoding: fingerprint, int64 seq, int8 mode, big endian), published raw on that channel.
   void send_mode(std::int64_t seq, Mode m) {
-    formation_mode_cmd_t c{};
-    c.seq = seq;
-    c.mode = static_cast<std::int8_t>(m);
-    ASSERT_TRUE(mode_out_.publish(c));
+    constexpr std::uint64_t kHash = 0xa4e9e2db593231c9ull;  // lcm-gen's hash of mode_cmd_t
+    constexpr std::uint64_t kFingerprint = (kHash << 1) | (kHash >> 63);
+    std::uint8_t buf[17] = {};
+    for (int i = 0; i < 8; ++i) buf[i] = static_cast<std::uint8_t>(kFingerprint >> (56 - 8 * i));
+    for (int i = 0; i < 8; ++i) buf[8 + i] = static_cast<std::uint8_t>(static_cast<std::uint64_t>(seq) >> (56 - 8 * i));
+    buf[16] = static_cast<std::uint8_t>(m);
+    ASSERT_EQ(lcm_publish(bus_.handle(), "FSW_MODE_CMD", buf, sizeof buf), 0);
   }
   int count_frames(std::uint32_t id) {
     int n = 0;
@@ -50,7 +56,6 @@ class ExecutiveLoop : public ::testing::Test {
   std::unique_ptr<fsw::executive::Executive> exec_;
   fsw::io::LcmInbox<formation_fsw_status_t, 16> status_;
   fsw::io::LcmOutbox<formation_sensor_t> sensor_out_{&bus_, "SIL_SENSOR", &formation_sensor_t_encode};
-  fsw::io::LcmOutbox<formation_mode_cmd_t> mode_out_{&bus_, "FSW_MODE_CMD", &formation_mode_cmd_t_encode};
   fsw::io::CanFrame last_{};
 };
 
@@ -66,18 +71,18 @@ TEST_F(ExecutiveLoop, PacketInCommandSetHeartbeatAndStatusOut) {
   EXPECT_EQ(st.sensor_accepted, 1);
 }
 
-TEST_F(ExecutiveLoop, ModeCommandsAreValidatedAndApplied) {
+// Telecommands come only through the ground port: nothing listens on FSW_MODE_CMD, so a local
+// process publishing a mode request there (even with seq = INT64_MAX) changes nothing.
+TEST_F(ExecutiveLoop, AModeCommandOnFswModeCmdChangesNothing) {
   send_mode(1, Mode::kKeep);
   send_sensor(0);
   exec_->tick_once(50000000);
-  EXPECT_EQ(exec_->gnc().modes().mode(), Mode::kKeep);
-  send_mode(1, Mode::kStandby);  // stale sequence number
-  send_mode(2, Mode::kReconfig);  // no reconfiguration plan configured
+  send_mode(std::numeric_limits<std::int64_t>::max(), Mode::kSafe);
   send_sensor(1);
   exec_->tick_once(50000000);
-  EXPECT_EQ(exec_->gnc().modes().mode(), Mode::kKeep);
-  EXPECT_EQ(exec_->counters().mode_cmd_accepted, 1u);
-  EXPECT_EQ(exec_->counters().mode_cmd_rejected, 2u);
+  EXPECT_EQ(exec_->gnc().modes().mode(), Mode::kStandby);
+  EXPECT_EQ(exec_->gnc().modes().transitions(), 1u);  // BOOT -> STANDBY only
+  EXPECT_EQ(exec_->counters().rx_errors, 0u);          // not even decoded
   fsw::io::ThrusterCommandAssembler a;
   fsw::io::CanFrame f{};
   bool complete = false;
@@ -85,7 +90,7 @@ TEST_F(ExecutiveLoop, ModeCommandsAreValidatedAndApplied) {
     complete = a.accept(f) == fsw::io::ThrusterCommandAssembler::Result::kComplete || complete;
   }
   ASSERT_TRUE(complete);
-  EXPECT_EQ(a.command().mode, Mode::kKeep);
+  EXPECT_EQ(a.command().mode, Mode::kStandby);
   EXPECT_EQ(a.command().seq, 1);
 }
 
@@ -113,16 +118,16 @@ TEST_F(ExecutiveLoop, StalePacketsGoSafeAndTheHeartbeatSaysSo) {
   EXPECT_GT(hb.fault_count, 0);
 }
 
-// RECONFIG over the loop: STANDBY -> RECONFIG by an LCM mode command, the two thrusters in
+// RECONFIG over the loop: STANDBY -> RECONFIG at boot (the scenario's initial mode), the two thrusters in
 // THR_CMD_0 (f1 signal B, f2 signal A), the others zero, the status carrying the raw Eq. (35)
 // thrusts, and the transition events printed by housekeeping.
-TEST(ExecutiveLoopReconfig, ModeCommandEntersReconfigAndCommandsTwoThrusters) {
+TEST(ExecutiveLoopReconfig, BootIntoReconfigCommandsTwoThrusters) {
   fsw::io::LcmBus bus;
   ASSERT_TRUE(bus.open("memq://"));
   fsw::io::LoopbackCanBus can;
   fsw::executive::ExecutiveConfig cfg;
   cfg.gnc = fsw::test::reconfig_gnc_config();
-  cfg.gnc.initial_mode = Mode::kStandby;
+  cfg.gnc.initial_mode = Mode::kReconfig;
   std::FILE* log = std::tmpfile();
   ASSERT_NE(log, nullptr);
   cfg.event_log = log;
@@ -132,17 +137,11 @@ TEST(ExecutiveLoopReconfig, ModeCommandEntersReconfigAndCommandsTwoThrusters) {
   ASSERT_TRUE(status.subscribe(&bus, "FSW_STATUS", &formation_fsw_status_t_decode,
                                &formation_fsw_status_t_encoded_size));
   fsw::io::LcmOutbox<formation_sensor_t> sensor_out(&bus, "SIL_SENSOR", &formation_sensor_t_encode);
-  fsw::io::LcmOutbox<formation_mode_cmd_t> mode_out(&bus, "FSW_MODE_CMD", &formation_mode_cmd_t_encode);
   const auto plant = fsw::test::reconfig_plant_at_t0(0.1);
   const std::int64_t k0 = fsw::test::reconfig_first_step(0.1);
-  formation_mode_cmd_t c{};
-  c.seq = 1;
-  c.mode = static_cast<std::int8_t>(Mode::kReconfig);
-  ASSERT_TRUE(mode_out.publish(c));
   ASSERT_TRUE(sensor_out.publish(fsw::test::sensor_from(plant.eci_state(), k0, 0.1)));
   exec.tick_once(50000000);
   EXPECT_EQ(exec.gnc().modes().mode(), Mode::kReconfig);
-  EXPECT_EQ(exec.counters().mode_cmd_accepted, 1u);
   fsw::io::ThrusterCommandAssembler a;
   fsw::io::CanFrame f{};
   bool complete = false;

@@ -23,11 +23,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     formation_sensor_t_decode_cleanup(&s);
   }
-  formation_mode_cmd_t m{};
-  if (formation_mode_cmd_t_decode(data, 0, n, &m) >= 0) {
-    if (fsw::io::validate_mode_cmd(m, -1) == fsw::io::ModeCmdCheck::kOk && (m.mode < 0 || m.mode > 4)) std::abort();
-    formation_mode_cmd_t_decode_cleanup(&m);
-  }
   formation_can_frame_t f{};
   if (formation_can_frame_t_decode(data, 0, n, &f) >= 0) {
     formation_can_frame_t_decode_cleanup(&f);

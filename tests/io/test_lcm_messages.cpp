@@ -70,18 +70,6 @@ TEST(SensorValidation, RejectsEachFault) {
   EXPECT_EQ(fsw::io::validate_sensor(m, lim, 9), SensorCheck::kSeparation);
 }
 
-TEST(ModeCmdValidation, SeqAndRange) {
-  formation_mode_cmd_t c{};
-  c.seq = 5;
-  c.mode = static_cast<std::int8_t>(fsw::interfaces::Mode::kKeep);
-  EXPECT_EQ(fsw::io::validate_mode_cmd(c, 4), fsw::io::ModeCmdCheck::kOk);
-  EXPECT_EQ(fsw::io::validate_mode_cmd(c, 5), fsw::io::ModeCmdCheck::kStaleSeq);
-  c.mode = static_cast<std::int8_t>(fsw::interfaces::kModeCount + 2);  // not a mode
-  EXPECT_EQ(fsw::io::validate_mode_cmd(c, 4), fsw::io::ModeCmdCheck::kUnknownMode);
-  c.mode = -1;
-  EXPECT_EQ(fsw::io::validate_mode_cmd(c, 4), fsw::io::ModeCmdCheck::kUnknownMode);
-}
-
 TEST(LcmBus, RefusesUrlsThatCouldLeaveTheHost) {
   EXPECT_TRUE(fsw::io::lcm_url_is_local("udpm://239.255.76.67:7667?ttl=0"));
   EXPECT_TRUE(fsw::io::lcm_url_is_local("memq://"));
