@@ -121,13 +121,14 @@ void stop_ground(fsw::io::dds::DdsBridge& bridge, const fsw::executive::Executiv
   const auto bc = bridge.counters();
   std::fprintf(stderr,
                "fsw: ground: telemetry written=%llu dropped=%llu events written=%llu dropped=%llu "
-               "commands received=%llu accepted=%u rejected=%u malformed=%llu\n",
+               "commands received=%llu accepted=%u rejected=%u queue_full=%llu malformed=%llu\n",
                static_cast<unsigned long long>(bc.telemetry_written),
                static_cast<unsigned long long>(bc.telemetry_dropped),
                static_cast<unsigned long long>(bc.events_written),
                static_cast<unsigned long long>(bc.events_dropped),
                static_cast<unsigned long long>(bc.commands_received), exec.counters().commands_accepted,
-               exec.counters().commands_rejected, static_cast<unsigned long long>(bc.commands_malformed));
+               exec.counters().commands_rejected + static_cast<unsigned>(bc.commands_dropped + bc.commands_malformed),
+               static_cast<unsigned long long>(bc.commands_dropped), static_cast<unsigned long long>(bc.commands_malformed));
 }
 
 void print_up(const fsw::executive::Executive& exec, const Options& o, std::int64_t base_period_ns) {
@@ -137,17 +138,31 @@ void print_up(const fsw::executive::Executive& exec, const Options& o, std::int6
                1e9 / static_cast<double>(base_period_ns));
 }
 
+// The final line: every rejection is in it (sensor packets by reason, telecommands wherever
+// they were rejected, the ground port's queue-full drops included).
 void print_done(const fsw::executive::Executive& exec) {
   const auto& c = exec.gnc().counters();
   const auto& sch = exec.scheduler();
+  char reasons[256] = "";
+  std::size_t used = 0;
+  for (std::size_t i = 1; i < c.sensor_rejected.size() && used < sizeof reasons; ++i) {
+    if (c.sensor_rejected[i] == 0) continue;
+    const int n = std::snprintf(reasons + used, sizeof reasons - used, "%s%s:%u", used == 0 ? " (" : ",",
+                                fsw::io::to_string(static_cast<fsw::io::SensorCheck>(i)), c.sensor_rejected[i]);
+    if (n < 0) break;
+    used += static_cast<std::size_t>(n);
+  }
+  if (used > 0 && used + 1 < sizeof reasons) std::snprintf(reasons + used, sizeof reasons - used, ")");
+  const auto& ec = exec.counters();
   std::fprintf(stderr,
-               "fsw: done: ticks=%llu mode=%s accepted=%u rejected=%u stale=%u gnc_failures=%u "
-               "saturations=%u can_tx_errors=%u overruns=%llu slips=%llu gnc_max_us=%.1f\n",
-               static_cast<unsigned long long>(exec.counters().ticks),
-               fsw::executive::to_string(exec.gnc().modes().mode()), c.sensor_accepted,
-               c.sensor_rejected_total(), c.stale_ticks, c.gnc_failures, c.saturations,
-               exec.counters().can_tx_errors, static_cast<unsigned long long>(sch.total_overruns()),
-               static_cast<unsigned long long>(sch.slips()),
+               "fsw: done: ticks=%llu mode=%s accepted=%u rejected=%u%s resyncs=%u stale=%u gnc_failures=%u "
+               "saturations=%u can_tx_errors=%u rx_errors=%u zero_holds=%u commands_accepted=%u "
+               "commands_rejected=%u (at_port=%u) overruns=%llu slips=%llu gnc_max_us=%.1f\n",
+               static_cast<unsigned long long>(ec.ticks), fsw::executive::to_string(exec.gnc().modes().mode()),
+               c.sensor_accepted, c.sensor_rejected_total(), reasons, c.sensor_resyncs, c.stale_ticks,
+               c.gnc_failures, c.saturations, ec.can_tx_errors, ec.rx_errors, c.zero_holds, ec.commands_accepted,
+               ec.commands_rejected_total(), ec.commands_rejected_at_port,
+               static_cast<unsigned long long>(sch.total_overruns()), static_cast<unsigned long long>(sch.slips()),
                static_cast<double>(sch.stats(0).max_ns) / 1e3);
 }
 

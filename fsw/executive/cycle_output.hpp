@@ -32,7 +32,9 @@ struct PdTelemetry {
 struct GncCounters {
   std::uint32_t sensor_accepted = 0;
   std::array<std::uint32_t, static_cast<std::size_t>(io::SensorCheck::kCount)> sensor_rejected{};
-  std::uint32_t stale_ticks = 0;
+  std::uint32_t stale_ticks = 0;            // ticks without a valid packet (once started)
+  std::uint32_t sensor_resyncs = 0;         // step window moved by agreeing jump packets
+  std::uint32_t zero_holds = 0;             // all-off command sets sent without a packet
   std::uint32_t gnc_failures = 0;
   std::uint32_t saturations = 0;
   std::uint32_t encode_failures = 0;

@@ -13,6 +13,7 @@ Executive::Executive(io::LcmBus* in, io::LcmBus* out, io::CanTransport* can, con
       status_out_(out, config.status_channel, &formation_fsw_status_t_encode) {}
 
 bool Executive::init() {
+  config_.gnc.base_period_ns = config_.base_period_ns;  // stale detection is in base periods
   if (!gnc_.init(config_.gnc)) {
     return false;  // a configured reconfiguration plan could not be computed
   }
@@ -42,23 +43,40 @@ void Executive::housekeeping_task(void* self, std::uint64_t tick) {
   static_cast<Executive*>(self)->run_housekeeping(tick);
 }
 
-void Executive::drain_inputs() {
+bool Executive::take_sensors() {
   formation_sensor_t m{};
+  bool valid = false;
   // Bounded by the inbox depth.
   while (sensors_.pop(&m)) {
     if (gnc_.offer_sensor(m) == io::SensorCheck::kOk) {
       last_tick_flag_ = (m.flags & 1) != 0;
+      valid = true;
     }
   }
+  return valid;
+}
+
+void Executive::drain_inputs() {
+  (void)take_sensors();
   if (config_.ground != nullptr) {
     (void)service_telecommands(config_.ground, &gnc_, commands_, counters_.ticks, out_.t, &counters_);
+    counters_.commands_rejected_at_port = static_cast<std::uint32_t>(config_.ground->telecommands_rejected_at_port());
   }
   counters_.rx_errors = sensors_.counters().decode_errors + sensors_.counters().overflows;
 }
 
 void Executive::run_gnc(std::uint64_t tick) {
-  gnc_.step(tick, &out_);
+  gnc_.step(tick, tick_start_ns_, &out_);
   if (!out_.command_ready) {
+    // No packet drove this cycle: in a zero-thrust mode (SAFE above all) the drive still gets
+    // a complete all-off set every base tick. No status: there is no step to report.
+    if (gnc_.zero_thrust_hold(&hold_frames_)) {
+      for (const auto& f : hold_frames_) {
+        if (can_->send(f) != io::TxStatus::kOk) {
+          ++counters_.can_tx_errors;
+        }
+      }
+    }
     return;
   }
   for (const auto& f : out_.frames) {
@@ -138,14 +156,18 @@ void Executive::take_mode_events() {
 }
 
 void Executive::tick_once(std::int64_t wait_ns) {
-  // Wait for a sensor packet, at most wait_ns: other traffic on the bus wakes the poll early, so
-  // keep waiting until the deadline (bounded: each pass either gets a packet or uses up time).
+  // Wait for a valid sensor packet, at most wait_ns. Other traffic and rejected packets wake
+  // the poll early; they are validated (and counted) here and the wait goes on until the
+  // deadline, so a flood of bad datagrams cannot make the loop tick faster (bounded: each pass
+  // either takes packets or uses up time).
   const std::int64_t deadline = monotonic_ns() + wait_ns;
-  for (int pass = 0; pass < 1024 && sensors_.pending() == 0; ++pass) {
+  bool valid = take_sensors();
+  for (int pass = 0; pass < 1024 && !valid; ++pass) {
     const std::int64_t left = deadline - monotonic_ns();
     if (left <= 0 || bus_->poll(left / 1000) < 0) {
       break;
     }
+    valid = take_sensors();
   }
   tick_start_ns_ = monotonic_ns();
   drain_inputs();

@@ -5,6 +5,7 @@
 // After init() nothing on the loop allocates.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <cstdio>
@@ -50,7 +51,8 @@ class Executive {
   int run();
   void stop() { stop_.store(true); }
 
-  // One base tick (exposed for tests): wait up to wait_ns for a packet, then run the groups.
+  // One base tick (exposed for tests): wait up to wait_ns for a valid packet (rejected ones do
+  // not end the wait), then run the groups.
   void tick_once(std::int64_t wait_ns);
 
   const GncCycle& gnc() const { return gnc_; }
@@ -64,6 +66,7 @@ class Executive {
   static void housekeeping_task(void* self, std::uint64_t tick);
   void run_gnc(std::uint64_t tick);
   void run_housekeeping(std::uint64_t tick);
+  bool take_sensors();  // true: a valid packet was offered
   void drain_inputs();
   void take_mode_events();
 
@@ -75,6 +78,7 @@ class Executive {
   io::LcmInbox<formation_sensor_t, 8> sensors_{};
   io::LcmOutbox<formation_fsw_status_t, 512> status_out_;
   CycleOutput out_{};
+  std::array<io::CanFrame, interfaces::can::kThrCmdFrames> hold_frames_{};  // zero-thrust hold set
   ExecutiveCounters counters_{};
   CommandAvailability commands_{};          // what the ground may command (set at init)
   interfaces::TelemetrySample sample_{};   // scratch: kept off the control thread's stack

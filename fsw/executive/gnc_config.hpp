@@ -40,7 +40,9 @@ struct GncConfig {
   PdConfig pd{};
   io::SensorLimits limits{};
   double max_thrust = 0.01;         // N per thruster (below the bus's 16.777 mN maximum)
-  std::uint32_t stale_limit = 5;    // ticks without a valid packet before SAFE
+  // SAFE after stale_limit base periods of (monotonic) time without a valid packet.
+  std::uint32_t stale_limit = 5;
+  std::int64_t base_period_ns = 100000000;  // the executive's base period (it sets this)
   std::uint32_t failure_limit = 3;  // consecutive law failures before SAFE
   bool midpoint_hold = true;        // see the header comment
   // Telecommanded changes are slewed, not stepped: a 500 m step of rho0 asks the Baumgarte

@@ -18,7 +18,9 @@ bool GncCycle::init(const GncConfig& config) {
   counters_ = GncCounters{};
   have_pending_ = false;
   last_step_ = -1;
-  stale_run_ = 0;
+  last_valid_ns_ = 0;
+  resync_step_ = -1;
+  resync_run_ = 0;
   failure_run_ = 0;
   (void)modes_.request(Mode::kStandby, ModeReason::kInit, 0);
   if (config_.initial_mode != Mode::kStandby) {
@@ -28,11 +30,16 @@ bool GncCycle::init(const GncConfig& config) {
 }
 
 io::SensorCheck GncCycle::offer_sensor(const formation_sensor_t& m) {
-  const io::SensorCheck c = io::validate_sensor(m, config_.limits, last_step_);
+  io::SensorCheck c = io::validate_sensor(m, config_.limits, last_step_);
+  if (c == io::SensorCheck::kStepJump && resync(m)) {
+    ++counters_.sensor_resyncs;
+    c = io::SensorCheck::kOk;
+  }
   if (c != io::SensorCheck::kOk) {
     ++counters_.sensor_rejected[static_cast<std::size_t>(c)];
     return c;
   }
+  resync_run_ = 0;  // a packet in the window ends any run of jumps: a forger must outrun the plant
   ++counters_.sensor_accepted;
   last_step_ = m.step;
   pending_ = to_measurement(m);
@@ -40,26 +47,59 @@ io::SensorCheck GncCycle::offer_sensor(const formation_sensor_t& m) {
   return c;
 }
 
-bool GncCycle::stale_tick(std::uint64_t tick) {
+// A step beyond the window is accepted only as the resync_packets-th of consecutive jump
+// packets, each otherwise valid and each within max_step_gap after the previous one: one forged
+// packet (or a few) cannot move the window, and a plant that really jumped (restarted, or a
+// long outage) is followed again after a few of its packets.
+bool GncCycle::resync(const formation_sensor_t& m) {
+  if (io::validate_sensor(m, config_.limits, -1) != io::SensorCheck::kOk) {
+    return false;  // the rest of the packet is bad too: counted as the jump
+  }
+  if (resync_run_ > 0 && m.step > resync_step_ && m.step - resync_step_ <= config_.limits.max_step_gap) {
+    ++resync_run_;
+  } else {
+    resync_run_ = 1;
+  }
+  resync_step_ = m.step;
+  return resync_run_ >= config_.limits.resync_packets;
+}
+
+bool GncCycle::stale_tick(std::uint64_t tick, std::int64_t now_ns) {
   if (have_pending_) {
     have_pending_ = false;
-    stale_run_ = 0;
+    last_valid_ns_ = now_ns;
     return true;
   }
   if (last_step_ < 0) {
     return false;  // nothing received yet: data cannot be stale before it has started
   }
   ++counters_.stale_ticks;
-  ++stale_run_;
-  if (stale_run_ >= config_.stale_limit && modes_.mode() != Mode::kSafe) {
+  const std::int64_t limit_ns = static_cast<std::int64_t>(config_.stale_limit) * config_.base_period_ns;
+  if (now_ns - last_valid_ns_ >= limit_ns && modes_.mode() != Mode::kSafe) {
     (void)modes_.request(Mode::kSafe, ModeReason::kStaleSensor, tick);
   }
   return false;
 }
 
-void GncCycle::step(std::uint64_t tick, CycleOutput* out) {
+bool GncCycle::zero_thrust_hold(std::array<io::CanFrame, interfaces::can::kThrCmdFrames>* frames) {
+  const std::size_t index = interfaces::mode_index(modes_.mode());
+  if (last_step_ < 0 || index >= laws_.size() || laws_[index] != &zero_thrust_) {
+    return false;
+  }
+  io::ThrusterCommand c{};
+  c.seq = static_cast<std::uint8_t>(last_step_ % interfaces::can::kSeqModulo);
+  c.mode = modes_.mode();
+  if (io::encode_thruster_command(c, frames) != io::CodecStatus::kOk) {
+    ++counters_.encode_failures;
+    return false;
+  }
+  ++counters_.zero_holds;
+  return true;
+}
+
+void GncCycle::step(std::uint64_t tick, std::int64_t now_ns, CycleOutput* out) {
   out->command_ready = false;
-  if (!stale_tick(tick)) {
+  if (!stale_tick(tick, now_ns)) {
     return;
   }
   const gnc::Measurement& m = pending_;

@@ -31,10 +31,20 @@ class GncCycle {
 
   // Validates and stores a packet for the next step(). Returns the verdict (counted).
   io::SensorCheck offer_sensor(const formation_sensor_t& m);
-  // One control rate-group run for this tick. Uses the packet offered since the last run, if
-  // any; otherwise (once packets have started) counts a stale tick and goes SAFE after
-  // stale_limit consecutive ones.
-  void step(std::uint64_t tick, CycleOutput* out);
+  // One control rate-group run for this tick at now_ns (CLOCK_MONOTONIC, the executive's clock).
+  // Uses the packet offered since the last run, if any; otherwise (once packets have started)
+  // counts a stale tick, and goes SAFE once stale_limit base periods of time have passed since
+  // the last valid packet (time, not ticks: rejected datagrams neither reset nor advance it).
+  void step(std::uint64_t tick, std::int64_t now_ns, CycleOutput* out);
+  // The same with the tick as the clock (tick * base period): for tests without a wall clock.
+  void step(std::uint64_t tick, CycleOutput* out) {
+    step(tick, static_cast<std::int64_t>(tick) * config_.base_period_ns, out);
+  }
+  // A tick that no packet drove: if the mode commands zero thrust (BOOT, STANDBY, SAFE) and
+  // packets have started, fills *frames with a complete all-off THR_CMD set (seq of the last
+  // accepted step, counted in zero_holds) and returns true, so that the thruster drive is never
+  // left without a command in SAFE. false: nothing to send.
+  bool zero_thrust_hold(std::array<io::CanFrame, interfaces::can::kThrCmdFrames>* frames);
 
   // Telecommanded parameters (control thread only). Ranges are the telecommand validator's job;
   // these refuse only values the law cannot use (non-finite, non-positive). The law's rho0 and
@@ -62,7 +72,8 @@ class GncCycle {
 
  private:
   void respond(LawOutcome outcome, std::int64_t step);  // the fault responses
-  bool stale_tick(std::uint64_t tick);                  // false: no packet to run on
+  bool stale_tick(std::uint64_t tick, std::int64_t now_ns);  // false: no packet to run on
+  bool resync(const formation_sensor_t& m);                  // true: a re-synchronising packet
 
   GncConfig config_{};
   ModeManager modes_{};
@@ -70,7 +81,9 @@ class GncCycle {
   gnc::Measurement pending_{};
   bool have_pending_ = false;
   std::int64_t last_step_ = -1;
-  std::uint32_t stale_run_ = 0;
+  std::int64_t last_valid_ns_ = 0;  // when the last valid packet was taken by a cycle
+  std::int64_t resync_step_ = -1;   // last packet of the current run of step jumps
+  std::uint32_t resync_run_ = 0;    // consecutive step-jump packets that agree with each other
   std::uint32_t failure_run_ = 0;
   ZeroThrustMode zero_thrust_{};
   KeepMode keep_{};

@@ -163,7 +163,7 @@ void fill_telemetry(const CycleOutput& out, const GncCycle& gnc, const RateGroup
     s->cycle_max_ns = scheduler.stats(0).max_ns;
   }
   s->commands_accepted = counters.commands_accepted;
-  s->commands_rejected = counters.commands_rejected;
+  s->commands_rejected = counters.commands_rejected_total();
 }
 
 bool publish_mode_event(GroundPort* port, const ModeEvent& e, double t) noexcept {

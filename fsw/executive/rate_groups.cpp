@@ -21,15 +21,21 @@ bool RateGroupScheduler::add(const Group& g) {
 }
 
 void RateGroupScheduler::run_tick(std::uint64_t tick) {
-  const std::int64_t t0 = monotonic_ns();
+  const std::int64_t t0 = clock_();
+  const bool late = started_ && base_period_ns_ > 0 && t0 - last_start_ns_ > 2 * base_period_ns_;
+  started_ = true;
+  last_start_ns_ = t0;
+  if (late) {
+    ++late_ticks_;
+  }
   for (std::size_t i = 0; i < n_; ++i) {
     const Group& g = groups_[i];
     if (tick % g.divider != g.offset) {
       continue;
     }
-    const std::int64_t s = monotonic_ns();
+    const std::int64_t s = clock_();
     g.task(g.context, tick);
-    const std::int64_t dt = monotonic_ns() - s;
+    const std::int64_t dt = clock_() - s;
     RateGroupStats& st = stats_[i];
     ++st.runs;
     st.last_ns = dt;
@@ -40,7 +46,7 @@ void RateGroupScheduler::run_tick(std::uint64_t tick) {
       ++st.overruns;
     }
   }
-  if (base_period_ns_ > 0 && monotonic_ns() - t0 > base_period_ns_) {
+  if (late || (base_period_ns_ > 0 && clock_() - t0 > base_period_ns_)) {
     ++slips_;
   }
 }

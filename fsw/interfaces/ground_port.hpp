@@ -58,6 +58,9 @@ class GroundPort {
   // The next decoded telecommand, if any (false: none waiting).
   virtual bool poll_telecommand(Telecommand* out) noexcept = 0;
   virtual bool acknowledge(const Telecommand& cmd, const CommandOutcome& outcome) noexcept = 0;
+  // Telecommands the port itself rejected before the executive saw them (queue full,
+  // malformed); part of the telemetry's commands_rejected.
+  virtual std::uint64_t telecommands_rejected_at_port() const noexcept { return 0; }
 
  protected:
   GroundPort() = default;

@@ -36,6 +36,7 @@ const char* to_string(SensorCheck c) {
     case SensorCheck::kQuaternionNorm: return "quaternion norm";
     case SensorCheck::kOutOfRange: return "out of range";
     case SensorCheck::kSeparation: return "separation";
+    case SensorCheck::kStepJump: return "step jump";
     case SensorCheck::kCount: break;
   }
   return "unknown";
@@ -49,6 +50,10 @@ SensorCheck validate_sensor(const formation_sensor_t& m, const SensorLimits& lim
   }
   if (m.step < 0 || m.step <= last_step) {
     return SensorCheck::kStaleStep;
+  }
+  // last_step >= 0 here bounds the subtraction (m.step > last_step >= 0: no overflow).
+  if (last_step >= 0 && m.step - last_step > lim.max_step_gap) {
+    return SensorCheck::kStepJump;
   }
   if (!(m.dt >= lim.min_dt && m.dt <= lim.max_dt)) {
     return SensorCheck::kBadPeriod;

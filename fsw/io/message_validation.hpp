@@ -19,6 +19,7 @@ enum class SensorCheck : std::uint8_t {
   kQuaternionNorm,   // | |u|^2 - 1 | above tolerance
   kOutOfRange,       // radius below the Earth's surface or beyond limits, speed too high
   kSeparation,       // leader-follower distance above the limit
+  kStepJump,         // step more than max_step_gap after the last accepted one
   kCount,            // number of reasons (array size)
 };
 const char* to_string(SensorCheck c);
@@ -33,9 +34,15 @@ struct SensorLimits {
   double max_speed = 2.0e4;             // m/s
   double max_separation = 1.0e5;        // m
   double max_quaternion_rate = 1.0;     // 1/s
+  // The lockstep plant sends one packet per step: the next step is in
+  // [last + 1, last + max_step_gap] (a few datagrams may be lost). A step beyond that is a
+  // kStepJump; the GNC cycle re-synchronises only when resync_packets consecutive such packets
+  // follow each other within the gap (docs/sil.md, "Validation").
+  std::int64_t max_step_gap = 20;
+  std::uint32_t resync_packets = 5;
 };
 
-// last_step < 0: nothing accepted yet.
+// last_step < 0: nothing accepted yet (any step >= 0 may start the run).
 SensorCheck validate_sensor(const formation_sensor_t& m, const SensorLimits& lim,
                             std::int64_t last_step);
 

@@ -149,6 +149,34 @@ TEST(RateGroups, OverrunsAndSlipsAreCounted) {
   EXPECT_GE(s.stats(0).max_ns, 2000000);
 }
 
+// A tick that starts more than one base period after its due time is a slip, even when its
+// groups run quickly: the measurement is the tick's start by the clock (a stopped or starved
+// process), not only its execution time.
+std::int64_t g_fake_now_ns = 0;
+std::int64_t fake_clock() { return g_fake_now_ns; }
+
+TEST(RateGroups, ATickStartingLateByTheClockIsASlip) {
+  constexpr std::int64_t kPeriod = 100000000;
+  fsw::executive::RateGroupScheduler s(kPeriod, &fake_clock);
+  int n = 0;
+  ASSERT_TRUE(s.add({"fast", 1, 0, 0, &count_task, &n}));
+  g_fake_now_ns = 1000;
+  s.run_tick(0);
+  g_fake_now_ns += kPeriod;  // on time
+  s.run_tick(1);
+  g_fake_now_ns += 2 * kPeriod;  // due + one period: still not late
+  s.run_tick(2);
+  EXPECT_EQ(s.slips(), 0u);
+  g_fake_now_ns += 4 * kPeriod;  // a 3-period stall
+  s.run_tick(3);
+  EXPECT_EQ(s.slips(), 1u);
+  EXPECT_EQ(s.late_ticks(), 1u);
+  g_fake_now_ns += kPeriod;
+  s.run_tick(4);
+  EXPECT_EQ(s.slips(), 1u);
+  EXPECT_EQ(n, 5);
+}
+
 class GncCycleTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -193,6 +221,44 @@ TEST_F(GncCycleTest, RejectsAndCountsBadPackets) {
   EXPECT_EQ(gnc_.offer_sensor(m), fsw::io::SensorCheck::kQuaternionNorm);
   EXPECT_EQ(gnc_.counters().sensor_rejected_total(), 4u);
   EXPECT_EQ(gnc_.counters().sensor_accepted, 1u);
+}
+
+// One forged packet far ahead (t = step * dt, otherwise valid) is rejected as a step jump and
+// does not move the window the next packets are judged by.
+TEST_F(GncCycleTest, AForgedStepJumpIsRejectedAndDoesNotPoisonTheWindow) {
+  ASSERT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 5, 0.1)), fsw::io::SensorCheck::kOk);
+  EXPECT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 5 + 1000000000LL, 0.1)),
+            fsw::io::SensorCheck::kStepJump);
+  EXPECT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, std::numeric_limits<std::int64_t>::max(), 0.1)),
+            fsw::io::SensorCheck::kStepJump);
+  for (std::int64_t k = 6; k < 30; ++k) {
+    ASSERT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, k, 0.1)), fsw::io::SensorCheck::kOk) << k;
+    gnc_.step(static_cast<std::uint64_t>(k), &out_);
+    ASSERT_TRUE(out_.command_ready);
+  }
+  EXPECT_EQ(gnc_.counters().sensor_rejected[static_cast<std::size_t>(fsw::io::SensorCheck::kStepJump)], 2u);
+  EXPECT_EQ(gnc_.counters().sensor_resyncs, 0u);
+  EXPECT_EQ(gnc_.modes().mode(), Mode::kKeep);
+}
+
+// A plant that really jumped (restarted, or a long outage) is followed again once resync_packets
+// consecutive packets agree with each other; a forger interleaved with the real plant never
+// gets there (each real packet ends its run).
+TEST_F(GncCycleTest, AJumpIsFollowedOnlyWhenConsecutivePacketsAgree) {
+  ASSERT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 0, 0.1)), fsw::io::SensorCheck::kOk);
+  const std::uint32_t n = gnc_.config().limits.resync_packets;
+  for (std::uint32_t i = 0; i < 3 * n; ++i) {
+    EXPECT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 100000 + i, 0.1)), fsw::io::SensorCheck::kStepJump);
+    ASSERT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 1 + i, 0.1)), fsw::io::SensorCheck::kOk);
+  }
+  EXPECT_EQ(gnc_.counters().sensor_resyncs, 0u);
+  const std::int64_t k0 = 5000000;
+  for (std::uint32_t i = 0; i + 1 < n; ++i) {
+    EXPECT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, k0 + i, 0.1)), fsw::io::SensorCheck::kStepJump);
+  }
+  EXPECT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, k0 + n - 1, 0.1)), fsw::io::SensorCheck::kOk);
+  EXPECT_EQ(gnc_.counters().sensor_resyncs, 1u);
+  EXPECT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, k0 + n, 0.1)), fsw::io::SensorCheck::kOk);
 }
 
 TEST_F(GncCycleTest, StaleDataGoesSafeWithZeroThrust) {

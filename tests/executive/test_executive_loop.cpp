@@ -2,7 +2,9 @@
 // command frames, heartbeat and status out, mode commands, and the fault responses.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
+#include <thread>
 #include <limits>
 #include <string>
 
@@ -106,7 +108,7 @@ TEST_F(ExecutiveLoop, WrongTypeOnTheSensorChannelIsCounted) {
 TEST_F(ExecutiveLoop, StalePacketsGoSafeAndTheHeartbeatSaysSo) {
   send_sensor(0);
   exec_->tick_once(50000000);
-  for (int i = 0; i < 10; ++i) exec_->tick_once(1000000);  // 1 ms ticks, no packets
+  for (int i = 0; i < 10; ++i) exec_->tick_once(60000000);  // 600 ms > 5 x 100 ms, no packets
   EXPECT_EQ(exec_->gnc().modes().mode(), Mode::kSafe);
   (void)count_frames(0);
   // Tick 20 is a housekeeping tick: its heartbeat reports SAFE.
@@ -116,6 +118,122 @@ TEST_F(ExecutiveLoop, StalePacketsGoSafeAndTheHeartbeatSaysSo) {
   ASSERT_EQ(fsw::io::decode_heartbeat(last_, &hb), fsw::io::CodecStatus::kOk);
   EXPECT_EQ(hb.mode, Mode::kSafe);
   EXPECT_GT(hb.fault_count, 0);
+}
+
+// Stale detection is time since the last valid packet: a flood of rejected (NaN) packets
+// neither runs extra ticks nor counts as staleness faster than the clock.
+TEST_F(ExecutiveLoop, ANanFloodDoesNotMakeTheDataStaleFasterThanTime) {
+  send_sensor(0);
+  exec_->tick_once(50000000);
+  const std::uint64_t ticks0 = exec_->counters().ticks;
+  const std::int64_t t0 = fsw::executive::monotonic_ns();
+  for (int i = 0; i < 50; ++i) {
+    auto m = fsw::test::sensor_from(state_, 1 + i, 0.1);
+    m.X[0] = std::numeric_limits<double>::quiet_NaN();
+    ASSERT_TRUE(sensor_out_.publish(m));
+    exec_->tick_once(1000000);  // at most 1 ms each: far less than 5 x 100 ms in all
+  }
+  const std::int64_t elapsed = fsw::executive::monotonic_ns() - t0;
+  ASSERT_LT(elapsed, 5 * cfg_.base_period_ns) << "host too slow for this check";
+  EXPECT_EQ(exec_->gnc().counters().sensor_rejected_total(), 50u);
+  EXPECT_EQ(exec_->gnc().modes().mode(), Mode::kStandby);
+  EXPECT_EQ(exec_->counters().ticks - ticks0, 50u);
+  // ... and real time without a valid packet does go SAFE.
+  const std::int64_t until = fsw::executive::monotonic_ns() + 5 * cfg_.base_period_ns;
+  while (fsw::executive::monotonic_ns() < until) exec_->tick_once(cfg_.base_period_ns);
+  exec_->tick_once(0);
+  EXPECT_EQ(exec_->gnc().modes().mode(), Mode::kSafe);
+}
+
+// In SAFE with no packets (the plant gone) the drive still gets a complete all-off THR_CMD set
+// every base tick.
+TEST(ExecutiveLoopSafe, SafeWithoutPacketsSendsAZeroThrustSetEveryTick) {
+  fsw::io::LcmBus bus;
+  ASSERT_TRUE(bus.open("memq://"));
+  fsw::io::LoopbackCanBus can;
+  const auto sc = fsw::test::paper_scenario();
+  const auto state = fsw::test::initial_plant_state(sc);
+  fsw::executive::ExecutiveConfig cfg;
+  cfg.gnc = fsw::test::gnc_config(sc);  // KEEP
+  cfg.base_period_ns = 5000000;         // 5 ms
+  cfg.gnc.stale_limit = 2;
+  fsw::executive::Executive exec(&bus, &bus, &can.endpoint(0), cfg);
+  ASSERT_TRUE(exec.init());
+  fsw::io::LcmOutbox<formation_sensor_t> sensor_out(&bus, "SIL_SENSOR", &formation_sensor_t_encode);
+  ASSERT_TRUE(sensor_out.publish(fsw::test::sensor_from(state, 0, 0.1)));
+  exec.tick_once(50000000);
+  fsw::io::CanFrame f{};
+  while (can.endpoint(1).receive(&f, 0) == fsw::io::RxStatus::kFrame) {
+  }
+  for (int i = 0; i < 4 && exec.gnc().modes().mode() != Mode::kSafe; ++i) exec.tick_once(cfg.base_period_ns);
+  ASSERT_EQ(exec.gnc().modes().mode(), Mode::kSafe);
+  while (can.endpoint(1).receive(&f, 0) == fsw::io::RxStatus::kFrame) {
+  }
+  int sets = 0;
+  constexpr int kTicks = 12;
+  for (int i = 0; i < kTicks; ++i) {
+    exec.tick_once(cfg.base_period_ns);
+    fsw::io::ThrusterCommandAssembler a;
+    while (can.endpoint(1).receive(&f, 0) == fsw::io::RxStatus::kFrame) {
+      if (a.accept(f) == fsw::io::ThrusterCommandAssembler::Result::kComplete) {
+        ++sets;
+        EXPECT_EQ(a.command().mode, Mode::kSafe);
+        for (double t : a.command().thrust_n) EXPECT_EQ(t, 0.0);
+      }
+    }
+  }
+  EXPECT_EQ(sets, kTicks);
+  EXPECT_GE(exec.gnc().counters().zero_holds, static_cast<std::uint32_t>(kTicks));
+  EXPECT_EQ(exec.counters().can_tx_errors, 0u);
+}
+
+// A deliberate stall of three base periods between ticks is counted as a slip.
+TEST(ExecutiveLoopSlip, AThreePeriodStallIsASlip) {
+  fsw::io::LcmBus bus;
+  ASSERT_TRUE(bus.open("memq://"));
+  fsw::io::LoopbackCanBus can;
+  fsw::executive::ExecutiveConfig cfg;
+  cfg.gnc = fsw::test::gnc_config(fsw::test::paper_scenario());
+  cfg.base_period_ns = 10000000;  // 10 ms
+  fsw::executive::Executive exec(&bus, &bus, &can.endpoint(0), cfg);
+  ASSERT_TRUE(exec.init());
+  exec.tick_once(0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(35));
+  exec.tick_once(0);
+  EXPECT_GE(exec.scheduler().slips(), 1u);
+}
+
+// Telemetry's commands_rejected counts the telecommands the port rejected before the executive
+// saw them (the DDS bridge's queue-full drops) as well as the executive's own.
+class CountingPort final : public fsw::interfaces::GroundPort {
+ public:
+  bool publish_telemetry(const fsw::interfaces::TelemetrySample& s) noexcept override {
+    last = s;
+    ++samples;
+    return true;
+  }
+  bool publish_event(const fsw::interfaces::GroundEvent&) noexcept override { return true; }
+  bool poll_telecommand(fsw::interfaces::Telecommand*) noexcept override { return false; }
+  bool acknowledge(const fsw::interfaces::Telecommand&, const fsw::interfaces::CommandOutcome&) noexcept override {
+    return true;
+  }
+  std::uint64_t telecommands_rejected_at_port() const noexcept override { return 605; }
+  fsw::interfaces::TelemetrySample last{};
+  int samples = 0;
+};
+
+TEST_F(ExecutiveLoop, TelemetryCountsTelecommandsRejectedAtThePort) {
+  exec_.reset();  // replaced by one with the port
+  CountingPort port;
+  cfg_.ground = &port;
+  cfg_.ground_telemetry_every = 1;
+  fsw::executive::Executive exec(&bus_, &bus_, &can_.endpoint(0), cfg_);
+  ASSERT_TRUE(exec.init());
+  send_sensor(0);
+  exec.tick_once(50000000);
+  ASSERT_EQ(port.samples, 1);
+  EXPECT_EQ(port.last.commands_rejected, 605u);
+  EXPECT_EQ(exec.counters().commands_rejected_total(), 605u);
 }
 
 // RECONFIG over the loop: STANDBY -> RECONFIG at boot (the scenario's initial mode), the two thrusters in

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -180,6 +181,47 @@ TEST(NoAllocation, ExecutiveTickWithPdAddonOverNAnd2NCycles) {
   EXPECT_EQ(loop.exec->gnc().counters().gnc_failures, 0u);
   EXPECT_EQ(loop.exec->gnc().counters().pd_resets, 1u);
   EXPECT_EQ(loop.exec->gnc().modes().mode(), fsw::executive::Mode::kKeep);
+}
+
+// The paths without a valid packet: rejected packets (NaN, a forged step jump, a run of jumps
+// that re-synchronises), time-based stale detection into SAFE, and the zero-thrust hold sets
+// sent every tick in SAFE.
+TEST(NoAllocation, ExecutiveTickWithRejectedPacketsStaleSafeAndZeroHolds) {
+  ExecutiveLoop loop;
+  auto cfg = loop.config();
+  cfg.base_period_ns = 2000000;  // 2 ms
+  cfg.gnc.stale_limit = 3;
+  ASSERT_TRUE(loop.start(cfg));
+  (void)loop.cycles(2);  // warm-up
+  std::vector<formation_sensor_t> bad;
+  bad.reserve(64);
+  for (int i = 0; i < 40; ++i) {
+    // Ten agreeing jumps (the fifth re-synchronises, the rest follow it), then jumps that never
+    // agree with each other, and NaN packets among them.
+    const std::int64_t step = i < 10 ? loop.k + 1000000 + i : loop.k + 10000000LL * i;
+    auto m = fsw::test::sensor_from(loop.state, step, 0.1);
+    if (i >= 10 && i % 4 == 0) m.X[0] = std::numeric_limits<double>::quiet_NaN();
+    bad.push_back(m);
+  }
+  long allocs = 0;
+  for (const auto& m : bad) {
+    (void)loop.sensors->publish(m);
+    const long a0 = heap_events();
+    Eigen::internal::set_is_malloc_allowed(false);
+    loop.exec->tick_once(cfg.base_period_ns);
+    Eigen::internal::set_is_malloc_allowed(true);
+    allocs += heap_events() - a0;
+    fsw::io::CanFrame f{};
+    while (loop.can.endpoint(1).receive(&f, 0) == fsw::io::RxStatus::kFrame) {
+    }
+  }
+  EXPECT_EQ(allocs, 0);
+  const auto& c = loop.exec->gnc().counters();
+  EXPECT_GT(c.sensor_rejected[static_cast<std::size_t>(fsw::io::SensorCheck::kStepJump)], 0u);
+  EXPECT_GT(c.sensor_rejected[static_cast<std::size_t>(fsw::io::SensorCheck::kNotFinite)], 0u);
+  EXPECT_GE(c.sensor_resyncs, 1u);
+  EXPECT_GT(c.zero_holds, 0u);
+  EXPECT_EQ(loop.exec->gnc().modes().mode(), fsw::executive::Mode::kSafe);
 }
 
 TEST(NoAllocation, ExecutiveTickWithTheDdsGroundPort) {

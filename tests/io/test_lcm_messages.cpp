@@ -70,6 +70,28 @@ TEST(SensorValidation, RejectsEachFault) {
   EXPECT_EQ(fsw::io::validate_sensor(m, lim, 9), SensorCheck::kSeparation);
 }
 
+// The step window: [last + 1, last + max_step_gap]; anything further is a jump, even with a
+// consistent t = step * dt, and the check cannot overflow.
+TEST(SensorValidation, StepWindow) {
+  const fsw::io::SensorLimits lim{};
+  formation_sensor_t m = good_sensor();
+  const std::int64_t last = m.step - 1;
+  EXPECT_EQ(fsw::io::validate_sensor(m, lim, last), SensorCheck::kOk);
+  auto at = [&](std::int64_t step) {
+    formation_sensor_t p = m;
+    p.step = step;
+    p.t = static_cast<double>(step) * p.dt;
+    return fsw::io::validate_sensor(p, lim, last);
+  };
+  EXPECT_EQ(at(last + lim.max_step_gap), SensorCheck::kOk);
+  EXPECT_EQ(at(last + lim.max_step_gap + 1), SensorCheck::kStepJump);
+  EXPECT_EQ(at(last + 1000000000LL), SensorCheck::kStepJump);
+  EXPECT_EQ(at(std::numeric_limits<std::int64_t>::max()), SensorCheck::kStepJump);
+  EXPECT_EQ(at(last), SensorCheck::kStaleStep);
+  EXPECT_EQ(fsw::io::validate_sensor(m, lim, -1), SensorCheck::kOk);  // any first step
+  EXPECT_STREQ(fsw::io::to_string(SensorCheck::kStepJump), "step jump");
+}
+
 TEST(LcmBus, RefusesUrlsThatCouldLeaveTheHost) {
   EXPECT_TRUE(fsw::io::lcm_url_is_local("udpm://239.255.76.67:7667?ttl=0"));
   EXPECT_TRUE(fsw::io::lcm_url_is_local("memq://"));

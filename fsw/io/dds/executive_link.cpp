@@ -62,4 +62,9 @@ bool DdsGroundPort::acknowledge(const interfaces::Telecommand& cmd, const interf
   return bridge_->acknowledge(cmd, outcome.stage, outcome.reason);
 }
 
+std::uint64_t DdsGroundPort::telecommands_rejected_at_port() const noexcept {
+  const BridgeCounters c = bridge_->counters();
+  return c.commands_dropped + c.commands_malformed;
+}
+
 }  // namespace fsw::io::dds
