@@ -6,7 +6,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <atomic>
 #include <csignal>
+#include <ctime>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -20,11 +22,22 @@
 
 namespace {
 
-fsw::executive::Executive* g_exec = nullptr;
-extern "C" void on_signal(int) {
-  if (g_exec != nullptr) {
-    g_exec->stop();
-  }
+// SIGINT and SIGTERM are blocked from the start of main, before any thread exists, so every
+// thread created afterwards (LCM, CAN, the DDS bridge and Cyclone's own threads) inherits the
+// block and none of them can swallow the signal. The main thread takes a process-directed
+// signal with sigtimedwait; the gnc thread alone unblocks them, so that a signal aimed at it
+// (or a process-directed one the kernel gives it) runs on_stop_signal, which only stores a
+// lock-free atomic flag (async-signal-safe); the main thread sees the flag within 100 ms.
+std::atomic<bool> g_stop_signal{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+extern "C" void on_stop_signal(int) { g_stop_signal.store(true); }
+
+sigset_t stop_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  return set;
 }
 
 struct Options {
@@ -97,16 +110,32 @@ bool make_config(const Options& o, fsw::executive::ExecutiveConfig* cfg) {
   return true;
 }
 
-// Runs the executive on the "gnc" thread until the run ends (or a signal stops it).
+// Runs the executive on the "gnc" thread until the run ends or SIGINT/SIGTERM stops it (taken
+// here, on the main thread, with the signals blocked everywhere).
 int run_gnc_thread(fsw::executive::Executive& exec) {
-  g_exec = &exec;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
   int rc = 0;
-  std::thread gnc([&exec, &rc] { rc = exec.run(); });
+  std::atomic<bool> done{false};
+  const sigset_t set = stop_signals();
+  struct sigaction sa {};
+  sa.sa_handler = &on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  (void)sigaction(SIGINT, &sa, nullptr);
+  (void)sigaction(SIGTERM, &sa, nullptr);
+  std::thread gnc([&exec, &rc, &done, set] {
+    (void)pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
+    rc = exec.run();
+    done.store(true);
+  });
   pthread_setname_np(gnc.native_handle(), "gnc");
+  while (!done.load()) {
+    const timespec poll_period{0, 100000000};  // 100 ms: how soon a stop or an end is noticed
+    const int sig = sigtimedwait(&set, nullptr, &poll_period);
+    if (sig == SIGINT || sig == SIGTERM || g_stop_signal.load()) {
+      exec.stop();
+      break;
+    }
+  }
   gnc.join();
-  g_exec = nullptr;
   return rc;
 }
 
@@ -172,6 +201,9 @@ constexpr fsw::io::LcmCanEndpoint kLcmCanEndpoint{1, false, "cannot subscribe th
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Before any thread is created (LCM, CAN, the DDS bridge, gnc): see stop_signals().
+  const sigset_t signals = stop_signals();
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   CLI::App app{"fsw: formation-flying follower flight software (executive + GNC)"};
   Options opt;
   add_options(app, opt);

@@ -35,3 +35,7 @@ add_test(NAME sil.ground_bench
                  --bin $<TARGET_FILE_DIR:fsw> --out ${_sil_out}/ground_bench ${_bench_args})
 set_tests_properties(sil.ground_bench PROPERTIES LABELS "sil;ground;bench" TIMEOUT 1500 SKIP_RETURN_CODE 77
                      RUN_SERIAL TRUE)
+
+# SIGTERM / SIGINT end the fsw with status 0 and its final line (in-process LCM, no plant).
+add_test(NAME fsw.signal_clean_exit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fsw_signal_exit.sh $<TARGET_FILE_DIR:fsw>)
+set_tests_properties(fsw.signal_clean_exit PROPERTIES LABELS "app" TIMEOUT 60)
