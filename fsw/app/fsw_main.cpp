@@ -6,7 +6,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <atomic>
 #include <csignal>
+#include <ctime>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -20,11 +22,22 @@
 
 namespace {
 
-fsw::executive::Executive* g_exec = nullptr;
-extern "C" void on_signal(int) {
-  if (g_exec != nullptr) {
-    g_exec->stop();
-  }
+// SIGINT and SIGTERM are blocked from the start of main, before any thread exists, so every
+// thread created afterwards (LCM, CAN, the DDS bridge and Cyclone's own threads) inherits the
+// block and none of them can swallow the signal. The main thread takes a process-directed
+// signal with sigtimedwait; the gnc thread alone unblocks them, so that a signal aimed at it
+// (or a process-directed one the kernel gives it) runs on_stop_signal, which only stores a
+// lock-free atomic flag (async-signal-safe); the main thread sees the flag within 100 ms.
+std::atomic<bool> g_stop_signal{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+extern "C" void on_stop_signal(int) { g_stop_signal.store(true); }
+
+sigset_t stop_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  return set;
 }
 
 struct Options {
@@ -97,16 +110,32 @@ bool make_config(const Options& o, fsw::executive::ExecutiveConfig* cfg) {
   return true;
 }
 
-// Runs the executive on the "gnc" thread until the run ends (or a signal stops it).
+// Runs the executive on the "gnc" thread until the run ends or SIGINT/SIGTERM stops it (taken
+// here, on the main thread, with the signals blocked everywhere).
 int run_gnc_thread(fsw::executive::Executive& exec) {
-  g_exec = &exec;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
   int rc = 0;
-  std::thread gnc([&exec, &rc] { rc = exec.run(); });
+  std::atomic<bool> done{false};
+  const sigset_t set = stop_signals();
+  struct sigaction sa {};
+  sa.sa_handler = &on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  (void)sigaction(SIGINT, &sa, nullptr);
+  (void)sigaction(SIGTERM, &sa, nullptr);
+  std::thread gnc([&exec, &rc, &done, set] {
+    (void)pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
+    rc = exec.run();
+    done.store(true);
+  });
   pthread_setname_np(gnc.native_handle(), "gnc");
+  while (!done.load()) {
+    const timespec poll_period{0, 100000000};  // 100 ms: how soon a stop or an end is noticed
+    const int sig = sigtimedwait(&set, nullptr, &poll_period);
+    if (sig == SIGINT || sig == SIGTERM || g_stop_signal.load()) {
+      exec.stop();
+      break;
+    }
+  }
   gnc.join();
-  g_exec = nullptr;
   return rc;
 }
 
@@ -121,13 +150,14 @@ void stop_ground(fsw::io::dds::DdsBridge& bridge, const fsw::executive::Executiv
   const auto bc = bridge.counters();
   std::fprintf(stderr,
                "fsw: ground: telemetry written=%llu dropped=%llu events written=%llu dropped=%llu "
-               "commands received=%llu accepted=%u rejected=%u malformed=%llu\n",
+               "commands received=%llu accepted=%u rejected=%u queue_full=%llu malformed=%llu\n",
                static_cast<unsigned long long>(bc.telemetry_written),
                static_cast<unsigned long long>(bc.telemetry_dropped),
                static_cast<unsigned long long>(bc.events_written),
                static_cast<unsigned long long>(bc.events_dropped),
                static_cast<unsigned long long>(bc.commands_received), exec.counters().commands_accepted,
-               exec.counters().commands_rejected, static_cast<unsigned long long>(bc.commands_malformed));
+               exec.counters().commands_rejected + static_cast<unsigned>(bc.commands_dropped + bc.commands_malformed),
+               static_cast<unsigned long long>(bc.commands_dropped), static_cast<unsigned long long>(bc.commands_malformed));
 }
 
 void print_up(const fsw::executive::Executive& exec, const Options& o, std::int64_t base_period_ns) {
@@ -137,17 +167,31 @@ void print_up(const fsw::executive::Executive& exec, const Options& o, std::int6
                1e9 / static_cast<double>(base_period_ns));
 }
 
+// The final line: every rejection is in it (sensor packets by reason, telecommands wherever
+// they were rejected, the ground port's queue-full drops included).
 void print_done(const fsw::executive::Executive& exec) {
   const auto& c = exec.gnc().counters();
   const auto& sch = exec.scheduler();
+  char reasons[256] = "";
+  std::size_t used = 0;
+  for (std::size_t i = 1; i < c.sensor_rejected.size() && used < sizeof reasons; ++i) {
+    if (c.sensor_rejected[i] == 0) continue;
+    const int n = std::snprintf(reasons + used, sizeof reasons - used, "%s%s:%u", used == 0 ? " (" : ",",
+                                fsw::io::to_string(static_cast<fsw::io::SensorCheck>(i)), c.sensor_rejected[i]);
+    if (n < 0) break;
+    used += static_cast<std::size_t>(n);
+  }
+  if (used > 0 && used + 1 < sizeof reasons) std::snprintf(reasons + used, sizeof reasons - used, ")");
+  const auto& ec = exec.counters();
   std::fprintf(stderr,
-               "fsw: done: ticks=%llu mode=%s accepted=%u rejected=%u stale=%u gnc_failures=%u "
-               "saturations=%u can_tx_errors=%u overruns=%llu slips=%llu gnc_max_us=%.1f\n",
-               static_cast<unsigned long long>(exec.counters().ticks),
-               fsw::executive::to_string(exec.gnc().modes().mode()), c.sensor_accepted,
-               c.sensor_rejected_total(), c.stale_ticks, c.gnc_failures, c.saturations,
-               exec.counters().can_tx_errors, static_cast<unsigned long long>(sch.total_overruns()),
-               static_cast<unsigned long long>(sch.slips()),
+               "fsw: done: ticks=%llu mode=%s accepted=%u rejected=%u%s resyncs=%u stale=%u gnc_failures=%u "
+               "saturations=%u can_tx_errors=%u rx_errors=%u zero_holds=%u commands_accepted=%u "
+               "commands_rejected=%u (at_port=%u) overruns=%llu slips=%llu gnc_max_us=%.1f\n",
+               static_cast<unsigned long long>(ec.ticks), fsw::executive::to_string(exec.gnc().modes().mode()),
+               c.sensor_accepted, c.sensor_rejected_total(), reasons, c.sensor_resyncs, c.stale_ticks,
+               c.gnc_failures, c.saturations, ec.can_tx_errors, ec.rx_errors, c.zero_holds, ec.commands_accepted,
+               ec.commands_rejected_total(), ec.commands_rejected_at_port,
+               static_cast<unsigned long long>(sch.total_overruns()), static_cast<unsigned long long>(sch.slips()),
                static_cast<double>(sch.stats(0).max_ns) / 1e3);
 }
 
@@ -157,6 +201,9 @@ constexpr fsw::io::LcmCanEndpoint kLcmCanEndpoint{1, false, "cannot subscribe th
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Before any thread is created (LCM, CAN, the DDS bridge, gnc): see stop_signals().
+  const sigset_t signals = stop_signals();
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   CLI::App app{"fsw: formation-flying follower flight software (executive + GNC)"};
   Options opt;
   add_options(app, opt);

@@ -70,16 +70,26 @@ TEST(SensorValidation, RejectsEachFault) {
   EXPECT_EQ(fsw::io::validate_sensor(m, lim, 9), SensorCheck::kSeparation);
 }
 
-TEST(ModeCmdValidation, SeqAndRange) {
-  formation_mode_cmd_t c{};
-  c.seq = 5;
-  c.mode = static_cast<std::int8_t>(fsw::interfaces::Mode::kKeep);
-  EXPECT_EQ(fsw::io::validate_mode_cmd(c, 4), fsw::io::ModeCmdCheck::kOk);
-  EXPECT_EQ(fsw::io::validate_mode_cmd(c, 5), fsw::io::ModeCmdCheck::kStaleSeq);
-  c.mode = static_cast<std::int8_t>(fsw::interfaces::kModeCount + 2);  // not a mode
-  EXPECT_EQ(fsw::io::validate_mode_cmd(c, 4), fsw::io::ModeCmdCheck::kUnknownMode);
-  c.mode = -1;
-  EXPECT_EQ(fsw::io::validate_mode_cmd(c, 4), fsw::io::ModeCmdCheck::kUnknownMode);
+// The step window: [last + 1, last + max_step_gap]; anything further is a jump, even with a
+// consistent t = step * dt, and the check cannot overflow.
+TEST(SensorValidation, StepWindow) {
+  const fsw::io::SensorLimits lim{};
+  formation_sensor_t m = good_sensor();
+  const std::int64_t last = m.step - 1;
+  EXPECT_EQ(fsw::io::validate_sensor(m, lim, last), SensorCheck::kOk);
+  auto at = [&](std::int64_t step) {
+    formation_sensor_t p = m;
+    p.step = step;
+    p.t = static_cast<double>(step) * p.dt;
+    return fsw::io::validate_sensor(p, lim, last);
+  };
+  EXPECT_EQ(at(last + lim.max_step_gap), SensorCheck::kOk);
+  EXPECT_EQ(at(last + lim.max_step_gap + 1), SensorCheck::kStepJump);
+  EXPECT_EQ(at(last + 1000000000LL), SensorCheck::kStepJump);
+  EXPECT_EQ(at(std::numeric_limits<std::int64_t>::max()), SensorCheck::kStepJump);
+  EXPECT_EQ(at(last), SensorCheck::kStaleStep);
+  EXPECT_EQ(fsw::io::validate_sensor(m, lim, -1), SensorCheck::kOk);  // any first step
+  EXPECT_STREQ(fsw::io::to_string(SensorCheck::kStepJump), "step jump");
 }
 
 TEST(LcmBus, RefusesUrlsThatCouldLeaveTheHost) {
