@@ -40,9 +40,9 @@ ScenarioTable parse_scenario(const TableReader& r) {
 SilTable parse_sil(const TableReader& r) {
   SilTable s;
   s.rate_hz = r.optional_number("rate_hz", rate_range()).value_or(s.rate_hz);
-  s.duration_periods = r.optional_number("duration_periods", positive()).value_or(s.duration_periods);
+  s.duration_periods = r.optional_number("duration_periods", open_closed(0.0, kMaxDurationPeriods)).value_or(s.duration_periods);
   s.substeps = to_int(r.optional_integer("substeps", closed(1, 100000)).value_or(s.substeps));
-  s.step_timeout_ms = to_int(r.optional_integer("step_timeout_ms", closed(1, 3600000)).value_or(s.step_timeout_ms));
+  s.step_timeout_ms = to_int(r.optional_integer("step_timeout_ms", closed(1, static_cast<double>(kMaxStepTimeoutMs))).value_or(s.step_timeout_ms));
   s.max_consecutive_missed =
       to_int(r.optional_integer("max_consecutive_missed", closed(1, 1e9)).value_or(s.max_consecutive_missed));
   s.disturbance = r.optional_boolean("disturbance").value_or(s.disturbance);

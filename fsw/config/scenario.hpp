@@ -27,6 +27,10 @@ class ConfigError : public std::runtime_error {
 
 // Upper bound of every control / lockstep rate: a base period of at least 1 ms.
 inline constexpr double kMaxRateHz = 1000.0;
+// Longest SIL run, in leader orbits (the reconfiguration runs are their manoeuvre): 1000 orbits
+// is about 70 days of the paper's leader; beyond that a run is a mistake, not a campaign.
+inline constexpr double kMaxDurationPeriods = 1000.0;
+inline constexpr std::int64_t kMaxStepTimeoutMs = 3600000;
 
 // [scenario]
 struct ScenarioTable {

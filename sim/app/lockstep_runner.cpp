@@ -36,8 +36,10 @@ LockstepRunner::LockstepRunner(const LockstepSettings& settings, SilPlant& plant
       log_(log),
       sensor_out_(links.out, "SIL_SENSOR", &formation_sensor_t_encode),
       rng_(settings.noise.seed) {
-  r_.latency_us.reserve(static_cast<std::size_t>(s_.n_steps + 1));
-  r_.fsw_cycle_us.reserve(static_cast<std::size_t>(s_.n_steps + 1));
+  // Reserved for the usual run; a longer one grows them (the plant, not the flight code).
+  const auto expected = static_cast<std::size_t>(std::min<std::int64_t>(s_.n_steps + 1, std::int64_t{1} << 22));
+  r_.latency_us.reserve(expected);
+  r_.fsw_cycle_us.reserve(expected);
   step_frames_.reserve(64);
   step_status_.reserve(16);
 }

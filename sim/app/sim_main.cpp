@@ -9,6 +9,7 @@
 
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "app/lockstep_runner.hpp"
@@ -50,16 +51,25 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--log", o.log_path, "write an LCM event log here");
   app.add_option("--summary", o.summary_path, "write the JSON summary here");
   app.add_option("--timing", o.timing_path, "write the JSON timing report here");
-  app.add_option("--duration-periods", o.duration_periods, "override [sil].duration_periods");
+  app.add_option("--duration-periods", o.duration_periods, "override [sil].duration_periods")
+      ->check(CLI::Validator(
+          [](std::string& v) {  // CLI::Range lets NaN through (every comparison is false)
+            char* end = nullptr;
+            const double d = std::strtod(v.c_str(), &end);
+            const bool ok = end != v.c_str() && *end == '\0' && d > 0.0 && d <= fsw::config::kMaxDurationPeriods;
+            return ok ? std::string() : "must be in (0, " + std::to_string(fsw::config::kMaxDurationPeriods) + "] orbits";
+          },
+          "(0, 1000]"));
   app.add_option("--max-steps", o.max_steps, "stop after this many steps (tests)");
   app.add_option("--start-t", o.start_t,
                  "reconfiguration only: start the run at this time before [reconfiguration].t0, the follower "
                  "coasting and its attitude inertially fixed on the planned start direction (for a "
                  "reconfiguration started by telecommand)");
   app.add_option("--realtime", o.realtime, "free-running at this multiple of real time (0: lockstep)");
-  app.add_option("--noise", o.noise, "override [sensors].noise (0/1)");
-  app.add_option("--disturbance", o.disturbance, "override [sil].disturbance (0/1)");
-  app.add_option("--step-timeout-ms", o.step_timeout_ms, "override [sil].step_timeout_ms");
+  app.add_option("--noise", o.noise, "override [sensors].noise (0/1)")->check(CLI::IsMember({0, 1}));
+  app.add_option("--disturbance", o.disturbance, "override [sil].disturbance (0/1)")->check(CLI::IsMember({0, 1}));
+  app.add_option("--step-timeout-ms", o.step_timeout_ms, "override [sil].step_timeout_ms")
+      ->check(CLI::Range(1, static_cast<int>(fsw::config::kMaxStepTimeoutMs)));
   app.add_option("--wait-fsw", o.wait_fsw_s, "before step 0, wait up to this long (s) for the fsw heartbeat (0: do not wait)");
   app.add_flag("-q,--quiet", o.quiet, "no progress lines");
 }

@@ -5,3 +5,8 @@ target_compile_definitions(test_scenario_config PRIVATE FSW_SCENARIO_DIR="${CMAK
 # The fsw's mapping of the scenario tables onto the executive configuration (fsw/app/fsw_config).
 fsw_add_gtest(test_fsw_config SOURCES test_fsw_config.cpp LIBS fsw_app_config LABELS unit TIMEOUT 60)
 target_compile_definitions(test_fsw_config PRIVATE FSW_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/sim/scenarios")
+# The sim's command-line overrides take the same ranges as the file: a clear error, exit != 0
+# and no abort (sim --duration-periods inf or 1e300 aborted with exit 134 in vector::reserve).
+add_test(NAME sim.cli_rejects_out_of_range_overrides
+         COMMAND sh -c "for a in 'inf' '1e300' 'nan' '-1'; do $<TARGET_FILE:sim> -s ${CMAKE_SOURCE_DIR}/sim/scenarios/cho2013_sil.toml --lcm-url memq:// --lcm-url-fsw memq:// --can lcm --wait-fsw 0 --max-steps 1 -q --duration-periods $a; rc=$?; [ $rc -ne 0 ] && [ $rc -lt 128 ] || exit 1; done; for o in '--noise 2' '--disturbance 7' '--step-timeout-ms 99999999'; do $<TARGET_FILE:sim> -s ${CMAKE_SOURCE_DIR}/sim/scenarios/cho2013_sil.toml --lcm-url memq:// --lcm-url-fsw memq:// --can lcm --wait-fsw 0 --max-steps 1 -q $o; rc=$?; [ $rc -ne 0 ] && [ $rc -lt 128 ] || exit 1; done")
+set_tests_properties(sim.cli_rejects_out_of_range_overrides PROPERTIES LABELS unit TIMEOUT 60)

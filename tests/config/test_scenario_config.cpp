@@ -87,7 +87,8 @@ TEST(ScenarioChecks, MassAndDurationMustBeFinitePositive) {
   expect_rejected(kKeep, "fsw", "mass", "-6.5", "= -6.5", "> 0");
   expect_rejected(kCase1, "vehicle", "mass", "nan", "= nan", "not a finite number");
   expect_rejected(kKeep, "sil", "duration_periods", "inf", "= inf", "not a finite number");
-  expect_rejected(kKeep, "sil", "duration_periods", "0.0", "= 0", "> 0");
+  expect_rejected(kKeep, "sil", "duration_periods", "0.0", "= 0", "(0, 1000]");
+  expect_rejected(kKeep, "sil", "duration_periods", "1e300", "= 1e+300", "(0, 1000]");  // sim aborted in reserve()
   expect_rejected("cho2013.toml", "follower", "mass", "nan", "= nan", "not a finite number");
   expect_rejected("cho2013.toml", "run", "duration_periods", "inf", "= inf", "not a finite number");
 }
