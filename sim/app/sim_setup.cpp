@@ -76,14 +76,7 @@ std::unique_ptr<SilPlant> formation_keeping_plant(const SimScenario& s) {
   pc.disturbance = s.file.sil.disturbance;
   pc.disturbance_fd = s.paper.disturbance_fd;
   pc.disturbance_rate = s.paper.mean_motion();
-  PlantState s0;
-  s0.leader_r = ic.leader_r;
-  s0.leader_v = ic.leader_v;
-  s0.X = ic.X;
-  s0.Xd = ic.Xd;
-  s0.u = ic.u;
-  s0.w = gnc::body_rate(ic.u, ic.ud);
-  return std::make_unique<FormationKeepingSilPlant>(pc, s0, s.paper.rho0, s.paper.period());
+  return std::make_unique<FormationKeepingSilPlant>(pc, plant_state(ic), s.paper.rho0, s.paper.period());
 }
 
 }  // namespace

@@ -3,8 +3,10 @@
 
 #include <string>
 
+#include "gnc/attitude/quaternion.hpp"
 #include "gnc/common/types.hpp"
 #include "gnc/orbit/earth_gravity.hpp"
+#include "plant/plant.hpp"
 
 namespace fsw::sim {
 
@@ -50,5 +52,17 @@ struct InitialConditions {
   gnc::Vec4 u, ud;            // Eq. (88)
 };
 InitialConditions initial_conditions(const Cho2013Scenario& s);
+
+// The plant's state at those initial conditions (body rate from u, u' by Eq. 20).
+inline PlantState plant_state(const InitialConditions& ic) {
+  PlantState s;
+  s.leader_r = ic.leader_r;
+  s.leader_v = ic.leader_v;
+  s.X = ic.X;
+  s.Xd = ic.Xd;
+  s.u = ic.u;
+  s.w = gnc::body_rate(ic.u, ic.ud);
+  return s;
+}
 
 }  // namespace fsw::sim

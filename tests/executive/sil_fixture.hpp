@@ -23,15 +23,7 @@ inline sim::Cho2013Scenario paper_scenario() {
 }
 
 inline sim::PlantState initial_plant_state(const sim::Cho2013Scenario& sc) {
-  const sim::InitialConditions ic = sim::initial_conditions(sc);
-  sim::PlantState s;
-  s.leader_r = ic.leader_r;
-  s.leader_v = ic.leader_v;
-  s.X = ic.X;
-  s.Xd = ic.Xd;
-  s.u = ic.u;
-  s.w = gnc::body_rate(ic.u, ic.ud);
-  return s;
+  return sim::plant_state(sim::initial_conditions(sc));
 }
 
 inline executive::GncConfig gnc_config(const sim::Cho2013Scenario& sc) {
