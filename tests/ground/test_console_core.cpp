@@ -3,6 +3,9 @@
 // shown (engineering notation, mode names).
 #include <gtest/gtest.h>
 #include <malloc.h>
+#if defined(__SANITIZE_ADDRESS__)
+extern "C" std::size_t __sanitizer_get_current_allocated_bytes();  // libasan's allocator statistics
+#endif
 
 #include <cmath>
 #include <cstdio>
@@ -348,9 +351,15 @@ CommandAck ack(std::uint64_t id, fd::Stage stage, int kind = 0) {
 
 // Heap bytes in use (glibc): what the process holds, whichever allocator call made it (large
 // blocks, such as a long vector's, are mmapped and counted in hblkhd, not uordblks).
+// Under AddressSanitizer malloc is ASan's, which glibc's counters do not see: ask ASan instead,
+// so that the test can fail in both presets.
 std::size_t heap_in_use() {
+#if defined(__SANITIZE_ADDRESS__)
+  return __sanitizer_get_current_allocated_bytes();
+#else
   const auto m = mallinfo2();
   return m.uordblks + m.hblkhd;
+#endif
 }
 
 // One hour at 100 Hz: telemetry with a spread of latencies, an event every second, and every
