@@ -15,9 +15,11 @@
 #include <thread>
 
 #include "app/fsw_config.hpp"
+#include "config/fleet_table.hpp"
 #include "executive/executive.hpp"
 #include "io/dds/dds_bridge.hpp"
 #include "io/dds/executive_link.hpp"
+#include "io/channel_names.hpp"
 #include "io/transport_factory.hpp"
 
 namespace {
@@ -69,8 +71,25 @@ void add_options(CLI::App& app, Options& o) {
   app.add_flag("--ground", o.ground, "ground link over Cyclone DDS: telemetry, events, telecommands (CYCLONEDDS_URI selects the configuration)");
   app.add_option("--telemetry-every", o.telemetry_every, "with --ground: one telemetry sample every N control steps (mission time)")
       ->check(CLI::Range(1u, 100000u));
-  app.add_option("--spacecraft-id", o.spacecraft_id, "with --ground: the DDS key of this follower's samples");
+  app.add_option("--spacecraft-id", o.spacecraft_id,
+                 "this follower's id: its LCM channels (1: SIL_SENSOR, FSW_STATUS, CAN0; K: SIL_SENSOR_K, "
+                 "FSW_STATUS_K, CAN_K), its default SocketCAN bus (1: vcan0, K: vcanK) and the DDS key of its samples")
+      ->check(CLI::Range(1u, fsw::io::kMaxSpacecraftId));
   app.add_flag("-q,--quiet", o.quiet, "no event lines on stderr");
+}
+
+// A fleet scenario with nested PCOs ([fleet].radii_m) gives this follower its own radius; the
+// law itself is the same for every follower and knows nothing of the others.
+bool apply_fleet_radius(const Options& o, fsw::executive::ExecutiveConfig* cfg) {
+  try {
+    const fsw::config::FleetTable fleet = fsw::config::load_fleet_table(o.config_path);
+    const int id = static_cast<int>(o.spacecraft_id);
+    if (id <= fleet.followers) cfg->gnc.fk.rho0 = fleet.rho0_of(id, cfg->gnc.fk.rho0);
+  } catch (const fsw::config::ConfigError& e) {
+    std::fprintf(stderr, "fsw: %s\n", e.what());
+    return false;
+  }
+  return true;
 }
 
 // The scenario file (or the fallbacks) with the command-line overrides; false after the error.
@@ -83,6 +102,7 @@ bool make_config(const Options& o, fsw::executive::ExecutiveConfig* cfg) {
     return false;
   }
   *cfg = sc.cfg;
+  if (!o.config_path.empty() && !apply_fleet_radius(o, cfg)) return false;
   if (o.pd >= 0) cfg->gnc.pd.enabled = o.pd == 1;
   const std::string mode = o.mode_given ? o.mode : sc.mode.value_or(o.mode);
   fsw::interfaces::Mode boot_mode{};
@@ -162,7 +182,7 @@ void stop_ground(fsw::io::dds::DdsBridge& bridge, const fsw::executive::Executiv
 
 void print_up(const fsw::executive::Executive& exec, const Options& o, std::int64_t base_period_ns) {
   if (o.quiet) return;
-  std::fprintf(stderr, "fsw: up, mode %s, CAN %s, LCM %s, %.1f Hz\n",
+  std::fprintf(stderr, "fsw: up, spacecraft %u, mode %s, CAN %s, LCM %s, %.1f Hz\n", o.spacecraft_id,
                fsw::executive::to_string(exec.gnc().modes().mode()), o.can.c_str(), o.lcm_url.c_str(),
                1e9 / static_cast<double>(base_period_ns));
 }
@@ -196,7 +216,7 @@ void print_done(const fsw::executive::Executive& exec) {
 }
 
 // fsw sends on CAN over LCM (node 1) and does not listen to it.
-constexpr fsw::io::LcmCanEndpoint kLcmCanEndpoint{1, false, "cannot subscribe the LCM CAN channel"};
+constexpr fsw::io::LcmCanEndpoint kLcmCanEndpoint{1, false, "cannot subscribe the LCM CAN channel", "CAN0"};
 
 }  // namespace
 
@@ -209,13 +229,19 @@ int main(int argc, char** argv) {
   add_options(app, opt);
   CLI11_PARSE(app, argc, argv);
   opt.mode_given = app.count("--mode") > 0;
+  const fsw::io::FollowerChannels channels = fsw::io::follower_channels(opt.spacecraft_id);
+  if (app.count("--can") == 0) opt.can = channels.vcan;
 
   fsw::executive::ExecutiveConfig cfg{};
   if (!make_config(opt, &cfg)) return 2;
+  cfg.sensor_channel = channels.sensor;
+  cfg.status_channel = channels.status;
 
   fsw::io::LcmBusPair buses;
   if (!buses.open("fsw", opt.lcm_url, opt.lcm_url_out)) return fsw::io::kExitLcmOpenFailed;
-  const fsw::io::CanOpenResult can = fsw::io::open_can("fsw", opt.can, &buses.out(), kLcmCanEndpoint);
+  fsw::io::LcmCanEndpoint endpoint = kLcmCanEndpoint;
+  endpoint.channel = channels.can;
+  const fsw::io::CanOpenResult can = fsw::io::open_can("fsw", opt.can, &buses.out(), endpoint);
   if (!can.transport) return can.exit_code;
 
   // The bridge's participant and thread are created here, before the control loop starts.

@@ -50,6 +50,10 @@ enum class RejectReason : std::uint8_t {
 
 constexpr std::size_t kNumArgs = 6;
 
+// A telecommand with this spacecraft id is addressed to every fsw of the formation (each takes it
+// and acknowledges it under its own id); e.g. set_rho0 to all resizes the whole PCO at once.
+constexpr std::uint32_t kBroadcastSpacecraftId = 0xFFFFFFFFu;
+
 struct Telecommand {
   std::uint32_t spacecraft_id = 0;
   std::uint64_t cmd_id = 0;

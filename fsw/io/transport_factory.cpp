@@ -15,7 +15,7 @@ bool open_bus(const char* program, LcmBus& bus, const std::string& url) {
 }
 
 CanOpenResult open_lcm_can(const char* program, LcmBus* bus, const LcmCanEndpoint& endpoint) {
-  auto t = std::make_unique<LcmCanTransport>(bus, "CAN0", endpoint.node_id);
+  auto t = std::make_unique<LcmCanTransport>(bus, endpoint.channel, endpoint.node_id);
   if (!t->start(endpoint.receive)) {
     if (endpoint.start_error != nullptr) std::fprintf(stderr, "%s: %s\n", program, endpoint.start_error);
     return CanOpenResult{nullptr, false, kExitLcmOpenFailed};

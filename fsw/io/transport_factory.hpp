@@ -34,6 +34,7 @@ struct LcmCanEndpoint {
   std::int32_t node_id;
   bool receive;                  // subscribe to the frames of the other node
   const char* start_error;       // printed when the channel cannot be subscribed (null: silent)
+  const char* channel = "CAN0";  // this follower's CAN-over-LCM channel (io/channel_names.hpp); must outlive the transport
 };
 
 struct CanOpenResult {
@@ -42,7 +43,7 @@ struct CanOpenResult {
   int exit_code = 0;                        // the program's exit code on failure
 };
 
-// `can` is "lcm" (frames on `lcm_bus`, channel CAN0) or a SocketCAN interface name.
+// `can` is "lcm" (frames on `lcm_bus`, channel endpoint.channel) or a SocketCAN interface name.
 CanOpenResult open_can(const char* program, const std::string& can, LcmBus* lcm_bus, const LcmCanEndpoint& endpoint);
 
 }  // namespace fsw::io

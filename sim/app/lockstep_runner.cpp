@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "gnc/attitude/quaternion.hpp"
+#include "gnc/orbit/hill_frame.hpp"
 #include "interfaces/can_bus.hpp"
 
 namespace fsw::sim {
@@ -28,53 +29,107 @@ formation_can_frame_t logged_frame(const io::CanFrame& f, double t) {
 
 }  // namespace
 
-LockstepRunner::LockstepRunner(const LockstepSettings& settings, SilPlant& plant, const SilLinks& links,
-                               LcmLogWriter& log)
-    : s_(settings),
-      plant_(plant),
-      links_(links),
-      log_(log),
-      sensor_out_(links.out, "SIL_SENSOR", &formation_sensor_t_encode),
-      rng_(settings.noise.seed) {
-  // Reserved for the usual run; a longer one grows them (the plant, not the flight code).
-  const auto expected = static_cast<std::size_t>(std::min<std::int64_t>(s_.n_steps + 1, std::int64_t{1} << 22));
-  r_.latency_us.reserve(expected);
-  r_.fsw_cycle_us.reserve(expected);
-  step_frames_.reserve(64);
-  step_status_.reserve(16);
+std::uint64_t follower_seed(std::uint64_t seed, int id) {
+  if (id == static_cast<int>(io::kDefaultSpacecraftId)) return seed;
+  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                    static_cast<std::uint32_t>(id)};
+  std::array<std::uint32_t, 2> words{};
+  seq.generate(words.begin(), words.end());
+  return (static_cast<std::uint64_t>(words[0]) << 32) | words[1];
 }
 
+struct LockstepRunner::Follower {
+  Follower(const FollowerLink& l, io::LcmBus* out, std::uint64_t seed, std::size_t expected)
+      : link(l), sensor_out(out, link.names.sensor, &formation_sensor_t_encode), rng(seed) {
+    rec.id = l.id;
+    rec.latency_us.reserve(expected);
+    rec.fsw_cycle_us.reserve(expected);
+    step_frames.reserve(64);
+    step_status.reserve(16);
+  }
+  gnc::Vec3 gauss3(double sigma) {
+    return gnc::Vec3(sigma * normal(rng), sigma * normal(rng), sigma * normal(rng));
+  }
+  bool closed(std::int64_t step) const {
+    return rec.lost || (complete && rec.have_status && rec.last_status.step == step);
+  }
+
+  FollowerLink link;  // before sensor_out: the outbox keeps a pointer to link.names
+  io::LcmInbox<formation_fsw_status_t, 16> status_in;
+  io::LcmOutbox<formation_sensor_t> sensor_out;
+  io::ThrusterCommandAssembler assembler;
+  std::mt19937_64 rng;
+  std::normal_distribution<double> normal{0.0, 1.0};
+  std::int64_t consecutive_missed = 0;
+  FollowerRecord rec;
+  bool complete = false;
+  Thrusts thrust{};
+  // Log order per step is canonical -- every SIL_SENSOR k, then per follower its command frames
+  // of step k and its FSW_STATUS k -- whatever the arrival interleaving, so that a lockstep
+  // run's log is reproducible bit for bit.
+  std::vector<formation_can_frame_t> step_frames;
+  std::vector<formation_fsw_status_t> step_status;
+};
+
+LockstepRunner::LockstepRunner(const LockstepSettings& settings, const std::vector<FollowerLink>& followers,
+                               const SilLinks& links, LcmLogWriter& log)
+    : s_(settings),
+      links_(links),
+      log_(log),
+      safety_(static_cast<int>(followers.size()), settings.keep_out_m, settings.quiet ? nullptr : stderr) {
+  // Reserved for the usual run; a longer one grows them (the plant, not the flight code).
+  const auto expected = static_cast<std::size_t>(std::min<std::int64_t>(s_.n_steps + 1, std::int64_t{1} << 22));
+  for (const auto& l : followers) {
+    f_.push_back(std::make_unique<Follower>(l, links.out, follower_seed(s_.noise.seed, l.id), expected));
+  }
+  positions_.resize(f_.size());
+  r_.step_us.reserve(expected);
+}
+
+LockstepRunner::~LockstepRunner() = default;
+
 bool LockstepRunner::subscribe_status() {
-  return status_in_.subscribe(links_.in, "FSW_STATUS", &formation_fsw_status_t_decode,
-                              &formation_fsw_status_t_encoded_size);
+  for (auto& f : f_) {
+    if (!f->status_in.subscribe(links_.in, f->link.names.status, &formation_fsw_status_t_decode,
+                                &formation_fsw_status_t_encoded_size)) {
+      return false;
+    }
+  }
+  return true;
 }
 
 bool LockstepRunner::wait_for_fsw(double seconds, const volatile std::sig_atomic_t& stop) {
-  // Start only once the fsw is on the bus (its housekeeping heartbeat), so that step 0 is not
+  // Start only once every fsw is on its bus (its housekeeping heartbeat), so that step 0 is not
   // published into the void.
   const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
-  bool alive = false;
-  while (!alive && Clock::now() < until && stop == 0) {
-    io::CanFrame f{};
-    if (links_.can->receive(&f, 10000) == io::RxStatus::kFrame) {
-      io::Heartbeat hb{};
-      alive = io::decode_heartbeat(f, &hb) == io::CodecStatus::kOk;
+  std::vector<bool> alive(f_.size(), false);
+  auto all = [&]() { return std::all_of(alive.begin(), alive.end(), [](bool a) { return a; }); };
+  while (!all() && Clock::now() < until && stop == 0) {
+    (void)links_.in->poll(10000);
+    for (std::size_t i = 0; i < f_.size(); ++i) {
+      io::CanFrame fr{};
+      while (f_[i]->link.can->receive(&fr, 0) == io::RxStatus::kFrame) {
+        io::Heartbeat hb{};
+        alive[i] = alive[i] || io::decode_heartbeat(fr, &hb) == io::CodecStatus::kOk;
+      }
     }
-    if (links_.socketcan) (void)links_.in->poll(0);
   }
-  formation_fsw_status_t ignored{};
-  while (status_in_.pop(&ignored)) {
+  for (auto& f : f_) {
+    formation_fsw_status_t ignored{};
+    while (f->status_in.pop(&ignored)) {
+    }
   }
-  return alive;
-}
-
-gnc::Vec3 LockstepRunner::gauss3(double sigma) {
-  return gnc::Vec3(sigma * normal_(rng_), sigma * normal_(rng_), sigma * normal_(rng_));
+  if (!all() && !s_.quiet) {
+    for (std::size_t i = 0; i < f_.size(); ++i) {
+      if (!alive[i]) std::fprintf(stderr, "sim: no heartbeat from follower %d\n", f_[i]->link.id);
+    }
+  }
+  return all();
 }
 
 // The packet of step k: the truth state, plus the sensor errors when noise is on.
-formation_sensor_t LockstepRunner::sensor_packet(std::int64_t k) {
-  const PlantState x = plant_.eci_state();
+formation_sensor_t LockstepRunner::sensor_packet(Follower& f, std::int64_t k) {
+  const PlantState x = f.link.plant->eci_state();
   formation_sensor_t m{};
   m.step = k + s_.k0;
   m.dt = s_.dt;
@@ -84,10 +139,10 @@ formation_sensor_t LockstepRunner::sensor_packet(std::int64_t k) {
   gnc::Vec4 u = x.u;
   gnc::Vec3 w = x.w;
   if (s_.noise.enabled) {
-    X += gauss3(s_.noise.position);
-    Xd += gauss3(s_.noise.velocity);
-    u = (u + 0.5 * gnc::quat_E1(u).transpose() * gauss3(s_.noise.attitude)).normalized();
-    w += gauss3(s_.noise.rate);
+    X += f.gauss3(s_.noise.position);
+    Xd += f.gauss3(s_.noise.velocity);
+    u = (u + 0.5 * gnc::quat_E1(u).transpose() * f.gauss3(s_.noise.attitude)).normalized();
+    w += f.gauss3(s_.noise.rate);
   }
   const gnc::Vec4 ud = 0.5 * gnc::quat_E1(u).transpose() * w;  // Eq. (20) inverted
   for (int i = 0; i < 3; ++i) {
@@ -103,92 +158,150 @@ formation_sensor_t LockstepRunner::sensor_packet(std::int64_t k) {
   return m;
 }
 
-void LockstepRunner::drain_status() {
+void LockstepRunner::publish_sensors(std::int64_t k, double* t) {
+  for (auto& f : f_) {
+    f->link.plant->record_truth(k, s_.n_steps);  // of the state the command for step k will act on
+    f->complete = false;
+    if (f->rec.lost) continue;
+    const formation_sensor_t m = sensor_packet(*f, k);
+    *t = m.t;
+    log_.write(f->link.names.sensor, m.t, m, &formation_sensor_t_encode, &formation_sensor_t_encoded_size);
+    if (!f->sensor_out.publish(m)) {
+      std::fprintf(stderr, "sim: LCM publish failed at step %lld (follower %d)\n", static_cast<long long>(k),
+                   f->link.id);
+    }
+  }
+}
+
+void LockstepRunner::drain(Follower& f, std::int64_t step, Clock::time_point t_pub) {
   formation_fsw_status_t st{};
-  while (status_in_.pop(&st)) {
-    r_.last_status = st;
-    r_.have_status = true;
-    r_.fsw_cycle_us.push_back(static_cast<double>(st.compute_ns) / 1e3);
-    plant_.record_status(st);
+  while (f.status_in.pop(&st)) {
+    f.rec.last_status = st;
+    f.rec.have_status = true;
+    f.rec.fsw_cycle_us.push_back(static_cast<double>(st.compute_ns) / 1e3);
+    f.link.plant->record_status(st);
     st.compute_ns = 0;  // wall-clock fields: zeroed in the log so that it is reproducible
     st.overruns = 0;
-    step_status_.push_back(st);
+    f.step_status.push_back(st);
+  }
+  io::CanFrame fr{};
+  // Bounded: at most one step's worth of queued frames per pass.
+  for (int i = 0; i < 64 && f.link.can->receive(&fr, 0) == io::RxStatus::kFrame; ++i) {
+    take_frame(f, fr, step, t_pub);
   }
 }
 
-void LockstepRunner::take_frame(const io::CanFrame& f, const formation_sensor_t& m, Clock::time_point t_pub,
-                                bool* complete, Thrusts* thrust) {
-  if (f.id == bus::kHeartbeatId) {
-    ++r_.heartbeats;  // not logged: when they fall relative to steps depends on start-up timing
+void LockstepRunner::take_frame(Follower& f, const io::CanFrame& fr, std::int64_t step, Clock::time_point t_pub) {
+  if (fr.id == bus::kHeartbeatId) {
+    ++f.rec.heartbeats;  // not logged: when they fall relative to steps depends on start-up timing
     return;
   }
-  step_frames_.push_back(logged_frame(f, m.t));
-  if (assembler_.accept(f) != io::ThrusterCommandAssembler::Result::kComplete) return;
-  if (assembler_.command().seq == static_cast<std::uint8_t>(m.step % bus::kSeqModulo)) {
-    *complete = true;
-    *thrust = assembler_.command().thrust_n;
-    r_.latency_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t_pub).count());
+  f.step_frames.push_back(logged_frame(fr, static_cast<double>(step) * s_.dt));
+  if (f.assembler.accept(fr) != io::ThrusterCommandAssembler::Result::kComplete) return;
+  if (f.assembler.command().seq == static_cast<std::uint8_t>(step % bus::kSeqModulo)) {
+    f.complete = true;
+    f.thrust = f.assembler.command().thrust_n;
+    f.rec.latency_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t_pub).count());
   } else {
-    ++r_.late_sets;
+    ++f.rec.late_sets;
   }
 }
 
-// Bounded wait, until the deadline: for the command set and the status that close step k.
-bool LockstepRunner::wait_for_command(const formation_sensor_t& m, Clock::time_point t_pub,
-                                      Clock::time_point deadline, Thrusts* thrust,
-                                      const volatile std::sig_atomic_t& stop) {
-  bool complete = false;
-  auto status_done = [&]() { return r_.have_status && r_.last_status.step == m.step; };
-  while (!(complete && status_done()) && Clock::now() < deadline && stop == 0) {
+bool LockstepRunner::step_closed(std::int64_t step) const {
+  return std::all_of(f_.begin(), f_.end(), [step](const auto& f) { return f->closed(step); });
+}
+
+// Bounded wait, until the deadline: for every live follower's command set and status of `step`.
+void LockstepRunner::wait_for_commands(std::int64_t step, Clock::time_point t_pub, Clock::time_point deadline,
+                                       const volatile std::sig_atomic_t& stop) {
+  while (Clock::now() < deadline && stop == 0) {
+    for (auto& f : f_) {
+      if (!f->rec.lost) drain(*f, step, t_pub);
+    }
+    if (step_closed(step)) return;
     const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now()).count();
-    io::CanFrame f{};
-    const auto rs = links_.can->receive(&f, std::min<std::int64_t>(left, links_.socketcan ? 200 : 2000));
-    if (links_.socketcan) (void)links_.in->poll(0);
-    drain_status();
-    if (rs == io::RxStatus::kFrame) take_frame(f, m, t_pub, &complete, thrust);
+    (void)links_.in->poll(std::max<std::int64_t>(0, std::min<std::int64_t>(left, links_.socketcan ? 200 : 2000)));
   }
-  return complete;
+  for (auto& f : f_) {
+    if (!f->rec.lost) drain(*f, step, t_pub);  // what arrived with the deadline
+  }
 }
 
 void LockstepRunner::flush_step_log(double t) {
-  for (const auto& lf : step_frames_) {
-    log_.write("CAN0", t, lf, &formation_can_frame_t_encode, &formation_can_frame_t_encoded_size);
+  for (auto& f : f_) {
+    for (const auto& lf : f->step_frames) {
+      log_.write(f->link.names.can, t, lf, &formation_can_frame_t_encode, &formation_can_frame_t_encoded_size);
+    }
+    for (const auto& st : f->step_status) {
+      log_.write(f->link.names.status, t, st, &formation_fsw_status_t_encode, &formation_fsw_status_t_encoded_size);
+    }
+    f->step_frames.clear();
+    f->step_status.clear();
   }
-  for (const auto& st : step_status_) {
-    log_.write("FSW_STATUS", t, st, &formation_fsw_status_t_encode, &formation_fsw_status_t_encoded_size);
-  }
-  step_frames_.clear();
-  step_status_.clear();
   log_.flush();
 }
 
-// False once the fsw is lost (max_missed steps in a row without a command set).
-bool LockstepRunner::count_miss(bool complete, std::int64_t k) {
-  if (complete) {
-    consecutive_missed_ = 0;
-    return true;
-  }
-  ++r_.missed;
-  ++consecutive_missed_;
-  if (consecutive_missed_ < s_.max_missed) return true;
-  r_.fsw_lost = true;
-  std::fprintf(stderr, "sim: no command from the fsw for %lld consecutive steps (step %lld): fsw lost, stopping\n",
-               static_cast<long long>(consecutive_missed_), static_cast<long long>(k));
-  return false;
+std::size_t LockstepRunner::live() const {
+  return static_cast<std::size_t>(std::count_if(f_.begin(), f_.end(), [](const auto& f) { return !f->rec.lost; }));
 }
 
-void LockstepRunner::account(const StepUse& use) {
-  r_.delta_v += use.delta_v;
-  r_.energy += use.energy;
-  r_.impulse += use.impulse;
-  r_.limited_steps += use.limited ? 1 : 0;
+// A miss applies zero thrust. One follower: lost after max_missed misses in a row (the run
+// stops). A fleet in lockstep: a follower without its set within the step timeout is LOST now.
+void LockstepRunner::count_misses(std::int64_t k, double t, Clock::time_point t_pub) {
+  const bool fleet_rule = f_.size() > 1 && s_.realtime <= 0.0;
+  for (auto& f : f_) {
+    if (f->rec.lost) continue;
+    if (f->complete) {
+      f->consecutive_missed = 0;
+      continue;
+    }
+    ++f->rec.missed;
+    ++f->consecutive_missed;
+    if (!fleet_rule && f->consecutive_missed < s_.max_missed) continue;
+    f->rec.lost = true;
+    f->rec.lost_step = k + s_.k0;
+    f->rec.lost_t = t;
+    f->rec.lost_after_s = std::chrono::duration<double>(Clock::now() - t_pub).count();
+    if (f_.size() == 1) {
+      std::fprintf(stderr, "sim: no command from the fsw for %lld consecutive steps (step %lld): fsw lost, stopping\n",
+                   static_cast<long long>(f->consecutive_missed), static_cast<long long>(k));
+    } else {
+      std::fprintf(stderr,
+                   "sim: follower %d: no command set for step %lld within %d ms: LOST (thrusters off), %zu of %zu "
+                   "followers fly on\n",
+                   f->link.id, static_cast<long long>(k + s_.k0), s_.step_timeout_ms, live(), f_.size());
+    }
+  }
+  if (live() == 0) r_.fsw_lost = true;
+}
+
+// Inter-follower distances (every follower, the lost ones coasting), and the track rows.
+void LockstepRunner::record_fleet(std::int64_t k, double t) {
+  for (std::size_t i = 0; i < f_.size(); ++i) positions_[i] = f_[i]->link.plant->eci_state().X;
+  safety_.record(t, positions_);
+  if (s_.track_every <= 0 || k % s_.track_every != 0) return;
+  const PlantState lead = f_[0]->link.plant->eci_state();
+  // The Hill rotation (Eq. 16) depends on r_L and v_L only, not on the gravity model.
+  const gnc::HillFrame hf = gnc::hill_frame(gnc::leader_kinematics_j2(lead.leader_r, lead.leader_v, gnc::GravityModel{}));
+  TrackRow row;
+  row.t = t;
+  row.min_distance = safety_.last_min();
+  for (const auto& p : positions_) row.hill.push_back(hf.R * (p - lead.leader_r));
+  r_.track.push_back(std::move(row));
 }
 
 void LockstepRunner::progress(std::int64_t k, double t, Clock::time_point wall0, int* last_pct) const {
   const int pct = static_cast<int>(100 * k / std::max<std::int64_t>(1, s_.n_steps));
   if (s_.quiet || pct / 5 == *last_pct / 5) return;
   *last_pct = pct;
-  plant_.print_progress(stderr, pct, t, r_.missed, std::chrono::duration<double>(Clock::now() - wall0).count());
+  const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
+  std::int64_t missed = 0;
+  for (const auto& f : f_) missed += f->rec.missed;
+  f_[0]->link.plant->print_progress(stderr, pct, t, missed, wall);
+  if (f_.size() > 1) {
+    std::fprintf(stderr, "sim:        fleet: %zu of %zu live, min distance %.3f m\n", live(), f_.size(),
+                 safety_.last_min());
+  }
 }
 
 RunRecord LockstepRunner::run(const volatile std::sig_atomic_t& stop) {
@@ -200,30 +313,41 @@ RunRecord LockstepRunner::run(const volatile std::sig_atomic_t& stop) {
       r_.interrupted = true;
       break;
     }
-    plant_.record_truth(k, s_.n_steps);  // of the state the command for step k will act on
-    const formation_sensor_t m = sensor_packet(k);
-    log_.write("SIL_SENSOR", m.t, m, &formation_sensor_t_encode, &formation_sensor_t_encoded_size);
+    double t = static_cast<double>(k + s_.k0) * s_.dt;
+    record_fleet(k, t);
     const auto t_pub = Clock::now();
-    if (!sensor_out_.publish(m)) {
-      std::fprintf(stderr, "sim: LCM publish failed at step %lld\n", static_cast<long long>(k));
-    }
+    publish_sensors(k, &t);
     const auto deadline = s_.realtime > 0.0
                               ? wall0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
                                             (static_cast<double>(k) + 1.0) * s_.dt / s_.realtime))
                               : t_pub + std::chrono::milliseconds(s_.step_timeout_ms);
-    Thrusts thrust{};
-    const bool complete = wait_for_command(m, t_pub, deadline, &thrust, stop);
-    flush_step_log(m.t);
+    wait_for_commands(k + s_.k0, t_pub, deadline, stop);
+    if (step_closed(k + s_.k0)) {
+      r_.step_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t_pub).count());
+    }
+    flush_step_log(t);
     if (k == s_.n_steps) break;  // last packet (flagged): its command is not applied
-    if (!complete) thrust.fill(0.0);
-    if (!count_miss(complete, k)) break;
+    count_misses(k, t, t_pub);
+    if (r_.fsw_lost) break;
     if (s_.realtime > 0.0) std::this_thread::sleep_until(deadline);
-    account(plant_.advance(s_.dt, thrust, complete));
-    progress(k, m.t, wall0, &last_pct);
+    for (auto& f : f_) {
+      const bool commanded = f->complete && !f->rec.lost;
+      if (!commanded) f->thrust.fill(0.0);
+      const StepUse use = f->link.plant->advance(s_.dt, f->thrust, commanded);
+      f->rec.delta_v += use.delta_v;
+      f->rec.energy += use.energy;
+      f->rec.impulse += use.impulse;
+      f->rec.limited_steps += use.limited ? 1 : 0;
+    }
+    progress(k, t, wall0, &last_pct);
   }
   r_.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
   r_.steps_done = k;
-  r_.frames_rejected = assembler_.counters().frames_rejected;
+  r_.safety = safety_.json();
+  for (auto& f : f_) {
+    f->rec.frames_rejected = f->assembler.counters().frames_rejected;
+    r_.followers.push_back(f->rec);
+  }
   return r_;
 }
 

@@ -1,18 +1,26 @@
-// The lockstep loop of the sim, over one SilPlant: per step k, publish the sensor packet (truth
-// plus optional noise), wait (bounded) for the command set of step k and the fsw status that
-// closes it, log them in canonical order, then advance the plant holding the command (zero
-// thrust after a miss; the fsw is declared lost after max_missed misses in a row). With
-// realtime > 0 the loop is free-running at that multiple of real time instead.
+// The lockstep loop of the sim over N followers (1..32), each a SilPlant with its own LCM
+// channels, CAN bus, command assembler and sensor-noise stream: per step k, publish every live
+// follower's sensor packet (truth plus optional noise), wait (bounded) until every live
+// follower's command set of step k and the fsw status that closes it have arrived, log them in
+// canonical order, then advance every plant holding its command (zero thrust after a miss).
+// A single follower is declared lost after max_missed misses in a row and the run stops (as
+// before fleets existed); in a fleet (N > 1) a follower whose set does not arrive within the
+// step timeout is marked LOST at once -- its thrusters off, it coasts -- and the others fly on;
+// the run stops when every follower is lost. With realtime > 0 the loop is free-running at that
+// multiple of real time instead.
 #pragma once
 
 #include <csignal>
 #include <cstdint>
+#include <memory>
 #include <random>
 #include <vector>
 
+#include "app/fleet_safety.hpp"
 #include "app/lcm_log_writer.hpp"
 #include "io/can_codec.hpp"
 #include "io/can_transport.hpp"
+#include "io/channel_names.hpp"
 #include "io/lcm_bus.hpp"
 #include "plant/sil_plant.hpp"
 
@@ -39,15 +47,23 @@ struct LockstepSettings {
   int max_missed = 20;
   bool quiet = false;
   SensorNoise noise{};
+  double keep_out_m = 0.0;    // inter-follower keep-out radius (0: no events)
+  std::int64_t track_every = 0;  // >0: record the fleet track every this many steps
 };
 
-// What the run did (the summary and timing reports are written from it).
-struct RunRecord {
-  std::int64_t steps_done = 0;
+// Follower k's noise stream: the scenario seed for follower 1 (so a single-follower run is
+// unchanged), else seeded from (seed, k) -- adding a follower never changes the others' noise.
+std::uint64_t follower_seed(std::uint64_t seed, int id);
+
+// What one follower's run did.
+struct FollowerRecord {
+  int id = 1;
   std::int64_t missed = 0, late_sets = 0, heartbeats = 0, limited_steps = 0;
   double delta_v = 0.0, energy = 0.0, impulse = 0.0;
-  bool fsw_lost = false, interrupted = false;
-  double wall_s = 0.0;
+  bool lost = false;
+  std::int64_t lost_step = -1;  // step (packet numbering) at which it was marked LOST
+  double lost_t = 0.0;
+  double lost_after_s = 0.0;    // wall time from the step's packet to the LOST decision
   std::uint32_t frames_rejected = 0;
   bool have_status = false;
   formation_fsw_status_t last_status{};
@@ -55,52 +71,74 @@ struct RunRecord {
   std::vector<double> fsw_cycle_us;  // the fsw's own tick time, from its status (compute_ns)
 };
 
+// One row of the fleet track (for the report: paths in the leader's Hill frame, min distance).
+struct TrackRow {
+  double t = 0.0;
+  double min_distance = 0.0;
+  std::vector<gnc::Vec3> hill;  // per follower, m
+};
+
+// What the run did (the summary and timing reports are written from it).
+struct RunRecord {
+  std::int64_t steps_done = 0;
+  bool fsw_lost = false;  // every follower lost (a single follower: its fsw)
+  bool interrupted = false;
+  double wall_s = 0.0;
+  std::vector<FollowerRecord> followers;
+  std::vector<double> step_us;  // first packet published -> every live set complete (fleet step)
+  nlohmann::json safety;        // FleetSafety::json()
+  std::vector<TrackRow> track;
+};
+
+// One follower as the runner drives it (owned by the caller, outliving the runner).
+struct FollowerLink {
+  int id = 1;
+  SilPlant* plant = nullptr;
+  io::CanTransport* can = nullptr;
+  io::FollowerChannels names{};
+};
+
 struct SilLinks {
   io::LcmBus* in = nullptr;        // fsw status (and the CAN frames over LCM)
   io::LcmBus* out = nullptr;       // sensor packets
-  io::CanTransport* can = nullptr;
   bool socketcan = false;          // the LCM bus is then polled separately
 };
 
 class LockstepRunner {
  public:
-  LockstepRunner(const LockstepSettings& settings, SilPlant& plant, const SilLinks& links, LcmLogWriter& log);
+  LockstepRunner(const LockstepSettings& settings, const std::vector<FollowerLink>& followers, const SilLinks& links,
+                 LcmLogWriter& log);
+  ~LockstepRunner();
 
   bool subscribe_status();
-  // Before step 0: true once the fsw's heartbeat is on the bus (bounded by seconds).
+  // Before step 0: true once every follower's fsw heartbeat is on its bus (bounded by seconds).
   bool wait_for_fsw(double seconds, const volatile std::sig_atomic_t& stop);
-  // The run, until the last packet, a lost fsw or `stop`.
+  // The run, until the last packet, every fsw lost, or `stop`.
   RunRecord run(const volatile std::sig_atomic_t& stop);
 
  private:
   using Clock = std::chrono::steady_clock;
-  formation_sensor_t sensor_packet(std::int64_t k);
-  void drain_status();
-  bool wait_for_command(const formation_sensor_t& m, Clock::time_point t_pub, Clock::time_point deadline,
-                        Thrusts* thrust, const volatile std::sig_atomic_t& stop);
-  void take_frame(const io::CanFrame& f, const formation_sensor_t& m, Clock::time_point t_pub, bool* complete,
-                  Thrusts* thrust);
+  struct Follower;
+  formation_sensor_t sensor_packet(Follower& f, std::int64_t k);
+  void publish_sensors(std::int64_t k, double* t);
+  void drain(Follower& f, std::int64_t step, Clock::time_point t_pub);
+  bool step_closed(std::int64_t step) const;
+  void wait_for_commands(std::int64_t step, Clock::time_point t_pub, Clock::time_point deadline,
+                         const volatile std::sig_atomic_t& stop);
+  void take_frame(Follower& f, const io::CanFrame& fr, std::int64_t step, Clock::time_point t_pub);
   void flush_step_log(double t);
-  bool count_miss(bool complete, std::int64_t k);
-  void account(const StepUse& use);
+  void count_misses(std::int64_t k, double t, Clock::time_point t_pub);
+  void record_fleet(std::int64_t k, double t);
   void progress(std::int64_t k, double t, Clock::time_point wall0, int* last_pct) const;
-  gnc::Vec3 gauss3(double sigma);
+  std::size_t live() const;
 
   LockstepSettings s_;
-  SilPlant& plant_;
   SilLinks links_;
   LcmLogWriter& log_;
-  io::LcmInbox<formation_fsw_status_t, 16> status_in_;
-  io::LcmOutbox<formation_sensor_t> sensor_out_;
-  io::ThrusterCommandAssembler assembler_;
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
-  std::int64_t consecutive_missed_ = 0;
+  std::vector<std::unique_ptr<Follower>> f_;
+  FleetSafety safety_;
+  std::vector<gnc::Vec3> positions_;
   RunRecord r_;
-  // Log order per step is canonical -- SIL_SENSOR k, the command frames of step k, FSW_STATUS k --
-  // whatever the arrival interleaving, so that a lockstep run's log is reproducible bit for bit.
-  std::vector<formation_can_frame_t> step_frames_;
-  std::vector<formation_fsw_status_t> step_status_;
 };
 
 }  // namespace fsw::sim

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "app/lockstep_runner.hpp"
 #include "plant/sil_plant.hpp"
@@ -25,14 +26,20 @@ struct RunDescription {
   std::uint64_t seed = 0;
 };
 
-nlohmann::json run_summary(const RunDescription& d, const SilPlant& plant, const RunRecord& r);
-nlohmann::json run_timing(const SilPlant& plant, const RunRecord& r);
+// plants[i] is follower i + 1. The top-level keys describe follower 1 (a single-follower run's
+// summary keeps every key it had); "followers" has one block per follower, "fleet" the whole.
+nlohmann::json run_summary(const RunDescription& d, const std::vector<const SilPlant*>& plants, const RunRecord& r);
+nlohmann::json run_timing(const std::vector<const SilPlant*>& plants, const RunRecord& r);
 // Writes each file whose path is not empty.
 void write_reports(const std::string& summary_path, const std::string& timing_path, const nlohmann::json& summary,
                    const nlohmann::json& timing);
+// The fleet track as CSV: t, min_distance_m, then x_k, y_k, z_k (leader's Hill frame, m) per
+// follower k. False if the file cannot be written.
+bool write_track(const std::string& path, const RunRecord& r);
 // "sim: done: ..." and the plant's closing lines.
-void print_done(const RunDescription& d, const SilPlant& plant, const RunRecord& r);
-// The run's exit code: 4 the fsw was lost, 5 interrupted, else 0.
+void print_done(const RunDescription& d, const std::vector<const SilPlant*>& plants, const RunRecord& r);
+// The run's exit code: 4 the fsw was lost (a fleet: every follower), 5 interrupted, 6 a fleet run
+// that finished with a follower LOST, else 0.
 int exit_code(const RunRecord& r);
 
 }  // namespace fsw::sim

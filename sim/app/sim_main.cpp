@@ -1,4 +1,5 @@
-// sim: the SIL plant process. Propagates the leader and the follower (sim/plant), publishes
+// sim: the SIL plant process. Propagates the leader and N followers (sim/plant; a fleet from
+// [fleet] or --followers, each follower its own plant, LCM channels and CAN bus), publishes
 // sensor packets over LCM, reads the thruster command frames from the CAN bus (SocketCAN or the
 // LCM-carried loopback bus), and holds them over the step. Lockstep by default: step k is
 // advanced only when step k's command set has arrived (bounded wait; a miss applies zero thrust
@@ -10,11 +11,14 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "app/lockstep_runner.hpp"
 #include "app/run_summary.hpp"
 #include "app/sim_setup.hpp"
+#include "io/channel_names.hpp"
 #include "io/transport_factory.hpp"
 
 namespace {
@@ -38,8 +42,12 @@ struct Options {
   int noise = -1;
   int disturbance = -1;
   bool quiet = false;
+  bool print_followers = false;
   double wait_fsw_s = 10.0;
   int step_timeout_ms = -1;
+  int followers = 0;
+  std::string track_path;
+  int track_every = 10;
 };
 
 void add_options(CLI::App& app, Options& o) {
@@ -71,7 +79,16 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--step-timeout-ms", o.step_timeout_ms, "override [sil].step_timeout_ms")
       ->check(CLI::Range(1, static_cast<int>(fsw::config::kMaxStepTimeoutMs)));
   app.add_option("--wait-fsw", o.wait_fsw_s, "before step 0, wait up to this long (s) for the fsw heartbeat (0: do not wait)");
+  app.add_option("--followers", o.followers,
+                 "override [fleet].followers: N followers on one PCO at phases 2 pi (k-1)/N (one fsw each, "
+                 "--spacecraft-id k)")
+      ->check(CLI::Range(1, fsw::config::kMaxFollowers));
+  app.add_option("--track", o.track_path,
+                 "write the fleet track CSV here: t, minimum inter-follower distance, each follower's Hill position");
+  app.add_option("--track-every", o.track_every, "with --track: one row every this many steps")
+      ->check(CLI::Range(1, 1000000));
   app.add_flag("-q,--quiet", o.quiet, "no progress lines");
+  app.add_flag("--print-followers", o.print_followers, "print the scenario's number of followers and exit (launchers)");
 }
 
 // The scenario file with the command-line overrides; false after the error line.
@@ -86,6 +103,14 @@ bool load_scenario(const Options& o, fsw::sim::SimScenario* s) {
   if (o.noise >= 0) s->file.sensors.noise = o.noise != 0;
   if (o.disturbance >= 0) s->file.sil.disturbance = o.disturbance != 0;
   if (o.step_timeout_ms > 0) s->file.sil.step_timeout_ms = o.step_timeout_ms;
+  if (o.followers > 0 && o.followers != s->fleet.followers) {
+    if (s->fleet.placement != fsw::config::Placement::kPco || !s->fleet.radii_m.empty() ||
+        !s->fleet.phases_deg.empty()) {
+      std::fprintf(stderr, "sim: --followers: the scenario's [fleet] lists its followers; change the file instead\n");
+      return false;
+    }
+    s->fleet.followers = o.followers;
+  }
   return true;
 }
 
@@ -100,6 +125,8 @@ fsw::sim::LockstepSettings lockstep_settings(const Options& o, const fsw::sim::S
   l.step_timeout_ms = s.file.sil.step_timeout_ms;
   l.max_missed = s.file.sil.max_consecutive_missed;
   l.quiet = o.quiet;
+  l.keep_out_m = s.fleet.keep_out_m;
+  l.track_every = o.track_path.empty() ? 0 : o.track_every;
   l.noise = {sensors.noise, s.file.sil.seed, sensors.position_sigma, sensors.velocity_sigma, sensors.attitude_sigma,
              sensors.rate_sigma};
   return l;
@@ -112,8 +139,9 @@ fsw::sim::RunDescription describe(const Options& o, const fsw::sim::SimScenario&
 
 void print_start(const Options& o, const fsw::sim::SimScenario& s, const fsw::sim::StepPlan& p) {
   if (o.quiet) return;
-  std::fprintf(stderr, "sim: %s: %lld steps of %.3f s (%.2f P_L), CAN %s, noise %s, disturbance %s, %s\n",
-               o.scenario_path.c_str(), static_cast<long long>(p.n_steps), p.dt, s.file.sil.duration_periods,
+  std::fprintf(stderr, "sim: %s: %d follower%s, %lld steps of %.3f s (%.2f P_L), CAN %s, noise %s, disturbance %s, %s\n",
+               o.scenario_path.c_str(), s.fleet.followers, s.fleet.followers == 1 ? "" : "s",
+               static_cast<long long>(p.n_steps), p.dt, s.file.sil.duration_periods,
                o.can.c_str(), s.file.sensors.noise ? "on" : "off", s.file.sil.disturbance ? "on" : "off",
                o.realtime > 0.0 ? "free-running" : "lockstep");
 }
@@ -128,6 +156,10 @@ int main(int argc, char** argv) {
 
   fsw::sim::SimScenario scenario;
   if (!load_scenario(opt, &scenario)) return 2;
+  if (opt.print_followers) {
+    std::printf("%d\n", scenario.fleet.followers);
+    return 0;
+  }
   const fsw::sim::PlantSetup setup = fsw::sim::build_plant(scenario, opt.start_t, opt.max_steps);
   if (!setup.plant) {
     std::fprintf(stderr, "sim: %s\n", setup.error.c_str());
@@ -136,12 +168,30 @@ int main(int argc, char** argv) {
 
   fsw::io::LcmBusPair buses;  // in: fsw status, CAN over LCM; out: sensor packets
   if (!buses.open("sim", opt.lcm_url_in, opt.lcm_url)) return fsw::io::kExitLcmOpenFailed;
-  const fsw::io::CanOpenResult can = fsw::io::open_can("sim", opt.can, &buses.in(), kLcmCanEndpoint);
-  if (!can.transport) return can.exit_code;
+  std::vector<const fsw::sim::SilPlant*> plants{setup.plant.get()};
+  for (const auto& p : setup.others) plants.push_back(p.get());
+  // Follower k's names and CAN bus (io/channel_names.hpp); the transports keep pointers into names.
+  std::vector<fsw::io::FollowerChannels> names;
+  names.reserve(plants.size());
+  std::vector<std::unique_ptr<fsw::io::CanTransport>> cans;
+  std::vector<fsw::sim::FollowerLink> followers;
+  bool socketcan = false;
+  for (std::size_t i = 0; i < plants.size(); ++i) {
+    const int id = static_cast<int>(i) + 1;
+    names.push_back(fsw::io::follower_channels(static_cast<std::uint32_t>(id)));
+    fsw::io::LcmCanEndpoint endpoint = kLcmCanEndpoint;
+    endpoint.channel = names.back().can;
+    const std::string can_name = opt.can == "lcm" || id == 1 ? opt.can : std::string(names.back().vcan);
+    fsw::io::CanOpenResult can = fsw::io::open_can("sim", can_name, &buses.in(), endpoint);
+    if (!can.transport) return can.exit_code;
+    socketcan = can.socketcan;
+    followers.push_back({id, id == 1 ? setup.plant.get() : setup.others[i - 1].get(), can.transport.get(), names.back()});
+    cans.push_back(std::move(can.transport));
+  }
 
-  const fsw::sim::SilLinks links{&buses.in(), &buses.out(), can.transport.get(), can.socketcan};
+  const fsw::sim::SilLinks links{&buses.in(), &buses.out(), socketcan};
   fsw::sim::LcmLogWriter log;
-  fsw::sim::LockstepRunner runner(lockstep_settings(opt, scenario, setup.steps), *setup.plant, links, log);
+  fsw::sim::LockstepRunner runner(lockstep_settings(opt, scenario, setup.steps), followers, links, log);
   if (!runner.subscribe_status()) return 2;
   if (!log.open(opt.log_path)) {
     std::fprintf(stderr, "sim: cannot write log %s\n", opt.log_path.c_str());
@@ -159,8 +209,11 @@ int main(int argc, char** argv) {
   log.close();
 
   const fsw::sim::RunDescription run = describe(opt, scenario, setup.steps);
-  fsw::sim::write_reports(opt.summary_path, opt.timing_path, fsw::sim::run_summary(run, *setup.plant, record),
-                          fsw::sim::run_timing(*setup.plant, record));
-  if (!opt.quiet) fsw::sim::print_done(run, *setup.plant, record);
+  fsw::sim::write_reports(opt.summary_path, opt.timing_path, fsw::sim::run_summary(run, plants, record),
+                          fsw::sim::run_timing(plants, record));
+  if (!opt.track_path.empty() && !fsw::sim::write_track(opt.track_path, record)) {
+    std::fprintf(stderr, "sim: cannot write the track %s\n", opt.track_path.c_str());
+  }
+  if (!opt.quiet) fsw::sim::print_done(run, plants, record);
   return fsw::sim::exit_code(record);
 }

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "app/fleet_setup.hpp"
 #include "gnc/attitude/quaternion.hpp"
 #include "plant/formation_keeping_sil_plant.hpp"
 #include "plant/reconfig_sil_plant.hpp"
@@ -64,9 +65,9 @@ bool plan_manoeuvre_steps(const ReconfigScenario& r, double start_t, StepPlan* p
   return true;
 }
 
-// The follower of Cho & Udwadia 2013 at its initial state (Eqs. 85-88).
-std::unique_ptr<SilPlant> formation_keeping_plant(const SimScenario& s) {
-  const InitialConditions ic = initial_conditions(s.paper);
+// Follower k (1-based) of Cho & Udwadia 2013 at its initial state (follower 1 of the paper's
+// single-follower scenario: Eqs. 85-88).
+std::unique_ptr<SilPlant> formation_keeping_plant(const SimScenario& s, int k) {
   PlantConfig pc;
   pc.earth = s.paper.earth;
   pc.mass = s.paper.mass;
@@ -76,7 +77,8 @@ std::unique_ptr<SilPlant> formation_keeping_plant(const SimScenario& s) {
   pc.disturbance = s.file.sil.disturbance;
   pc.disturbance_fd = s.paper.disturbance_fd;
   pc.disturbance_rate = s.paper.mean_motion();
-  return std::make_unique<FormationKeepingSilPlant>(pc, plant_state(ic), s.paper.rho0, s.paper.period());
+  return std::make_unique<FormationKeepingSilPlant>(pc, follower_initial_state(s.paper, s.fleet, k),
+                                                    s.fleet.rho0_of(k, s.paper.rho0), s.paper.period());
 }
 
 }  // namespace
@@ -84,6 +86,7 @@ std::unique_ptr<SilPlant> formation_keeping_plant(const SimScenario& s) {
 SimScenario load_sim_scenario(const std::string& path) {
   SimScenario s;
   s.file = config::load_sil_scenario(path);
+  s.fleet = config::load_fleet_table(path);
   if (s.reconfig()) {
     s.rplant = reconfig_plant_config(s.file);
     s.rscenario = reconfig_scenario(*s.file.reconfiguration);
@@ -101,11 +104,16 @@ PlantSetup build_plant(const SimScenario& s, double start_t, std::int64_t max_st
   p.n_steps = static_cast<std::int64_t>(std::llround(s.file.sil.duration_periods * period / p.dt));
   if (s.reconfig() && !plan_manoeuvre_steps(s.rscenario, start_t, &p, &out.error)) return out;
   if (max_steps >= 0) p.n_steps = std::min(p.n_steps, max_steps);
+  if (s.reconfig() && s.fleet.followers > 1) {
+    out.error = "[fleet].followers > 1 needs a formation-keeping scenario (the reconfiguration vehicle flies alone)";
+    return out;
+  }
   if (s.reconfig()) {
     out.plant = make_reconfig_sil_plant(s.rplant, s.rscenario, static_cast<double>(p.k0) * p.dt, start_t >= 0.0,
                                         &out.error);
   } else {
-    out.plant = formation_keeping_plant(s);
+    out.plant = formation_keeping_plant(s, 1);
+    for (int k = 2; k <= s.fleet.followers; ++k) out.others.push_back(formation_keeping_plant(s, k));
   }
   return out;
 }

@@ -5,7 +5,9 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "config/fleet_table.hpp"
 #include "config/scenario.hpp"
 #include "plant/reconfig_plant.hpp"
 #include "plant/sil_plant.hpp"
@@ -18,6 +20,7 @@ struct SimScenario {
   Cho2013Scenario paper{};          // formation keeping: the paper file ([scenario].paper)
   ReconfigPlantConfig rplant{};     // reconfiguration ([scenario].kind = "reconfiguration")
   ReconfigScenario rscenario{};
+  config::FleetTable fleet{};       // [fleet]: how many followers and where (absent: one)
   bool reconfig() const { return file.scenario.is_reconfiguration(); }
 };
 
@@ -31,14 +34,16 @@ struct StepPlan {
 };
 
 struct PlantSetup {
-  std::unique_ptr<SilPlant> plant;  // null on failure, with `error`
+  std::unique_ptr<SilPlant> plant;  // follower 1; null on failure, with `error`
+  std::vector<std::unique_ptr<SilPlant>> others;  // followers 2..N of a fleet, each its own plant
   StepPlan steps{};
   std::string error;
 };
 
 // Formation keeping: [sil].duration_periods of P_L from t = 0. Reconfiguration: the manoeuvre
 // [t0, tf], steps numbered from t = 0 of the paper (theta = Omega t), or from start_t >= 0
-// (before t0) when given. max_steps >= 0 caps the run.
+// (before t0) when given. max_steps >= 0 caps the run. A fleet ([fleet].followers = N) gets one
+// FormationKeepingSilPlant per follower, placed by sim/app/fleet_setup.hpp.
 PlantSetup build_plant(const SimScenario& s, double start_t, std::int64_t max_steps);
 
 }  // namespace fsw::sim

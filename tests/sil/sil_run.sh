@@ -3,7 +3,8 @@
 # that LCM traffic cannot leave the machine (loopback only, multicast routed to lo, TTL 0).
 #
 #   tests/sil/sil_run.sh --bin BUILD/bin --out DIR [--scenario FILE] [--can lcm|IFACE]
-#                        [--kill-fsw-after SECONDS] [--fsw-arg ARG]... [--quiet]
+#                        [--followers N] [--kill-fsw-after SECONDS [--kill-follower K]]
+#                        [--fsw-arg ARG]... [--quiet]
 #                        [--ground] [--console] [--console-fg] [--console-arg ARG]...
 #                        -- [sim args...]
 #
@@ -13,6 +14,9 @@
 # (at once with --console-fg when the operator quits). DDS uses $CYCLONEDDS_URI if set, else the
 # shipped loopback-only configuration (fsw/interfaces/dds/cyclonedds-loopback.xml).
 #
+# --followers N (or a scenario whose [fleet].followers is N) starts one fsw per follower, each
+# with --spacecraft-id K (its own LCM channels and CAN bus), logs DIR/fsw.log (follower 1) and
+# DIR/fsw_K.log; --kill-fsw-after kills follower K's fsw (--kill-follower, default 1).
 # Writes DIR/{fsw.log,sim.log,summary.json,timing.json,sil.lcmlog}. Exit status: sim's status
 # (0 ok, 4 fsw lost, ...); 77 if a network namespace cannot be created here (needs root and
 # iproute2). The namespace is uniquely named and always deleted.
@@ -21,7 +25,7 @@ set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 bin="" out="" scenario="$root/sim/scenarios/cho2013_sil.toml" can="lcm" kill_after="" quiet=0
-ground=0 console=0 console_fg=0
+ground=0 console=0 console_fg=0 followers="" kill_follower=1
 fsw_args=() console_args=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -30,6 +34,8 @@ while [ $# -gt 0 ]; do
     --scenario) scenario="$2"; shift 2 ;;
     --can) can="$2"; shift 2 ;;
     --kill-fsw-after) kill_after="$2"; shift 2 ;;
+    --followers) followers="$2"; shift 2 ;;
+    --kill-follower) kill_follower="$2"; shift 2 ;;
     --fsw-arg) fsw_args+=("$2"); shift 2 ;;
     --quiet) quiet=1; shift ;;
     --ground) ground=1; shift ;;
@@ -43,6 +49,12 @@ done
 [ -n "$bin" ] && [ -n "$out" ] || { echo "usage: $0 --bin DIR --out DIR [...] -- [sim args]" >&2; exit 2; }
 [ -x "$bin/fsw" ] && [ -x "$bin/sim" ] || { echo "sil_run: $bin/fsw or $bin/sim missing (build them)" >&2; exit 2; }
 mkdir -p "$out"
+sim_fleet_args=()
+if [ -n "$followers" ]; then
+  sim_fleet_args=(--followers "$followers")
+else
+  followers=$("$bin/sim" -s "$scenario" --print-followers) || { echo "sil_run: cannot read $scenario" >&2; exit 2; }
+fi
 
 in_ns=()
 ns=""
@@ -61,10 +73,14 @@ else
   ip netns exec "$ns" ip route add 224.0.0.0/4 dev lo
   in_ns=(ip netns exec "$ns")
   if [ "$can" != lcm ]; then
-    # A SocketCAN bus of the namespace's own (the kernel must have vcan).
-    ip netns exec "$ns" ip link add dev "$can" type vcan 2>"$out/vcan.err" &&
-      ip netns exec "$ns" ip link set "$can" up ||
-      { echo "sil_run: cannot create $can (kernel without vcan?): $(cat "$out/vcan.err")" >&2; exit 3; }
+    # A SocketCAN bus of the namespace's own per follower (the kernel must have vcan): $can for
+    # follower 1, vcanK for follower K.
+    for k in $(seq "$followers"); do
+      dev="$can"; [ "$k" = 1 ] || dev="vcan$k"
+      ip netns exec "$ns" ip link add dev "$dev" type vcan 2>"$out/vcan.err" &&
+        ip netns exec "$ns" ip link set "$dev" up ||
+        { echo "sil_run: cannot create $dev (kernel without vcan?): $(cat "$out/vcan.err")" >&2; exit 3; }
+    done
   fi
 fi
 
@@ -84,8 +100,14 @@ fi
 # The session: fsw, then the plant (which ends the run). With --console-fg it runs in the
 # background while the dashboard has the terminal.
 run_session() {
-  "${in_ns[@]}" "$bin/fsw" -c "$scenario" --can "$can" "${fsw_args[@]}" > "$out/fsw.log" 2>&1 &
-  fsw_pid=$!
+  fsw_pids=()
+  for k in $(seq "$followers"); do
+    log="$out/fsw.log"; [ "$k" = 1 ] || log="$out/fsw_$k.log"
+    fsw_can="$can"; [ "$can" = lcm ] || [ "$k" = 1 ] || fsw_can="vcan$k"
+    "${in_ns[@]}" "$bin/fsw" -c "$scenario" --can "$fsw_can" --spacecraft-id "$k" "${fsw_args[@]}" > "$log" 2>&1 &
+    fsw_pids+=($!)
+  done
+  fsw_pid=${fsw_pids[0]}
   # Record the fsw's thread names once it is up (the control thread must be called "gnc").
   # Polled for as long as the fsw lives.
   ( while kill -0 "$fsw_pid" 2>/dev/null; do
@@ -95,11 +117,12 @@ run_session() {
     done ) &
   killer=""
   if [ -n "$kill_after" ]; then
-    ( sleep "$kill_after"; kill -KILL "$fsw_pid" 2>/dev/null ) &
+    victim=${fsw_pids[$((kill_follower - 1))]}
+    ( sleep "$kill_after"; kill -KILL "$victim" 2>/dev/null ) &
     killer=$!
   fi
   sim_cmd=("${in_ns[@]}" "$bin/sim" -s "$scenario" --can "$can" --log "$out/sil.lcmlog"
-           --summary "$out/summary.json" --timing "$out/timing.json" "$@")
+           --summary "$out/summary.json" --timing "$out/timing.json" "${sim_fleet_args[@]}" "$@")
   if [ "$quiet" = 1 ] || [ "$console_fg" = 1 ]; then
     "${sim_cmd[@]}" > "$out/sim.log" 2>&1
     sim_rc=$?
@@ -107,11 +130,18 @@ run_session() {
     "${sim_cmd[@]}" 2>&1 | tee "$out/sim.log" >&2
     sim_rc=${PIPESTATUS[0]}
   fi
-  # The fsw ends by itself on the plant's last-tick flag; give it a moment, then stop it.
-  for _ in $(seq 50); do kill -0 "$fsw_pid" 2>/dev/null || break; sleep 0.1; done
-  kill -TERM "$fsw_pid" 2>/dev/null
-  wait "$fsw_pid" 2>/dev/null
-  fsw_rc=$?
+  # Each fsw ends by itself on the plant's last-tick flag; give them a moment, then stop them.
+  for pid in "${fsw_pids[@]}"; do
+    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+    kill -TERM "$pid" 2>/dev/null
+  done
+  fsw_rc=0
+  for k in "${!fsw_pids[@]}"; do
+    wait "${fsw_pids[$k]}" 2>/dev/null
+    rc=$?
+    [ "$k" = 0 ] && fsw_rc=$rc
+    echo "$rc" > "$out/fsw_$((k + 1)).rc"
+  done
   [ -n "$killer" ] && { kill "$killer" 2>/dev/null; wait "$killer" 2>/dev/null; }
   echo "$fsw_rc" > "$out/fsw.rc"
   echo "$sim_rc" > "$out/sim.rc"

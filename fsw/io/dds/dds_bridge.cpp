@@ -216,7 +216,9 @@ void DdsBridge::take_commands() {
       return;
     }
     for (int i = 0; i < n; ++i) {
-      if (!infos[i].valid_data || samples[i].spacecraft_id != config_.spacecraft_id) {
+      const bool for_us = samples[i].spacecraft_id == config_.spacecraft_id ||
+                          samples[i].spacecraft_id == interfaces::kBroadcastSpacecraftId;
+      if (!infos[i].valid_data || !for_us) {
         continue;  // disposals, and commands for another spacecraft
       }
       commands_received_.fetch_add(1);
