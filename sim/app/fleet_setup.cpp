@@ -2,7 +2,9 @@
 
 #include <Eigen/Geometry>
 
+#include <array>
 #include <cmath>
+#include <random>
 
 #include "gnc/attitude/quaternion.hpp"
 #include "gnc/orbit/hill_frame.hpp"
@@ -32,6 +34,15 @@ void point_at_leader(const Cho2013Scenario& paper, PlantState* s) {
 }
 
 }  // namespace
+
+std::uint64_t follower_seed(std::uint64_t seed, int id) {
+  if (id == 1) return seed;
+  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                    static_cast<std::uint32_t>(id)};
+  std::array<std::uint32_t, 2> words{};
+  seq.generate(words.begin(), words.end());
+  return (static_cast<std::uint64_t>(words[0]) << 32) | words[1];
+}
 
 void pco_hill_state(double rho, double phi, double n, gnc::Vec3* x, gnc::Vec3* xd) {
   const double c = std::cos(phi), s = std::sin(phi);

@@ -9,11 +9,18 @@
 // other follower starts with its body z axis on the leader's centre and the line of sight's rate.
 #pragma once
 
+#include <cstdint>
+
 #include "config/fleet_table.hpp"
 #include "plant/plant.hpp"
 #include "reference/cho2013_scenario.hpp"
 
 namespace fsw::sim {
+
+// Follower k's sensor-noise seed: the scenario seed for follower 1 (so a single-follower run is
+// unchanged), else drawn from (seed, k) by std::seed_seq -- adding a follower never changes the
+// others' noise.
+std::uint64_t follower_seed(std::uint64_t seed, int id);
 
 // Initial plant state of follower k (1-based) of the fleet.
 PlantState follower_initial_state(const Cho2013Scenario& paper, const config::FleetTable& fleet, int k);

@@ -29,15 +29,6 @@ formation_can_frame_t logged_frame(const io::CanFrame& f, double t) {
 
 }  // namespace
 
-std::uint64_t follower_seed(std::uint64_t seed, int id) {
-  if (id == static_cast<int>(io::kDefaultSpacecraftId)) return seed;
-  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
-                    static_cast<std::uint32_t>(id)};
-  std::array<std::uint32_t, 2> words{};
-  seq.generate(words.begin(), words.end());
-  return (static_cast<std::uint64_t>(words[0]) << 32) | words[1];
-}
-
 struct LockstepRunner::Follower {
   Follower(const FollowerLink& l, io::LcmBus* out, std::uint64_t seed, std::size_t expected)
       : link(l), sensor_out(out, link.names.sensor, &formation_sensor_t_encode), rng(seed) {

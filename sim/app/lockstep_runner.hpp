@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "app/fleet_safety.hpp"
+#include "app/fleet_setup.hpp"
 #include "app/lcm_log_writer.hpp"
 #include "io/can_codec.hpp"
 #include "io/can_transport.hpp"
@@ -50,10 +51,6 @@ struct LockstepSettings {
   double keep_out_m = 0.0;    // inter-follower keep-out radius (0: no events)
   std::int64_t track_every = 0;  // >0: record the fleet track every this many steps
 };
-
-// Follower k's noise stream: the scenario seed for follower 1 (so a single-follower run is
-// unchanged), else seeded from (seed, k) -- adding a follower never changes the others' noise.
-std::uint64_t follower_seed(std::uint64_t seed, int id);
 
 // What one follower's run did.
 struct FollowerRecord {

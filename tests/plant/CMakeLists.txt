@@ -1,2 +1,5 @@
 # Plant tests: initial state, integration accuracy, consistency with the law's model.
 fsw_add_gtest(test_plant SOURCES test_plant.cpp LIBS sim_plant sim_reference fsw_executive LABELS plant TIMEOUT 120)
+# The fleet's placement (PCO phases, nested radii, explicit states, pointing at the leader),
+# per-follower noise seeds and the inter-follower safety record.
+fsw_add_gtest(test_fleet_plant SOURCES test_fleet_plant.cpp LIBS sim_fleet fsw_executive LABELS plant TIMEOUT 120)
