@@ -11,6 +11,7 @@ add_library(ground_core STATIC
   console/commands.cpp
   console/recorder.cpp
   console/console.cpp
+  console/fleet_view.cpp
 )
 target_include_directories(ground_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ground_core PUBLIC fsw_dds_bridge fsw_telecommand fsw_dds_types PkgConfig::TOMLPP

@@ -5,6 +5,8 @@
 # frames -- with the ground console attached over DDS and a summary.
 #
 #   sim/run_demo.sh [sim options...]      e.g.  sim/run_demo.sh --noise 1
+#   sim/run_demo.sh --followers 3         a formation: three followers on the PCO at 120 deg,
+#                                         one fsw process each (or a scenario with [fleet])
 #
 # On a terminal the console's dashboard takes the screen (type telecommands at its prompt, e.g.
 # "rho0 1500"; "quit" leaves the dashboard, the run goes on to its end); without one it records
@@ -31,6 +33,15 @@ if [ "$(id -u)" = 0 ] && modprobe -q vcan 2>/dev/null; then
   can=vcan0
 fi
 out="$build_dir/sil-demo"
+# --followers N goes to the session runner (one fsw per follower; it passes N on to the plant).
+fleet=() sim_args=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --followers) fleet=(--followers "$2"); shift 2 ;;
+    *) sim_args+=("$1"); shift ;;
+  esac
+done
+rm -f "$out/track.csv"
 echo "== SIL: fsw + sim in a private network namespace, CAN transport: $can"
 set +e
 console=(--console-arg --record --console-arg "$out/ground.csv"
@@ -44,7 +55,8 @@ else
   echo "== no terminal: ground console records headless ($out/console.log)"
   console+=(--console)
 fi
-tests/sil/sil_run.sh --bin "$build_dir/bin" --out "$out" --can "$can" "${console[@]}" -- "$@"
+tests/sil/sil_run.sh --bin "$build_dir/bin" --out "$out" --can "$can" "${fleet[@]}" "${console[@]}" -- \
+  --track "$out/track.csv" "${sim_args[@]}"
 rc=$?
 set -e
 if [ "$rc" = 77 ]; then
@@ -52,7 +64,8 @@ if [ "$rc" = 77 ]; then
   exit 1
 fi
 if [ -s "$out/ground.csv" ]; then
-  "$build_dir/bin/ground-report" "$out/ground.csv" -o "$out/ground.html" --title "SIL demo: Cho & Udwadia 2013 formation keeping" ||
+  "$build_dir/bin/ground-report" "$out/ground.csv" -o "$out/ground.html" --track "$out/track.csv" \
+    --title "SIL demo: Cho & Udwadia 2013 formation keeping" ||
     echo "run_demo: the report could not be built" >&2
 fi
 echo "== summary ($out/summary.json, $out/timing.json)"
@@ -68,6 +81,14 @@ for k, unit in (("e1_m", "m"), ("e2_m", "m"), ("e3_deg", "deg"), ("e4", "")):
     print(f"  {k:<7}          final {e[k]['final']:+.3e} {unit:<3}  max |.| over last 5 % {e[k]['max_abs_last_5pct']:.3e}")
 print(f"  thrust use       delta-v {s['thrust']['delta_v_m_s']:.4f} m/s, energy {s['thrust']['energy_m2_s3']:.3e} m^2/s^3, impulse {s['thrust']['impulse_N_s']:.3f} N s")
 print(f"  missed steps     {s['missed_steps']}   fsw lost: {s['fsw_lost']}")
+fl = s.get("fleet", {})
+if fl.get("followers", 1) > 1:
+    for f in s["followers"]:
+        fe = f["errors"]
+        print(f"  follower {f['id']:<2}      last 5 %: |e1| {fe['e1_m']['max_abs_last_5pct']:.3e} m, |e2| {fe['e2_m']['max_abs_last_5pct']:.3e} m, "
+              f"e3 {fe['e3_deg']['max_abs_last_5pct']:.3e} deg, missed {f['missed_steps']}{', LOST' if f['lost'] else ''}")
+    print(f"  fleet            {fl['live_at_end']} of {fl['followers']} live, min inter-follower distance {fl['min_distance_m']:.3f} m "
+          f"(pair {fl['min_distance_pair']}), {fl['keep_out_event_count']} keep-out events")
 lat = t["cycle_latency_us"]
 print(f"  wall time        {t['wall_time_s']:.1f} s, real-time factor {t['real_time_factor']:.0f}x")
 print(f"  cycle latency    p50 {lat['p50']:.1f} us, p99 {lat['p99']:.1f} us, max {lat['max']:.1f} us ({lat['what']})")

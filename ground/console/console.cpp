@@ -78,7 +78,7 @@ std::uint64_t Console::telemetry_rejected_total() const {
   return n;
 }
 
-Console::Console(const Options& o) : opt_(o) {
+Console::Console(const Options& o) : opt_(o), fleet_(o.stale_s, o.lost_s) {
   next_cmd_ = (static_cast<std::uint64_t>(getpid()) << 32) | 1u;
 }
 
@@ -130,7 +130,11 @@ TelemetryRejection Console::check_sequence(const Telemetry& t, std::int64_t now,
 }
 
 void Console::on_telemetry(const Telemetry& t, std::int64_t now) {
-  if (t.spacecraft_id != opt_.spacecraft_id) return;
+  const bool fleet_ok = fleet_.on_telemetry(t, now, limits_);
+  if (t.spacecraft_id != opt_.spacecraft_id) {  // another follower: its fleet row and the recording
+    if (fleet_ok) record(recorder_.telemetry(t, now));
+    return;
+  }
   bool resync = false;
   const TelemetryRejection rej = check_sequence(t, now, &resync);
   if (rej != TelemetryRejection::kNone) {
@@ -200,12 +204,61 @@ void Console::pump() {
   link_.poll([this](const Telemetry& t) { on_telemetry(t, now_ns()); },
              [this](const Event& e) { on_event(e, now_ns()); },
              [this](const CommandAck& a) { on_ack(a, now_ns()); });
+  for (const auto id : fleet_.newly_lost(now_ns())) {
+    add_log(3, "FLEET sc " + std::to_string(id) + " LOST: no telemetry for " +
+                   std::to_string(static_cast<int>(opt_.lost_s)) + " s");
+  }
   for (const auto id : verification_.check_timeouts(now_ns(), static_cast<std::int64_t>(opt_.command_timeout_s * 1e9))) {
     add_log(3, "ACK id=" + std::to_string(id) + " TIMED_OUT (no final stage in time)");
   }
 }
 
-std::string Console::execute(const std::string& line, bool* quit) {
+bool Console::take_address(std::string* line, std::uint32_t* target, bool* handled, std::string* message) {
+  *target = opt_.spacecraft_id;
+  *handled = false;
+  const auto word_end = line->find(' ');
+  const std::string first = line->substr(0, word_end);
+  const auto rest_begin = word_end == std::string::npos ? std::string::npos : line->find_first_not_of(' ', word_end);
+  const std::string rest = rest_begin == std::string::npos ? "" : line->substr(rest_begin);
+  auto parse_id = [](const std::string& s, std::uint32_t* id) {
+    if (s.empty() || s.size() > 3 || s.find_first_not_of("0123456789") != std::string::npos) return false;
+    *id = static_cast<std::uint32_t>(std::stoul(s));
+    return *id >= 1;
+  };
+  if (first == "select") {
+    std::uint32_t id = 0;
+    *handled = true;
+    if (!parse_id(rest, &id)) {
+      *message = "CMD-ERROR select: a spacecraft id 1..999";
+      add_log(3, *message);
+      return false;
+    }
+    opt_.spacecraft_id = id;
+    latest_.reset();  // the detail view follows the newly selected stream from its next sample
+    candidate_run_ = 0;
+    *message = "SELECT sc " + std::to_string(id);
+    add_log(1, *message);
+    return true;
+  }
+  if (first.empty() || first[0] != '@') return true;
+  if (first == "@all") {
+    *target = fsw::interfaces::kBroadcastSpacecraftId;
+  } else if (!parse_id(first.substr(1), target)) {
+    *handled = true;
+    *message = "CMD-ERROR address: @all or @K (K a spacecraft id 1..999)";
+    add_log(3, *message);
+    return false;
+  }
+  *line = rest;
+  return true;
+}
+
+std::string Console::execute(const std::string& line_in, bool* quit) {
+  std::string line = line_in;
+  std::uint32_t target = 0;
+  bool handled = false;
+  std::string message;
+  if (!take_address(&line, &target, &handled, &message) || handled) return message;
   ParsedLine p;
   std::string err;
   if (!parse_command_line(line, &p, &err)) {
@@ -228,14 +281,14 @@ std::string Console::execute(const std::string& line, bool* quit) {
     case ParsedLine::Type::kTelecommand:
       break;
   }
-  p.cmd.spacecraft_id = opt_.spacecraft_id;
+  p.cmd.spacecraft_id = target;
   p.cmd.cmd_id = next_cmd_++;
   if (link_.command_readers() == 0) {
     add_log(2, "CMD no flight command reader matched yet; sending anyway (will time out if lost)");
   }
   const bool ok = link_.send(to_wire(p.cmd, opt_.origin));
-  verification_.sent(p.cmd.cmd_id, line, now_ns(), static_cast<int>(p.cmd.kind));
-  const std::string m = std::string(ok ? "SENT id=" : "SEND-FAILED id=") + std::to_string(p.cmd.cmd_id) + " " + line;
+  verification_.sent(p.cmd.cmd_id, line_in, now_ns(), static_cast<int>(p.cmd.kind));
+  const std::string m = std::string(ok ? "SENT id=" : "SEND-FAILED id=") + std::to_string(p.cmd.cmd_id) + " " + line_in;
   add_log(ok ? 1 : 3, m);
   return m;
 }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "console/commands.hpp"
+#include "console/fleet_view.hpp"
 #include "console/limits.hpp"
 #include "console/recorder.hpp"
 #include "link/ground_link.hpp"
@@ -66,6 +67,7 @@ class Console {
   struct Options {
     std::uint32_t spacecraft_id = 1;
     double stale_s = 1.0;           // a point older than this is marked stale
+    double lost_s = 10.0;           // a follower silent this long is LOST in the fleet view
     double command_timeout_s = 5.0; // no final stage by then: TIMED_OUT
     std::string origin = "ground-console";
   };
@@ -91,6 +93,10 @@ class Console {
   std::string execute(const std::string& line, bool* quit);
 
   const std::optional<Telemetry>& latest() const { return latest_; }
+  // Every follower seen (one row each); the detail view is the selected one (Options::spacecraft_id,
+  // changed with "select K").
+  const FleetView& fleet() const { return fleet_; }
+  std::uint32_t selected() const { return opt_.spacecraft_id; }
   std::int64_t latest_recv_ns() const { return latest_recv_ns_; }
   bool stale(std::int64_t now) const;
   const std::deque<LogLine>& log() const { return log_; }
@@ -120,7 +126,12 @@ class Console {
   void log_rejection(std::uint64_t count, const std::string& text);
   TelemetryRejection check_sequence(const Telemetry& t, std::int64_t now, bool* resync);
 
+  // "@all CMD" (every spacecraft: the broadcast id), "@K CMD" (spacecraft K), "select K";
+  // false after the error line. `line` is left with the command itself.
+  bool take_address(std::string* line, std::uint32_t* target, bool* handled, std::string* message);
+
   Options opt_;
+  FleetView fleet_;
   GroundLink link_;
   LimitsMonitor limits_;
   Recorder recorder_;

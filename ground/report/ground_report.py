@@ -3,7 +3,12 @@
 page with SVG plots: constraint errors e1..e4 (log scale), control force and torque, thruster
 commands and the mode timeline, plus the event and command logs.
 
-usage: ground-report RECORDING.csv [-o report.html] [--title TEXT]
+usage: ground-report RECORDING.csv [-o report.html] [--title TEXT] [--track TRACK.csv]
+
+With --track (the plant's fleet track, sim --track: t, min_distance_m, x1, y1, z1, x2, ...) the
+report adds the followers' paths in the leader's Hill frame (y-z and x-z planes) and the minimum
+inter-follower distance over time. A recording with several spacecraft (a fleet) gets one set of
+plots per spacecraft.
 Standard library only (csv, html, math).
 """
 import argparse
@@ -280,6 +285,44 @@ def read_recording(path):
     return tlm, evt, ack, skipped, mid_row
 
 
+def read_track(path):
+    """The fleet track CSV: (times, min distances, {follower id: (xs, ys, zs)}). Rows that are not
+    all finite numbers are skipped; at most 32 followers."""
+    with open(path, newline="") as f:
+        rows = csv.reader(f)
+        header = next(rows, None)
+        if not header or header[:2] != ["t", "min_distance_m"] or (len(header) - 2) % 3 != 0:
+            raise ValueError("not a fleet track (header t,min_distance_m,x1,y1,z1,...)")
+        n = min((len(header) - 2) // 3, 32)
+        ts, dmin, paths = [], [], {k: ([], [], []) for k in range(1, n + 1)}
+        for row in rows:
+            try:
+                v = [float(c) for c in row[:2 + 3 * n]]
+            except ValueError:
+                continue
+            if len(v) != 2 + 3 * n or not all(math.isfinite(x) and abs(x) < MAX_ABS for x in v):
+                continue
+            ts.append(v[0])
+            dmin.append(v[1] if v[1] >= 0 else None)  # -1: a single follower has no pair
+            for k in range(1, n + 1):
+                for axis in range(3):
+                    paths[k][axis].append(v[2 + 3 * (k - 1) + axis])
+    return ts, dmin, paths
+
+
+def track_figures(path):
+    ts, dmin, paths = read_track(path)
+    yz = [(f"follower {k}", p[1], p[2]) for k, p in paths.items()]
+    xz = [(f"follower {k}", p[0], p[2]) for k, p in paths.items()]
+    return [
+        ("Followers in the leader's Hill frame (y-z)", plot("Paths in the leader's Hill frame, y-z plane", yz, "z [m]",
+                                                            xlabel="y (along-track) [m]")),
+        ("Followers in the leader's Hill frame (x-z)", plot("Paths in the leader's Hill frame, x-z plane", xz, "z [m]",
+                                                            xlabel="x (radial) [m]")),
+        ("Minimum inter-follower distance", plot("Minimum inter-follower distance", [("min d [m]", ts, dmin)], "m")),
+    ]
+
+
 def skipped_html(skipped, mid_row):
     if not skipped and not mid_row:
         return ""
@@ -302,6 +345,7 @@ def main():
     ap.add_argument("-o", "--output", default="report.html")
     ap.add_argument("--title", default=None)
     ap.add_argument("--dbc", default=default_dbc(), help="the CAN DBC whose Mode value table names the modes")
+    ap.add_argument("--track", default=None, help="the plant's fleet track CSV (sim --track)")
     a = ap.parse_args()
     try:
         MODES.update(dbc_mode_names(a.dbc))
@@ -340,6 +384,11 @@ def main():
         ("Thruster commands", plot("Thruster commands", [(f"thr{i} [mN]", t, col(f"thr{i}")) for i in range(12)], "mN", step=True)),
         ("Radius", plot("PCO radius in use", [("rho0 [m]", t, col("rho0"))], "m", step=True)),
     ]
+    if a.track and os.path.exists(a.track):
+        try:
+            figs += track_figures(a.track)
+        except (OSError, ValueError) as e:
+            print(f"ground-report: {a.track}: {e}", file=sys.stderr)
     modes = [int(num(r, "mode")) for r in tlm]
     title = a.title or f"Formation run report: {os.path.basename(a.recording)}"
     seqs = [num(r, "seq") for r in tlm]

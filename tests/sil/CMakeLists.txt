@@ -39,3 +39,12 @@ set_tests_properties(sil.ground_bench PROPERTIES LABELS "sil;ground;bench" TIMEO
 # SIGTERM / SIGINT end the fsw with status 0 and its final line (in-process LCM, no plant).
 add_test(NAME fsw.signal_clean_exit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fsw_signal_exit.sh $<TARGET_FILE_DIR:fsw>)
 set_tests_properties(fsw.signal_clean_exit PROPERTIES LABELS "app" TIMEOUT 60)
+
+# A fleet of three followers (one fsw process each) in lockstep: accuracy and the PCO chord at
+# 2 P_L, a killed follower marked LOST while the others fly on (tests/sil/test_fleet.cpp).
+fsw_add_gtest(test_fleet SOURCES test_fleet.cpp LIBS nlohmann_json::nlohmann_json LABELS "sil;fleet;long" TIMEOUT 900)
+target_compile_definitions(test_fleet PRIVATE
+  FSW_SIL_RUN="${CMAKE_CURRENT_SOURCE_DIR}/sil_run.sh"
+  FSW_BIN_DIR="$<TARGET_FILE_DIR:fsw>"
+  FSW_SIL_OUT_DIR="${_sil_out}")
+add_dependencies(test_fleet fsw sim)

@@ -1,0 +1,94 @@
+#!/usr/bin/env python3
+"""Fleet scaling benchmark (a program, not a timed test).
+
+In one invocation, in one private network namespace (root), runs:
+  * the floor: lcm-round-trip, one sensor-sized message out and one status-sized message back
+    between two processes over the SIL's LCM URLs;
+  * the lockstep SIL (tests/sil/sil_run.sh) with N = 1, 2, 4, 8, 16 followers, each for the same
+    number of steps (same simulated time), noise off, LCM loopback CAN.
+and prints a Markdown table: step time p50/p99 (first sensor packet published -> every live
+follower's command set and status received, plant side), real-time factor, N=1 step time over
+the round trip, and step time over N x the N=1 step time.
+
+usage: sim/bench/fleet_scaling.py --bin build/release/bin [--steps 3000] [--followers 1,2,4,8,16]
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+
+
+def netns():
+    name = f"fsw-bench-{os.getpid()}"
+    if subprocess.call(["ip", "netns", "add", name]) != 0:
+        print("SKIP: cannot create a network namespace (root and iproute2 needed)")
+        sys.exit(77)
+    for c in (["ip", "link", "set", "lo", "up"], ["ip", "link", "set", "lo", "multicast", "on"],
+              ["ip", "route", "add", "224.0.0.0/4", "dev", "lo"]):
+        subprocess.check_call(["ip", "netns", "exec", name] + c)
+    return name
+
+
+def round_trip(ns, bin_dir, count):
+    echo = subprocess.Popen(["ip", "netns", "exec", ns, os.path.join(bin_dir, "lcm-round-trip"), "--role", "echo",
+                             "--idle-exit", "5"])
+    try:
+        out = subprocess.check_output(["ip", "netns", "exec", ns, os.path.join(bin_dir, "lcm-round-trip"), "--role",
+                                       "ping", "--count", str(count)], text=True)
+    finally:
+        echo.wait(timeout=30)
+    return json.loads(out)
+
+
+def sil(bin_dir, n, steps, out):
+    rc = subprocess.call([os.path.join(ROOT, "tests", "sil", "sil_run.sh"), "--bin", bin_dir, "--out", out, "--quiet",
+                          "--followers", str(n), "--", "--noise", "0", "--max-steps", str(steps),
+                          "--step-timeout-ms", "20000"])
+    if rc != 0:
+        raise SystemExit(f"SIL run with {n} followers failed ({rc}); see {out}/sim.log")
+    timing = json.load(open(os.path.join(out, "timing.json")))
+    step = timing["fleet"]["step_us"]
+    return {"n": n, "p50": step["p50"], "p99": step["p99"], "rtf": timing["real_time_factor"],
+            "wall": timing["wall_time_s"]}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--bin", required=True)
+    ap.add_argument("--steps", type=int, default=3000)
+    ap.add_argument("--followers", default="1,2,4,8,16")
+    ap.add_argument("--round-trips", type=int, default=20000)
+    a = ap.parse_args()
+    if os.geteuid() != 0:
+        print("SKIP: needs root (network namespaces)")
+        return 77
+    ns = netns()
+    try:
+        rt = round_trip(ns, a.bin, a.round_trips)
+    finally:
+        subprocess.call(["ip", "netns", "del", ns])
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for n in [int(x) for x in a.followers.split(",")]:
+            rows.append(sil(a.bin, n, a.steps, os.path.join(tmp, f"n{n}")))
+    one = next(r for r in rows if r["n"] == 1)
+    print(f"LCM round trip (floor), {rt['round_trips']} round trips: p50 {rt['p50_us']:.1f} us, "
+          f"p99 {rt['p99_us']:.1f} us, mean {rt['mean_us']:.1f} us")
+    print(f"{a.steps} lockstep steps of 0.1 s per run ({a.steps / 10:.0f} s simulated)\n")
+    print("| followers N | step p50 (us) | step p99 (us) | real-time factor | N=1 step / round trip (p50) | "
+          "step / (N x N=1 step) (p50) |")
+    print("|---|---|---|---|---|---|")
+    for r in rows:
+        ratio_rt = one["p50"] / rt["p50_us"] if r["n"] == 1 else None
+        print(f"| {r['n']} | {r['p50']:.0f} | {r['p99']:.0f} | {r['rtf']:.0f}x | "
+              f"{'%.2f' % ratio_rt if ratio_rt else '-'} | {r['p50'] / (r['n'] * one['p50']):.2f} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

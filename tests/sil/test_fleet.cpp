@@ -1,0 +1,202 @@
+// Lockstep SIL of a fleet: one sim process, N = 3 fsw processes (--spacecraft-id 1..3, each on
+// its own LCM channels and CAN-over-LCM bus), in a private network namespace
+// (tests/sil/sil_run.sh --followers 3). SKIPs, saying why, where a namespace cannot be created.
+//
+// The inter-follower distance on one PCO (Cho & Udwadia 2013, Eq. 34: in the leader's Hill frame
+// y = rho cos(theta), z = rho sin(theta), x = z / 2, theta = n t + phi): two followers at phases
+// phi_i, phi_j, with s = sin((phi_i - phi_j) / 2) and c = cos(theta_mean), theta_mean the mean of
+// their angles, differ by
+//   dy = -2 rho s sin(theta_mean),  dz = 2 rho s c,  dx = dz / 2 = rho s c,
+//   d^2 = 4 rho^2 s^2 (1 + c^2 / 4).
+// The x component makes the distance breathe over the orbit: it is smallest, 2 rho |s|, when the
+// pair's mean angle is at +-90 deg (dz = dx = 0), and largest, sqrt(5) rho |s|, at 0 or 180 deg.
+// For N = 3 on rho = 2000 m: adjacent pairs, s = sin(60 deg): min 3464.102 m, max 3872.983 m --
+// as long as the spacing stays 120 deg (it drifts, see the test).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+constexpr double kPi = std::numbers::pi;
+constexpr double kRho0 = 2000.0;  // [fsw].rho0 of cho2013_sil.toml (the paper's Section V)
+
+struct FleetRun {
+  int rc = -1;
+  json summary, timing;
+  fs::path dir;
+  std::string sim_log;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+FleetRun run_fleet(const std::string& name, const std::string& runner_args, const std::string& sim_args) {
+  FleetRun r;
+  r.dir = fs::path(FSW_SIL_OUT_DIR) / name;
+  fs::remove_all(r.dir);
+  fs::create_directories(r.dir);
+  const std::string cmd = std::string(FSW_SIL_RUN) + " --quiet --bin " + FSW_BIN_DIR + " --out " + r.dir.string() +
+                          " --followers 3 " + runner_args + " -- " + sim_args + " 2> " +
+                          (r.dir / "runner.err").string();
+  const int st = std::system(cmd.c_str());
+  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  if (fs::exists(r.dir / "summary.json")) r.summary = json::parse(slurp(r.dir / "summary.json"));
+  if (fs::exists(r.dir / "timing.json")) r.timing = json::parse(slurp(r.dir / "timing.json"));
+  r.sim_log = slurp(r.dir / "sim.log");
+  return r;
+}
+
+#define SKIP_IF_NO_NETNS(run)                                                    \
+  if ((run).rc == 77) {                                                          \
+    GTEST_SKIP() << "no network namespace: " << slurp((run).dir / "runner.err"); \
+  }
+
+double last5(const json& follower, const char* e) { return follower["errors"][e]["max_abs_last_5pct"].get<double>(); }
+
+// The fleet track CSV of sim --track: t, min_distance_m, x1, y1, z1, x2, ...
+struct FleetTrack {
+  std::vector<double> t, dmin;
+  std::vector<std::vector<double>> hill;  // per row: x1 y1 z1 x2 ...
+};
+
+FleetTrack read_track(const fs::path& p) {
+  FleetTrack tr;
+  std::ifstream f(p);
+  std::string line;
+  std::getline(f, line);
+  while (std::getline(f, line)) {
+    std::stringstream ss(line);
+    std::string cell;
+    std::vector<double> v;
+    while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
+    if (v.size() < 2) continue;
+    tr.t.push_back(v[0]);
+    tr.dmin.push_back(v[1]);
+    tr.hill.emplace_back(v.begin() + 2, v.end());
+  }
+  return tr;
+}
+
+double angle(const std::vector<double>& row, int k) {  // follower k's angle atan2(z, y)
+  return std::atan2(row[static_cast<std::size_t>(3 * (k - 1) + 2)], row[static_cast<std::size_t>(3 * (k - 1) + 1)]);
+}
+double distance(const std::vector<double>& row, int a, int b) {
+  double d2 = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const double d = row[static_cast<std::size_t>(3 * (a - 1) + i)] - row[static_cast<std::size_t>(3 * (b - 1) + i)];
+    d2 += d * d;
+  }
+  return std::sqrt(d2);
+}
+
+TEST(Fleet, ThreeFollowersOnOnePcoMeetTheAccuracyTargetAtThePcoChord) {
+  const FleetRun r = run_fleet("fleet3_paper", "", "--noise 0 --step-timeout-ms 20000 --track-every 10 --track " +
+                                                  (fs::path(FSW_SIL_OUT_DIR) / "fleet3_paper" / "track.csv").string());
+  SKIP_IF_NO_NETNS(r);
+  ASSERT_EQ(r.rc, 0) << r.sim_log;
+  const json& s = r.summary;
+  ASSERT_EQ(s["followers"].size(), 3u);
+  EXPECT_EQ(s["steps_done"], s["steps_planned"]);
+  for (const json& f : s["followers"]) {
+    SCOPED_TRACE("follower " + std::to_string(f["id"].get<int>()));
+    EXPECT_FALSE(f["lost"].get<bool>());
+    EXPECT_EQ(f["missed_steps"], 0);
+    EXPECT_EQ(f["fsw_last_status"]["gnc_failures"], 0);
+    EXPECT_EQ(f["fsw_last_status"]["mode"], 2);  // KEEP throughout
+    // The target over the last 5 % of 2 P_L, for every follower.
+    EXPECT_LE(last5(f, "e1_m"), 1e-5);
+    EXPECT_LE(last5(f, "e2_m"), 1e-5);
+    EXPECT_LE(last5(f, "e3_deg"), 1e-4);
+    std::printf("follower %d: last 5%% |e1| %.3e m, |e2| %.3e m, e3 %.3e deg\n", f["id"].get<int>(), last5(f, "e1_m"),
+                last5(f, "e2_m"), last5(f, "e3_deg"));
+  }
+  // The single-follower keys are follower 1's.
+  EXPECT_EQ(s["errors"], s["followers"][0]["errors"]);
+  EXPECT_EQ(s["fleet"]["lost"].size(), 0u);
+
+  // Geometry (file comment). The law holds each follower on the circle (Eq. 34) but not its
+  // phase along it: J2 pulls the followers along the circle differently, and their spacing
+  // drifts from 120 deg by up to ~3 deg in 2 P_L. So the chord is checked at the measured
+  // spacing: at every sample after the start-up transient, each pair's 3-D distance equals
+  // 2 rho0 |s| sqrt(1 + c^2/4) from their measured angles, and at the run's minimum (c = 0)
+  // the distance is the chord 2 rho0 |s|. 1 m covers |e1|, |e2| and the radius errors of the
+  // transient (cm at most after 5 %) with a margin.
+  const FleetTrack tr = read_track(r.dir / "track.csv");
+  ASSERT_GT(tr.t.size(), 10000u);
+  double worst_formula = 0.0, dmin_track = 1e300, chord_at_min = 0.0, drift = 0.0;
+  for (std::size_t i = tr.t.size() / 20; i < tr.t.size(); ++i) {
+    for (int a1 = 1; a1 <= 3; ++a1) {
+      for (int b1 = a1 + 1; b1 <= 3; ++b1) {
+        const double da = std::remainder(angle(tr.hill[i], a1) - angle(tr.hill[i], b1), 2.0 * kPi);
+        const double mean = angle(tr.hill[i], b1) + da / 2.0;
+        const double sn = std::fabs(std::sin(da / 2.0)), c = std::cos(mean);
+        const double d = distance(tr.hill[i], a1, b1);
+        worst_formula = std::max(worst_formula, std::fabs(d - 2.0 * kRho0 * sn * std::sqrt(1.0 + c * c / 4.0)));
+        drift = std::max(drift, std::fabs(std::fabs(da) - 2.0 * kPi / 3.0));
+        if (d < dmin_track) {
+          dmin_track = d;
+          chord_at_min = 2.0 * kRho0 * sn;
+        }
+      }
+    }
+  }
+  const double dmin = s["fleet"]["min_distance_m"].get<double>();
+  EXPECT_LE(worst_formula, 1.0);
+  EXPECT_NEAR(dmin, dmin_track, 1.0);    // the plant's minimum over every step, sampled at 1 s
+  EXPECT_NEAR(dmin, chord_at_min, 1.0);  // the chord at the spacing of the closest pair then
+  EXPECT_LT(drift, 5.0 * kPi / 180.0);   // the spacing drift stays small (3 deg measured)
+  std::printf("min inter-follower distance %.4f m = chord at the measured spacing %.4f m; nominal chord "
+              "2 rho0 sin(pi/3) = %.4f m; spacing drift up to %.3f deg; distance vs formula within %.3e m\n",
+              dmin, chord_at_min, 2.0 * kRho0 * std::sin(kPi / 3.0), drift * 180.0 / kPi, worst_formula);
+}
+
+TEST(Fleet, KilledFollowerIsLostWithinTheStepTimeoutAndTheOthersFlyOnUnchanged) {
+  // 0.15 P_L (9078 steps); follower 2's fsw killed 2 s into the run.
+  const std::string args = "--noise 0 --duration-periods 0.15 --step-timeout-ms 3000";
+  const FleetRun base = run_fleet("fleet3_base", "", args);
+  SKIP_IF_NO_NETNS(base);
+  ASSERT_EQ(base.rc, 0) << base.sim_log;
+  const FleetRun cut = run_fleet("fleet3_killed", "--kill-fsw-after 2 --kill-follower 2", args);
+  ASSERT_EQ(cut.rc, 6) << cut.sim_log;  // finished, with a follower LOST
+  const json& s = cut.summary;
+  EXPECT_EQ(s["steps_done"], s["steps_planned"]);
+  EXPECT_TRUE(s["followers"][1]["lost"].get<bool>());
+  EXPECT_EQ(s["fleet"]["lost"], json::array({2}));
+  EXPECT_GT(s["followers"][1]["lost_step"].get<int>(), 0);
+  EXPECT_LT(s["followers"][1]["lost_step"].get<int>(), s["steps_planned"].get<int>());
+  // Marked LOST at the end of the first step timeout without its command set.
+  const double after = cut.timing["followers"][1]["lost_after_s"].get<double>();
+  EXPECT_GE(after, 3.0);
+  EXPECT_LT(after, 3.5);
+  EXPECT_NE(cut.sim_log.find("follower 2: no command set"), std::string::npos) << cut.sim_log;
+  // Followers 1 and 3 fly exactly as without the fault (deterministic lockstep, noise off).
+  for (int i : {0, 2}) {
+    SCOPED_TRACE("follower " + std::to_string(i + 1));
+    EXPECT_FALSE(s["followers"][i]["lost"].get<bool>());
+    EXPECT_EQ(s["followers"][i]["missed_steps"], 0);
+    EXPECT_EQ(s["followers"][i]["errors"], base.summary["followers"][i]["errors"]);
+    EXPECT_EQ(s["followers"][i]["thrust"], base.summary["followers"][i]["thrust"]);
+  }
+  // The lost one coasts with its thrusters off: no more delta-v than the base run's.
+  EXPECT_LT(s["followers"][1]["thrust"]["delta_v_m_s"].get<double>(),
+            base.summary["followers"][1]["thrust"]["delta_v_m_s"].get<double>());
+}
+
+}  // namespace
