@@ -205,6 +205,7 @@ void Console::pump() {
              [this](const Event& e) { on_event(e, now_ns()); },
              [this](const CommandAck& a) { on_ack(a, now_ns()); });
   for (const auto id : fleet_.newly_lost(now_ns())) {
+    if (fleet_.rows().size() < 2) break;  // a single spacecraft: the stale marking says it
     add_log(3, "FLEET sc " + std::to_string(id) + " LOST: no telemetry for " +
                    std::to_string(static_cast<int>(opt_.lost_s)) + " s");
   }

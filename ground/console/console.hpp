@@ -67,7 +67,7 @@ class Console {
   struct Options {
     std::uint32_t spacecraft_id = 1;
     double stale_s = 1.0;           // a point older than this is marked stale
-    double lost_s = 10.0;           // a follower silent this long is LOST in the fleet view
+    double lost_s = 3.0;            // a follower silent this long is LOST in the fleet view
     double command_timeout_s = 5.0; // no final stage by then: TIMED_OUT
     std::string origin = "ground-console";
   };

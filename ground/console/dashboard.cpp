@@ -135,9 +135,25 @@ void Dashboard::draw() {
     }
     attroff(attr);
   }
-  // Right side: commands, then the event log.
+  // Right side: the fleet (one row per follower, the selected one marked '>'), the commands,
+  // then the event log.
   const int rx = std::min(cols / 2 + 10, std::max(0, cols - 60));
   int r = 2;
+  const auto& fleet = c_->fleet().rows();
+  if (fleet.size() > 1) {
+    attron(A_BOLD);
+    mvprintw(r++, rx, "FLEET (select K: detail; @K / @all CMD: command one / all)");
+    attroff(A_BOLD);
+    for (std::size_t i = 0; i < fleet.size() && r < rows / 2; ++i) {
+      const FleetHealth h = c_->fleet().health(fleet[i], now);
+      const int col = h == FleetHealth::kLost ? kRed : (h == FleetHealth::kStale ? kYellow : kGreen);
+      attron(COLOR_PAIR(col));
+      mvprintw(r++, rx, "%c%.*s", fleet[i].id == c_->selected() ? '>' : ' ', std::max(0, cols - rx - 2),
+               c_->fleet().row_text(fleet[i], now).c_str());
+      attroff(COLOR_PAIR(col));
+    }
+    ++r;
+  }
   attron(A_BOLD);
   mvprintw(r++, rx, "COMMANDS (verification)");
   attroff(A_BOLD);
@@ -153,7 +169,7 @@ void Dashboard::draw() {
              VerificationTracker::stages_text(rec).c_str());
     attroff(COLOR_PAIR(col));
   }
-  r = std::max(r + 1, 12);
+  r = std::max(r + 1, fleet.size() > 1 ? r + 1 : 12);
   attron(A_BOLD);
   mvprintw(r++, rx, "EVENTS / LOG");
   attroff(A_BOLD);

@@ -54,6 +54,7 @@ struct LockstepRunner::Follower {
   std::int64_t consecutive_missed = 0;
   FollowerRecord rec;
   bool complete = false;
+  bool heard = false;  // any frame or status from this follower during the current step
   Thrusts thrust{};
   // Log order per step is canonical -- every SIL_SENSOR k, then per follower its command frames
   // of step k and its FSW_STATUS k -- whatever the arrival interleaving, so that a lockstep
@@ -153,6 +154,7 @@ void LockstepRunner::publish_sensors(std::int64_t k, double* t) {
   for (auto& f : f_) {
     f->link.plant->record_truth(k, s_.n_steps);  // of the state the command for step k will act on
     f->complete = false;
+    f->heard = false;
     if (f->rec.lost) continue;
     const formation_sensor_t m = sensor_packet(*f, k);
     *t = m.t;
@@ -165,8 +167,16 @@ void LockstepRunner::publish_sensors(std::int64_t k, double* t) {
 }
 
 void LockstepRunner::drain(Follower& f, std::int64_t step, Clock::time_point t_pub) {
+  // Frames first: receiving them services the bus, which also delivers the statuses taken below.
+  io::CanFrame fr{};
+  // Bounded: at most one step's worth of queued frames per pass.
+  for (int i = 0; i < 64 && f.link.can->receive(&fr, 0) == io::RxStatus::kFrame; ++i) {
+    f.heard = true;
+    take_frame(f, fr, step, t_pub);
+  }
   formation_fsw_status_t st{};
   while (f.status_in.pop(&st)) {
+    f.heard = true;
     f.rec.last_status = st;
     f.rec.have_status = true;
     f.rec.fsw_cycle_us.push_back(static_cast<double>(st.compute_ns) / 1e3);
@@ -174,11 +184,6 @@ void LockstepRunner::drain(Follower& f, std::int64_t step, Clock::time_point t_p
     st.compute_ns = 0;  // wall-clock fields: zeroed in the log so that it is reproducible
     st.overruns = 0;
     f.step_status.push_back(st);
-  }
-  io::CanFrame fr{};
-  // Bounded: at most one step's worth of queued frames per pass.
-  for (int i = 0; i < 64 && f.link.can->receive(&fr, 0) == io::RxStatus::kFrame; ++i) {
-    take_frame(f, fr, step, t_pub);
   }
 }
 
@@ -237,7 +242,9 @@ std::size_t LockstepRunner::live() const {
 }
 
 // A miss applies zero thrust. One follower: lost after max_missed misses in a row (the run
-// stops). A fleet in lockstep: a follower without its set within the step timeout is LOST now.
+// stops). A fleet in lockstep: a follower silent for the whole step timeout (no frame, no
+// status) is LOST now; one heard from but without a complete set (a datagram lost) is LOST only
+// after max_missed misses in a row, like a single follower.
 void LockstepRunner::count_misses(std::int64_t k, double t, Clock::time_point t_pub) {
   const bool fleet_rule = f_.size() > 1 && s_.realtime <= 0.0;
   for (auto& f : f_) {
@@ -248,7 +255,8 @@ void LockstepRunner::count_misses(std::int64_t k, double t, Clock::time_point t_
     }
     ++f->rec.missed;
     ++f->consecutive_missed;
-    if (!fleet_rule && f->consecutive_missed < s_.max_missed) continue;
+    const bool silent = fleet_rule && !f->heard;
+    if (!silent && f->consecutive_missed < s_.max_missed) continue;
     f->rec.lost = true;
     f->rec.lost_step = k + s_.k0;
     f->rec.lost_t = t;
@@ -258,9 +266,10 @@ void LockstepRunner::count_misses(std::int64_t k, double t, Clock::time_point t_
                    static_cast<long long>(f->consecutive_missed), static_cast<long long>(k));
     } else {
       std::fprintf(stderr,
-                   "sim: follower %d: no command set for step %lld within %d ms: LOST (thrusters off), %zu of %zu "
+                   "sim: follower %d: no command set for step %lld (%s): LOST (thrusters off), %zu of %zu "
                    "followers fly on\n",
-                   f->link.id, static_cast<long long>(k + s_.k0), s_.step_timeout_ms, live(), f_.size());
+                   f->link.id, static_cast<long long>(k + s_.k0),
+                   silent ? "silent for the whole step timeout" : "too many missed steps in a row", live(), f_.size());
     }
   }
   if (live() == 0) r_.fsw_lost = true;

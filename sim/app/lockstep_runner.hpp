@@ -4,8 +4,8 @@
 // follower's command set of step k and the fsw status that closes it have arrived, log them in
 // canonical order, then advance every plant holding its command (zero thrust after a miss).
 // A single follower is declared lost after max_missed misses in a row and the run stops (as
-// before fleets existed); in a fleet (N > 1) a follower whose set does not arrive within the
-// step timeout is marked LOST at once -- its thrusters off, it coasts -- and the others fly on;
+// before fleets existed); in a fleet (N > 1) a follower silent for a whole step timeout is marked
+// LOST at once -- its thrusters off, it coasts -- and the others fly on;
 // the run stops when every follower is lost. With realtime > 0 the loop is free-running at that
 // multiple of real time instead.
 #pragma once
