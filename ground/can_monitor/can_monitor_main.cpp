@@ -1,14 +1,19 @@
 // can-monitor: decodes the follower bus live (SocketCAN interface, or the bus carried over LCM
 // on hosts without CAN), printing command sets and heartbeats and flagging bad checksums and
-// sequence gaps. Exit status 1 if any problem was seen (for scripts).
+// sequence gaps. With --followers N it follows every follower's bus at once (follower K's bus
+// from fsw/io/channel_names.hpp: vcan0 / CAN0 for 1, vcanK / CAN_K otherwise) and prefixes each
+// line with "[sc K]". Exit status 1 if any problem was seen (for scripts).
 #include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "can_monitor/can_monitor.hpp"
+#include "io/channel_names.hpp"
 #include "io/lcm_bus.hpp"
 #include "io/lcm_can_transport.hpp"
 #include "io/socketcan_transport.hpp"
@@ -16,6 +21,28 @@
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void on_signal(int) { g_stop = 1; }
+
+// One follower's bus: `channel` on the LCM bus, or the SocketCAN interface `ifname`; null after
+// the error line.
+std::unique_ptr<fsw::io::CanTransport> open_bus(const std::string& can, fsw::io::LcmBus* bus, const char* channel,
+                                                const std::string& ifname) {
+  if (can == "lcm") {
+    auto l = std::make_unique<fsw::io::LcmCanTransport>(bus, channel, 0x7EAD);
+    if (!l->start(true)) {
+      std::fprintf(stderr, "can-monitor: cannot subscribe '%s'\n", channel);
+      return nullptr;
+    }
+    return l;
+  }
+  auto s = std::make_unique<fsw::io::SocketCanTransport>();
+  const auto st = s->open(ifname.c_str());
+  if (st != fsw::io::OpenStatus::kOk) {
+    std::fprintf(stderr, "can-monitor: cannot open '%s': %s (use --can lcm on kernels without CAN)\n", ifname.c_str(),
+                 fsw::io::to_string(st));
+    return nullptr;
+  }
+  return s;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -25,51 +52,60 @@ int main(int argc, char** argv) {
   std::string channel = "CAN0";
   double duration = 0.0;
   bool quiet = false;
+  int followers = 0;
   app.add_option("--can", can, "SocketCAN interface (e.g. vcan0), or 'lcm' for the bus carried over LCM");
   app.add_option("--lcm-url", lcm_url, "LCM URL when --can lcm (ttl=0 udpm or memq)");
   app.add_option("--channel", channel, "LCM channel of the bus when --can lcm");
   app.add_option("--duration", duration, "stop after this many seconds (0: until SIGINT)");
   app.add_flag("-q,--quiet", quiet, "print only problems and the final summary");
+  app.add_option("--followers", followers,
+                 "follow the buses of followers 1..N at once (their CAN-over-LCM channels or vcan interfaces), "
+                 "each line prefixed [sc K]")
+      ->check(CLI::Range(1, 32));
   CLI11_PARSE(app, argc, argv);
 
   fsw::io::LcmBus bus;
-  std::unique_ptr<fsw::io::CanTransport> t;
-  if (can == "lcm") {
-    if (!bus.open(lcm_url.c_str())) {
-      std::fprintf(stderr, "can-monitor: cannot open LCM '%s'\n", lcm_url.c_str());
-      return 2;
-    }
-    auto l = std::make_unique<fsw::io::LcmCanTransport>(&bus, channel.c_str(), 0x7EAD);
-    if (!l->start(true)) {
-      std::fprintf(stderr, "can-monitor: cannot subscribe '%s'\n", channel.c_str());
-      return 2;
-    }
-    t = std::move(l);
-  } else {
-    auto s = std::make_unique<fsw::io::SocketCanTransport>();
-    const auto st = s->open(can.c_str());
-    if (st != fsw::io::OpenStatus::kOk) {
-      std::fprintf(stderr, "can-monitor: cannot open '%s': %s (use --can lcm on kernels without CAN)\n", can.c_str(),
-                   fsw::io::to_string(st));
-      return 3;
-    }
-    t = std::move(s);
+  if (can == "lcm" && !bus.open(lcm_url.c_str())) {
+    std::fprintf(stderr, "can-monitor: cannot open LCM '%s'\n", lcm_url.c_str());
+    return 2;
+  }
+  const int n = followers > 0 ? followers : 1;
+  std::vector<fsw::io::FollowerChannels> names;
+  names.reserve(static_cast<std::size_t>(n));  // the LCM transports keep pointers into names
+  std::vector<std::unique_ptr<fsw::io::CanTransport>> buses;
+  for (int k = 1; k <= n; ++k) {
+    names.push_back(fsw::io::follower_channels(static_cast<std::uint32_t>(k)));
+    const std::string ifname = followers > 0 && k > 1 ? names.back().vcan : can;
+    auto t = open_bus(can, &bus, followers > 0 ? names.back().can : channel.c_str(), ifname);
+    if (!t) return can == "lcm" ? 2 : 3;
+    buses.push_back(std::move(t));
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  ground::CanMonitor mon;
+  std::vector<ground::CanMonitor> mon(static_cast<std::size_t>(n));
   const auto start = std::chrono::steady_clock::now();
   while (g_stop == 0) {
     if (duration > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= duration) break;
-    fsw::io::CanFrame f{};
-    if (t->receive(&f, 100000) != fsw::io::RxStatus::kFrame) continue;
-    const std::string line = mon.on_frame(f);
-    const bool problem = line.find("BAD-CRC") != std::string::npos || line.find("GAP") != std::string::npos ||
-                         line.find("MALFORMED") != std::string::npos || line.find("INCOMPLETE") != std::string::npos;
-    if (!line.empty() && (!quiet || problem)) std::printf("%s\n", line.c_str());
+    for (std::size_t k = 0; k < buses.size(); ++k) {
+      fsw::io::CanFrame f{};
+      // The first bus waits (for LCM it services the shared bus for all); the others are drained.
+      for (int i = 0; i < 64 && buses[k]->receive(&f, (k == 0 && i == 0) ? 100000 / n : 0) == fsw::io::RxStatus::kFrame; ++i) {
+        const std::string line = mon[k].on_frame(f);
+        const bool problem = line.find("BAD-CRC") != std::string::npos || line.find("GAP") != std::string::npos ||
+                             line.find("MALFORMED") != std::string::npos || line.find("INCOMPLETE") != std::string::npos;
+        if (line.empty() || (quiet && !problem)) continue;
+        if (followers > 0) std::printf("[sc %zu] %s\n", k + 1, line.c_str());
+        else std::printf("%s\n", line.c_str());
+      }
+    }
   }
-  std::printf("SUMMARY %s\n", mon.summary().c_str());
-  const auto& c = mon.counters();
-  return (c.bad_crc + c.seq_gaps + c.malformed + c.sets_incomplete + c.heartbeat_gaps) > 0 ? 1 : 0;
+  std::uint64_t problems = 0;
+  for (std::size_t k = 0; k < mon.size(); ++k) {
+    if (followers > 0) std::printf("SUMMARY [sc %zu] %s\n", k + 1, mon[k].summary().c_str());
+    else std::printf("SUMMARY %s\n", mon[k].summary().c_str());
+    const auto& c = mon[k].counters();
+    problems += c.bad_crc + c.seq_gaps + c.malformed + c.sets_incomplete + c.heartbeat_gaps;
+  }
+  return problems > 0 ? 1 : 0;
 }

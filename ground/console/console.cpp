@@ -217,6 +217,8 @@ void Console::pump() {
 bool Console::take_address(std::string* line, std::uint32_t* target, bool* handled, std::string* message) {
   *target = opt_.spacecraft_id;
   *handled = false;
+  const auto begin = line->find_first_not_of(' ');
+  *line = begin == std::string::npos ? "" : line->substr(begin);
   const auto word_end = line->find(' ');
   const std::string first = line->substr(0, word_end);
   const auto rest_begin = word_end == std::string::npos ? std::string::npos : line->find_first_not_of(' ', word_end);

@@ -52,7 +52,9 @@ FleetHealth FleetView::health(const FleetRow& r, std::int64_t now) const {
 std::vector<std::uint32_t> FleetView::newly_lost(std::int64_t now) {
   std::vector<std::uint32_t> out;
   for (auto& r : rows_) {
-    if (!r.lost_reported && health(r, now) == FleetHealth::kLost) {
+    // Only once its run is under way (a sample past step 0): before the plant starts, every fsw
+    // is silent by design.
+    if (!r.lost_reported && r.latest.step > 0 && health(r, now) == FleetHealth::kLost) {
       r.lost_reported = true;
       out.push_back(r.id);
     }

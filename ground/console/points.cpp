@@ -54,6 +54,8 @@ std::vector<Point> make_points() {
       {"telemetry_dropped", "", count<&Telemetry::telemetry_dropped>, Show::kCount},
       {"commands_accepted", "", count<&Telemetry::commands_accepted>, Show::kCount},
       {"commands_rejected", "", count<&Telemetry::commands_rejected>, Show::kCount},
+      // Last, so that the columns before it keep their places: which follower a row is from.
+      {"spacecraft_id", "", count<&Telemetry::spacecraft_id>, Show::kCount},
   };
   return p;
 }

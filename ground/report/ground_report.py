@@ -366,6 +366,12 @@ def main():
     if not tlm:
         print(f"ground-report: {a.recording}: no telemetry rows", file=sys.stderr)
         return 1
+    # A fleet recording: the detailed plots are the first spacecraft's, and every follower gets
+    # its line in the per-follower plots.
+    ids = sorted({int(num(r, "spacecraft_id")) for r in tlm if num(r, "spacecraft_id") is not None})
+    by_id = {i: [r for r in tlm if num(r, "spacecraft_id") == i] for i in ids}
+    if len(ids) > 1:
+        tlm = by_id[ids[0]]
     t = [num(r, "t") for r in tlm]
 
     def col(k, scale=1.0):
@@ -384,6 +390,23 @@ def main():
         ("Thruster commands", plot("Thruster commands", [(f"thr{i} [mN]", t, col(f"thr{i}")) for i in range(12)], "mN", step=True)),
         ("Radius", plot("PCO radius in use", [("rho0 [m]", t, col("rho0"))], "m", step=True)),
     ]
+    if len(ids) > 1:
+        def series(key, name, fn=abs):
+            return [(f"sc {i} {name}", [num(r, "t") for r in rows],
+                     [None if num(r, key) is None else fn(num(r, key)) for r in rows]) for i, rows in by_id.items()]
+
+        def force(r):
+            f = [num(r, "force_" + c) for c in "xyz"]
+            return None if None in f else math.sqrt(sum(v * v for v in f))
+
+        figs += [
+            ("Fleet: |e1| per follower", plot("|e1| per follower (log scale)", series("e1", "[m]"), "m", ylog=True)),
+            ("Fleet: |e2| per follower", plot("|e2| per follower (log scale)", series("e2", "[m]"), "m", ylog=True)),
+            ("Fleet: e3 per follower", plot("e3 per follower (log scale)", series("e3_deg", "[deg]"), "deg", ylog=True)),
+            ("Fleet: control force per follower", plot("|F| per follower", [
+                (f"sc {i} |F| [N]", [num(r, "t") for r in rows], [force(r) for r in rows]) for i, rows in by_id.items()],
+                "N")),
+        ]
     if a.track and os.path.exists(a.track):
         try:
             figs += track_figures(a.track)

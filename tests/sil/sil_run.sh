@@ -16,7 +16,9 @@
 #
 # --followers N (or a scenario whose [fleet].followers is N) starts one fsw per follower, each
 # with --spacecraft-id K (its own LCM channels and CAN bus), logs DIR/fsw.log (follower 1) and
-# DIR/fsw_K.log; --kill-fsw-after kills follower K's fsw (--kill-follower, default 1).
+# DIR/fsw_K.log; --kill-fsw-after kills follower K's fsw (--kill-follower, default 1);
+# --kill-fsw-at-pct P kills it once the plant's progress line reaches P % (P a multiple of 5),
+# whatever the machine's speed.
 # Writes DIR/{fsw.log,sim.log,summary.json,timing.json,sil.lcmlog}. Exit status: sim's status
 # (0 ok, 4 fsw lost, ...); 77 if a network namespace cannot be created here (needs root and
 # iproute2). The namespace is uniquely named and always deleted.
@@ -25,7 +27,7 @@ set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 bin="" out="" scenario="$root/sim/scenarios/cho2013_sil.toml" can="lcm" kill_after="" quiet=0
-ground=0 console=0 console_fg=0 followers="" kill_follower=1
+ground=0 console=0 console_fg=0 followers="" kill_follower=1 kill_pct=""
 fsw_args=() console_args=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -36,6 +38,7 @@ while [ $# -gt 0 ]; do
     --kill-fsw-after) kill_after="$2"; shift 2 ;;
     --followers) followers="$2"; shift 2 ;;
     --kill-follower) kill_follower="$2"; shift 2 ;;
+    --kill-fsw-at-pct) kill_pct="$2"; shift 2 ;;
     --fsw-arg) fsw_args+=("$2"); shift 2 ;;
     --quiet) quiet=1; shift ;;
     --ground) ground=1; shift ;;
@@ -116,9 +119,13 @@ run_session() {
       sleep 0.02
     done ) &
   killer=""
+  victim=${fsw_pids[$((kill_follower - 1))]}
   if [ -n "$kill_after" ]; then
-    victim=${fsw_pids[$((kill_follower - 1))]}
     ( sleep "$kill_after"; kill -KILL "$victim" 2>/dev/null ) &
+    killer=$!
+  elif [ -n "$kill_pct" ]; then
+    ( until grep -q "\[ *$kill_pct%\]" "$out/sim.log" 2>/dev/null; do sleep 0.01; done
+      kill -KILL "$victim" 2>/dev/null ) &
     killer=$!
   fi
   sim_cmd=("${in_ns[@]}" "$bin/sim" -s "$scenario" --can "$can" --log "$out/sil.lcmlog"
@@ -156,7 +163,7 @@ stop_console() {  # let it take the last samples, then SIGINT (it flushes and wr
   wait "$pid" 2>/dev/null
 }
 
-rm -f "$out/sim.rc"
+rm -f "$out/sim.rc" "$out/sim.log"
 if [ "$console_fg" = 1 ]; then
   ( sleep 1; run_session "$@" ) &
   session_pid=$!

@@ -168,15 +168,17 @@ TEST(Fleet, ThreeFollowersOnOnePcoMeetTheAccuracyTargetAtThePcoChord) {
 }
 
 TEST(Fleet, KilledFollowerIsLostWithinTheStepTimeoutAndTheOthersFlyOnUnchanged) {
-  // 0.15 P_L (9078 steps); follower 2's fsw killed 4 s after the start (the console and the
-  // DDS link need a moment to come up first).
-  const std::string args = "--noise 0 --duration-periods 0.15 --step-timeout-ms 3000";
+  // 0.15 P_L (9078 steps); follower 2's fsw killed when the plant reports 30 % (wall-clock
+  // independent).
+  // A 10 s step timeout: on a loaded 2-core machine a process can be starved for seconds, and a
+  // starved fsw must not count as lost in the fault-free run.
+  const std::string args = "--noise 0 --duration-periods 0.15 --step-timeout-ms 10000";
   const FleetRun base = run_fleet("fleet3_base", "", args);
   SKIP_IF_NO_NETNS(base);
   ASSERT_EQ(base.rc, 0) << base.sim_log;
   const fs::path rec = fs::path(FSW_SIL_OUT_DIR) / "fleet3_killed" / "ground.csv";
   const FleetRun cut = run_fleet("fleet3_killed",
-                                 "--kill-fsw-after 4 --kill-follower 2 --console --console-arg --record --console-arg " +
+                                 "--kill-fsw-at-pct 30 --kill-follower 2 --console --console-arg --record --console-arg " +
                                      rec.string(),
                                  args);
   ASSERT_EQ(cut.rc, 6) << cut.sim_log;  // finished, with a follower LOST
@@ -188,8 +190,8 @@ TEST(Fleet, KilledFollowerIsLostWithinTheStepTimeoutAndTheOthersFlyOnUnchanged) 
   EXPECT_LT(s["followers"][1]["lost_step"].get<int>(), s["steps_planned"].get<int>());
   // Marked LOST at the end of the first step timeout without its command set.
   const double after = cut.timing["followers"][1]["lost_after_s"].get<double>();
-  EXPECT_GE(after, 3.0);
-  EXPECT_LT(after, 3.5);
+  EXPECT_GE(after, 10.0);
+  EXPECT_LT(after, 10.5);
   EXPECT_NE(cut.sim_log.find("follower 2: no command set"), std::string::npos) << cut.sim_log;
   // Followers 1 and 3 fly exactly as without the fault (deterministic lockstep, noise off).
   for (int i : {0, 2}) {
@@ -199,12 +201,15 @@ TEST(Fleet, KilledFollowerIsLostWithinTheStepTimeoutAndTheOthersFlyOnUnchanged) 
     EXPECT_EQ(s["followers"][i]["errors"], base.summary["followers"][i]["errors"]);
     EXPECT_EQ(s["followers"][i]["thrust"], base.summary["followers"][i]["thrust"]);
   }
-  // The console (headless, every follower's telemetry over DDS) shows follower 2 LOST first.
+  // The console (headless, every follower's telemetry over DDS) shows follower 2 LOST during
+  // the run, followers 1 and 3 only once the run has ended (their fsw stop).
   const std::string console = slurp(cut.dir / "console.log");
   const auto lost2 = console.find("FLEET sc 2 LOST");
+  const auto ended = console.find("run ended");
   EXPECT_NE(lost2, std::string::npos) << console;
-  EXPECT_EQ(console.find("FLEET sc 1 LOST"), console.find("FLEET sc 1 LOST", lost2));
-  EXPECT_EQ(console.find("FLEET sc 3 LOST"), console.find("FLEET sc 3 LOST", lost2));
+  EXPECT_LT(lost2, ended) << console;
+  EXPECT_GT(console.find("FLEET sc 1 LOST"), ended) << console;
+  EXPECT_GT(console.find("FLEET sc 3 LOST"), ended) << console;
   // The lost one coasts with its thrusters off: no more delta-v than the base run's.
   EXPECT_LT(s["followers"][1]["thrust"]["delta_v_m_s"].get<double>(),
             base.summary["followers"][1]["thrust"]["delta_v_m_s"].get<double>());
@@ -229,13 +234,14 @@ double radius(const std::vector<double>& row, int k) {
 
 TEST(Fleet, FormationResizeTelecommandMovesEveryFollowerToTheNewRadiusKeepingItsPhase) {
   // One telecommand to every spacecraft (the broadcast id, "@all" at the console) at t = 300 s:
-  // rho0 2000 -> 1500 m, slewed at [fsw].rho0_rate = 0.2 m/s (2500 s), then 800 s to settle.
+  // rho0 2000 -> 1500 m along the smooth profile of fsw/executive/parameter_profile.hpp (peak
+  // rate [fsw].rho0_rate = 0.2 m/s: about 4000 s), then ~1700 s to settle, in 1 P_L.
   const fs::path dir = fs::path(FSW_SIL_OUT_DIR) / "fleet3_resize";
   const FleetRun r = run_fleet(
       "fleet3_resize",
       "--console --console-arg --at-t --console-arg '300 @all rho0 1500' --console-arg --record --console-arg " +
           (dir / "ground.csv").string(),
-      "--noise 0 --duration-periods 0.6 --step-timeout-ms 20000 --track-every 10 --track " +
+      "--noise 0 --duration-periods 1 --step-timeout-ms 20000 --track-every 10 --track " +
           (dir / "track.csv").string());
   SKIP_IF_NO_NETNS(r);
   ASSERT_EQ(r.rc, 0) << r.sim_log;
@@ -246,8 +252,8 @@ TEST(Fleet, FormationResizeTelecommandMovesEveryFollowerToTheNewRadiusKeepingIts
   for (int k = 1; k <= 3; ++k) {
     SCOPED_TRACE("follower " + std::to_string(k));
     EXPECT_NEAR(radius(before, k), 2000.0, 0.1);
-    // On the new circle: the residual of the slew's end after 800 s of Baumgarte settling (the
-    // constraint error decays as exp(-sqrt(beta) t)-like modes; mm expected).
+    // On the new circle: the residual of the slew's end after the Baumgarte settling (the
+    // constraint errors decay with alpha = beta = 0.002; mm expected).
     EXPECT_NEAR(radius(after, k), 1500.0, 0.05);
     EXPECT_NEAR(2.0 * after[static_cast<std::size_t>(3 * (k - 1))] - after[static_cast<std::size_t>(3 * (k - 1) + 2)],
                 0.0, 0.05);  // 2x = z
