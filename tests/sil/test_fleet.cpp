@@ -19,7 +19,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -167,6 +169,34 @@ TEST(Fleet, ThreeFollowersOnOnePcoMeetTheAccuracyTargetAtThePcoChord) {
               dmin, chord_at_min, 2.0 * kRho0 * std::sin(kPi / 3.0), drift * 180.0 / kPi, worst_formula);
 }
 
+// Mission time of each spacecraft's last TLM row in a console recording.
+std::map<int, double> last_sample_times(const fs::path& csv) {
+  std::ifstream f(csv);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> header;
+  {
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) header.push_back(c);
+  }
+  const auto col = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const std::size_t ti = col("t"), si = col("spacecraft_id");
+  std::map<int, double> out;
+  while (std::getline(f, line)) {
+    if (line.rfind("TLM,", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    if (cells.size() <= std::max(ti, si)) continue;
+    out[std::stoi(cells[si])] = std::stod(cells[ti]);
+  }
+  return out;
+}
+
 TEST(Fleet, KilledFollowerIsLostWithinTheStepTimeoutAndTheOthersFlyOnUnchanged) {
   // 0.15 P_L (9078 steps); follower 2's fsw killed when the plant reports 30 % (wall-clock
   // independent).
@@ -201,15 +231,20 @@ TEST(Fleet, KilledFollowerIsLostWithinTheStepTimeoutAndTheOthersFlyOnUnchanged) 
     EXPECT_EQ(s["followers"][i]["errors"], base.summary["followers"][i]["errors"]);
     EXPECT_EQ(s["followers"][i]["thrust"], base.summary["followers"][i]["thrust"]);
   }
-  // The console (headless, every follower's telemetry over DDS) shows follower 2 LOST during
-  // the run, followers 1 and 3 only once the run has ended (their fsw stop).
+  // The console (headless, every follower's telemetry over DDS) shows follower 2 LOST, and it
+  // stays lost (no later sample of it) while followers 1 and 3 go on to the end of the run. (The
+  // lockstep holds the whole fleet while it waits out the step timeout, so every row may be
+  // reported LOST once then; 1 and 3 come back.)
   const std::string console = slurp(cut.dir / "console.log");
-  const auto lost2 = console.find("FLEET sc 2 LOST");
-  const auto ended = console.find("run ended");
-  EXPECT_NE(lost2, std::string::npos) << console;
-  EXPECT_LT(lost2, ended) << console;
-  EXPECT_GT(console.find("FLEET sc 1 LOST"), ended) << console;
-  EXPECT_GT(console.find("FLEET sc 3 LOST"), ended) << console;
+  const auto lost2 = console.rfind("FLEET sc 2 LOST");
+  ASSERT_NE(lost2, std::string::npos) << console;
+  EXPECT_LT(lost2, console.find("run ended")) << console;
+  const auto last_t = last_sample_times(rec);
+  ASSERT_EQ(last_t.size(), 3u);
+  const double end_t = s["sim_time_s"].get<double>();
+  EXPECT_LT(last_t.at(2), s["followers"][1]["lost_t_s"].get<double>() + 1.0);
+  EXPECT_GT(last_t.at(1), end_t - 2.0);
+  EXPECT_GT(last_t.at(3), end_t - 2.0);
   // The lost one coasts with its thrusters off: no more delta-v than the base run's.
   EXPECT_LT(s["followers"][1]["thrust"]["delta_v_m_s"].get<double>(),
             base.summary["followers"][1]["thrust"]["delta_v_m_s"].get<double>());
@@ -259,11 +294,12 @@ TEST(Fleet, FormationResizeTelecommandMovesEveryFollowerToTheNewRadiusKeepingIts
                 0.0, 0.05);  // 2x = z
   }
   // Each keeps its phase: the spacing to follower 1 is what it was before the command, to the
-  // spacing's natural J2 drift over the run (0.3 deg per 2400 s measured at constant radius).
+  // spacing's natural J2 drift over the run (at constant radius up to 0.85 deg in 1 P_L,
+  // measured in the 2 P_L run; 0.64 deg here).
   for (int k = 2; k <= 3; ++k) {
     const double was = std::remainder(angle(before, k) - angle(before, 1), 2.0 * kPi);
     const double is = std::remainder(angle(after, k) - angle(after, 1), 2.0 * kPi);
-    EXPECT_NEAR(is * 180.0 / kPi, was * 180.0 / kPi, 0.5) << "follower " << k;
+    EXPECT_NEAR(is * 180.0 / kPi, was * 180.0 / kPi, 1.5) << "follower " << k;
     std::printf("follower %d: spacing to follower 1 %.4f deg before, %.4f deg after; radius %.4f m -> %.4f m\n", k,
                 was * 180.0 / kPi, is * 180.0 / kPi, radius(before, k), radius(after, k));
   }
