@@ -60,7 +60,9 @@ struct Options {
 void add_options(CLI::App& app, Options& o) {
   app.add_option("-c,--config", o.config_path, "scenario TOML with an [fsw] table (e.g. sim/scenarios/cho2013_sil.toml)")
       ->check(CLI::ExistingFile);
-  app.add_option("--lcm-url", o.lcm_url, "LCM URL the sensor packets and mode commands arrive on (udpm with ttl=0, or memq)");
+  app.add_option("--lcm-url", o.lcm_url,
+                 "LCM URL the sensor packets arrive on (udpm with ttl=0, or memq; default: the spacecraft's, "
+                 "io/channel_names.hpp)");
   app.add_option("--lcm-url-out", o.lcm_url_out, "LCM URL for the status and the CAN-over-LCM frames (may equal --lcm-url)");
   app.add_option("--can", o.can, "CAN interface for SocketCAN (e.g. vcan0), or 'lcm' for the loopback transport over LCM");
   app.add_option("--mode", o.mode, "mode after boot: standby, keep or reconfig (default: [fsw].mode, else keep)")
@@ -231,6 +233,7 @@ int main(int argc, char** argv) {
   opt.mode_given = app.count("--mode") > 0;
   const fsw::io::FollowerChannels channels = fsw::io::follower_channels(opt.spacecraft_id);
   if (app.count("--can") == 0) opt.can = channels.vcan;
+  if (app.count("--lcm-url") == 0) opt.lcm_url = channels.sensor_url;
 
   fsw::executive::ExecutiveConfig cfg{};
   if (!make_config(opt, &cfg)) return 2;

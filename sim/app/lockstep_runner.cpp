@@ -72,7 +72,8 @@ LockstepRunner::LockstepRunner(const LockstepSettings& settings, const std::vect
   // Reserved for the usual run; a longer one grows them (the plant, not the flight code).
   const auto expected = static_cast<std::size_t>(std::min<std::int64_t>(s_.n_steps + 1, std::int64_t{1} << 22));
   for (const auto& l : followers) {
-    f_.push_back(std::make_unique<Follower>(l, links.out, follower_seed(s_.noise.seed, l.id), expected));
+    f_.push_back(std::make_unique<Follower>(l, l.sensor_bus != nullptr ? l.sensor_bus : links.out,
+                                            follower_seed(s_.noise.seed, l.id), expected));
   }
   positions_.resize(f_.size());
   r_.step_us.reserve(expected);

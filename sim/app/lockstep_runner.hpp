@@ -93,6 +93,7 @@ struct FollowerLink {
   SilPlant* plant = nullptr;
   io::CanTransport* can = nullptr;
   io::FollowerChannels names{};
+  io::LcmBus* sensor_bus = nullptr;  // its sensor packets' bus (null: SilLinks::out)
 };
 
 struct SilLinks {

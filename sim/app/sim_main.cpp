@@ -174,6 +174,7 @@ int main(int argc, char** argv) {
   std::vector<fsw::io::FollowerChannels> names;
   names.reserve(plants.size());
   std::vector<std::unique_ptr<fsw::io::CanTransport>> cans;
+  std::vector<std::unique_ptr<fsw::io::LcmBus>> sensor_buses;
   std::vector<fsw::sim::FollowerLink> followers;
   bool socketcan = false;
   for (std::size_t i = 0; i < plants.size(); ++i) {
@@ -185,7 +186,17 @@ int main(int argc, char** argv) {
     fsw::io::CanOpenResult can = fsw::io::open_can("sim", can_name, &buses.in(), endpoint);
     if (!can.transport) return can.exit_code;
     socketcan = can.socketcan;
-    followers.push_back({id, id == 1 ? setup.plant.get() : setup.others[i - 1].get(), can.transport.get(), names.back()});
+    fsw::io::LcmBus* sensor_bus = &buses.out();
+    if (id != 1) {  // follower K's packets on its own port (io/channel_names.hpp)
+      sensor_buses.push_back(std::make_unique<fsw::io::LcmBus>());
+      if (!sensor_buses.back()->open(names.back().sensor_url)) {
+        std::fprintf(stderr, "sim: cannot open LCM '%s'\n", names.back().sensor_url);
+        return fsw::io::kExitLcmOpenFailed;
+      }
+      sensor_bus = sensor_buses.back().get();
+    }
+    followers.push_back({id, id == 1 ? setup.plant.get() : setup.others[i - 1].get(), can.transport.get(), names.back(),
+                         sensor_bus});
     cans.push_back(std::move(can.transport));
   }
 
