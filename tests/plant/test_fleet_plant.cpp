@@ -4,11 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <numbers>
 #include <vector>
 
 #include "app/fleet_safety.hpp"
 #include "app/fleet_setup.hpp"
+#include "config/scenario.hpp"
 #include "gnc/orbit/hill_frame.hpp"
 #include "plant/plant.hpp"
 
@@ -134,6 +137,52 @@ TEST(FleetSafety, MinimumDistancePairAndKeepOutEntries) {
   EXPECT_DOUBLE_EQ(j["keep_out_events"][0]["t_s"].get<double>(), 2.0);
   EXPECT_DOUBLE_EQ(j["keep_out_events"][0]["distance_m"].get<double>(), 5.0);
   EXPECT_DOUBLE_EQ(j["keep_out_events"][1]["t_s"].get<double>(), 5.0);
+}
+
+}  // namespace
+
+namespace {
+
+// A scenario file holding only `text` ([fleet] is read on its own).
+std::string fleet_file(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/fleet_" + name + ".toml";
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+  return path;
+}
+
+std::string error_of(const std::string& name, const std::string& text) {
+  try {
+    (void)fsw::config::load_fleet_table(fleet_file(name, text));
+  } catch (const fsw::config::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(FleetTable, ParsesEachPlacementAndRefusesBadEntriesNamingTheKey) {
+  EXPECT_EQ(fsw::config::load_fleet_table(fleet_file("absent", "[sil]\nrate_hz = 10.0\n")).followers, 1);
+  const auto n = fsw::config::load_fleet_table(
+      fleet_file("nested", "[fleet]\nfollowers = 2\nplacement = \"nested\"\nradii_m = [1000, 3000.5]\nkeep_out_m = 50\n"));
+  EXPECT_EQ(n.followers, 2);
+  EXPECT_EQ(n.placement, fsw::config::Placement::kNested);
+  EXPECT_DOUBLE_EQ(n.rho0_of(2, 2000.0), 3000.5);
+  EXPECT_DOUBLE_EQ(n.keep_out_m, 50.0);
+  const auto p = fsw::config::load_fleet_table(fleet_file("pco", "[fleet]\nfollowers = 4\n"));
+  EXPECT_DOUBLE_EQ(p.phase_of(3), std::numbers::pi);
+  EXPECT_DOUBLE_EQ(p.rho0_of(3, 2000.0), 2000.0);
+  EXPECT_NE(error_of("many", "[fleet]\nfollowers = 33\n").find("[fleet].followers"), std::string::npos);
+  EXPECT_NE(error_of("zero", "[fleet]\nfollowers = 0\n").find("[fleet].followers"), std::string::npos);
+  EXPECT_NE(error_of("ring", "[fleet]\nplacement = \"ring\"\n").find("[fleet].placement"), std::string::npos);
+  EXPECT_NE(error_of("count", "[fleet]\nfollowers = 3\nplacement = \"nested\"\nradii_m = [1000, 2000]\n")
+                .find("[fleet].radii_m"),
+            std::string::npos);
+  EXPECT_NE(error_of("nan", "[fleet]\nfollowers = 1\nradii_m = [nan]\n").find("[fleet].radii_m"), std::string::npos);
+  EXPECT_NE(error_of("explicit", "[fleet]\nfollowers = 1\nplacement = \"explicit\"\nhill_states = [[1, 2, 3]]\n")
+                .find("[fleet].hill_states"),
+            std::string::npos);
+  EXPECT_NE(error_of("unknown", "[fleet]\nfolowers = 3\n").find("[fleet].folowers"), std::string::npos);
 }
 
 }  // namespace
