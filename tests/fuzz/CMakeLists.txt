@@ -1,14 +1,50 @@
-# Fuzz targets for the CAN and LCM decoders. With clang (and libFuzzer), run_libfuzzer.sh builds
-# them with -fsanitize=fuzzer and runs each for a bounded time; with any compiler, the same
-# targets also run under a seeded stand-alone driver (fuzz_smoke_*).
-foreach(t can_decode lcm_decode)
-  add_executable(fuzz_smoke_${t} fuzz_${t}.cpp fuzz_driver.cpp)
-  target_link_libraries(fuzz_smoke_${t} PRIVATE fsw_io project_warnings)
-  add_test(NAME fuzz_smoke_${t} COMMAND fuzz_smoke_${t} 200000)
-  set_tests_properties(fuzz_smoke_${t} PROPERTIES TIMEOUT 300 LABELS fuzz)
-endforeach()
+# Fuzz targets (docs/fuzzing.md). Each target is built two ways:
+#   FSW_FUZZ_ENGINE=driver (default, any compiler): linked with fuzz_driver.cpp, a seeded, bounded
+#     loop over the target's structure-aware mutator (tests fuzz_smoke_*, in every preset);
+#   FSW_FUZZ_ENGINE=libfuzzer (clang): linked with -fsanitize=fuzzer, for the coverage-guided runs
+#     of run_libfuzzer.sh (a separate clang build tree it configures itself).
+set(FSW_FUZZ_ENGINE driver CACHE STRING "driver (stand-alone, any compiler) or libfuzzer (clang)")
+
+set(FSW_FUZZ_TARGETS "" CACHE INTERNAL "fuzz targets")
+function(fsw_fuzz_target name)
+  if(FSW_FUZZ_ENGINE STREQUAL "libfuzzer")
+    add_executable(${name} ${name}.cpp)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(${name} ${name}.cpp fuzz_driver.cpp)
+  endif()
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${ARGN} project_warnings)
+  set(FSW_FUZZ_TARGETS ${FSW_FUZZ_TARGETS} ${name} CACHE INTERNAL "fuzz targets")
+endfunction()
+
+fsw_fuzz_target(fuzz_sensor_stream fsw_executive)
+fsw_fuzz_target(fuzz_can_decode fsw_io)
+fsw_fuzz_target(fuzz_lcm_decode fsw_io)
+fsw_fuzz_target(fuzz_telecommand_wire fsw_telecommand)
+fsw_fuzz_target(fuzz_scenario fsw_config)
+
+if(FSW_FUZZ_ENGINE STREQUAL "libfuzzer")
+  return()
+endif()
+
+# A real recording (the console's Recorder), the seed of the recording-parser fuzzer.
+add_executable(fuzz_make_recording make_recording.cpp)
+target_link_libraries(fuzz_make_recording PRIVATE ground_core project_warnings)
+
+# Stand-alone driver runs (a few seconds each): name, iterations, seed files.
+function(fsw_fuzz_smoke name iterations)
+  add_test(NAME ${name} COMMAND ${name} ${iterations} ${ARGN})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 120 LABELS fuzz)
+endfunction()
+fsw_fuzz_smoke(fuzz_sensor_stream 20000)
+fsw_fuzz_smoke(fuzz_can_decode 200000)
+fsw_fuzz_smoke(fuzz_lcm_decode 200000)
+fsw_fuzz_smoke(fuzz_telecommand_wire 200000)
+fsw_fuzz_smoke(fuzz_scenario 3000 ${CMAKE_SOURCE_DIR}/sim/scenarios)
+
+# Coverage-guided libFuzzer runs of every target, a few seconds each (clang; skipped without it).
 add_test(NAME fuzz_libfuzzer_bounded
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_libfuzzer.sh 20
-                 ${CMAKE_BINARY_DIR}/fsw/interfaces/lcmgen ${CMAKE_CURRENT_BINARY_DIR}/libfuzzer)
-# Builds its own -fsanitize=fuzzer,address targets: once (Release preset) is enough.
-set_tests_properties(fuzz_libfuzzer_bounded PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS "fuzz;long")
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_libfuzzer.sh 5 ${CMAKE_CURRENT_BINARY_DIR}/libfuzzer)
+# Builds its own -fsanitize=fuzzer,address tree: once (Release preset) is enough.
+set_tests_properties(fuzz_libfuzzer_bounded PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS "fuzz;long")

@@ -1,5 +1,6 @@
-// libFuzzer target: LCM decoding (lcm-gen C code: fingerprint, bounds) of every type the flight
-// software accepts, followed by the flight software's own validation.
+// libFuzzer target: byte-level LCM decoding (lcm-gen C code: fingerprint, bounds) of every type
+// the flight software accepts, then the validation of a decoded sensor packet. Raw bytes only: the
+// structure-aware sensor target, which gets packets past decoding, is fuzz_sensor_stream.cpp.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>

@@ -1,28 +1,39 @@
 #!/usr/bin/env bash
-# Builds the fuzz targets with clang + libFuzzer (+ ASan/UBSan) and runs each for a bounded time.
-#   run_libfuzzer.sh SECONDS LCMGEN_DIR WORK_DIR
+# Builds every fuzz target with clang + libFuzzer (+ ASan/UBSan) and runs each for a bounded time
+# (the CI run; the 10-minute campaign is run_campaign.sh). A failure of any target fails the run.
+#   run_libfuzzer.sh SECONDS WORK_DIR BIN_DIR [TARGET...]
+# BIN_DIR: the project's build bin/ (fuzz_make_recording, for the recording-parser seed).
 # Exit 77 (skip) when clang or libFuzzer is not installed (Debian: clang libclang-rt-14-dev).
 set -euo pipefail
-secs=$1 lcmgen=$2 work=$3
+secs=$1 work=$2 bin=$3
+shift 3
 here=$(cd "$(dirname "$0")" && pwd)
-root=$(cd "$here/../.." && pwd)
-cxx=$(command -v clang++ || true)
-cc=$(command -v clang || true)
-[ -n "$cxx" ] && [ -n "$cc" ] || { echo "run_libfuzzer: SKIP: clang not installed"; exit 77; }
+# shellcheck source=targets.sh
+. "$here/targets.sh"
+targets=${*:-$fuzz_targets recording}
 mkdir -p "$work"
-echo 'extern "C" int LLVMFuzzerTestOneInput(const unsigned char*, unsigned long) { return 0; }' > "$work/probe.cpp"
-"$cxx" -fsanitize=fuzzer "$work/probe.cpp" -o "$work/probe" 2>/dev/null ||
-  { echo "run_libfuzzer: SKIP: clang has no libFuzzer runtime (libclang-rt-*-dev)"; exit 77; }
-[ -f "$lcmgen/formation_sensor_t.c" ] || { echo "run_libfuzzer: generated LCM code missing in $lcmgen (build fsw_lcm_types)"; exit 2; }
-flags=(-O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -I"$root/fsw" -I"$lcmgen")
-for c in "$lcmgen"/formation_*.c; do
-  "$cc" -O1 -g -fsanitize=fuzzer-no-link,address,undefined -I"$lcmgen" -c "$c" -o "$work/$(basename "$c" .c).o"
-done
-"$cxx" -std=c++20 "${flags[@]}" "$here/fuzz_can_decode.cpp" "$root/fsw/io/can_codec.cpp" -o "$work/fuzz_can_decode"
-"$cxx" -std=c++20 "${flags[@]}" "$here/fuzz_lcm_decode.cpp" "$root/fsw/io/message_validation.cpp" \
-  "$work"/formation_*.o -o "$work/fuzz_lcm_decode"
-for t in fuzz_can_decode fuzz_lcm_decode; do
-  mkdir -p "$work/corpus_$t"
+build=${FSW_FUZZ_BUILD:-$work/build}  # the clang tree (run_campaign.sh shares one)
+"$here/build_clang.sh" fuzz "$build" || exit $?
+status=0
+for t in $targets; do
+  corpus=$work/corpus_$t
+  mkdir -p "$corpus" "$work/artifacts"
   echo "run_libfuzzer: $t for ${secs}s"
-  "$work/$t" -max_total_time="$secs" -print_final_stats=1 "$work/corpus_$t" 2>&1 | tail -4
+  if [ "$t" = recording ]; then
+    python3 -c 'import atheris' 2>/dev/null || { echo "run_libfuzzer: recording: SKIP: atheris not installed"; continue; }
+    mkdir -p "$work/seeds_recording"
+    "$bin/fuzz_make_recording" "$work/seeds_recording/keep_run.csv" 20
+    cmd=(python3 "$here/fuzz_recording.py" "$corpus" "$work/seeds_recording")
+  else
+    # the read-only seed directories come after the corpus that libFuzzer writes to
+    # shellcheck disable=SC2207
+    cmd=("$build/bin/$t" $(fuzz_opts "$t" "$work") "$corpus" $(fuzz_seeds "$t" "$work"))
+  fi
+  if ! "${cmd[@]}" -max_total_time="$secs" -print_final_stats=1 -artifact_prefix="$work/artifacts/$t-" \
+      > "$work/$t.log" 2>&1; then
+    echo "run_libfuzzer: $t FAILED:"; grep -E "ERROR|SUMMARY|fuzz_|Traceback|Error" "$work/$t.log" | head -20
+    status=1
+  fi
+  grep -E "^(stat::number_of_executed_units|stat::average_exec_per_sec|stat::new_units_added)|DONE|Done" "$work/$t.log" | tail -4
 done
+exit $status

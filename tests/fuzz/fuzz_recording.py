@@ -1,0 +1,130 @@
+#!/usr/bin/env python3
+"""Coverage-guided fuzzer (atheris, libFuzzer for Python) of ground-report's reading of a console
+recording (ground/report/ground_report.py: read_recording and the report built from it).
+
+Every input is written to a file and given to ground-report's main() exactly as on the command
+line; it must return 0 (a report), 1 (no telemetry) or 2 (not a recording), never raise, and never
+run without bound (libFuzzer's -timeout makes a slow input a failure). Seeds: real recordings
+written by the console's Recorder (fuzz_make_recording). The custom mutator works on rows and
+fields: hostile numbers (nan, inf, 1e999, 1e16 and 1e16 + 4, -0, huge integers), wrong types,
+fields past the CSV field limit, quotes and newlines, wrong field counts, unknown row kinds,
+duplicated, dropped and reordered rows, a header with columns missing, a file cut mid-row;
+otherwise libFuzzer's byte mutation.
+
+  fuzz_recording.py SEED_OR_CORPUS_DIR... [libFuzzer flags, e.g. -max_total_time=600]
+  fuzz_recording.py --replay DIR...   (each input once, without atheris: for coverage.py)
+"""
+import contextlib
+import csv  # noqa: F401  (imported before instrumentation: only ground_report is instrumented)
+import html  # noqa: F401
+import io
+import math  # noqa: F401
+import os
+import random
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "ground", "report"))
+REPLAY = len(sys.argv) > 1 and sys.argv[1] == "--replay"
+if REPLAY:
+    import ground_report
+else:
+    import atheris
+    with atheris.instrument_imports():
+        import ground_report
+
+WORK = tempfile.mkdtemp(prefix="fuzz_recording_")
+REC = os.path.join(WORK, "rec.csv")
+OUT = os.path.join(WORK, "report.html")
+DBC = ground_report.default_dbc()
+
+HOSTILE = ["nan", "-nan", "inf", "-inf", "1e999", "-1e999", "1e16", "10000000000000004", "1e30", "1.0000001e30",
+           "1e10", "10000000001", "-0", "0", "-1", "9007199254740992", "9007199254740993", "5.5", "abc", "",
+           " 1", "0x10", "1_0", "\"1\"", "\"a,b\"", "\"line\nbreak\"", "\"", "\x00", "\u00e9", "1" * 5000,
+           "TLM", "EVT", "ACK", "XYZ", "2", "4", "99", "255", "256"]
+
+
+def test_one(data):
+    with open(REC, "wb") as f:
+        f.write(data)
+    argv = sys.argv
+    sys.argv = ["ground-report", REC, "-o", OUT, "--dbc", DBC]
+    try:
+        with contextlib.redirect_stderr(io.StringIO()), contextlib.redirect_stdout(io.StringIO()):
+            rc = ground_report.main()
+    finally:
+        sys.argv = argv
+    if rc not in (0, 1, 2):
+        raise AssertionError(f"ground-report returned {rc!r}")
+    if rc == 0 and not os.path.exists(OUT):
+        raise AssertionError("exit 0 without a report")
+
+
+def mutate_rows(data, rng):
+    text = data.decode("utf-8", errors="replace")
+    lines = text.split("\n")
+    if len(lines) < 2:
+        return None
+    body = range(1, len(lines)) if len(lines) > 1 else range(0, 1)
+    i = rng.choice(body)
+    op = rng.randrange(7)
+    if op <= 2:  # one to three fields of a row get hostile values
+        fields = lines[i].split(",")
+        for _ in range(rng.randint(1, 3)):
+            fields[rng.randrange(len(fields))] = rng.choice(HOSTILE)
+        lines[i] = ",".join(fields)
+    elif op == 3:  # duplicate, drop or swap rows
+        j = rng.choice(body)
+        choice = rng.randrange(3)
+        if choice == 0:
+            lines.insert(j, lines[i])
+        elif choice == 1:
+            del lines[i]
+        else:
+            lines[i], lines[j] = lines[j], lines[i]
+    elif op == 4:  # a field added or removed
+        fields = lines[i].split(",")
+        if rng.randrange(2) and len(fields) > 1:
+            del fields[rng.randrange(len(fields))]
+        else:
+            fields.insert(rng.randrange(len(fields) + 1), rng.choice(HOSTILE))
+        lines[i] = ",".join(fields)
+    elif op == 5:  # the header: a column dropped or renamed
+        fields = lines[0].split(",")
+        k = rng.randrange(len(fields))
+        if rng.randrange(2):
+            del fields[k]
+        else:
+            fields[k] = rng.choice(["t", "seq", "mode", "kind", "x", ""])
+        lines[0] = ",".join(fields)
+    else:  # cut the file part-way through a row
+        out = "\n".join(lines).encode()
+        return out[:rng.randrange(len(out) + 1)]
+    return "\n".join(lines).encode("utf-8", errors="replace")
+
+
+def custom_mutator(data, max_size, seed):
+    rng = random.Random(seed)
+    out = mutate_rows(data, rng) if rng.randrange(5) else None
+    if out is None:
+        out = atheris.Mutate(data, max_size)
+    return out[:max_size]
+
+
+def replay(dirs):
+    n = 0
+    for d in dirs:
+        for name in sorted(os.listdir(d)):
+            with open(os.path.join(d, name), "rb") as f:
+                test_one(f.read())
+            n += 1
+    print(f"fuzz_recording: replayed {n} inputs, no failure")
+
+
+if __name__ == "__main__":
+    if REPLAY:
+        replay(sys.argv[2:])
+    else:
+        atheris.Setup(sys.argv + ["-max_len=65536", "-timeout=20"], test_one, custom_mutator=custom_mutator)
+        atheris.Fuzz()

@@ -1,0 +1,47 @@
+# The fuzz targets and what each needs (sourced by run_libfuzzer.sh and run_campaign.sh).
+# fuzz_targets: every libFuzzer target; fuzz_opts T WORK: its libFuzzer options; fuzz_seeds T
+# WORK: its read-only seed directories (made in WORK at run time); fuzz_sources T GEN_DIR: the files whose coverage
+# is reported for it (the validation code the target is meant to reach).
+# shellcheck shell=bash
+fuzz_targets="fuzz_sensor_stream fuzz_can_decode fuzz_telecommand_wire fuzz_scenario fuzz_lcm_decode"
+
+fuzz_opts() {
+  local t=$1 work=$2 root
+  root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+  case $t in
+    fuzz_sensor_stream) echo "-max_len=12608" ;;   # 64 records of 1 + 196 bytes
+    fuzz_can_decode) echo "-max_len=3072" ;;        # 256 frames of 12 bytes
+    fuzz_telecommand_wire) echo "-max_len=1030" ;;
+    fuzz_lcm_decode) echo "-max_len=512" ;;
+    fuzz_scenario)
+      # Dictionary: every table and key of the real scenario files, and the value forms.
+      {
+        grep -ohE '^\[[a-z_.0-9]+\]' "$root"/sim/scenarios/*.toml | sort -u | sed 's/.*/"&"/'
+        grep -ohE '^[a-z_0-9]+ *=' "$root"/sim/scenarios/*.toml | sed 's/ *=$//' | sort -u | sed 's/.*/"& = "/'
+        printf '"%s"\n' nan inf -inf 1e309 -0.0 9223372036854775808 true '[' ']' '\"' '#'
+      } > "$work/scenario.dict"
+      echo "-max_len=16384 -dict=$work/scenario.dict" ;;
+  esac
+}
+
+fuzz_seeds() {
+  local t=$1 work=$2 root
+  root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+  if [ "$t" = fuzz_scenario ]; then
+    mkdir -p "$work/seeds_scenario"
+    cp "$root"/sim/scenarios/*.toml "$work/seeds_scenario/"
+    echo "$work/seeds_scenario"
+  fi
+}
+
+fuzz_sources() {
+  local t=$1 gen=$2 root
+  root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+  case $t in
+    fuzz_sensor_stream) echo "$root/fsw/io/message_validation.cpp $root/fsw/executive/gnc_cycle.cpp $gen/lcmgen/formation_sensor_t.c" ;;
+    fuzz_can_decode) echo "$root/fsw/io/can_codec.cpp" ;;
+    fuzz_telecommand_wire) echo "$root/fsw/io/dds/telecommand.cpp" ;;
+    fuzz_scenario) echo "$root/fsw/config/scenario.cpp $root/fsw/config/table_reader.cpp" ;;
+    fuzz_lcm_decode) echo "$gen/lcmgen/formation_sensor_t.c $gen/lcmgen/formation_can_frame_t.c" ;;
+  esac
+}
