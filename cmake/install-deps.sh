@@ -37,6 +37,17 @@ if ! python3 -c 'import cantools' 2>/dev/null; then
     echo "install-deps: cantools unavailable; DBC checks will skip"
 fi
 
+# atheris (coverage-guided fuzzing of Python, libFuzzer's engine) and coverage.py: the fuzzing of
+# ground-report's recording parser and its coverage figures (tests/fuzz, docs/fuzzing.md).
+for mod in atheris coverage; do
+  if ! python3 -c "import $mod" 2>/dev/null; then
+    echo "install-deps: pip install $mod"
+    python3 -m pip install --quiet "$mod" 2>/dev/null ||
+      python3 -m pip install --quiet --break-system-packages "$mod" ||
+      echo "install-deps: $mod unavailable; the recording fuzzer's libFuzzer run / coverage will skip"
+  fi
+done
+
 # The Python cyclonedds binding (ground tests: a telemetry subscriber generated from the IDL).
 # It must match the C library (Debian's 0.10.2): the PyPI wheels bundle another version whose
 # idlc back end the system idlc cannot load, so build 0.10.2 from source against /usr.

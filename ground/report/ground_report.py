@@ -196,6 +196,9 @@ MAX_ABS = 1e30
 MAX_T = 1e10          # s, three centuries of mission time
 MAX_SEQ = 2.0 ** 53   # sequence numbers and command ids are exact integers below this
 MAX_LISTED = 50       # skipped rows listed one by one in the report (all are counted)
+# The columns the report reads (the console writes them all, console/recorder.cpp).
+REQUIRED = (["kind", "seq", "t", "mode", "e1", "e2", "e3_deg", "e4", "rho0", "severity", "text"]
+            + [f"force_{c}" for c in "xyz"] + [f"torque_{c}" for c in "xyz"] + [f"thr{i}" for i in range(12)])
 
 
 def _finite(v, lo=-MAX_ABS, hi=MAX_ABS):
@@ -252,8 +255,14 @@ def read_recording(path):
             header = next(reader)
         except (StopIteration, csv.Error):
             header = None
-        if not header or header[0] != "kind" or "t" not in header or "seq" not in header or "mode" not in header:
+        if not header or header[0] != "kind":
             raise ValueError("not a ground-console recording")
+        missing = [k for k in REQUIRED if k not in header]
+        if missing or len(set(header)) != len(header):
+            # the report reads each of these columns of every row: without one (or with one
+            # twice) it cannot say what the row means
+            raise ValueError("not a ground-console recording: " + (f"column {missing[0][:40]!r} missing" if missing
+                             else "a column name repeated"))
         numeric = [k for k in header if k not in ("kind", "severity", "text")]
         while True:
             try:

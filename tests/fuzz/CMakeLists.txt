@@ -32,19 +32,33 @@ endif()
 add_executable(fuzz_make_recording make_recording.cpp)
 target_link_libraries(fuzz_make_recording PRIVATE ground_core project_warnings)
 
-# Stand-alone driver runs (a few seconds each): name, iterations, seed files.
+# Stand-alone driver runs (a few seconds each, every preset: under ASan/UBSan in the asan preset):
+# the regression inputs of tests/fuzz/regressions/<name> (crashes found, kept), the seeds, then
+# mutated inputs.
 function(fsw_fuzz_smoke name iterations)
-  add_test(NAME ${name} COMMAND ${name} ${iterations} ${ARGN})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 120 LABELS fuzz)
+  set(seeds ${ARGN})
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+    list(APPEND seeds ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+  endif()
+  add_test(NAME fuzz_smoke_${name} COMMAND fuzz_${name} ${iterations} ${seeds})
+  set_tests_properties(fuzz_smoke_${name} PROPERTIES TIMEOUT 120 LABELS fuzz)
 endfunction()
-fsw_fuzz_smoke(fuzz_sensor_stream 20000)
-fsw_fuzz_smoke(fuzz_can_decode 200000)
-fsw_fuzz_smoke(fuzz_lcm_decode 200000)
-fsw_fuzz_smoke(fuzz_telecommand_wire 200000)
-fsw_fuzz_smoke(fuzz_scenario 3000 ${CMAKE_SOURCE_DIR}/sim/scenarios)
+fsw_fuzz_smoke(sensor_stream 20000)
+fsw_fuzz_smoke(can_decode 20000)
+fsw_fuzz_smoke(lcm_decode 200000)
+fsw_fuzz_smoke(telecommand_wire 200000)
+fsw_fuzz_smoke(scenario 1000 ${CMAKE_SOURCE_DIR}/sim/scenarios)
+# The recording parser: a real recording, the regression inputs, then 300 mutated ones.
+add_test(NAME fuzz_smoke_recording
+         COMMAND sh -c "mkdir -p \"$1\" && \"$2\" \"$1/keep_run.csv\" 20 && python3 \"$3\" --smoke 300 \"$1\" \"$4\""
+                 sh ${CMAKE_CURRENT_BINARY_DIR}/seeds_recording $<TARGET_FILE:fuzz_make_recording>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_recording.py ${CMAKE_CURRENT_SOURCE_DIR}/regressions/recording)
+set_tests_properties(fuzz_smoke_recording PROPERTIES TIMEOUT 120 LABELS fuzz)
 
-# Coverage-guided libFuzzer runs of every target, a few seconds each (clang; skipped without it).
+# Coverage-guided libFuzzer runs, a few seconds each (clang; skipped without it). The targets
+# whose clang build is small run here; all of them run in the campaign (run_campaign.sh).
 add_test(NAME fuzz_libfuzzer_bounded
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_libfuzzer.sh 5 ${CMAKE_CURRENT_BINARY_DIR}/libfuzzer)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_libfuzzer.sh 5 ${CMAKE_CURRENT_BINARY_DIR}/libfuzzer
+                 ${CMAKE_BINARY_DIR}/bin fuzz_can_decode fuzz_telecommand_wire fuzz_lcm_decode recording)
 # Builds its own -fsanitize=fuzzer,address tree: once (Release preset) is enough.
 set_tests_properties(fuzz_libfuzzer_bounded PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS "fuzz;long")

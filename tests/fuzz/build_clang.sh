@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Configures and builds the fuzz targets with clang in a tree of their own:
-#   build_clang.sh fuzz|coverage BUILD_DIR
+#   build_clang.sh fuzz|coverage BUILD_DIR [TARGET...]   (default: every fuzz target)
 #   fuzz:     -fsanitize=fuzzer,address,undefined (the libFuzzer runs, run_libfuzzer.sh)
 #   coverage: -fprofile-instr-generate -fcoverage-mapping, linked with libFuzzer's main so that a
 #             corpus is replayed with -runs=0 (the coverage figures, run_campaign.sh)
 # Exit 77 (skip) when clang or its libFuzzer runtime is not installed (Debian: clang libclang-rt-14-dev).
 set -euo pipefail
 mode=$1 dir=$2
+shift 2
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 command -v clang++ >/dev/null && command -v clang >/dev/null || { echo "build_clang: SKIP: clang not installed"; exit 77; }
@@ -31,7 +32,7 @@ if [ ! -f "$dir/CMakeCache.txt" ]; then
 else
   cmake "$dir" > "$dir/configure.log" 2>&1 || { tail -30 "$dir/configure.log"; exit 2; }  # new targets
 fi
-targets=$(sed -n 's/^FSW_FUZZ_TARGETS:INTERNAL=//p' "$dir/CMakeCache.txt" | tr ';' ' ')
+targets=${*:-$(sed -n 's/^FSW_FUZZ_TARGETS:INTERNAL=//p' "$dir/CMakeCache.txt" | tr ';' ' ')}
 # shellcheck disable=SC2086
 CCACHE_BASEDIR=$root nice cmake --build "$dir" -j2 --target $targets > "$dir/build.log" 2>&1 ||
   { grep -E "error|FAILED" "$dir/build.log" | head -30; exit 2; }

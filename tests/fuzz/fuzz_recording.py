@@ -13,6 +13,8 @@ otherwise libFuzzer's byte mutation.
 
   fuzz_recording.py SEED_OR_CORPUS_DIR... [libFuzzer flags, e.g. -max_total_time=600]
   fuzz_recording.py --replay DIR...   (each input once, without atheris: for coverage.py)
+  fuzz_recording.py --smoke N DIR...  (without atheris: the seeds, then N inputs made by the same
+                                       row mutator from a pool, seeded: the bounded CI run)
 """
 import contextlib
 import csv  # noqa: F401  (imported before instrumentation: only ground_report is instrumented)
@@ -26,7 +28,7 @@ import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "ground", "report"))
-REPLAY = len(sys.argv) > 1 and sys.argv[1] == "--replay"
+REPLAY = len(sys.argv) > 1 and sys.argv[1] in ("--replay", "--smoke")
 if REPLAY:
     import ground_report
 else:
@@ -113,17 +115,55 @@ def custom_mutator(data, max_size, seed):
 
 
 def replay(dirs):
-    n = 0
+    inputs = []
     for d in dirs:
         for name in sorted(os.listdir(d)):
             with open(os.path.join(d, name), "rb") as f:
-                test_one(f.read())
-            n += 1
-    print(f"fuzz_recording: replayed {n} inputs, no failure")
+                inputs.append(f.read())
+    for data in inputs:
+        test_one(data)
+    print(f"fuzz_recording: replayed {len(inputs)} inputs, no failure")
+    return inputs
+
+
+def byte_mutate(data, rng):
+    b = bytearray(data)
+    for _ in range(rng.randint(1, 4)):
+        op = rng.randrange(3)
+        if op == 0 and b:
+            b[rng.randrange(len(b))] = rng.randrange(256)
+        elif op == 1:
+            b.insert(rng.randrange(len(b) + 1), rng.choice(b",\"\n\r0e.-"))
+        elif b:
+            del b[rng.randrange(len(b))]
+    return bytes(b)
+
+
+def smoke(n, dirs):
+    pool = replay(dirs)
+    rng = random.Random(12345)
+    for _ in range(n):
+        parent = rng.choice(pool)
+        child = mutate_rows(parent, rng) if rng.randrange(5) else None
+        child = byte_mutate(parent, rng) if child is None else child
+        try:
+            test_one(child)
+        except BaseException:
+            with open("crash-recording-smoke.csv", "wb") as f:
+                f.write(child)
+            print("fuzz_recording: failing input written to crash-recording-smoke.csv", file=sys.stderr)
+            raise
+        if len(pool) < 64:
+            pool.append(child)
+        else:
+            pool[rng.randrange(1, 64)] = child
+    print(f"fuzz_recording: {n} mutated inputs, no failure")
 
 
 if __name__ == "__main__":
-    if REPLAY:
+    if sys.argv[1] == "--smoke":
+        smoke(int(sys.argv[2]), sys.argv[3:])
+    elif REPLAY:
         replay(sys.argv[2:])
     else:
         atheris.Setup(sys.argv + ["-max_len=65536", "-timeout=20"], test_one, custom_mutator=custom_mutator)

@@ -13,7 +13,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 targets=${*:-$fuzz_targets recording}
 mkdir -p "$work"
 build=${FSW_FUZZ_BUILD:-$work/build}  # the clang tree (run_campaign.sh shares one)
-"$here/build_clang.sh" fuzz "$build" || exit $?
+# shellcheck disable=SC2086
+"$here/build_clang.sh" fuzz "$build" ${targets//recording/} || exit $?
 status=0
 for t in $targets; do
   corpus=$work/corpus_$t
