@@ -17,15 +17,16 @@ clang++ -fsanitize=fuzzer "$dir/probe.cpp" -o "$dir/probe" 2>/dev/null ||
   { echo "build_clang: SKIP: clang has no libFuzzer runtime (libclang-rt-*-dev)"; exit 77; }
 case $mode in
   fuzz) flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
-        link="-fsanitize=address,undefined" ;;
-  coverage) flags="-fprofile-instr-generate -fcoverage-mapping" link="-fprofile-instr-generate" ;;
+        link="-fsanitize=address,undefined" opt="-O1 -g" ;;
+  # -O0: line counts as written, and a quicker build (the replay of a corpus takes seconds)
+  coverage) flags="-fprofile-instr-generate -fcoverage-mapping" link="-fprofile-instr-generate" opt="-O0" ;;
   *) echo "build_clang: mode fuzz or coverage"; exit 2 ;;
 esac
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 if [ ! -f "$dir/CMakeCache.txt" ]; then
   CCACHE_BASEDIR=$root cmake -S "$root" -B "$dir" -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$opt" -DCMAKE_C_FLAGS_RELWITHDEBINFO="$opt" \
     -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$link" \
     -DFSW_FUZZ_ENGINE=libfuzzer -DFSW_BUILD_BENCHMARKS=OFF "${launcher[@]}" > "$dir/configure.log" 2>&1 ||
     { tail -30 "$dir/configure.log"; exit 2; }
