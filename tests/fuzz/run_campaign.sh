@@ -38,33 +38,37 @@ if [ $mode = run ]; then
 fi
 
 "$here/build_clang.sh" coverage "$work/cov" > /dev/null
-gen=$work/cov/fsw/interfaces
 stat() { sed -n "s/^stat::$1: *//p" "$work/$2.log" | tail -1; }
-printf '| target | executions | exec/s | corpus | crashes | lines | branches |\n|---|---|---|---|---|---|---|\n'
+printf '| target | executions | exec/s | corpus | crashes | coverage of the files it is meant to reach |\n|---|---|---|---|---|---|\n'
 for t in $targets; do
   corpus=$work/corpus_$t
   n_corpus=$(find "$corpus" -type f | wc -l)
   crashes=$(find "$work/artifacts" -name "$t-*" -type f 2>/dev/null | wc -l)
+  execs=$(stat number_of_executed_units "$t") rate=$(stat average_exec_per_sec "$t")
   if [ "$t" = recording ]; then
-    execs=$(sed -n 's/^#\([0-9]*\)[[:space:]]*DONE.*/\1/p' "$work/$t.log" | tail -1)
-    rate=$(sed -n 's/.*DONE.*exec\/s: \([0-9]*\).*/\1/p' "$work/$t.log" | tail -1)
-    (cd "$work" && python3 -m coverage run --branch --data-file="$work/recording.coverage" \
+    (cd "$work" && python3 -m coverage run --branch --data-file="$work/recording.pycov" \
        --include="$root/ground/report/ground_report.py" "$here/fuzz_recording.py" --replay "$corpus" "$work/seeds_recording" > /dev/null)
-    python3 -m coverage report --data-file="$work/recording.coverage" --show-missing > "$work/$t.coverage.txt"
-    python3 -m coverage json --data-file="$work/recording.coverage" -o "$work/recording.json" > /dev/null
+    python3 -m coverage report --data-file="$work/recording.pycov" --show-missing > "$work/$t.coverage.txt"
+    python3 -m coverage json --data-file="$work/recording.pycov" -o "$work/recording.json" > /dev/null
     cov=$(python3 -c 'import json,sys; s=json.load(open(sys.argv[1]))["totals"]
-print(f"{s["covered_lines"]}/{s["num_statements"]} ({100*s["covered_lines"]/s["num_statements"]:.1f}%) | {s["covered_branches"]}/{s["num_branches"]} ({100*s["covered_branches"]/s["num_branches"]:.1f}%)")' "$work/recording.json")
+l, nl, b, nb = s["covered_lines"], s["num_statements"], s["covered_branches"], s["num_branches"]
+print(f"ground/report/ground_report.py: lines {l}/{nl} ({100*l/nl:.2f}%), branches {b}/{nb} ({100*b/nb:.2f}%)")' "$work/recording.json")
   else
-    execs=$(stat number_of_executed_units "$t") rate=$(stat average_exec_per_sec "$t")
     # shellcheck disable=SC2046
     LLVM_PROFILE_FILE="$work/$t.profraw" "$work/cov/bin/$t" $(fuzz_opts "$t" "$work") -runs=0 \
       "$corpus" $(fuzz_seeds "$t" "$work") > "$work/$t.replay.log" 2>&1
     "$llvm_profdata" merge -sparse "$work/$t.profraw" -o "$work/$t.profdata"
-    # shellcheck disable=SC2046
     "$llvm_cov" report "$work/cov/bin/$t" -instr-profile="$work/$t.profdata" -show-branch-summary \
-      $(fuzz_sources "$t" "$gen") > "$work/$t.coverage.txt"
-    # TOTAL: regions missed cover functions missed exec lines missed cover branches missed cover
-    cov=$(awk '/^TOTAL/ {printf "%d/%d (%s) | %d/%d (%s)", $8-$9, $8, $10, $11-$12, $11, $13}' "$work/$t.coverage.txt")
+      > "$work/$t.coverage.txt"
+    # per file: name regions missed cover functions missed executed lines missed cover branches missed cover
+    cov=""
+    for f in $(fuzz_sources "$t"); do
+      cov+=$(awk -v f="$f" 'function ends(a, b) { return length(a) >= length(b) && substr(a, length(a) - length(b) + 1) == b }
+        NF == 13 && (ends($1, f) || ends(f, $1)) {
+        printf "<br>%s: lines %d/%d (%s), branches %d/%d (%s)", f, $8-$9, $8, $10, $11-$12, $11, $13; exit}' \
+        "$work/$t.coverage.txt")
+    done
+    cov="${cov#<br>}"
   fi
   echo "| $t | ${execs:-?} | ${rate:-?} | $n_corpus | $crashes | $cov |"
 done

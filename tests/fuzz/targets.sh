@@ -1,7 +1,7 @@
 # The fuzz targets and what each needs (sourced by run_libfuzzer.sh and run_campaign.sh).
 # fuzz_targets: every libFuzzer target; fuzz_opts T WORK: its libFuzzer options; fuzz_seeds T
-# WORK: its read-only seed directories (made in WORK at run time); fuzz_sources T GEN_DIR: the files whose coverage
-# is reported for it (the validation code the target is meant to reach).
+# WORK: its read-only seed directories (made in WORK at run time); fuzz_sources T: the files whose coverage is
+# reported for it (the validation code the target is meant to reach).
 # shellcheck shell=bash
 fuzz_targets="fuzz_sensor_stream fuzz_can_decode fuzz_telecommand_wire fuzz_scenario fuzz_lcm_decode"
 
@@ -34,14 +34,12 @@ fuzz_seeds() {
   fi
 }
 
-fuzz_sources() {
-  local t=$1 gen=$2 root
-  root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-  case $t in
-    fuzz_sensor_stream) echo "$root/fsw/io/message_validation.cpp $root/fsw/executive/gnc_cycle.cpp $gen/lcmgen/formation_sensor_t.c" ;;
-    fuzz_can_decode) echo "$root/fsw/io/can_codec.cpp" ;;
-    fuzz_telecommand_wire) echo "$root/fsw/io/dds/telecommand.cpp" ;;
-    fuzz_scenario) echo "$root/fsw/config/scenario.cpp $root/fsw/config/table_reader.cpp" ;;
-    fuzz_lcm_decode) echo "$gen/lcmgen/formation_sensor_t.c $gen/lcmgen/formation_can_frame_t.c" ;;
+fuzz_sources() {  # path suffixes, as llvm-cov names the files
+  case $1 in
+    fuzz_sensor_stream) echo "fsw/io/message_validation.cpp fsw/executive/gnc_cycle.cpp lcmgen/formation_sensor_t.c" ;;
+    fuzz_can_decode) echo "fsw/io/can_codec.cpp" ;;
+    fuzz_telecommand_wire) echo "fsw/io/dds/telecommand.cpp" ;;
+    fuzz_scenario) echo "fsw/config/scenario.cpp fsw/config/table_reader.cpp" ;;
+    fuzz_lcm_decode) echo "lcmgen/formation_sensor_t.c lcmgen/formation_can_frame_t.c" ;;
   esac
 }
