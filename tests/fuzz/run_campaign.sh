@@ -38,13 +38,13 @@ if [ $mode = run ]; then
 fi
 
 "$here/build_clang.sh" coverage "$work/cov" > /dev/null
-stat() { sed -n "s/^stat::$1: *//p" "$work/$2.log" | tail -1; }
+lf_stat() { sed -n "s/^stat::$1: *//p" "$work/$2.log" | tail -1; }
 printf '| target | executions | exec/s | corpus | crashes | coverage of the files it is meant to reach |\n|---|---|---|---|---|---|\n'
 for t in $targets; do
   corpus=$work/corpus_$t
   n_corpus=$(find "$corpus" -type f | wc -l)
   crashes=$(find "$work/artifacts" -name "$t-*" -type f 2>/dev/null | wc -l)
-  execs=$(stat number_of_executed_units "$t") rate=$(stat average_exec_per_sec "$t")
+  execs=$(lf_stat number_of_executed_units "$t") rate=$(lf_stat average_exec_per_sec "$t")
   if [ "$t" = recording ]; then
     (cd "$work" && python3 -m coverage run --branch --data-file="$work/recording.pycov" \
        --include="$root/ground/report/ground_report.py" "$here/fuzz_recording.py" --replay "$corpus" "$work/seeds_recording" > /dev/null)
