@@ -3,7 +3,8 @@
 // A target that defines LLVMFuzzerCustomMutator is driven by it from an empty input (each mutator
 // builds valid messages from nothing, then mutates their fields); each input is run, and a pool
 // of the last inputs is mutated further, so sequences grow and change as under libFuzzer (without
-// its coverage feedback). Files named on the command line are seeds (e.g. the scenario files), and
+// its coverage feedback); a target without a mutator gets byte mutations of the pool and fresh
+// random inputs. Files named on the command line are seeds (e.g. the scenario files), and
 // replayed first: that is how a crash reproducer is kept as a regression test.
 //   fuzz_smoke_X ITERATIONS [SEED_FILE|SEED_DIR ...]
 // The coverage-guided fuzzing is run_libfuzzer.sh (clang); see docs/fuzzing.md.
@@ -97,9 +98,15 @@ int main(int argc, char** argv) {
     const auto& parent = pool[g_rng() % pool.size()];
     const std::size_t n0 = parent.size() < kMaxSize ? parent.size() : kMaxSize;
     std::copy(parent.begin(), parent.begin() + static_cast<std::ptrdiff_t>(n0), buf.begin());
-    const std::size_t n = LLVMFuzzerCustomMutator != nullptr
-                              ? LLVMFuzzerCustomMutator(buf.data(), n0, kMaxSize, static_cast<unsigned>(g_rng()))
-                              : LLVMFuzzerMutate(buf.data(), n0, kMaxSize);
+    std::size_t n = 0;
+    if (LLVMFuzzerCustomMutator != nullptr) {
+      n = LLVMFuzzerCustomMutator(buf.data(), n0, kMaxSize, static_cast<unsigned>(g_rng()));
+    } else if (g_rng() % 2 == 0) {
+      n = LLVMFuzzerMutate(buf.data(), n0, kMaxSize);
+    } else {  // a target without a mutator: also fresh random inputs of any size up to 512 bytes
+      n = g_rng() % 513;
+      for (std::size_t k = 0; k < n; ++k) buf[k] = static_cast<std::uint8_t>(g_rng());
+    }
     (void)LLVMFuzzerTestOneInput(buf.data(), n);
     std::vector<std::uint8_t> child(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n));
     if (pool.size() < kPool) {
