@@ -1,0 +1,250 @@
+#!/usr/bin/env python3
+"""Monte Carlo campaigns of dispersed SIL runs (the real fsw + sim pair per run) on Dask.
+
+  campaign.py run CAMPAIGN.toml --out DIR [--bin BUILD/bin] [--workers N | --scheduler tcp://HOST:8786]
+      flies every run not yet done in DIR (an interrupted campaign resumes), then writes
+      DIR/results.csv and DIR/report.html. Default: a LocalCluster of N worker processes
+      (N = the machine's cores), one run at a time each.
+  campaign.py refly CAMPAIGN.toml --run K [--bin BUILD/bin] [--compare DIR] [--keep DIR2]
+      flies run K alone (same seed, same dispersed values) and prints its row; with --compare,
+      exits 1 unless the row equals DIR's row of run K exactly.
+  campaign.py report CAMPAIGN.toml --out DIR
+      rewrites DIR/results.csv and DIR/report.html from the runs finished so far.
+
+docs/campaigns.md describes the campaign file, the table and the report.
+"""
+import argparse
+import json
+import os
+import signal
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
+sys.path.insert(0, HERE)
+# Dask's own messages (and the tracebacks of its connections closing at shutdown) only when they
+# are errors; set before dask is imported so the worker processes inherit it.
+os.environ.setdefault("DASK_LOGGING__DISTRIBUTED", "error")
+
+import campaign_file  # noqa: E402
+import draws  # noqa: E402
+import flight  # noqa: E402
+import report  # noqa: E402
+import store  # noqa: E402
+
+DEFAULT_BIN = os.path.join(ROOT, "build", "release", "bin")
+
+
+def job_for(campaign, index, bin_dir, isolation):
+    drawn = draws.draw(campaign, index)
+    files = draws.scenario_files(campaign, drawn)
+    return drawn, {"index": index, "files": files, "bin": os.path.abspath(bin_dir),
+                   "timeout_s": campaign["timeout_s"], "isolation": isolation}
+
+
+def refly_command(campaign_path, index, out=None):
+    rel = os.path.relpath(campaign_path, ROOT)
+    cmd = f"python3 sim/campaign/campaign.py refly {rel} --run {index}"
+    return cmd + (f" --compare {os.path.relpath(out, ROOT)}" if out else "")
+
+
+class Progress:
+    """runs done / failed / remaining and the time left, on one line (a terminal) or one line per
+    10 % (a log)."""
+
+    def __init__(self, total, already, stream=sys.stderr):
+        self.total, self.done, self.failed = total, already, 0
+        self.start_done, self.t0, self.stream = already, time.monotonic(), stream
+        self.tty = stream.isatty()
+        self.last_decile = -1
+
+    def update(self, failed):
+        self.done += 1
+        self.failed += int(failed)
+        self.show()
+
+    def line(self):
+        remaining = self.total - self.done
+        elapsed = time.monotonic() - self.t0
+        flown = self.done - self.start_done
+        left = "?" if flown == 0 else _hms(elapsed / flown * remaining)
+        width = 30
+        filled = int(width * self.done / max(self.total, 1))
+        return (f"[{'#' * filled}{'.' * (width - filled)}] {self.done}/{self.total} done, "
+                f"{self.failed} failed, {remaining} remaining, elapsed {_hms(elapsed)}, left ~{left}")
+
+    def show(self, force=False):
+        if self.tty:
+            self.stream.write("\r" + self.line())
+            self.stream.flush()
+            return
+        decile = 10 * self.done // max(self.total, 1)
+        if force or decile != self.last_decile:
+            self.last_decile = decile
+            print(self.line(), file=self.stream, flush=True)
+
+    def close(self):
+        if self.tty:
+            self.stream.write("\n")
+
+
+def _hms(s):
+    s = int(round(s))
+    return f"{s // 3600}:{s % 3600 // 60:02d}:{s % 60:02d}"
+
+
+def _client(args):
+    import dask
+    from dask.distributed import Client, LocalCluster
+    # A worker that dies while flying a run: its runs go to another worker, up to this many times.
+    dask.config.set({"distributed.scheduler.allowed-failures": args.allowed_failures})
+    if args.scheduler:
+        return Client(args.scheduler), None
+    n = args.workers or os.cpu_count() or 1
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                           host="127.0.0.1")
+    return Client(cluster), cluster
+
+
+def _register_by_value():
+    # The workers need the fsw/sim binaries and fly_pair.py at the same paths (a shared checkout),
+    # not this module on their import path.
+    import cloudpickle
+    cloudpickle.register_pickle_by_value(flight)
+
+
+def cmd_run(args):
+    campaign = campaign_file.load(args.campaign)
+    st = store.Store(args.out, campaign)
+    modes = flight.mode_names(ROOT)
+    pending = [i for i in range(campaign["runs"]) if not st.done(i)]
+    already = campaign["runs"] - len(pending)
+    print(f"campaign {campaign['name']}: {campaign['runs']} runs, {already} already done, "
+          f"{len(pending)} to fly -> {st.out}", file=sys.stderr, flush=True)
+    prog = Progress(campaign["runs"], already)
+    prog.failed = sum(1 for r in st.rows(campaign["runs"]) if r["status"] != "ok")
+    if pending:
+        _fly_pending(args, campaign, st, modes, pending, prog)
+    prog.close()
+    return _finish(campaign, st)
+
+
+def _fly_pending(args, campaign, st, modes, pending, prog):
+    from dask.distributed import as_completed
+    client, cluster = _client(args)
+    _register_by_value()
+    drawn = {}
+    futures = []
+    try:
+        for i in pending:
+            d, job = job_for(campaign, i, args.bin, args.isolation)
+            st.write_inputs(i, d, job["files"])
+            drawn[i] = d
+            futures.append(client.submit(flight.fly, job, key=f"run-{i:05d}-{os.getpid()}-{time.time_ns()}",
+                                         pure=False))
+        index_of = {f.key: int(f.key.split("-")[1]) for f in futures}
+        for fut in as_completed(futures):
+            i = index_of[fut.key]
+            try:
+                result = fut.result()
+            except Exception as e:  # KilledWorker: the run killed every worker it was given
+                result = {"index": i, "rc": -1, "files": {},
+                          "stderr": f"{type(e).__name__}: {e}"[-flight.LOG_TAIL_BYTES:]}
+            r = flight.row(campaign, modes, i, drawn[i], result)
+            if result["rc"] == -1:
+                r["reason"] = f"worker lost: {result['stderr'].splitlines()[0][:200]}"
+                r["status"], r["passed"], r["why_not"] = "failed", False, "run failed"
+            st.write_result(i, result, r)
+            prog.update(r["status"] != "ok")
+            fut.release()
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _finish(campaign, st):
+    rows = st.rows(campaign["runs"])
+    table = st.write_table(flight.columns(campaign), rows)
+    html = report.write(campaign, rows, os.path.join(st.out, "report.html"),
+                        lambda i: refly_command(campaign["path"], i, st.out))
+    n_ok = sum(r["passed"] for r in rows)
+    failed = sum(r["status"] != "ok" for r in rows)
+    print(f"campaign {campaign['name']}: {len(rows)}/{campaign['runs']} runs, {failed} failed, "
+          f"{n_ok} passed; table {table}; report {html}", file=sys.stderr)
+    return 0 if len(rows) == campaign["runs"] else 3
+
+
+def cmd_refly(args):
+    campaign = campaign_file.load(args.campaign)
+    if not 0 <= args.run < campaign["runs"]:
+        print(f"campaign: --run {args.run}: not in [0, {campaign['runs']})", file=sys.stderr)
+        return 2
+    d, job = job_for(campaign, args.run, args.bin, args.isolation)
+    result = flight.fly(job)
+    r = flight.row(campaign, flight.mode_names(ROOT), args.run, d, result)
+    if args.keep:
+        os.makedirs(args.keep, exist_ok=True)
+        for name, text in {**job["files"], **result["files"]}.items():
+            with open(os.path.join(args.keep, name), "w") as f:
+                f.write(text)
+    print(json.dumps(r, indent=1))
+    if args.compare:
+        st = store.Store(args.compare, campaign)
+        if not st.done(args.run):
+            print(f"campaign: {args.compare} has no row for run {args.run}", file=sys.stderr)
+            return 1
+        old = st.row(args.run)
+        diff = [k for k in r if json.dumps(r[k]) != json.dumps(old.get(k))]
+        if diff:
+            for k in diff:
+                print(f"differs: {k}: campaign {old.get(k)!r}, re-flown {r[k]!r}", file=sys.stderr)
+            return 1
+        print(f"run {args.run}: re-flown row equals the campaign's, bit for bit", file=sys.stderr)
+    return 0
+
+
+def cmd_report(args):
+    campaign = campaign_file.load(args.campaign)
+    _finish(campaign, store.Store(args.out, campaign))
+    return 0
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    for name in ("run", "refly"):
+        p = sub.add_parser(name)
+        p.add_argument("campaign")
+        p.add_argument("--bin", default=DEFAULT_BIN, help="directory of the fsw and sim programs")
+        p.add_argument("--isolation", choices=["auto", "netns", "url"], default="auto",
+                       help="auto: a network namespace per run as root, else LCM URLs unique to the run")
+    run = sub.choices["run"]
+    run.add_argument("--out", required=True)
+    run.add_argument("--workers", type=int, default=0, help="LocalCluster size (default: the cores)")
+    run.add_argument("--scheduler", default="", help="an existing Dask scheduler, e.g. tcp://HOST:8786")
+    run.add_argument("--allowed-failures", type=int, default=3,
+                     help="worker deaths a run may cause before it is recorded as failed")
+    refly = sub.choices["refly"]
+    refly.add_argument("--run", type=int, required=True)
+    refly.add_argument("--compare", default="", help="a campaign directory whose row of this run must match")
+    refly.add_argument("--keep", default="", help="keep the run's files in this directory")
+    rep = sub.add_parser("report")
+    rep.add_argument("campaign")
+    rep.add_argument("--out", required=True)
+    args = ap.parse_args(argv)
+    signal.signal(signal.SIGTERM, lambda *_: (_ for _ in ()).throw(KeyboardInterrupt()))
+    try:
+        return {"run": cmd_run, "refly": cmd_refly, "report": cmd_report}[args.cmd](args)
+    except (campaign_file.CampaignError, store.StoreError) as e:
+        print(f"campaign: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("\ncampaign: interrupted; the finished runs are kept, run the same command to resume",
+              file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

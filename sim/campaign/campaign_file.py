@@ -1,0 +1,206 @@
+"""The campaign file (TOML): what a Monte Carlo campaign flies and how it judges the runs.
+
+    [campaign]
+    name = "cho2013-noise-initial"
+    scenario = "../../sim/scenarios/cho2013_sil.toml"  # base SIL scenario, relative to this file
+    runs = 500
+    seed = 20261215                                    # master seed
+    duration_periods = 0.5                             # optional: overrides [sil].duration_periods
+    disturbance = false                                # optional: overrides [sil].disturbance
+    timeout_s = 600                                    # optional: wall-time limit of one run
+
+    [sensors]                                          # optional: overrides of the scenario's [sensors]
+    noise = true
+    position_sigma = 0.03
+
+    [dispersions.position_error_hill]                  # one table per dispersed quantity
+    dist = "normal"                                    # normal: mean + sigma z, |z| <= bound
+    sigma = [0.03, 0.03, 0.03]
+    bound = 3.0
+    [dispersions.mass_error]
+    dist = "uniform"                                   # uniform: mean + U(-half_width, half_width)
+    half_width = 0.02
+
+    [criteria]                                         # a run passes when every figure <= its limit
+    e1_last5_m = 0.1
+    end_mode = "KEEP"
+
+Every key is checked here; a bad one raises CampaignError naming the file, the key and what is
+accepted. The dispersions are offsets from the base scenario (see DISPERSIONS); draws.py makes them.
+"""
+import math
+import os
+import tomllib
+
+# name -> (components, unit, what the offset does to the base scenario)
+DISPERSIONS = {
+    "position_error_hill": (3, "m", "added to the paper file's [formation].position_error_hill "
+                            "(initial relative position error, Hill frame x, y, z)"),
+    "velocity_error_hill": (3, "m/s", "added to [formation].velocity_error_hill "
+                            "(initial relative velocity error, Hill frame)"),
+    "attitude_error": (3, "rad", "initial attitude error: the rotation vector of a rotation applied "
+                       "to the paper's initial quaternion u of Eq. (88), in the body frame"),
+    "mass_error": (1, "", "fractional error of the plant's true mass; the fsw keeps the scenario's "
+                   "[fsw].mass (a knowledge error)"),
+    "inertia_error": (3, "", "fractional error of each principal moment of the plant's true inertia; "
+                      "the fsw keeps [fsw].inertia"),
+}
+
+# Named in the issue but not in the plant yet: refused with this reason instead of being ignored.
+UNSUPPORTED = {
+    "thrust_scale_error": "the plant has no thruster scale error yet (sim/plant/plant.cpp applies "
+                          "the commanded thrust exactly)",
+    "thrust_misalignment": "the plant has no thruster misalignment yet (thruster directions come "
+                           "from fsw/interfaces/thruster_layout.hpp for both fsw and plant)",
+}
+
+SENSOR_KEYS = {"noise": bool, "position_sigma": float, "velocity_sigma": float,
+               "attitude_sigma": float, "rate_sigma": float}
+
+# Figures a criterion may bound (columns of the results table, all >= 0 by construction).
+FIGURES = ["e1_final_m", "e1_max_m", "e1_last5_m", "e2_final_m", "e2_max_m", "e2_last5_m",
+           "e3_final_deg", "e3_max_deg", "e3_last5_deg", "e4_max", "delta_v_m_s", "energy_m2_s3",
+           "impulse_N_s", "saturations", "limited_steps", "missed_steps"]
+
+MAX_RUNS = 1_000_000
+MAX_BOUND_SIGMAS = 10.0
+
+
+class CampaignError(ValueError):
+    pass
+
+
+def _fail(path, key, value, accepted):
+    raise CampaignError(f"{path}: {key} = {value!r}: accepted: {accepted}")
+
+
+def _number(path, key, v, lo=None, hi=None, lo_open=False):
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        _fail(path, key, v, "a finite number")
+    if lo is not None and (v < lo or (lo_open and v == lo)):
+        _fail(path, key, v, f"{'>' if lo_open else '>='} {lo}")
+    if hi is not None and v > hi:
+        _fail(path, key, v, f"<= {hi}")
+    return float(v)
+
+
+def _vector(path, key, v, n, **limits):
+    if n > 1 and isinstance(v, (int, float)) and not isinstance(v, bool):
+        v = [v] * n  # a scalar applies to every component
+    if n == 1 and not isinstance(v, list):
+        v = [v]
+    if not isinstance(v, list) or len(v) != n:
+        _fail(path, key, v, f"a number or a list of {n} numbers")
+    return [_number(path, f"{key}[{i}]", x, **limits) for i, x in enumerate(v)]
+
+
+def _dispersion(path, name, t):
+    key = f"[dispersions.{name}]"
+    if name in UNSUPPORTED:
+        raise CampaignError(f"{path}: {key}: not supported: {UNSUPPORTED[name]}")
+    if name not in DISPERSIONS:
+        _fail(path, key, name, ", ".join(sorted(DISPERSIONS)))
+    if not isinstance(t, dict):
+        _fail(path, key, t, "a table")
+    n = DISPERSIONS[name][0]
+    dist = t.get("dist")
+    allowed = {"normal": {"dist", "mean", "sigma", "bound"}, "uniform": {"dist", "mean", "half_width"}}
+    if dist not in allowed:
+        _fail(path, f"{key}.dist", dist, '"normal" or "uniform"')
+    extra = set(t) - allowed[dist]
+    if extra:
+        _fail(path, f"{key}.{sorted(extra)[0]}", t[sorted(extra)[0]], ", ".join(sorted(allowed[dist])))
+    d = {"dist": dist, "n": n, "mean": _vector(path, f"{key}.mean", t.get("mean", 0.0), n)}
+    if dist == "normal":
+        if "sigma" not in t:
+            _fail(path, f"{key}.sigma", None, "required for dist = normal")
+        d["sigma"] = _vector(path, f"{key}.sigma", t["sigma"], n, lo=0.0)
+        d["bound"] = _number(path, f"{key}.bound", t.get("bound", 3.0), lo=0.5, hi=MAX_BOUND_SIGMAS)
+    else:
+        if "half_width" not in t:
+            _fail(path, f"{key}.half_width", None, "required for dist = uniform")
+        d["half_width"] = _vector(path, f"{key}.half_width", t["half_width"], n, lo=0.0)
+    if name in ("mass_error", "inertia_error"):  # the true value must stay positive
+        widths = d["half_width"] if dist == "uniform" else [s * d["bound"] for s in d["sigma"]]
+        for i, (m, w) in enumerate(zip(d["mean"], widths)):
+            if m - w <= -1.0:
+                _fail(path, f"{key}", t, f"mean - {'half_width' if dist == 'uniform' else 'bound sigma'} > -1 "
+                      f"(component {i}: the true value would not be positive)")
+    return d
+
+
+def _criteria(path, t):
+    out = {}
+    for k, v in t.items():
+        if k == "end_mode":
+            if not isinstance(v, str) or not v:
+                _fail(path, "[criteria].end_mode", v, "a mode name, e.g. \"KEEP\"")
+            out[k] = v
+        elif k in FIGURES:
+            out[k] = _number(path, f"[criteria].{k}", v, lo=0.0)
+        else:
+            _fail(path, f"[criteria].{k}", v, "end_mode or one of " + ", ".join(FIGURES))
+    return out
+
+
+def load(path):
+    """The validated campaign as a plain dict (paths absolute)."""
+    path = os.path.abspath(path)
+    try:
+        with open(path, "rb") as f:
+            raw = tomllib.load(f)
+    except (OSError, tomllib.TOMLDecodeError) as e:
+        raise CampaignError(f"{path}: {e}") from None
+    extra = set(raw) - {"campaign", "sensors", "dispersions", "criteria", "faults"}
+    if extra:
+        _fail(path, f"[{sorted(extra)[0]}]", "...", "[campaign], [sensors], [dispersions.*], [criteria]")
+    if "faults" in raw:
+        raise CampaignError(f"{path}: [faults]: not supported: the fsw and plant have no fault injection yet")
+    c = raw.get("campaign")
+    if not isinstance(c, dict):
+        raise CampaignError(f"{path}: [campaign] table missing")
+    known = {"name", "scenario", "runs", "seed", "duration_periods", "disturbance", "timeout_s"}
+    for k in c:
+        if k not in known:
+            _fail(path, f"[campaign].{k}", c[k], ", ".join(sorted(known)))
+    for k in ("name", "scenario", "runs", "seed"):
+        if k not in c:
+            _fail(path, f"[campaign].{k}", None, "required")
+    if not isinstance(c["name"], str) or not c["name"]:
+        _fail(path, "[campaign].name", c["name"], "a non-empty string")
+    runs, seed = c["runs"], c["seed"]
+    if not isinstance(runs, int) or isinstance(runs, bool) or not 1 <= runs <= MAX_RUNS:
+        _fail(path, "[campaign].runs", runs, f"an integer in [1, {MAX_RUNS}]")
+    if not isinstance(seed, int) or isinstance(seed, bool) or not 0 <= seed < 2**63:
+        _fail(path, "[campaign].seed", seed, "an integer in [0, 2^63)")
+    scenario = os.path.normpath(os.path.join(os.path.dirname(path), str(c["scenario"])))
+    if not os.path.isfile(scenario):
+        _fail(path, "[campaign].scenario", c["scenario"], "an existing SIL scenario file")
+    out = {"path": path, "name": c["name"], "scenario": scenario, "runs": runs, "seed": seed,
+           "duration_periods": None, "disturbance": None,
+           "timeout_s": _number(path, "[campaign].timeout_s", c.get("timeout_s", 3600), lo=1.0, hi=86400.0)}
+    if "duration_periods" in c:
+        out["duration_periods"] = _number(path, "[campaign].duration_periods", c["duration_periods"],
+                                          lo=0.0, lo_open=True, hi=1000.0)
+    if "disturbance" in c:
+        if not isinstance(c["disturbance"], bool):
+            _fail(path, "[campaign].disturbance", c["disturbance"], "true or false")
+        out["disturbance"] = c["disturbance"]
+    sensors = {}
+    for k, v in raw.get("sensors", {}).items():
+        if k not in SENSOR_KEYS:
+            _fail(path, f"[sensors].{k}", v, ", ".join(SENSOR_KEYS))
+        if SENSOR_KEYS[k] is bool:
+            if not isinstance(v, bool):
+                _fail(path, f"[sensors].{k}", v, "true or false")
+            sensors[k] = v
+        else:
+            sensors[k] = _number(path, f"[sensors].{k}", v, lo=0.0)
+    out["sensors"] = sensors
+    disp = raw.get("dispersions", {})
+    if not isinstance(disp, dict):
+        _fail(path, "[dispersions]", disp, "tables [dispersions.NAME]")
+    # Sorted: the order of the draws (and so every run's values) does not depend on the file's order.
+    out["dispersions"] = {name: _dispersion(path, name, disp[name]) for name in sorted(disp)}
+    out["criteria"] = _criteria(path, raw.get("criteria", {}))
+    return out
