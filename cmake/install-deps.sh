@@ -37,6 +37,21 @@ if ! python3 -c 'import cantools' 2>/dev/null; then
     echo "install-deps: cantools unavailable; DBC checks will skip"
 fi
 
+# Monte Carlo campaigns (sim/campaign, docs/campaigns.md): Dask runs the SIL runs on a local
+# cluster or an existing one; numpy draws the dispersions (SeedSequence streams per run).
+# Pinned: the campaign's re-fly is bit for bit only with the same numpy generator.
+campaign_pkgs=("dask==2026.11.0" "distributed==2026.11.0" "numpy==2.4.6")
+if ! python3 - "${campaign_pkgs[@]}" <<'PY' 2>/dev/null
+import importlib.metadata as m, sys
+sys.exit(any(m.version(p.split("==")[0]) != p.split("==")[1] for p in sys.argv[1:]))
+PY
+then
+  echo "install-deps: pip install ${campaign_pkgs[*]}"
+  python3 -m pip install --quiet "${campaign_pkgs[@]}" 2>/dev/null ||
+    python3 -m pip install --quiet --break-system-packages "${campaign_pkgs[@]}" ||
+    echo "install-deps: dask/numpy unavailable; the campaign tests will skip"
+fi
+
 # The Python cyclonedds binding (ground tests: a telemetry subscriber generated from the IDL).
 # It must match the C library (Debian's 0.10.2): the PyPI wheels bundle another version whose
 # idlc back end the system idlc cannot load, so build 0.10.2 from source against /usr.

@@ -1,7 +1,7 @@
 include(GoogleTest)
 
 # Test labels. Each test carries the label of its area (unit, io, executive, plant, paper,
-# reconfiguration, sil, vm, fuzz, ground, bench), plus, where it applies:
+# reconfiguration, sil, vm, fuzz, ground, campaign, bench), plus, where it applies:
 #   long      takes minutes (long SIL scenarios, long reference runs, bounded libFuzzer runs):
 #             runs once, in the Release preset
 #   scenario  an end-to-end scenario of several programs (the ground scenarios): Release only
@@ -105,3 +105,4 @@ add_subdirectory(sil)
 add_subdirectory(fuzz)
 add_subdirectory(reconfiguration)
 add_subdirectory(ground)
+add_subdirectory(campaign)

@@ -102,16 +102,9 @@ def _client(args):
     if args.scheduler:
         return Client(args.scheduler), None
     n = args.workers or os.cpu_count() or 1
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                            host="127.0.0.1")
     return Client(cluster), cluster
-
-
-def _register_by_value():
-    # The workers need the fsw/sim binaries and fly_pair.py at the same paths (a shared checkout),
-    # not this module on their import path.
-    import cloudpickle
-    cloudpickle.register_pickle_by_value(flight)
 
 
 def cmd_run(args):
@@ -132,8 +125,8 @@ def cmd_run(args):
 
 def _fly_pending(args, campaign, st, modes, pending, prog):
     from dask.distributed import as_completed
+    import subprocess
     client, cluster = _client(args)
-    _register_by_value()
     drawn = {}
     futures = []
     try:
@@ -141,19 +134,22 @@ def _fly_pending(args, campaign, st, modes, pending, prog):
             d, job = job_for(campaign, i, args.bin, args.isolation)
             st.write_inputs(i, d, job["files"])
             drawn[i] = d
-            futures.append(client.submit(flight.fly, job, key=f"run-{i:05d}-{os.getpid()}-{time.time_ns()}",
-                                         pure=False))
+            # The workers need this checkout (fsw, sim, sim/campaign) at the same path.
+            futures.append(client.submit(subprocess.run, flight.task_command(), input=json.dumps(job),
+                                         capture_output=True, text=True, timeout=campaign["timeout_s"] + 120,
+                                         key=f"run-{i:05d}-{os.getpid()}-{time.time_ns()}", pure=False))
         index_of = {f.key: int(f.key.split("-")[1]) for f in futures}
         for fut in as_completed(futures):
             i = index_of[fut.key]
             try:
-                result = fut.result()
+                result = flight.result_of(i, fut.result())
             except Exception as e:  # KilledWorker: the run killed every worker it was given
                 result = {"index": i, "rc": -1, "files": {},
                           "stderr": f"{type(e).__name__}: {e}"[-flight.LOG_TAIL_BYTES:]}
             r = flight.row(campaign, modes, i, drawn[i], result)
-            if result["rc"] == -1:
-                r["reason"] = f"worker lost: {result['stderr'].splitlines()[0][:200]}"
+            if result["rc"] < 0:
+                what = "worker lost" if result["rc"] == -1 else "task error"
+                r["reason"] = f"{what}: {(result['stderr'].splitlines() or [''])[0][:200]}"
                 r["status"], r["passed"], r["why_not"] = "failed", False, "run failed"
             st.write_result(i, result, r)
             prog.update(r["status"] != "ok")

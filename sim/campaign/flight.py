@@ -1,8 +1,11 @@
 """What a worker does with one run (fly) and what the table keeps of it (row).
 
-fly() runs on a Dask worker: it writes the run's scenario files to a scratch directory, flies
-fly_pair.py there and sends back the files the table is made from. It never raises for a run
-that went wrong; the reason goes into the result. row() runs on the client.
+fly() writes the run's scenario files to a scratch directory, flies fly_pair.py there and returns
+the files the table is made from. It never raises for a run that went wrong; the reason goes
+into the result. A Dask worker runs it as `python3 flight.py` with the job as JSON on stdin and
+the result as JSON on stdout (task_command): the task is then a call of subprocess.run, which the
+scheduler and every worker can unpickle without this directory on their import path. row() runs
+on the client.
 """
 import json
 import os
@@ -51,6 +54,22 @@ def fly(job):
         return out
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
+
+
+def task_command():
+    return [sys.executable, os.path.abspath(__file__)]
+
+
+def result_of(index, completed):
+    """The result of a worker's `flight.py` (a subprocess.CompletedProcess)."""
+    try:
+        out = json.loads(completed.stdout)
+        if isinstance(out, dict) and out.get("index") == index:
+            return out
+    except (json.JSONDecodeError, TypeError):
+        pass
+    return {"index": index, "rc": -2, "files": {},
+            "stderr": f"flight.py exit {completed.returncode}: {(completed.stderr or '')[-LOG_TAIL_BYTES:]}"}
 
 
 def _die_with_parent():
@@ -149,3 +168,8 @@ def row(campaign, modes, index, drawn, result):
     r["why_not"] = judge(campaign["criteria"], r)
     r["passed"] = r["why_not"] == ""
     return {k: r.get(k) for k in columns(campaign)}
+
+
+if __name__ == "__main__":
+    _die_with_parent()  # the worker that started this one dies: so does the run
+    json.dump(fly(json.load(sys.stdin)), sys.stdout)

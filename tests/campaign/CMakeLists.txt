@@ -1,0 +1,16 @@
+# Monte Carlo campaigns (sim/campaign, docs/campaigns.md). The unit test is pure Python; the
+# end-to-end ones fly the Release fsw + sim pair many times (label scenario: Release only), each
+# inside a network namespace of its own (the Dask scheduler's TCP stays in it; every run makes
+# a further namespace of its own).
+add_test(NAME campaign.units
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_campaign_units.py)
+set_tests_properties(campaign.units PROPERTIES LABELS campaign TIMEOUT 120)
+
+foreach(s ci worker_killed resume)
+  add_test(NAME campaign.${s}
+           COMMAND ${CMAKE_SOURCE_DIR}/tests/ground/run_in_netns.sh ${FSW_DDS_CONFIG_FILE}
+                   ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_campaign_runs.py
+                   --bin ${CMAKE_BINARY_DIR}/bin --work ${CMAKE_CURRENT_BINARY_DIR}/${s} ${s})
+  set_tests_properties(campaign.${s} PROPERTIES LABELS "campaign;scenario" TIMEOUT 300
+                       SKIP_RETURN_CODE 77 RUN_SERIAL TRUE DEPENDS campaign.units)
+endforeach()

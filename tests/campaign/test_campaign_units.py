@@ -1,0 +1,204 @@
+#!/usr/bin/env python3
+"""Unit tests of the campaign runner's pure parts (sim/campaign): the pass rate's interval against
+published values, the per-run draws (reproducible, independent of the campaign size, inside their
+bounds, with the requested spread), the attitude dispersion against the rotation it should be, the
+knowledge errors in the scenario files, and the campaign file's refusals. No fsw/sim run."""
+import math
+import os
+import sys
+import tempfile
+import tomllib
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "sim", "campaign"))
+
+import campaign_file  # noqa: E402
+import draws  # noqa: E402
+import stats  # noqa: E402
+
+RESULTS = {"passed": 0, "failed": 0}
+BASE = os.path.join(ROOT, "sim", "scenarios", "cho2013_sil.toml")
+
+
+def check(cond, what):
+    RESULTS["passed" if cond else "failed"] += 1
+    print(("ok   " if cond else "FAIL ") + what)
+
+
+def campaign_text(body, runs=20, seed=7):
+    return (f'[campaign]\nname = "t"\nscenario = "{BASE}"\nruns = {runs}\nseed = {seed}\n' + body)
+
+
+def load_text(text):
+    with tempfile.NamedTemporaryFile("w", suffix=".toml", delete=False) as f:
+        f.write(text)
+    try:
+        return campaign_file.load(f.name)
+    finally:
+        os.unlink(f.name)
+
+
+def refused(text, words):
+    try:
+        load_text(text)
+    except campaign_file.CampaignError as e:
+        return all(w in str(e) for w in words)
+    return False
+
+
+def test_wilson():
+    # Newcombe, Statistics in Medicine 17 (1998) 857-872, Table I, method 3 (Wilson score, no
+    # continuity correction): 81/263 -> 0.2553-0.3662, 15/148 -> 0.0624-0.1605, 0/20 -> 0-0.1611,
+    # 1/29 -> 0.0061-0.1718 (printed to 4 decimals: tolerance half a unit of the last one).
+    for x, n, lo, hi in ((81, 263, 0.2553, 0.3662), (15, 148, 0.0624, 0.1605), (0, 20, 0.0, 0.1611),
+                         (1, 29, 0.0061, 0.1718)):
+        a, b = stats.wilson_interval(x, n)
+        check(abs(a - lo) <= 5e-5 and abs(b - hi) <= 5e-5, f"Wilson {x}/{n} = [{a:.5f}, {b:.5f}] (Newcombe {lo}-{hi})")
+    # Closed form at the edge: 0 of n -> upper z^2 / (n + z^2).
+    z = 1.959963984540054
+    a, b = stats.wilson_interval(0, 500)
+    check(abs(a) < 1e-15 and abs(b / (z * z / (500 + z * z)) - 1) < 1e-12, f"Wilson 0/500 upper {b:.6g} = z^2/(n+z^2)")
+    a, b = stats.wilson_interval(500, 500)
+    check(abs(a / (500 / (500 + z * z)) - 1) < 1e-12 and b == 1.0, f"Wilson 500/500 lower {a:.6g} = n/(n+z^2)")
+
+
+def test_percentiles_and_spearman():
+    p = stats.percentiles(list(range(1, 101)))
+    # type-7 quantile of 1..100: 1 + p (n - 1)
+    check(abs(p[50] - 50.5) < 1e-12 and abs(p[95] - 95.05) < 1e-12 and abs(p[99] - 99.01) < 1e-12,
+          f"percentiles of 1..100: {p}")
+    x = [float(i) for i in range(50)]
+    check(abs(stats.spearman(x, [v ** 3 for v in x]) - 1.0) < 1e-12, "Spearman of a monotone map = 1")
+    check(abs(stats.spearman(x, [-v for v in x]) + 1.0) < 1e-12, "Spearman of a decreasing map = -1")
+    # Without ties, rho = 1 - 6 sum d^2 / (n (n^2 - 1)).
+    a, b = [1, 2, 3, 4, 5], [2, 1, 4, 3, 5]
+    d2 = sum((i - j) ** 2 for i, j in zip(a, b))
+    check(abs(stats.spearman(a, b) - (1 - 6 * d2 / (5 * 24))) < 1e-12, "Spearman = 1 - 6 sum d^2 / n(n^2-1)")
+
+
+DISPERSED = """
+[dispersions.position_error_hill]
+dist = "normal"
+sigma = [0.03, 0.02, 0.01]
+bound = 2.0
+[dispersions.velocity_error_hill]
+dist = "uniform"
+half_width = 0.004
+mean = [0.001, 0.0, 0.0]
+[dispersions.attitude_error]
+dist = "normal"
+sigma = 0.001
+[dispersions.mass_error]
+dist = "uniform"
+half_width = 0.05
+[dispersions.inertia_error]
+dist = "normal"
+sigma = 0.02
+"""
+
+
+def test_draws():
+    c = load_text(campaign_text(DISPERSED))
+    big = load_text(campaign_text(DISPERSED, runs=5000))
+    check(draws.draw(c, 7) == draws.draw(c, 7), "run 7 draws the same values twice")
+    check(draws.draw(c, 7) == draws.draw(big, 7), "run 7's values do not depend on the number of runs")
+    check(draws.draw(c, 7) != draws.draw(c, 8), "runs 7 and 8 differ")
+    other = load_text(campaign_text(DISPERSED, seed=8))
+    check(draws.draw(c, 7) != draws.draw(other, 7), "another master seed, other values")
+    files = draws.scenario_files(c, draws.draw(c, 3))
+    check(files == draws.scenario_files(c, draws.draw(c, 3)), "run 3's scenario files are the same text twice")
+    n = 4000
+    pos = [draws.draw(big, i)["values"]["position_error_hill"] for i in range(n)]
+    vel = [draws.draw(big, i)["values"]["velocity_error_hill"] for i in range(n)]
+    seeds = {draws.draw(big, i)["seed"] for i in range(n)}
+    check(len(seeds) == n and all(0 <= s < 2 ** 63 for s in seeds), "noise seeds distinct, in [0, 2^63)")
+    for axis, sigma in enumerate((0.03, 0.02, 0.01)):
+        v = [p[axis] for p in pos]
+        check(max(abs(x) for x in v) <= 2.0 * sigma, f"normal axis {axis}: every draw within 2 sigma")
+        # A normal truncated at +-2 sigma has sd sigma*sqrt(1 - 2*2*phi(2)/(2*Phi(2)-1)) = 0.7737 sigma;
+        # the sample sd of 4000 draws is within 5 % of it (its relative sd is ~1.3 %).
+        phi2 = math.exp(-2.0) / math.sqrt(2 * math.pi)
+        Phi = 0.5 * (1 + math.erf(2 / math.sqrt(2)))
+        sd_true = sigma * math.sqrt(1 - 4 * phi2 / (2 * Phi - 1))
+        m = sum(v) / n
+        sd = math.sqrt(sum((x - m) ** 2 for x in v) / (n - 1))
+        check(abs(sd / sd_true - 1) < 0.05 and abs(m) < 4 * sd_true / math.sqrt(n),
+              f"normal axis {axis}: sd {sd:.5f} vs truncated-normal {sd_true:.5f}, mean {m:+.2e}")
+    vx = [v[0] for v in vel]
+    check(all(-0.003 <= x <= 0.005 for x in vx), "uniform: every draw in mean +- half_width")
+    sd = math.sqrt(sum((x - 0.001) ** 2 for x in vx) / n)
+    check(abs(sd / (0.004 / math.sqrt(3)) - 1) < 0.05, f"uniform sd {sd:.5f} vs half_width/sqrt(3)")
+
+
+def test_attitude_rotation():
+    u = [0.07073720, 0.9915440, 0.1024636, 0.0365786]
+    theta = [3e-3, -4e-3, 1.2e-2]
+    v = draws.rotate_quaternion(u, theta)
+    check(abs(math.sqrt(sum(x * x for x in v)) - math.sqrt(sum(x * x for x in u))) < 1e-15, "|u| kept")
+    # The relative rotation conj(u) (x) v must be the rotation of vector theta: angle |theta| = 2 acos(w/|u|^2).
+    uc = [u[0], -u[1], -u[2], -u[3]]
+    r = draws.quat_mult(uc, v)
+    nu2 = sum(x * x for x in u)
+    angle = 2 * math.atan2(math.sqrt(sum(x * x for x in r[1:])), r[0])
+    check(abs(angle - math.sqrt(sum(t * t for t in theta))) < 1e-12, f"rotation angle {angle:.9f} = |theta|")
+    axis = [x / math.sqrt(sum(y * y for y in r[1:])) for x in r[1:]]
+    th = math.sqrt(sum(t * t for t in theta))
+    check(all(abs(a - t / th) < 1e-9 for a, t in zip(axis, theta)) and abs(r[0] / nu2 - math.cos(th / 2)) < 1e-12,
+          "rotation axis = theta / |theta| (body frame)")
+
+
+def test_scenario_files():
+    c = load_text(campaign_text(DISPERSED + "\n[sensors]\nnoise = true\nposition_sigma = 0.05\n"))
+    d = draws.draw(c, 11)
+    files = draws.scenario_files(c, d)
+    sil, paper = tomllib.loads(files["scenario.toml"]), tomllib.loads(files["paper.toml"])
+    with open(os.path.join(ROOT, "sim", "scenarios", "cho2013.toml"), "rb") as f:
+        base = tomllib.load(f)
+    v = d["values"]
+    check(sil["scenario"]["paper"] == "paper.toml" and sil["sil"]["seed"] == d["seed"], "SIL file: paper, seed")
+    check(sil["sensors"]["noise"] is True and sil["sensors"]["position_sigma"] == 0.05, "[sensors] overrides")
+    check(paper["follower"]["mass"] == base["follower"]["mass"] * (1 + v["mass_error"][0])
+          and sil["fsw"]["mass"] == base["follower"]["mass"], "true mass dispersed, the fsw's knowledge is not")
+    check(all(paper["follower"]["inertia"][i] == base["follower"]["inertia"][i] * (1 + v["inertia_error"][i])
+              for i in range(3)) and sil["fsw"]["inertia"] == base["follower"]["inertia"],
+          "true inertia dispersed, the fsw's knowledge is not")
+    check(all(paper["formation"]["position_error_hill"][i] == base["formation"]["position_error_hill"][i]
+              + v["position_error_hill"][i] for i in range(3)), "initial position error = paper's + offset")
+    check(paper["earth"] == base["earth"] and paper["leader"] == base["leader"], "the rest of the paper file as is")
+
+
+def test_refusals():
+    check(refused(campaign_text("[faults]\nthruster_stuck = 0.01\n"), ["[faults]", "no fault injection"]),
+          "faults refused: no fault injection yet")
+    check(refused(campaign_text("[dispersions.thrust_scale_error]\ndist = \"normal\"\nsigma = 0.01\n"),
+                  ["thrust_scale_error", "not supported"]), "thruster scale error refused (not in the plant)")
+    check(refused(campaign_text("[dispersions.position_error_hill]\ndist = \"normal\"\nsigma = -1.0\n"),
+                  ["sigma[0]", ">= 0.0"]), "negative sigma refused")
+    check(refused(campaign_text("[dispersions.position_error_hill]\ndist = \"normal\"\nsigma = nan\n"),
+                  ["finite"]), "NaN sigma refused")
+    check(refused(campaign_text("[dispersions.mass_error]\ndist = \"uniform\"\nhalf_width = 1.5\n"),
+                  ["positive"]), "a mass error that could make the mass <= 0 refused")
+    check(refused(campaign_text("[dispersions.position_error_hill]\ndist = \"lognormal\"\nsigma = 1.0\n"),
+                  ["dist"]), "unknown distribution refused")
+    check(refused(campaign_text("[criteria]\ne9 = 1.0\n"), ["e9", "accepted"]), "unknown criterion refused")
+    check(refused(campaign_text("", runs=0), ["runs"]), "runs = 0 refused")
+    check(refused(campaign_text("", seed=-1), ["seed"]), "negative seed refused")
+    check(refused(campaign_text("[sensors]\nnoise = 1\n"), ["noise", "true or false"]),
+          "[sensors].noise must be a boolean")
+
+
+def test_toml_roundtrip():
+    with open(BASE, "rb") as f:
+        sil = tomllib.load(f)
+    check(tomllib.loads(draws.dump_toml(sil)) == sil, "the SIL scenario reads back equal after dump_toml")
+    x = {"a": {"v": [0.1, 1e-300, -2.5e17], "b": True}}
+    check(tomllib.loads(draws.dump_toml(x)) == x, "floats read back to the same doubles")
+
+
+if __name__ == "__main__":
+    for name, fn in list(globals().items()):
+        if name.startswith("test_") and callable(fn):
+            fn()
+    print(f"{RESULTS['passed']} passed, {RESULTS['failed']} failed")
+    sys.exit(1 if RESULTS["failed"] else 0)
