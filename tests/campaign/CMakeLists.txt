@@ -2,6 +2,7 @@
 # end-to-end ones fly the Release fsw + sim pair many times (label scenario: Release only), each
 # inside a network namespace of its own (the Dask scheduler's TCP stays in it; every run makes
 # a further namespace of its own).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME campaign.units
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_campaign_units.py)
 set_tests_properties(campaign.units PROPERTIES LABELS campaign TIMEOUT 120)
