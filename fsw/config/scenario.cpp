@@ -64,6 +64,9 @@ SensorsTable parse_sensors(const TableReader& r) {
 ThrustersTable parse_thrusters(const TableReader& r) {
   ThrustersTable s;
   s.max_thrust = r.optional_number("max_thrust", thrust_range()).value_or(s.max_thrust);
+  s.scale_error = r.optional_numbers<interfaces::kNumThrusters>("scale_error",
+                                                                closed(-kMaxThrustScaleError, kMaxThrustScaleError))
+                      .value_or(s.scale_error);
   return s;
 }
 

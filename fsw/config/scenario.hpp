@@ -17,6 +17,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "interfaces/thruster_layout.hpp"
+
 namespace fsw::config {
 
 // "<file>: [table].key = value: reason (accepted: range)".
@@ -60,8 +62,14 @@ struct SensorsTable {
 };
 
 // [thrusters]
+// Largest |scale_error| accepted: a thruster delivering half or one and a half times its command
+// is a failed thruster, not a dispersion.
+inline constexpr double kMaxThrustScaleError = 0.5;
 struct ThrustersTable {
   double max_thrust = 0.01;  // N per thruster, in (0, kThrustMaxEncodableN]
+  // Plant only (the fsw does not know it): thruster i delivers (1 + scale_error[i]) times the
+  // thrust it was commanded (after the [0, max_thrust] limit), in [-kMaxThrustScaleError, +...].
+  std::array<double, interfaces::kNumThrusters> scale_error{};
 };
 
 // [fsw.pd]: the PD add-on of Cho & Udwadia 2013, Eq. (89). Absent keys stay empty.

@@ -129,13 +129,14 @@ std::optional<std::string> TableReader::optional_string(const char* key) const {
   return s->get();
 }
 
-std::array<double, 4> TableReader::array_of(const char* key, std::size_t count, const Range& r) const {
+std::array<double, TableReader::kMaxArrayLength> TableReader::array_of(const char* key, std::size_t count,
+                                                                       const Range& r) const {
   const std::string what = "an array of " + std::to_string(count) + " numbers, each " + r.describe();
   const toml::node* n = node(key);
   if (n == nullptr) fail_missing(key, what.c_str());
   const toml::array* a = n->as_array();
   if (a == nullptr || a->size() != count) fail(key, "expected " + what);
-  std::array<double, 4> out{};
+  std::array<double, kMaxArrayLength> out{};
   for (std::size_t i = 0; i < count; ++i) {
     const std::string element = std::string(key) + "[" + std::to_string(i) + "]";
     out[i] = checked_number(element.c_str(), *a->get(i), r);

@@ -55,7 +55,9 @@ class TableReader {
   [[noreturn]] void fail_at(const char* key, const toml::node* n, const std::string& reason) const;
   [[noreturn]] void fail_missing(const char* key, const char* what) const;
   double checked_number(const char* key, const toml::node& n, const Range& r) const;
-  std::array<double, 4> array_of(const char* key, std::size_t n, const Range& r) const;
+  // The longest array a scenario key holds: one number per thruster ([thrusters].scale_error).
+  static constexpr std::size_t kMaxArrayLength = 12;
+  std::array<double, kMaxArrayLength> array_of(const char* key, std::size_t n, const Range& r) const;
 
   std::string file_;
   std::string table_name_;
@@ -64,8 +66,8 @@ class TableReader {
 
 template <std::size_t N>
 std::array<double, N> TableReader::numbers(const char* key, const Range& r) const {
-  static_assert(N <= 4);
-  const std::array<double, 4> a = array_of(key, N, r);
+  static_assert(N <= kMaxArrayLength);
+  const std::array<double, kMaxArrayLength> a = array_of(key, N, r);
   std::array<double, N> out{};
   for (std::size_t i = 0; i < N; ++i) out[i] = a[i];
   return out;

@@ -72,6 +72,7 @@ std::unique_ptr<SilPlant> formation_keeping_plant(const SimScenario& s) {
   pc.mass = s.paper.mass;
   pc.inertia = s.paper.inertia;
   pc.max_thrust = s.file.thrusters.max_thrust;
+  pc.thrust_scale_error = s.file.thrusters.scale_error;
   pc.substeps = s.file.sil.substeps;
   pc.disturbance = s.file.sil.disturbance;
   pc.disturbance_fd = s.paper.disturbance_fd;
@@ -84,6 +85,10 @@ std::unique_ptr<SilPlant> formation_keeping_plant(const SimScenario& s) {
 SimScenario load_sim_scenario(const std::string& path) {
   SimScenario s;
   s.file = config::load_sil_scenario(path);
+  const auto& e = s.file.thrusters.scale_error;
+  if (s.reconfig() && std::any_of(e.begin(), e.end(), [](double x) { return x != 0.0; })) {
+    throw config::ConfigError(path + ": [thrusters].scale_error: only the formation-keeping plant applies it");
+  }
   if (s.reconfig()) {
     s.rplant = reconfig_plant_config(s.file);
     s.rscenario = reconfig_scenario(*s.file.reconfiguration);

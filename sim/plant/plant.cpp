@@ -25,6 +25,7 @@ StepUse Plant::advance(double dt, const std::array<double, interfaces::kNumThrus
     const double t = std::isfinite(thrust_in[i]) ? thrust_in[i] : 0.0;
     thrust[i] = std::clamp(t, 0.0, c_.max_thrust);
     use.limited = use.limited || thrust[i] != thrust_in[i];
+    thrust[i] *= 1.0 + c_.thrust_scale_error[i];  // what the thruster delivers
     use.impulse += thrust[i] * dt;
   }
   const interfaces::Wrench w = interfaces::thruster_wrench(thrust);

@@ -3,7 +3,8 @@
 //   attitude: rigid body, quaternion u (scalar first, ECI -> body, Eq. 42) and body rate omega,
 //             u' = 1/2 E1(u)^T omega (Eq. 20 inverted), J omega' = tau - omega x J omega
 //   actuators: the 12 thrusters of fsw/interfaces/thruster_layout.hpp, thrust limited to
-//             [0, max_thrust], held constant (body frame) over the control step
+//             [0, max_thrust], scaled by (1 + thrust_scale_error), held constant (body frame)
+//             over the control step
 //   integrator: classical RK4 with a fixed number of sub-steps per control step (quaternion
 //             renormalised after each sub-step).
 // Not flight code: it may allocate, but it does not need to.
@@ -23,6 +24,8 @@ struct PlantConfig {
   double mass = 6.5;
   gnc::Vec3 inertia = gnc::Vec3(1.88, 1.88, 1.1);
   double max_thrust = 0.01;   // N per thruster
+  // Thruster i delivers (1 + thrust_scale_error[i]) times its limited command ([thrusters].scale_error).
+  std::array<double, interfaces::kNumThrusters> thrust_scale_error{};
   int substeps = 10;          // RK4 sub-steps per control step
   bool disturbance = false;   // Eq. (90)
   double disturbance_fd = 2.418e-6;  // N

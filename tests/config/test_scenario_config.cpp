@@ -127,6 +127,37 @@ TEST(ScenarioChecks, MissingKeysAndWrongTypes) {
   expect_rejected("cho2013.toml", "formation", "rho0", "", "rho0", "missing");
 }
 
+// [thrusters].scale_error (the plant's per-thruster delivered/commanded - 1), added next to
+// max_thrust in the formation-keeping scenario.
+std::string with_scale_error(const std::string& list) {
+  return variant(kKeep, "thrusters", "max_thrust", "0.01\nscale_error = " + list);
+}
+
+void expect_scale_error_rejected(const std::string& list, const std::string& reason) {
+  const std::string path = with_scale_error(list);
+  try {
+    (void)cfg::load_sil_scenario(path);
+    ADD_FAILURE() << "accepted scale_error = " << list;
+  } catch (const cfg::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("[thrusters].scale_error"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
+  }
+}
+
+TEST(ScenarioChecks, ThrustScaleErrorPerThrusterWithinHalf) {
+  EXPECT_EQ(cfg::load_sil_scenario(kDir + "/" + kKeep).thrusters.scale_error,
+            (std::array<double, fsw::interfaces::kNumThrusters>{}))
+      << "absent: every thruster delivers its command";
+  const auto sc = cfg::load_sil_scenario(with_scale_error("[0.1, -0.1, 0, 0, 0, 0, 0, 0, 0, 0, 0, -0.5]"));
+  EXPECT_EQ(sc.thrusters.scale_error[0], 0.1);
+  EXPECT_EQ(sc.thrusters.scale_error[1], -0.1);
+  EXPECT_EQ(sc.thrusters.scale_error[11], -0.5);
+  ASSERT_EQ(cfg::kMaxThrustScaleError, 0.5);
+  expect_scale_error_rejected("[0.6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]", "out of range");
+  expect_scale_error_rejected("[0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, nan]", "scale_error[11] = nan: not a finite number");
+  expect_scale_error_rejected("[0.1, 0.1]", "array of 12 numbers");
+}
+
 TEST(ScenarioChecks, SyntaxErrorNamesTheFile) {
   const auto path = std::filesystem::temp_directory_path() / "fsw_config_test_syntax.toml";
   std::ofstream(path) << "[sil]\nrate_hz = = 10\n";

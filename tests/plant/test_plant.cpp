@@ -107,4 +107,34 @@ TEST(Plant, ThrusterWrenchReproducesTheLawsAccelerations) {
       << "plant u''=" << udd.transpose() << " law u''=" << out.accel_u.transpose();
 }
 
+TEST(Plant, ThrustScaleErrorScalesTheDeliveredForce) {
+  // Thrusters 0 and 1 (+x_b at +-y_b arms) both delivering (1 + e) times F: a pure force, no
+  // torque; from rest in attitude (omega = 0) x_b stays fixed in ECI, so the velocity change of
+  // one step differs from the nominal plant's by exactly e 2F/m dt along x_b (gravity's part of
+  // the difference is of order 2 n^2 (a dt^2 / 2) dt ~ 1e-13 m/s against 1.5e-5 m/s).
+  Scenario st;
+  fsw::sim::PlantState s0 = st.s0();
+  s0.w = Vec3::Zero();
+  const double e = -0.1, F = 0.005, dt = 0.1;
+  fsw::sim::PlantConfig nominal;
+  fsw::sim::PlantConfig scaled = nominal;
+  scaled.thrust_scale_error[0] = e;
+  scaled.thrust_scale_error[1] = e;
+  std::array<double, fsw::interfaces::kNumThrusters> thrust{};
+  thrust[0] = thrust[1] = F;
+  fsw::sim::Plant a(nominal, s0), b(scaled, s0);
+  const auto use_a = a.advance(dt, thrust);
+  const auto use_b = b.advance(dt, thrust);
+  EXPECT_DOUBLE_EQ(use_b.impulse, 2 * (1 + e) * F * dt);
+  EXPECT_DOUBLE_EQ(use_b.delta_v, 2 * (1 + e) * F / nominal.mass * dt);
+  EXPECT_DOUBLE_EQ(use_a.delta_v, 2 * F / nominal.mass * dt);
+  EXPECT_FALSE(use_b.limited) << "a scale error is not a thrust limit";
+  EXPECT_EQ(a.state().u, b.state().u);
+  EXPECT_EQ(a.state().w, b.state().w);
+  const Vec3 x_b_eci = fsw::gnc::quat_T(s0.u).transpose() * Vec3::UnitX() / s0.u.squaredNorm();
+  const Vec3 dv = b.state().Xd - a.state().Xd;
+  const Vec3 expected = e * 2 * F / nominal.mass * dt * x_b_eci;
+  EXPECT_LT((dv - expected).norm(), 1e-6 * expected.norm()) << dv.transpose() << " vs " << expected.transpose();
+}
+
 }  // namespace
