@@ -165,6 +165,8 @@ def _finish(campaign, st):
     table = st.write_table(flight.columns(campaign), rows)
     html = report.write(campaign, rows, os.path.join(st.out, "report.html"),
                         lambda i: refly_command(campaign["path"], i, st.out))
+    report.write_markdown(campaign, rows, os.path.join(st.out, "summary.md"),
+                          lambda i: refly_command(campaign["path"], i))
     n_ok = sum(r["passed"] for r in rows)
     failed = sum(r["status"] != "ok" for r in rows)
     print(f"campaign {campaign['name']}: {len(rows)}/{campaign['runs']} runs, {failed} failed, "

@@ -8,6 +8,7 @@
     duration_periods = 0.5                             # optional: overrides [sil].duration_periods
     disturbance = false                                # optional: overrides [sil].disturbance
     timeout_s = 600                                    # optional: wall-time limit of one run
+    step_timeout_ms = 10000                            # optional: overrides [sil].step_timeout_ms
 
     [sensors]                                          # optional: overrides of the scenario's [sensors]
     noise = true
@@ -44,12 +45,15 @@ DISPERSIONS = {
                    "[fsw].mass (a knowledge error)"),
     "inertia_error": (3, "", "fractional error of each principal moment of the plant's true inertia; "
                       "the fsw keeps [fsw].inertia"),
+    "thrust_scale_error": (12, "", "fractional error of each thruster's delivered thrust (thrusters 0..11 "
+                           "of fsw/interfaces/thruster_layout.hpp): the SIL file's [thrusters].scale_error"),
 }
+
+# The plant's accepted range of [thrusters].scale_error (fsw/config/scenario.hpp, kMaxThrustScaleError).
+MAX_THRUST_SCALE_ERROR = 0.5
 
 # Named in the issue but not in the plant yet: refused with this reason instead of being ignored.
 UNSUPPORTED = {
-    "thrust_scale_error": "the plant has no thruster scale error yet (sim/plant/plant.cpp applies "
-                          "the commanded thrust exactly)",
     "thrust_misalignment": "the plant has no thruster misalignment yet (thruster directions come "
                            "from fsw/interfaces/thruster_layout.hpp for both fsw and plant)",
 }
@@ -120,12 +124,14 @@ def _dispersion(path, name, t):
         if "half_width" not in t:
             _fail(path, f"{key}.half_width", None, "required for dist = uniform")
         d["half_width"] = _vector(path, f"{key}.half_width", t["half_width"], n, lo=0.0)
-    if name in ("mass_error", "inertia_error"):  # the true value must stay positive
-        widths = d["half_width"] if dist == "uniform" else [s * d["bound"] for s in d["sigma"]]
-        for i, (m, w) in enumerate(zip(d["mean"], widths)):
-            if m - w <= -1.0:
-                _fail(path, f"{key}", t, f"mean - {'half_width' if dist == 'uniform' else 'bound sigma'} > -1 "
-                      f"(component {i}: the true value would not be positive)")
+    widths = d["half_width"] if dist == "uniform" else [s * d["bound"] for s in d["sigma"]]
+    spread = "half_width" if dist == "uniform" else "bound sigma"
+    for i, (m, w) in enumerate(zip(d["mean"], widths)):
+        if name in ("mass_error", "inertia_error") and m - w <= -1.0:
+            _fail(path, f"{key}", t, f"mean - {spread} > -1 (component {i}: the true value would not be positive)")
+        if name == "thrust_scale_error" and abs(m) + w > MAX_THRUST_SCALE_ERROR:
+            _fail(path, f"{key}", t, f"|mean| + {spread} <= {MAX_THRUST_SCALE_ERROR} (component {i}: "
+                  "the plant's range of [thrusters].scale_error)")
     return d
 
 
@@ -159,7 +165,8 @@ def load(path):
     c = raw.get("campaign")
     if not isinstance(c, dict):
         raise CampaignError(f"{path}: [campaign] table missing")
-    known = {"name", "scenario", "runs", "seed", "duration_periods", "disturbance", "timeout_s"}
+    known = {"name", "scenario", "runs", "seed", "duration_periods", "disturbance", "timeout_s",
+             "step_timeout_ms"}
     for k in c:
         if k not in known:
             _fail(path, f"[campaign].{k}", c[k], ", ".join(sorted(known)))
@@ -177,11 +184,16 @@ def load(path):
     if not os.path.isfile(scenario):
         _fail(path, "[campaign].scenario", c["scenario"], "an existing SIL scenario file")
     out = {"path": path, "name": c["name"], "scenario": scenario, "runs": runs, "seed": seed,
-           "duration_periods": None, "disturbance": None,
+           "duration_periods": None, "disturbance": None, "step_timeout_ms": None,
            "timeout_s": _number(path, "[campaign].timeout_s", c.get("timeout_s", 3600), lo=1.0, hi=86400.0)}
     if "duration_periods" in c:
         out["duration_periods"] = _number(path, "[campaign].duration_periods", c["duration_periods"],
                                           lo=0.0, lo_open=True, hi=1000.0)
+    if "step_timeout_ms" in c:  # the scenario's range (fsw/config/scenario.hpp, kMaxStepTimeoutMs)
+        v = c["step_timeout_ms"]
+        if not isinstance(v, int) or isinstance(v, bool) or not 1 <= v <= 3600000:
+            _fail(path, "[campaign].step_timeout_ms", v, "an integer in [1, 3600000]")
+        out["step_timeout_ms"] = v
     if "disturbance" in c:
         if not isinstance(c["disturbance"], bool):
             _fail(path, "[campaign].disturbance", c["disturbance"], "true or false")

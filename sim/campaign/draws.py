@@ -60,7 +60,7 @@ def flat_values(values):
         if len(v) == 1:
             out[name] = v[0]
         else:
-            for axis, x in zip("xyz", v):
+            for axis, x in zip("xyz" if len(v) == 3 else range(len(v)), v):
                 out[f"{name}_{axis}"] = x
     return out
 
@@ -144,6 +144,8 @@ def scenario_files(campaign, drawn):
     s["seed"] = drawn["seed"]
     if campaign["duration_periods"] is not None:
         s["duration_periods"] = campaign["duration_periods"]
+    if campaign["step_timeout_ms"] is not None:
+        s["step_timeout_ms"] = campaign["step_timeout_ms"]
     if campaign["disturbance"] is not None:
         s["disturbance"] = campaign["disturbance"]
     sil.setdefault("sensors", {}).update(campaign["sensors"])
@@ -164,4 +166,6 @@ def scenario_files(campaign, drawn):
         fol["mass"] = float(fol["mass"]) * (1.0 + v["mass_error"][0])
     if "inertia_error" in v:
         fol["inertia"] = [j * (1.0 + e) for j, e in zip(_float_list(fol["inertia"]), v["inertia_error"])]
+    if "thrust_scale_error" in v:  # the plant's; the fsw allocates as if every thruster were exact
+        sil.setdefault("thrusters", {})["scale_error"] = list(v["thrust_scale_error"])
     return {"scenario.toml": dump_toml(sil), "paper.toml": dump_toml(paper)}

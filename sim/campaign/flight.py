@@ -94,7 +94,9 @@ def failure_reason(result, summary):
     if rc == 124:
         return "timeout: the run did not end within timeout_s"
     if summary is None:
-        return f"no summary (exit {rc}): {result['stderr'].strip().splitlines()[-1:] or ''}"
+        said = (result["files"].get("sim.log", "").strip().splitlines() or
+                result["stderr"].strip().splitlines() or [""])[-1]
+        return f"no summary (sim exit {rc}): {said[:200]}"
     if summary.get("fsw_lost"):
         return "fsw lost (max_consecutive_missed steps without a command)"
     if summary.get("interrupted"):

@@ -201,3 +201,30 @@ def write(campaign, rows, path, refly_cmd):
     with open(path, "w") as fh:
         fh.write("\n".join(out))
     return path
+
+
+def write_markdown(campaign, rows, path, refly_cmd):
+    """The same pass rate, percentile table and worst runs as Markdown (for docs/)."""
+    crit = campaign["criteria"]
+    n = len(rows)
+    passed = sum(bool(r["passed"]) for r in rows)
+    failed = sum(r["status"] != "ok" for r in rows)
+    lo, hi = stats.wilson_interval(passed, n) if n else (0.0, 1.0)
+    out = [f"{n} of {campaign['runs']} runs finished, {failed} failed to complete; "
+           f"**{passed} / {n} passed ({100 * passed / max(n, 1):.1f} %)**, "
+           f"95 % Wilson interval [{100 * lo:.2f} %, {100 * hi:.2f} %].", "",
+           "Criteria: " + (", ".join(f"`{k}` <= {_fmt(v)}" if k != "end_mode" else f"end mode {v}"
+                                      for k, v in crit.items()) or "none") + ".", "",
+           "| figure | p50 | p95 | p99 | max | limit |", "|---|---|---|---|---|---|"]
+    for f in SHOWN_FIGURES:
+        v = [x for x in _col(rows, f) if math.isfinite(x)]
+        p = stats.percentiles(v)
+        out.append(f"| `{f}` | " + " | ".join(_fmt(p[q]) for q in (50, 95, 99))
+                   + f" | {_fmt(max(v) if v else float('nan'))} | {_fmt(crit.get(f, '')) if f in crit else ''} |")
+    out += ["", "Worst runs (largest value/limit over the criteria):", "",
+            "| run | passed | value/limit | re-fly |", "|---|---|---|---|"]
+    for r in sorted(rows, key=lambda r: -severity(crit, r))[:5]:
+        out.append(f"| {r['run']} | {r['passed']} | {_fmt(severity(crit, r))} | `{refly_cmd(r['run'])}` |")
+    with open(path, "w") as fh:
+        fh.write("\n".join(out) + "\n")
+    return path

@@ -7,7 +7,7 @@ add_test(NAME campaign.units
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_campaign_units.py)
 set_tests_properties(campaign.units PROPERTIES LABELS campaign TIMEOUT 120)
 
-foreach(s ci worker_killed resume)
+foreach(s ci worker_killed failed_runs resume)
   add_test(NAME campaign.${s}
            COMMAND ${CMAKE_SOURCE_DIR}/tests/ground/run_in_netns.sh ${FSW_DDS_CONFIG_FILE}
                    ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_campaign_runs.py

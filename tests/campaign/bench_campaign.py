@@ -9,8 +9,10 @@ Flies the same N runs (sim/campaign/examples/ci_smoke.toml's dispersions, DURATI
   1 worker    campaign.py run --workers 1 (LocalCluster start, scenario files, Dask, checkpoint,
               table and report included)
   2 workers   campaign.py run --workers 2
-and prints runs per minute for each, and the runner's overhead per run against by hand:
-(1-worker wall time - by-hand wall time) / N. Needs root (network namespaces).
+and prints runs per minute for each, and the runner's overhead against by hand: the fixed cost
+(a 1-run campaign's wall time - one run by hand) and the cost per further run
+((T_1worker(N) - T_1worker(1)) / (N - 1) - the by-hand time per run). Needs root (network
+namespaces).
 """
 import argparse
 import os
@@ -68,8 +70,8 @@ def by_hand(bin_dir, campaign, work):
     return time.monotonic() - t0
 
 
-def runner(bin_dir, campaign, work, workers):
-    out = os.path.join(work, f"runner{workers}")
+def runner(bin_dir, campaign, work, workers, tag=""):
+    out = os.path.join(work, f"runner{workers}{tag}")
     t0 = time.monotonic()
     r = subprocess.run([sys.executable, os.path.join(ROOT, "sim", "campaign", "campaign.py"), "run", campaign,
                         "--out", out, "--workers", str(workers), "--bin", bin_dir],
@@ -95,6 +97,9 @@ def main():
         hand = by_hand(bin_dir, campaign, work)
         one = runner(bin_dir, campaign, work, 1)
         two = runner(bin_dir, campaign, work, 2)
+        single = os.path.join(work, "single")
+        os.makedirs(single)
+        one_run = runner(bin_dir, campaign_file_for(single, 1, a.duration), single, 1, "single")
     n = a.runs
     steps = round(a.duration * 6052.412664160156 * 10)
     print(f"campaign runner benchmark: {n} runs of {a.duration} P_L ({steps} lockstep steps at 10 Hz) each, "
@@ -102,8 +107,11 @@ def main():
     print(f"  {'how':<28}{'wall s':>9}{'s/run':>9}{'runs/min':>10}{'vs by hand':>12}")
     for name, wall in (("by hand (sequential)", hand), ("campaign, 1 worker", one), ("campaign, 2 workers", two)):
         print(f"  {name:<28}{wall:9.2f}{wall / n:9.3f}{60 * n / wall:10.1f}{hand / wall:11.2f}x")
-    print(f"  runner overhead per run (1 worker vs by hand): {(one - hand) / n:.3f} s "
-          f"(includes the LocalCluster start, {n} runs to spread it over)")
+    print(f"  runner overhead, fixed (1-run campaign {one_run:.2f} s - 1 run by hand {hand / n:.2f} s): "
+          f"{one_run - hand / n:.2f} s (LocalCluster start and stop, table, report)")
+    print(f"  runner overhead per further run ((T1({n}) - T1(1)) / {n - 1} - by hand per run): "
+          f"{(one - one_run) / (n - 1) - hand / n:.3f} s")
+    print(f"  runner overhead per run, all included ((T1 - by hand) / {n}): {(one - hand) / n:.3f} s")
     print(f"  speed-up 2 workers vs 1: {one / two:.2f}x")
     return 0
 

@@ -9,6 +9,8 @@
     worker_killed  the campaign on a Dask scheduler + 2 workers started here; one worker killed
                    (SIGKILL) while it flies runs: every run still ends with one row, the runs it
                    was flying are flown again elsewhere, its fsw/sim pairs die with it
+    failed_runs    runs 2 and 5 of 6 with an fsw that dies at start: they end with a row each,
+                   status failed and the sim's reason; the others complete; the report lists them
     resume         the campaign interrupted (SIGTERM) part-way, then the same command again: all
                    runs end with one row, the runs finished before are not flown again; another
                    campaign file is refused in the same directory
@@ -274,6 +276,40 @@ def scenario_worker_killed(args):
                     p.kill()
 
 
+# --- failed runs ---------------------------------------------------------------------------------
+
+FAKE_FSW = """#!/bin/sh
+# The real fsw, except for runs 2 and 5, whose fsw dies at start.
+case "$*" in *campaign-run00002-*|*campaign-run00005-*) echo "fsw: simulated crash" >&2; exit 1 ;; esac
+exec "{real}" "$@"
+"""
+
+
+def scenario_failed_runs(args):
+    campaign = variant(args, "failed-runs", 0.02, runs=6)
+    bin_dir = os.path.join(args.work, "bin")
+    os.makedirs(bin_dir)
+    os.symlink(os.path.join(os.path.abspath(args.bin), "sim"), os.path.join(bin_dir, "sim"))
+    with open(os.path.join(bin_dir, "fsw"), "w") as f:
+        f.write(FAKE_FSW.format(real=os.path.join(os.path.abspath(args.bin), "fsw")))
+    os.chmod(os.path.join(bin_dir, "fsw"), 0o755)
+    out = os.path.join(args.work, "failed")
+    p = subprocess.run([sys.executable, CAMPAIGN_PY, "run", campaign, "--out", out, "--workers", "2",
+                        "--bin", bin_dir], capture_output=True, text=True, timeout=300)
+    print(p.stderr[-2000:])
+    check(p.returncode == 0, f"the campaign ends with a row for every run (exit {p.returncode})")
+    rows = {int(r["run"]): r for r in read_rows(os.path.join(out, "results.csv"))}
+    check(sorted(rows) == list(range(6)), "6 rows, one per run")
+    for k in (2, 5):
+        r = rows.get(k, {})
+        check(r.get("status") == "failed" and r.get("passed") == "false" and "no fsw heartbeat" in r.get("reason", ""),
+              f"run {k}: failed, not passed, reason from the sim: {r.get('reason')!r}")
+        check(r.get("exit_code") == "4", f"run {k}: the sim's exit status 4 recorded")
+    check(all(rows[k]["status"] == "ok" for k in (0, 1, 3, 4)), "the other runs completed")
+    html = open(os.path.join(out, "report.html")).read()
+    check("2 runs failed to complete" in html and "no fsw heartbeat" in html, "the report lists the failed runs")
+
+
 # --- resume --------------------------------------------------------------------------------------
 
 def scenario_resume(args):
@@ -313,7 +349,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--bin", required=True)
     ap.add_argument("--work", required=True)
-    ap.add_argument("scenario", choices=["ci", "worker_killed", "resume"])
+    ap.add_argument("scenario", choices=["ci", "worker_killed", "failed_runs", "resume"])
     args = ap.parse_args()
     try:
         import dask  # noqa: F401
@@ -323,7 +359,8 @@ def main():
         return SKIP
     shutil.rmtree(args.work, ignore_errors=True)
     os.makedirs(args.work)
-    {"ci": scenario_ci, "worker_killed": scenario_worker_killed, "resume": scenario_resume}[args.scenario](args)
+    {"ci": scenario_ci, "worker_killed": scenario_worker_killed, "failed_runs": scenario_failed_runs,
+     "resume": scenario_resume}[args.scenario](args)
     print(f"{RESULTS['passed']} passed, {RESULTS['failed']} failed")
     return 1 if RESULTS["failed"] else 0
 

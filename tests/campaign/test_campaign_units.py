@@ -95,6 +95,9 @@ half_width = 0.05
 [dispersions.inertia_error]
 dist = "normal"
 sigma = 0.02
+[dispersions.thrust_scale_error]
+dist = "uniform"
+half_width = 0.05
 """
 
 
@@ -157,12 +160,15 @@ def test_scenario_files():
         base = tomllib.load(f)
     v = d["values"]
     check(sil["scenario"]["paper"] == "paper.toml" and sil["sil"]["seed"] == d["seed"], "SIL file: paper, seed")
+    check(sil["sil"]["step_timeout_ms"] == 2000, "[sil].step_timeout_ms kept when the campaign leaves it out")
     check(sil["sensors"]["noise"] is True and sil["sensors"]["position_sigma"] == 0.05, "[sensors] overrides")
     check(paper["follower"]["mass"] == base["follower"]["mass"] * (1 + v["mass_error"][0])
           and sil["fsw"]["mass"] == base["follower"]["mass"], "true mass dispersed, the fsw's knowledge is not")
     check(all(paper["follower"]["inertia"][i] == base["follower"]["inertia"][i] * (1 + v["inertia_error"][i])
               for i in range(3)) and sil["fsw"]["inertia"] == base["follower"]["inertia"],
           "true inertia dispersed, the fsw's knowledge is not")
+    check(sil["thrusters"]["scale_error"] == v["thrust_scale_error"] and len(v["thrust_scale_error"]) == 12
+          and sil["thrusters"]["max_thrust"] == 0.01, "[thrusters].scale_error = the 12 drawn thruster errors")
     check(all(paper["formation"]["position_error_hill"][i] == base["formation"]["position_error_hill"][i]
               + v["position_error_hill"][i] for i in range(3)), "initial position error = paper's + offset")
     check(paper["earth"] == base["earth"] and paper["leader"] == base["leader"], "the rest of the paper file as is")
@@ -171,8 +177,10 @@ def test_scenario_files():
 def test_refusals():
     check(refused(campaign_text("[faults]\nthruster_stuck = 0.01\n"), ["[faults]", "no fault injection"]),
           "faults refused: no fault injection yet")
-    check(refused(campaign_text("[dispersions.thrust_scale_error]\ndist = \"normal\"\nsigma = 0.01\n"),
-                  ["thrust_scale_error", "not supported"]), "thruster scale error refused (not in the plant)")
+    check(refused(campaign_text("[dispersions.thrust_misalignment]\ndist = \"normal\"\nsigma = 0.01\n"),
+                  ["thrust_misalignment", "not supported"]), "thruster misalignment refused (not in the plant)")
+    check(refused(campaign_text("[dispersions.thrust_scale_error]\ndist = \"normal\"\nsigma = 0.1\nbound = 6\n"),
+                  ["thrust_scale_error", "<= 0.5"]), "a thrust scale error beyond the plant's +-0.5 refused")
     check(refused(campaign_text("[dispersions.position_error_hill]\ndist = \"normal\"\nsigma = -1.0\n"),
                   ["sigma[0]", ">= 0.0"]), "negative sigma refused")
     check(refused(campaign_text("[dispersions.position_error_hill]\ndist = \"normal\"\nsigma = nan\n"),
@@ -183,6 +191,8 @@ def test_refusals():
                   ["dist"]), "unknown distribution refused")
     check(refused(campaign_text("[criteria]\ne9 = 1.0\n"), ["e9", "accepted"]), "unknown criterion refused")
     check(refused(campaign_text("", runs=0), ["runs"]), "runs = 0 refused")
+    check(refused(campaign_text("").replace("seed = 7", "seed = 7\nstep_timeout_ms = 0"), ["step_timeout_ms"]),
+          "step_timeout_ms = 0 refused")
     check(refused(campaign_text("", seed=-1), ["seed"]), "negative seed refused")
     check(refused(campaign_text("[sensors]\nnoise = 1\n"), ["noise", "true or false"]),
           "[sensors].noise must be a boolean")
