@@ -15,9 +15,6 @@ import subprocess
 import sys
 import tempfile
 
-import campaign_file
-import draws
-
 HERE = os.path.dirname(os.path.abspath(__file__))
 RESULT_FILES = ("summary.json", "timing.json", "exit.json")
 LOG_TAIL_BYTES = 4000
@@ -141,6 +138,8 @@ def judge(criteria, row):
 
 
 def columns(campaign):
+    import campaign_file  # client side only: a worker's flight.py starts without numpy
+    import draws
     disp = list(draws.flat_values({n: [0.0] * d["n"] for n, d in campaign["dispersions"].items()}))
     return (["run", "seed", "status", "reason", "passed", "why_not"] + disp + campaign_file.FIGURES
             + ["steps_done", "end_mode", "fsw_lost", "exit_code"])
@@ -154,6 +153,8 @@ def row(campaign, modes, index, drawn, result):
             summary = json.loads(result["files"]["summary.json"])
         except json.JSONDecodeError:
             summary = None
+    import campaign_file
+    import draws
     reason = failure_reason(result, summary)
     r = {"run": index, "seed": drawn["seed"], "status": "failed" if reason else "ok", "reason": reason}
     r.update(draws.flat_values(drawn["values"]))

@@ -19,12 +19,15 @@ class StoreError(RuntimeError):
     pass
 
 
-def _atomic_write(path, text):
+def _atomic_write(path, text, sync=False):
+    """Written whole or not at all; sync: on the disk before the rename (row.json: the row itself
+    and the marker that the run is done; the other outputs are its evidence, not needed to resume)."""
     tmp = f"{path}.tmp{os.getpid()}"
     with open(tmp, "w") as f:
         f.write(text)
-        f.flush()
-        os.fsync(f.fileno())
+        if sync:
+            f.flush()
+            os.fsync(f.fileno())
     os.replace(tmp, path)
 
 
@@ -80,7 +83,7 @@ class Store:
             _atomic_write(os.path.join(d, name), text)
         if result.get("stderr"):
             _atomic_write(os.path.join(d, "fly.err"), result["stderr"])
-        _atomic_write(os.path.join(d, "row.json"), json.dumps(row, indent=1) + "\n")
+        _atomic_write(os.path.join(d, "row.json"), json.dumps(row, indent=1) + "\n", sync=True)
 
     def row(self, index):
         with open(os.path.join(self.run_dir(index), "row.json")) as f:
