@@ -10,10 +10,11 @@ add_library(ground_core STATIC
   console/limits.cpp
   console/commands.cpp
   console/recorder.cpp
+  console/signer.cpp
   console/console.cpp
 )
 target_include_directories(ground_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ground_core PUBLIC fsw_dds_bridge fsw_telecommand fsw_dds_types PkgConfig::TOMLPP
+target_link_libraries(ground_core PUBLIC fsw_dds_bridge fsw_telecommand fsw_dds_types fsw_security PkgConfig::TOMLPP
   PRIVATE project_warnings)
 
 add_executable(ground-console console/console_main.cpp console/dashboard.cpp)

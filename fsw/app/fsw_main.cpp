@@ -17,6 +17,7 @@
 #include "app/fsw_config.hpp"
 #include "executive/executive.hpp"
 #include "io/dds/dds_bridge.hpp"
+#include "io/dds/link_security.hpp"
 #include "io/dds/executive_link.hpp"
 #include "io/transport_factory.hpp"
 
@@ -53,6 +54,7 @@ struct Options {
   bool ground = false;
   std::uint32_t telemetry_every = 10;
   std::uint32_t spacecraft_id = 1;
+  fsw::io::dds::LinkSecurityOptions security;
 };
 
 void add_options(CLI::App& app, Options& o) {
@@ -71,6 +73,11 @@ void add_options(CLI::App& app, Options& o) {
       ->check(CLI::Range(1u, 100000u));
   app.add_option("--spacecraft-id", o.spacecraft_id, "with --ground: the DDS key of this follower's samples");
   app.add_flag("-q,--quiet", o.quiet, "no event lines on stderr");
+  // Telecommand authentication (docs/ground.md "Security").
+  app.add_option("--command-keys", o.security.command_keys, "with --ground: telecommand key file (make-credentials, mode 0600)");
+  app.add_option("--auth-state", o.security.auth_state, "with --ground: anti-replay state file (last sequence number per key)");
+  app.add_flag("--auth-state-init", o.security.auth_state_init, "create the anti-replay state if missing (first run with fresh keys)");
+  app.add_flag("--insecure", o.security.insecure, "with --ground: accept unauthenticated telecommands (debugging; loudly reported)");
 }
 
 // The scenario file (or the fallbacks) with the command-line overrides; false after the error.
@@ -150,14 +157,18 @@ void stop_ground(fsw::io::dds::DdsBridge& bridge, const fsw::executive::Executiv
   const auto bc = bridge.counters();
   std::fprintf(stderr,
                "fsw: ground: telemetry written=%llu dropped=%llu events written=%llu dropped=%llu "
-               "commands received=%llu accepted=%u rejected=%u queue_full=%llu malformed=%llu\n",
+               "commands received=%llu accepted=%u rejected=%u queue_full=%llu malformed=%llu "
+               "unauthentic=%llu keys_retired=%llu retire_refused=%llu link=%s\n",
                static_cast<unsigned long long>(bc.telemetry_written),
                static_cast<unsigned long long>(bc.telemetry_dropped),
                static_cast<unsigned long long>(bc.events_written),
                static_cast<unsigned long long>(bc.events_dropped),
                static_cast<unsigned long long>(bc.commands_received), exec.counters().commands_accepted,
-               exec.counters().commands_rejected + static_cast<unsigned>(bc.commands_dropped + bc.commands_malformed),
-               static_cast<unsigned long long>(bc.commands_dropped), static_cast<unsigned long long>(bc.commands_malformed));
+               exec.counters().commands_rejected + static_cast<unsigned>(bc.commands_dropped + bc.commands_malformed +
+                                                                         bc.commands_unauthentic + bc.retire_refused),
+               static_cast<unsigned long long>(bc.commands_dropped), static_cast<unsigned long long>(bc.commands_malformed),
+               static_cast<unsigned long long>(bc.commands_unauthentic), static_cast<unsigned long long>(bc.keys_retired),
+               static_cast<unsigned long long>(bc.retire_refused), bridge.insecure() ? "INSECURE" : "authenticated");
 }
 
 void print_up(const fsw::executive::Executive& exec, const Options& o, std::int64_t base_period_ns) {
@@ -221,6 +232,12 @@ int main(int argc, char** argv) {
   // The bridge's participant and thread are created here, before the control loop starts.
   fsw::io::dds::BridgeConfig bridge_cfg{};
   bridge_cfg.spacecraft_id = opt.spacecraft_id;
+  static fsw::security::CommandAuthenticator auth;  // static: keys and state off the stack
+  std::string sec_error, sec_warning;
+  if (opt.ground && !fsw::io::dds::setup_link_security(opt.security, &auth, &bridge_cfg, &sec_error, &sec_warning)) {
+    std::fprintf(stderr, "fsw: %s\n", sec_error.c_str());
+    return 2;
+  }
   fsw::io::dds::DdsBridge bridge(bridge_cfg);
   fsw::io::dds::DdsGroundPort ground_port(&bridge);
   if (opt.ground) {
@@ -228,6 +245,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "fsw: cannot start the DDS bridge (check CYCLONEDDS_URI)\n");
       return 2;
     }
+    fsw::io::dds::announce_link_security(opt.security, &bridge, sec_warning);
     cfg.ground = &ground_port;
   }
 

@@ -79,6 +79,7 @@ bool apply(GroundPort* port, const Telecommand& c, GncCycle* gnc, std::uint64_t 
     case CommandKind::kSetGains: return set_gains(port, gnc, a[0], a[1], t);
     case CommandKind::kSetTarget: return set_target(port, gnc, gnc::Vec3(a[0], a[1], a[2]), t);
     case CommandKind::kStartReconfig: return start_reconfig(port, gnc, a[0], a[1], t);
+    case CommandKind::kRetireKey: break;  // key management is the link's (not available here)
     case CommandKind::kCount: break;
   }
   return false;
@@ -101,6 +102,7 @@ CommandAvailability CommandAvailability::for_cycle(const GncCycle& gnc) noexcept
   CommandAvailability a{};
   a.kind.fill(true);
   a.set(CommandKind::kStartReconfig, gnc.config().reconfig.enabled);  // a two-thruster vehicle is configured
+  a.set(CommandKind::kRetireKey, false);  // carried out by the link's authenticator, never by the executive
   return a;
 }
 

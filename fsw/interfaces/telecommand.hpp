@@ -20,7 +20,8 @@ enum class CommandKind : std::uint8_t {
   kSetGains = 3,       // args[0]: alpha, args[1]: beta (Baumgarte, every constraint row)
   kSetTarget = 4,      // args[0..2]: pointing target offset from the leader's centre, ECI, m
   kStartReconfig = 5,  // args[0]: target ellipse size, m; args[1]: to end within this many s
-  kCount = 6,
+  kRetireKey = 6,      // args[0]: command key id to retire (carried out by the link's authenticator)
+  kCount = 7,
 };
 
 enum class Stage : std::uint8_t {
@@ -45,6 +46,15 @@ enum class RejectReason : std::uint8_t {
   kMalformed,          // wire sample with an unterminated string
   kQueueFull,          // the flight command queue was full: the command was dropped
   kExecutionRefused,   // accepted, but the executive could not carry it out (failed stage)
+  // Authentication (fsw/security, docs/ground.md "Authenticated telecommands"):
+  kUnauthenticated,    // no key id / MAC while the flight software requires them
+  kUnknownKey,         // key id not loaded
+  kKeyRetired,         // key id retired by telecommand
+  kBadMac,             // MAC does not match the command's fields
+  kReplay,             // sequence number equal to the last accepted one under this key
+  kOldSequence,        // sequence number below the last accepted one under this key
+  kAuthStateUnavailable,  // anti-replay state missing, corrupt or not writable: commands refused
+  kLastKey,            // RETIRE_KEY would leave no active key
   kCount,
 };
 
@@ -55,6 +65,8 @@ struct Telecommand {
   std::uint64_t cmd_id = 0;
   CommandKind kind = CommandKind::kNoop;
   std::array<double, kNumArgs> args{};
+  std::uint32_t key_id = 0;    // command key the MAC was made with (0: none, insecure link)
+  std::uint64_t auth_seq = 0;  // per-key sequence number (anti-replay)
 };
 
 // What the validator needs to know about the flight software at the time of the command.
@@ -89,6 +101,7 @@ constexpr const char* to_string(CommandKind k) noexcept {
     case CommandKind::kSetGains: return "SET_GAINS";
     case CommandKind::kSetTarget: return "SET_TARGET";
     case CommandKind::kStartReconfig: return "START_RECONFIG";
+    case CommandKind::kRetireKey: return "RETIRE_KEY";
     case CommandKind::kCount: break;
   }
   return "UNKNOWN";
@@ -120,6 +133,14 @@ constexpr const char* to_string(RejectReason r) noexcept {
     case RejectReason::kMalformed: return "malformed command sample";
     case RejectReason::kQueueFull: return "flight command queue full";
     case RejectReason::kExecutionRefused: return "executive refused the command";
+    case RejectReason::kUnauthenticated: return "not authenticated (no key id or MAC)";
+    case RejectReason::kUnknownKey: return "unknown command key";
+    case RejectReason::kKeyRetired: return "command key retired";
+    case RejectReason::kBadMac: return "bad MAC";
+    case RejectReason::kReplay: return "replay (sequence number already used)";
+    case RejectReason::kOldSequence: return "old sequence number";
+    case RejectReason::kAuthStateUnavailable: return "anti-replay state unavailable: re-key";
+    case RejectReason::kLastKey: return "cannot retire the last active key";
     case RejectReason::kCount: break;
   }
   return "unknown reason";

@@ -229,11 +229,23 @@ std::string Console::execute(const std::string& line, bool* quit) {
       break;
   }
   p.cmd.spacecraft_id = opt_.spacecraft_id;
+  if (!signer_.enabled() && !opt_.insecure) {
+    const std::string m = "CMD-REFUSED no command key (--command-key; --insecure sends unauthenticated): " + line;
+    add_log(3, m);
+    return m;
+  }
   p.cmd.cmd_id = next_cmd_++;
   if (link_.command_readers() == 0) {
     add_log(2, "CMD no flight command reader matched yet; sending anyway (will time out if lost)");
   }
-  const bool ok = link_.send(to_wire(p.cmd, opt_.origin));
+  formation_ground_Telecommand wire = to_wire(p.cmd, opt_.origin);
+  std::string sign_error;
+  if (signer_.enabled() && !signer_.sign(&p.cmd, &wire, &sign_error)) {
+    const std::string m = "CMD-REFUSED " + sign_error + ": " + line;
+    add_log(3, m);
+    return m;
+  }
+  const bool ok = link_.send(wire);
   verification_.sent(p.cmd.cmd_id, line, now_ns(), static_cast<int>(p.cmd.kind));
   const std::string m = std::string(ok ? "SENT id=" : "SEND-FAILED id=") + std::to_string(p.cmd.cmd_id) + " " + line;
   add_log(ok ? 1 : 3, m);

@@ -13,6 +13,7 @@
 #include "console/commands.hpp"
 #include "console/limits.hpp"
 #include "console/recorder.hpp"
+#include "console/signer.hpp"
 #include "link/ground_link.hpp"
 
 namespace ground {
@@ -68,6 +69,9 @@ class Console {
     double stale_s = 1.0;           // a point older than this is marked stale
     double command_timeout_s = 5.0; // no final stage by then: TIMED_OUT
     std::string origin = "ground-console";
+    // Without a command key (signer().open()) telecommands are refused on the ground unless
+    // insecure: then they go out unauthenticated (only an fsw started --insecure takes them).
+    bool insecure = false;
   };
   // Event texts kept for the summary (the newest; the count of older ones is events_dropped()).
   static constexpr std::size_t kKeepEvents = 1000;
@@ -89,6 +93,7 @@ class Console {
   void pump();
   // Executes one command line (telecommand or console command). Returns a message for the log.
   std::string execute(const std::string& line, bool* quit);
+  CommandSigner& signer() { return signer_; }
 
   const std::optional<Telemetry>& latest() const { return latest_; }
   std::int64_t latest_recv_ns() const { return latest_recv_ns_; }
@@ -137,6 +142,7 @@ class Console {
   std::uint64_t candidate_seq_ = 0;  // the last rejected sample, and how many in a row led to it
   std::uint64_t candidate_run_ = 0;
   std::uint64_t next_cmd_ = 1;
+  CommandSigner signer_;
   std::deque<LogLine> log_;
   LatencyStats latency_;
   std::deque<std::string> event_texts_;

@@ -107,6 +107,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> at_t;
   app.add_option("--at-t", at_t, "scripted command 'T COMMAND...' sent once the telemetry's mission time reaches T s; repeatable");
   app.add_option("--summary", summary_path, "write a JSON summary here at exit");
+  std::string key_file, seq_file;
+  std::uint32_t key_id = 0;
+  app.add_option("--command-key", key_file, "telecommand key file (make-credentials, mode 0600): commands are signed");
+  app.add_option("--key-id", key_id, "key id in that file (default: its first key)");
+  app.add_option("--command-seq", seq_file, "where the command sequence counter is kept (default: KEYFILE.seq)");
+  app.add_flag("--insecure", opt.insecure, "send telecommands unauthenticated (only an fsw run --insecure takes them)");
   CLI11_PARSE(app, argc, argv);
 
   std::vector<ScriptAction> script;
@@ -138,6 +144,13 @@ int main(int argc, char** argv) {
   if (!record_path.empty() && !console.recorder().open(record_path, &err)) {
     std::fprintf(stderr, "ground-console: %s\n", err.c_str());
     return 2;
+  }
+  if (!key_file.empty() && !console.signer().open(key_file, key_id, seq_file, &err)) {
+    std::fprintf(stderr, "ground-console: %s\n", err.c_str());
+    return 2;
+  }
+  if (opt.insecure) {
+    std::fprintf(stderr, "ground-console: WARNING: --insecure: telecommands go out unauthenticated\n");
   }
   if (!console.link().open(domain, &err)) {
     std::fprintf(stderr, "ground-console: %s\n", err.c_str());

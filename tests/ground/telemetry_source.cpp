@@ -21,6 +21,7 @@
 #include <algorithm>
 
 #include "io/dds/dds_bridge.hpp"
+#include "io/dds/link_security.hpp"
 
 namespace fd = fsw::io::dds;
 
@@ -61,17 +62,29 @@ int main(int argc, char** argv) {
   app.add_option("--spacecraft", spacecraft, "spacecraft id");
   app.add_option("--mode", mode_name, "initial mode")->check(CLI::IsMember({"standby", "keep"}));
   app.add_option("--summary", summary_path, "JSON summary at exit");
+  fd::LinkSecurityOptions sec;  // the fsw's options, the fsw's code (link_security.hpp)
+  app.add_option("--command-keys", sec.command_keys, "telecommand key file");
+  app.add_option("--auth-state", sec.auth_state, "anti-replay state file");
+  app.add_flag("--auth-state-init", sec.auth_state_init, "create the state if missing");
+  app.add_flag("--insecure", sec.insecure, "accept unauthenticated telecommands");
   CLI11_PARSE(app, argc, argv);
 
   fd::BridgeConfig bc{};
   bc.spacecraft_id = spacecraft;
   bc.wake_on_push = wake;
   bc.idle_wait_ns = static_cast<std::int64_t>(idle_ms * 1e6);
+  static fsw::security::CommandAuthenticator auth;
+  std::string sec_error, sec_warning;
+  if (!fd::setup_link_security(sec, &auth, &bc, &sec_error, &sec_warning)) {
+    std::fprintf(stderr, "ground-test-source: %s\n", sec_error.c_str());
+    return 2;
+  }
   fd::DdsBridge bridge(bc);
   if (!bridge.start()) {
     std::fprintf(stderr, "ground-test-source: cannot start the DDS bridge\n");
     return 3;
   }
+  fd::announce_link_security(sec, &bridge, sec_warning);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
@@ -200,6 +213,16 @@ int main(int argc, char** argv) {
                       {"commands_accepted", accepted},
                       {"commands_rejected", rejected},
                       {"write_errors", c.write_errors},
+                      {"commands_unauthentic", c.commands_unauthentic},
+                      {"commands_queue_full", c.commands_dropped},
+                      {"keys_retired", c.keys_retired},
+                      {"retire_refused", c.retire_refused},
+                      {"auth_bad_mac", auth.counters().bad_mac},
+                      {"auth_unknown_key", auth.counters().unknown_key},
+                      {"auth_unauthenticated", auth.counters().unauthenticated},
+                      {"auth_replay", auth.counters().replay},
+                      {"auth_old_sequence", auth.counters().old_sequence},
+                      {"auth_state_unavailable", auth.counters().state_unavailable},
                       {"rho0", rho0},
                       {"final_e1", r - rho0},
                       {"cycle_us", {{"p50", pct(50)}, {"p99", pct(99)}, {"max", pct(100)}}}};

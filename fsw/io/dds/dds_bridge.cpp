@@ -111,6 +111,17 @@ bool DdsBridge::push_telemetry(const TelemetrySample& sample) noexcept {
   s.seq = telemetry_seq_++;
   s.stamp_ns = monotonic_now_ns();
   s.telemetry_dropped = static_cast<std::uint32_t>(telemetry_.overflows());
+  s.link_insecure = config_.auth == nullptr ? 1 : 0;
+  if (config_.auth != nullptr) {
+    const security::AuthCounters ac = config_.auth->counters();
+    s.auth_unauthenticated = static_cast<std::uint32_t>(ac.unauthenticated);
+    s.auth_unknown_key = static_cast<std::uint32_t>(ac.unknown_key);
+    s.auth_bad_mac = static_cast<std::uint32_t>(ac.bad_mac);
+    s.auth_replay = static_cast<std::uint32_t>(ac.replay);
+    s.auth_old_sequence = static_cast<std::uint32_t>(ac.old_sequence);
+    s.auth_other = static_cast<std::uint32_t>(ac.key_retired + ac.state_unavailable);
+  }
+  s.commands_queue_full = static_cast<std::uint32_t>(commands_.overflows());
   const bool ok = telemetry_.push(s);
   ring();
   return ok;
@@ -149,6 +160,9 @@ BridgeCounters DdsBridge::counters() const noexcept {
   c.commands_dropped = commands_.overflows();
   c.commands_malformed = commands_malformed_.load();
   c.commands_received = commands_received_.load();
+  c.commands_unauthentic = config_.auth == nullptr ? 0 : config_.auth->counters().rejected();
+  c.keys_retired = keys_retired_.load();
+  c.retire_refused = retire_refused_.load();
   c.telemetry_written = telemetry_written_.load();
   c.events_written = events_written_.load();
   c.acks_written = acks_written_.load();
@@ -202,44 +216,89 @@ void DdsBridge::drain() {
   }
 }
 
+// Authenticates c (advancing its key's sequence number) and carries out RETIRE_KEY. Returns
+// true if c goes on to the control thread; otherwise the final stage is written here.
+bool DdsBridge::authenticate(const Telecommand& c, const formation_ground_Telecommand& sample, AckItem* a) {
+  security::CommandAuthenticator* auth = config_.auth;
+  if (auth == nullptr) {  // --insecure: today's behaviour, but no key management
+    if (c.kind != CommandKind::kRetireKey) {
+      return true;
+    }
+    a->stage = Stage::kRejected;
+    a->reason = RejectReason::kNotAvailable;
+    retire_refused_.fetch_add(1);
+    write_ack(*a);
+    return false;
+  }
+  const RejectReason r = auth->accept(c, sample.mac);
+  if (r != RejectReason::kNone) {
+    a->stage = Stage::kRejected;
+    a->reason = r;
+    write_ack(*a);
+    return false;
+  }
+  if (c.kind != CommandKind::kRetireKey) {
+    return true;
+  }
+  const Verdict v = validate_telecommand(c, FlightState{});  // the key id argument only
+  const RejectReason retired = v.accepted ? auth->retire(static_cast<std::uint32_t>(c.args[0])) : v.reason;
+  a->stage = retired == RejectReason::kNone ? Stage::kAccepted : Stage::kRejected;
+  a->reason = retired;
+  write_ack(*a);
+  if (retired == RejectReason::kNone) {
+    keys_retired_.fetch_add(1);
+    a->stage = Stage::kExecuted;
+    write_ack(*a);
+  } else {
+    retire_refused_.fetch_add(1);
+  }
+  return false;
+}
+
+void DdsBridge::take_one(const formation_ground_Telecommand& sample) {
+  commands_received_.fetch_add(1);
+  Telecommand c{};
+  AckItem a{};
+  a.cmd_id = sample.cmd_id;
+  a.stamp_ns = monotonic_now_ns();
+  a.kind = static_cast<CommandKind>(sample.kind);
+  const RejectReason r = decode_telecommand(sample, &c);
+  a.stage = Stage::kReceived;
+  a.reason = RejectReason::kNone;
+  write_ack(a);
+  if (r != RejectReason::kNone) {
+    commands_malformed_.fetch_add(1);
+    a.stage = Stage::kRejected;
+    a.reason = r;
+    write_ack(a);
+    return;
+  }
+  if (!authenticate(c, sample, &a)) {
+    return;
+  }
+  if (!commands_.push(c)) {
+    a.stage = Stage::kRejected;
+    a.reason = RejectReason::kQueueFull;
+    write_ack(a);
+  }
+}
+
 void DdsBridge::take_commands() {
-  constexpr int kBatch = 8;
+  constexpr int kBatch = 16;
   formation_ground_Telecommand samples[kBatch];
   void* ptrs[kBatch];
   dds_sample_info_t infos[kBatch];
   for (int i = 0; i < kBatch; ++i) {
     ptrs[i] = &samples[i];
   }
-  for (int round = 0; round < 16; ++round) {  // bounded: at most 128 commands per pass
+  for (int round = 0; round < 32; ++round) {  // bounded: at most 512 commands (the reader depth) per pass
     const dds_return_t n = dds_take(cmd_reader_, ptrs, infos, kBatch, kBatch);
     if (n <= 0) {
       return;
     }
     for (int i = 0; i < n; ++i) {
-      if (!infos[i].valid_data || samples[i].spacecraft_id != config_.spacecraft_id) {
-        continue;  // disposals, and commands for another spacecraft
-      }
-      commands_received_.fetch_add(1);
-      Telecommand c{};
-      AckItem a{};
-      a.cmd_id = samples[i].cmd_id;
-      a.stamp_ns = monotonic_now_ns();
-      a.kind = static_cast<CommandKind>(samples[i].kind);
-      const RejectReason r = decode_telecommand(samples[i], &c);
-      a.stage = Stage::kReceived;
-      a.reason = RejectReason::kNone;
-      write_ack(a);
-      if (r != RejectReason::kNone) {
-        commands_malformed_.fetch_add(1);
-        a.stage = Stage::kRejected;
-        a.reason = r;
-        write_ack(a);
-        continue;
-      }
-      if (!commands_.push(c)) {
-        a.stage = Stage::kRejected;
-        a.reason = RejectReason::kQueueFull;
-        write_ack(a);
+      if (infos[i].valid_data && samples[i].spacecraft_id == config_.spacecraft_id) {
+        take_one(samples[i]);  // not: disposals, and commands for another spacecraft
       }
     }
   }

@@ -8,10 +8,14 @@
 //   acknowledge()    --> [acks]      --> dds_write  ---------------------> formation/acks
 //   poll_telecommand() <-- [commands] <-- decode, RECEIVED ack <---------- formation/commands
 //
-// A full queue drops the item and counts it. Telecommands that cannot be decoded are rejected
-// by the bridge thread itself; everything else is for the control thread to validate
-// (validate_telecommand) and answer with acknowledge(): ACCEPTED or REJECTED, then EXECUTED or
-// FAILED. start()/stop() allocate and must be called outside the control loop.
+// A full queue drops the item and counts it. The bridge thread itself rejects telecommands that
+// cannot be decoded and, with an authenticator (the default; none only with --insecure), every
+// one whose key, MAC or sequence number does not verify (fsw/security/command_auth.hpp): it
+// verifies BEFORE enqueuing, so the command queue holds only verified commands and a flood of
+// forged ones cannot crowd out an operator's. It also carries out RETIRE_KEY. Everything else is
+// for the control thread to validate (validate_telecommand) and answer with acknowledge():
+// ACCEPTED or REJECTED, then EXECUTED or FAILED. start()/stop() allocate and must be called
+// outside the control loop.
 #pragma once
 
 #include <atomic>
@@ -21,6 +25,7 @@
 #include "interfaces/ground_port.hpp"
 #include "io/dds/spsc_queue.hpp"
 #include "io/dds/telecommand.hpp"
+#include "security/command_auth.hpp"
 
 namespace fsw::io::dds {
 
@@ -39,6 +44,9 @@ struct BridgeConfig {
   // cycle's p99 from ~10 us to ~2 ms (the woken thread preempts the control thread), so it is
   // only for hosts where the control thread runs SCHED_FIFO above the bridge thread.
   bool wake_on_push = false;
+  // Verifies every telecommand (owned by the caller, used by the bridge thread only once
+  // started). nullptr: the link is insecure (--insecure), reported in every telemetry sample.
+  security::CommandAuthenticator* auth = nullptr;
 };
 
 struct BridgeCounters {
@@ -48,6 +56,9 @@ struct BridgeCounters {
   std::uint64_t commands_dropped = 0;    // command queue full (rejected with kQueueFull)
   std::uint64_t commands_malformed = 0;
   std::uint64_t commands_received = 0;
+  std::uint64_t commands_unauthentic = 0;  // refused by the authenticator (any reason)
+  std::uint64_t keys_retired = 0;          // RETIRE_KEY carried out
+  std::uint64_t retire_refused = 0;        // RETIRE_KEY authentic but refused (unknown, last key)
   std::uint64_t telemetry_written = 0;
   std::uint64_t events_written = 0;
   std::uint64_t acks_written = 0;
@@ -85,6 +96,7 @@ class DdsBridge {
 
   // Any thread.
   BridgeCounters counters() const noexcept;
+  bool insecure() const noexcept { return config_.auth == nullptr; }
 
  private:
   struct EventItem {
@@ -105,6 +117,8 @@ class DdsBridge {
   void ring() noexcept;
   void drain();
   void take_commands();
+  void take_one(const formation_ground_Telecommand& sample);
+  bool authenticate(const Telecommand& c, const formation_ground_Telecommand& sample, AckItem* a);
   void write_ack(const AckItem& a);
 
   BridgeConfig config_;
@@ -126,6 +140,8 @@ class DdsBridge {
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> commands_malformed_{0};
   std::atomic<std::uint64_t> commands_received_{0};
+  std::atomic<std::uint64_t> keys_retired_{0};
+  std::atomic<std::uint64_t> retire_refused_{0};
   std::atomic<std::uint64_t> telemetry_written_{0};
   std::atomic<std::uint64_t> events_written_{0};
   std::atomic<std::uint64_t> acks_written_{0};

@@ -64,7 +64,7 @@ bool DdsGroundPort::acknowledge(const interfaces::Telecommand& cmd, const interf
 
 std::uint64_t DdsGroundPort::telecommands_rejected_at_port() const noexcept {
   const BridgeCounters c = bridge_->counters();
-  return c.commands_dropped + c.commands_malformed;
+  return c.commands_dropped + c.commands_malformed + c.commands_unauthentic + c.retire_refused;
 }
 
 }  // namespace fsw::io::dds

@@ -20,7 +20,8 @@ class DdsGroundPort final : public interfaces::GroundPort {
   bool publish_event(const interfaces::GroundEvent& event) noexcept override;
   bool poll_telecommand(interfaces::Telecommand* out) noexcept override;
   bool acknowledge(const interfaces::Telecommand& cmd, const interfaces::CommandOutcome& outcome) noexcept override;
-  std::uint64_t telecommands_rejected_at_port() const noexcept override;  // queue full + malformed
+  // queue full, malformed, refused by the authenticator, RETIRE_KEY refused
+  std::uint64_t telecommands_rejected_at_port() const noexcept override;
 
  private:
   DdsBridge* bridge_;

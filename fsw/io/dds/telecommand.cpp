@@ -29,6 +29,7 @@ std::size_t args_used(CommandKind k) noexcept {
     case CommandKind::kSetGains: return 2;
     case CommandKind::kSetTarget: return 3;
     case CommandKind::kStartReconfig: return 2;
+    case CommandKind::kRetireKey: return 1;
     case CommandKind::kCount: break;
   }
   return 0;
@@ -99,6 +100,11 @@ Verdict validate_telecommand(const Telecommand& cmd, const FlightState& state,
       }
       return (state.mode == Mode::kStandby || state.mode == Mode::kKeep) ? accept()
                                                                           : reject(RejectReason::kModePrecondition);
+    case CommandKind::kRetireKey:  // a key id: a whole number, 1 .. 2^32 - 1
+      if (a[0] != std::floor(a[0])) {
+        return reject(RejectReason::kNotInteger);
+      }
+      return in_range(a[0], 1.0, 4294967295.0) ? accept() : reject(RejectReason::kOutOfRange);
     case CommandKind::kCount:
       break;
   }
@@ -119,6 +125,8 @@ RejectReason decode_telecommand(const formation_ground_Telecommand& wire, Teleco
   for (std::size_t i = 0; i < kNumArgs; ++i) {
     c.args[i] = wire.args[i];
   }
+  c.key_id = wire.key_id;
+  c.auth_seq = wire.seq;
   *out = c;
   return RejectReason::kNone;
 }

@@ -28,7 +28,8 @@ using interfaces::to_string;
 Verdict validate_telecommand(const Telecommand& cmd, const FlightState& state,
                              const CommandLimits& limits = CommandLimits{}) noexcept;
 
-// Wire sample -> decoded command. Checks the kind and that the origin string is terminated;
+// Wire sample -> decoded command (key id and sequence number included; the MAC stays in the
+// wire sample for the authenticator). Checks the kind and that the origin string is terminated;
 // ranges are the validator's job. Returns kNone on success (then *out is written).
 RejectReason decode_telecommand(const formation_ground_Telecommand& wire, Telecommand* out) noexcept;
 

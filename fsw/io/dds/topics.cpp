@@ -32,9 +32,12 @@ dds_qos_t* make_qos(Endpoint e) {
                                   DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
       break;
     case Endpoint::kCommandWriter:
-    case Endpoint::kCommandReader:
       dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
       dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kCommandHistory);
+      break;
+    case Endpoint::kCommandReader:
+      dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kCommandReaderHistory);
       break;
   }
   return q;

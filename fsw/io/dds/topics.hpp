@@ -14,6 +14,10 @@ inline constexpr const char* kAckTopic = "formation/acks";
 inline constexpr int kEventHistory = 64;     // events a late joiner gets (per spacecraft)
 inline constexpr int kAckHistory = 8;        // stages kept per command instance
 inline constexpr int kCommandHistory = 16;
+// The flight reader keeps more: under a flood of forged commands the bridge thread must see
+// (and refuse) each of them before the next poll, so that a genuine one is not overwritten in
+// the reader's history (docs/ground.md "A command flood").
+inline constexpr int kCommandReaderHistory = 512;
 
 enum class Endpoint { kTelemetryWriter, kTelemetryReader, kEventWriter, kEventReader,
                       kCommandWriter, kCommandReader, kAckWriter, kAckReader };
