@@ -66,3 +66,9 @@ add_test(NAME ground.report_hostile_recordings
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_ground_report.py
                  ${CMAKE_BINARY_DIR}/bin/ground-report ${CMAKE_CURRENT_BINARY_DIR}/report_hostile)
 set_tests_properties(ground.report_hostile_recordings PROPERTIES LABELS ground TIMEOUT 300)
+
+# Telecommand authentication (fsw/security): HMAC vectors, anti-replay state, key files, and
+# verification without allocation (ctest -R 'security|auth|replay').
+fsw_add_gtest(test_ground_auth SOURCES test_auth.cpp LIBS fsw_security LABELS ground TIMEOUT 60)
+fsw_add_gtest(test_ground_auth_allocation SOURCES test_auth_allocation.cpp LIBS fsw_security LABELS ground TIMEOUT 60)
+fsw_count_allocations(test_ground_auth_allocation)
