@@ -4,7 +4,12 @@
 # sim processes in lockstep inside a private network namespace, thruster commands as CAN
 # frames -- with the ground console attached over DDS and a summary.
 #
-#   sim/run_demo.sh [sim options...]      e.g.  sim/run_demo.sh --noise 1
+#   sim/run_demo.sh [--insecure] [sim options...]      e.g.  sim/run_demo.sh --noise 1
+#
+# The ground link is secure: DDS Security and signed telecommands with the credentials in
+# $SIL_DEMO_CREDENTIALS (default ~/.local/state/formation-flying/credentials, outside the
+# repository), made fresh by ground/security/make-credentials on the first run. --insecure
+# runs without (loudly reported by the fsw; for debugging only).
 #
 # On a terminal the console's dashboard takes the screen (type telecommands at its prompt, e.g.
 # "rho0 1500"; "quit" leaves the dashboard, the run goes on to its end); without one it records
@@ -31,6 +36,19 @@ if [ "$(id -u)" = 0 ] && modprobe -q vcan 2>/dev/null; then
   can=vcan0
 fi
 out="$build_dir/sil-demo"
+security=()
+if [ "${1:-}" = --insecure ]; then
+  shift
+  security=(--insecure)
+  echo "== WARNING: --insecure: ground link without DDS Security, telecommands not authenticated"
+else
+  creds="${SIL_DEMO_CREDENTIALS:-${XDG_STATE_HOME:-$HOME/.local/state}/formation-flying/credentials}"
+  if [ ! -f "$creds/command_keys" ]; then
+    echo "== first run: fresh credentials in $creds"
+    ground/security/make-credentials "$creds"
+  fi
+  security=(--credentials "$creds")
+fi
 echo "== SIL: fsw + sim in a private network namespace, CAN transport: $can"
 set +e
 console=(--console-arg --record --console-arg "$out/ground.csv"
@@ -44,7 +62,7 @@ else
   echo "== no terminal: ground console records headless ($out/console.log)"
   console+=(--console)
 fi
-tests/sil/sil_run.sh --bin "$build_dir/bin" --out "$out" --can "$can" "${console[@]}" -- "$@"
+tests/sil/sil_run.sh --bin "$build_dir/bin" --out "$out" --can "$can" "${console[@]}" "${security[@]}" -- "$@"
 rc=$?
 set -e
 if [ "$rc" = 77 ]; then

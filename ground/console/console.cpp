@@ -229,6 +229,11 @@ std::string Console::execute(const std::string& line, bool* quit) {
       break;
   }
   p.cmd.spacecraft_id = opt_.spacecraft_id;
+  if (link_.read_only()) {
+    const std::string m = "CMD-REFUSED read-only participant (no permission to publish commands): " + line;
+    add_log(3, m);
+    return m;
+  }
   if (!signer_.enabled() && !opt_.insecure) {
     const std::string m = "CMD-REFUSED no command key (--command-key; --insecure sends unauthenticated): " + line;
     add_log(3, m);

@@ -50,6 +50,7 @@ nlohmann::json summary(const ground::Console& c, double rate_hz) {
   }
   j["commands"] = cmds;  // outstanding, and the last VerificationTracker::kKeepCompleted completed
   j["commands_dropped"] = c.verification().completed_dropped();
+  j["read_only"] = const_cast<ground::Console&>(c).link().read_only();
   // Samples and acks not taken as real (see docs/ground.md, "Forged samples and acks").
   nlohmann::json tr = {{"total", c.telemetry_rejected_total()}};
   for (int r = 1; r < static_cast<int>(ground::TelemetryRejection::kCount); ++r) {
@@ -155,6 +156,9 @@ int main(int argc, char** argv) {
   if (!console.link().open(domain, &err)) {
     std::fprintf(stderr, "ground-console: %s\n", err.c_str());
     return 3;
+  }
+  if (console.link().read_only()) {
+    std::fprintf(stderr, "ground-console: read-only participant (no permission to publish commands)\n");
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

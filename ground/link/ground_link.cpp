@@ -35,15 +35,21 @@ bool GroundLink::open(std::uint32_t domain_id, std::string* error) {
   tlm_reader_ = reader(tlm, fd::Endpoint::kTelemetryReader);
   evt_reader_ = reader(evt, fd::Endpoint::kEventReader);
   ack_reader_ = reader(ack, fd::Endpoint::kAckReader);
-  dds_qos_t* q = fd::make_qos(fd::Endpoint::kCommandWriter);
-  cmd_writer_ = dds_create_writer(participant_, cmd, q, nullptr);
-  dds_delete_qos(q);
-  if (tlm_reader_ < 0 || evt_reader_ < 0 || ack_reader_ < 0 || cmd_writer_ < 0) {
-    *error = "cannot create DDS readers/writer";
+  if (tlm_reader_ < 0 || evt_reader_ < 0 || ack_reader_ < 0) {
+    *error = "cannot create DDS readers (with DDS Security: do this participant's permissions allow subscribing?)";
     close();
     return false;
   }
-  dds_set_status_mask(cmd_writer_, DDS_PUBLICATION_MATCHED_STATUS);
+  // Under DDS Security a viewer's permissions do not allow publishing commands: the writer is
+  // refused and the console runs read-only.
+  dds_qos_t* q = fd::make_qos(fd::Endpoint::kCommandWriter);
+  cmd_writer_ = dds_create_writer(participant_, cmd, q, nullptr);
+  dds_delete_qos(q);
+  if (cmd_writer_ < 0) {
+    cmd_writer_ = 0;
+  } else {
+    dds_set_status_mask(cmd_writer_, DDS_PUBLICATION_MATCHED_STATUS);
+  }
   waitset_ = dds_create_waitset(participant_);
   for (dds_entity_t r : {tlm_reader_, evt_reader_, ack_reader_}) {
     const dds_entity_t rc = dds_create_readcondition(r, DDS_ANY_STATE);

@@ -35,6 +35,8 @@ class GroundLink {
 
   // Number of flight command readers matched (0: a command sent now would be lost).
   int command_readers() const;
+  // No command writer (DDS Security permissions of a viewer): send() always fails.
+  bool read_only() const { return participant_ > 0 && cmd_writer_ <= 0; }
   bool send(const formation_ground_Telecommand& cmd);
 
  private:

@@ -47,6 +47,17 @@ add_test(NAME ground.fuzz_libfuzzer_telecommand
 # The libFuzzer run builds its own sanitized target: once (Release preset) is enough.
 set_tests_properties(ground.fuzz_libfuzzer_telecommand PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "ground;fuzz;long")
 
+# The authenticated path (decode -> HMAC/key/sequence -> validate), structure-aware.
+add_executable(fuzz_smoke_telecommand_auth fuzz_telecommand_auth.cpp ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_driver.cpp)
+target_link_libraries(fuzz_smoke_telecommand_auth PRIVATE fsw_telecommand fsw_security project_warnings)
+add_test(NAME ground.fuzz_smoke_telecommand_auth COMMAND fuzz_smoke_telecommand_auth 200000)
+set_tests_properties(ground.fuzz_smoke_telecommand_auth PROPERTIES TIMEOUT 300 LABELS "ground;fuzz")
+add_test(NAME ground.fuzz_libfuzzer_telecommand_auth
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_libfuzzer_telecommand.sh 20
+                 ${CMAKE_BINARY_DIR}/fsw/interfaces/dds ${CMAKE_CURRENT_BINARY_DIR}/libfuzzer_telecommand_auth
+                 fuzz_telecommand_auth)
+set_tests_properties(ground.fuzz_libfuzzer_telecommand_auth PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "ground;fuzz;long")
+
 fsw_add_gtest(test_ground_executive_link SOURCES test_executive_link.cpp LIBS fsw_dds_executive_link fsw_executive LABELS ground TIMEOUT 60)
 fsw_count_allocations(test_ground_executive_link)
 
@@ -72,3 +83,17 @@ set_tests_properties(ground.report_hostile_recordings PROPERTIES LABELS ground T
 fsw_add_gtest(test_ground_auth SOURCES test_auth.cpp LIBS fsw_security LABELS ground TIMEOUT 60)
 fsw_add_gtest(test_ground_auth_allocation SOURCES test_auth_allocation.cpp LIBS fsw_security LABELS ground TIMEOUT 60)
 fsw_count_allocations(test_ground_auth_allocation)
+
+# Ground-link security end to end: DDS Security (make-credentials) and authenticated
+# telecommands (replay, rotation, flood). Real participants in a network namespace; no skip.
+foreach(s IN ITEMS security_transport auth_replay auth_rotation auth_flood)
+  string(REGEX REPLACE "^(security|auth)_" "" _scenario ${s})
+  add_test(NAME ground.${s}
+    COMMAND ${GROUND_NETNS} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/security_scenarios.py
+            --bin ${CMAKE_BINARY_DIR}/bin --idl ${FSW_DDS_IDL_FILE} --work ${CMAKE_CURRENT_BINARY_DIR}/${s} ${_scenario})
+  set_tests_properties(ground.${s} PROPERTIES LABELS ground TIMEOUT 180 RUN_SERIAL TRUE)
+endforeach()
+
+# Benchmark (a program): telecommand verification time against the control cycle.
+add_executable(bench-auth bench_auth.cpp)
+target_link_libraries(bench-auth PRIVATE fsw_telecommand fsw_security benchmark::benchmark test_warnings)

@@ -48,12 +48,15 @@ class Env:
     def path(self, name):
         return os.path.join(self.work, name)
 
+    # These scenarios test the link itself, so source and console run --insecure on purpose
+    # (telecommands unauthenticated); authentication is tested by security_scenarios.py.
     def source(self, *args, summary="source.json"):
-        cmd = [os.path.join(self.bin, "ground-test-source"), "--summary", self.path(summary)] + list(args)
+        cmd = [os.path.join(self.bin, "ground-test-source"), "--insecure", "--summary", self.path(summary)] + list(args)
         return subprocess.Popen(cmd, stderr=open(self.path(summary + ".log"), "w"))
 
     def console(self, *args, summary="console.json", stdout_name="console.out"):
-        cmd = [os.path.join(self.bin, "ground-console"), "--headless", "--summary", self.path(summary)] + list(args)
+        cmd = [os.path.join(self.bin, "ground-console"), "--headless", "--insecure", "--summary",
+               self.path(summary)] + list(args)
         return subprocess.Popen(cmd, stdout=open(self.path(stdout_name), "w"), stderr=subprocess.STDOUT,
                                 stdin=subprocess.DEVNULL)
 

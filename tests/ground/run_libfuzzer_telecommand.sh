@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Builds the telecommand fuzz target with clang + libFuzzer (+ ASan/UBSan) and runs it for a
-# bounded time.   run_libfuzzer_telecommand.sh SECONDS IDL_GEN_DIR WORK_DIR
-# Exit 77 (skip) when clang or its libFuzzer runtime is not installed.
+# Builds a telecommand fuzz target with clang + libFuzzer (+ ASan/UBSan) and runs it for a
+# bounded time.   run_libfuzzer_telecommand.sh SECONDS IDL_GEN_DIR WORK_DIR [TARGET]
+# TARGET: fuzz_telecommand (decoder + validator, default) or fuzz_telecommand_auth (decoder,
+# authenticator with its MAC path, validator). Exit 77 (skip) when clang or its libFuzzer
+# runtime is not installed.
 set -euo pipefail
-secs=$1 gen=$2 work=$3
+secs=$1 gen=$2 work=$3 target=${4:-fuzz_telecommand}
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 cxx=$(command -v clang++ || true)
@@ -14,7 +16,8 @@ echo 'extern "C" int LLVMFuzzerTestOneInput(const unsigned char*, unsigned long)
   { echo "SKIP: clang has no libFuzzer runtime (libclang-rt-*-dev)"; exit 77; }
 [ -f "$gen/formation_ground.h" ] || { echo "generated DDS header missing in $gen (build fsw_dds_types)"; exit 2; }
 "$cxx" -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
-  -I"$root/fsw" -isystem "$gen" "$here/fuzz_telecommand.cpp" "$root/fsw/io/dds/telecommand.cpp" \
-  -o "$work/fuzz_telecommand"
+  -I"$root/fsw" -isystem "$gen" "$here/$target.cpp" "$root/fsw/io/dds/telecommand.cpp" \
+  "$root/fsw/security/hmac_sha256.cpp" "$root/fsw/security/command_auth.cpp" -lcrypto \
+  -o "$work/$target"
 mkdir -p "$work/corpus"
-"$work/fuzz_telecommand" -max_total_time="$secs" -print_final_stats=1 "$work/corpus" 2>&1 | tail -4
+"$work/$target" -max_total_time="$secs" -print_final_stats=1 "$work/corpus" 2>&1 | tail -4

@@ -7,9 +7,13 @@ Runs the lockstep paper scenario for --steps control steps in four set-ups, inte
   bridge     fsw --ground, no console
   console    fsw --ground + ground-console (headless, recording), 1 sample per 10 steps
   console-1  as console, a sample every step (10x the telemetry)
+  (those three with --insecure), and with the ground link secure (fresh make-credentials set:
+  DDS Security, signed telecommands):
+  bridge-sec, console-sec, console-1-sec
 and prints the fsw cycle time (tick start -> status published, measured by the fsw itself and
 logged by the plant) p50/p99 and its ratio to the baseline, and the telemetry latency flight ->
-console p50/p99 (CLOCK_MONOTONIC stamp at the push -> the console taking the sample).
+console p50/p99 (CLOCK_MONOTONIC stamp at the push -> the console taking the sample), and the
+ratios secure / insecure of each set-up.
 
 usage: bench_ground.py --bin BUILD/bin --out DIR [--steps N] [--repeat R]
 Writes DIR/bench.json. Exit status: 0, 77 without network namespaces, 1 if a run failed.
@@ -19,14 +23,19 @@ import json
 import os
 import statistics
 import subprocess
+import tempfile
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+CREDS = os.path.join(tempfile.mkdtemp(prefix="fsw-bench-creds-"), "c")  # outside the repository
 SETUPS = {
     "off": [],
-    "bridge": ["--ground"],
-    "console": ["--console", "--fsw-arg", "--telemetry-every", "--fsw-arg", "10"],
-    "console-1": ["--console", "--fsw-arg", "--telemetry-every", "--fsw-arg", "1"],
+    "bridge": ["--ground", "--insecure"],
+    "console": ["--console", "--insecure", "--fsw-arg", "--telemetry-every", "--fsw-arg", "10"],
+    "console-1": ["--console", "--insecure", "--fsw-arg", "--telemetry-every", "--fsw-arg", "1"],
+    "bridge-sec": ["--ground", "--credentials", CREDS],
+    "console-sec": ["--console", "--credentials", CREDS, "--fsw-arg", "--telemetry-every", "--fsw-arg", "10"],
+    "console-1-sec": ["--console", "--credentials", CREDS, "--fsw-arg", "--telemetry-every", "--fsw-arg", "1"],
 }
 
 
@@ -62,6 +71,8 @@ def main():
     ap.add_argument("--repeat", type=int, default=3)
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
+    subprocess.check_call([os.path.join(HERE, "..", "..", "ground", "security", "make-credentials"), CREDS],
+                          stdout=subprocess.DEVNULL)
     res = {n: [] for n in SETUPS}
     for k in range(a.repeat):
         for n in SETUPS:
@@ -74,7 +85,16 @@ def main():
         lat = f"{m['lat_p50']:8.0f} / {m['lat_p99']:.0f}" if "lat_p50" in m else ""
         print(f"  {n:<10} {m['cycle_p50']:8.2f} {m['cycle_p99']:8.2f} {m['cycle_p50'] / base['cycle_p50']:8.2f} "
               f"{m['cycle_p99'] / base['cycle_p99']:8.2f} {m['rtf']:7.0f}   {lat}")
-    json.dump({"steps": a.steps, "repeat": a.repeat, "runs": res, "median": med}, open(os.path.join(a.out, "bench.json"), "w"),
+    print("secure / insecure (same run):")
+    ratios = {}
+    for n in ("bridge", "console", "console-1"):
+        m, sec = med[n], med[n + "-sec"]
+        r = {"cycle_p50": sec["cycle_p50"] / m["cycle_p50"], "cycle_p99": sec["cycle_p99"] / m["cycle_p99"]}
+        if "lat_p50" in m:
+            r.update(lat_p50=sec["lat_p50"] / m["lat_p50"], lat_p99=sec["lat_p99"] / m["lat_p99"])
+        ratios[n] = r
+        print(f"  {n:<10} " + "  ".join(f"{k} {v:.2f}" for k, v in r.items()))
+    json.dump({"ratios_secure_over_insecure": ratios, "steps": a.steps, "repeat": a.repeat, "runs": res, "median": med}, open(os.path.join(a.out, "bench.json"), "w"),
               indent=2)
     return 0
 

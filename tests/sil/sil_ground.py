@@ -24,6 +24,7 @@ import math
 import os
 import re
 import subprocess
+import tempfile
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -55,8 +56,13 @@ def run_session(a, scenario, fsw_args, console_cmds, sim_args):
     for f in (rec, summ):
         if os.path.exists(f):
             os.remove(f)
+    # Secure, as an operator would run it: fresh credentials (outside the repository), DDS
+    # Security for fsw1 and the operator console, signed telecommands.
+    creds = os.path.join(tempfile.mkdtemp(prefix="fsw-sil-creds-"), "c")
+    subprocess.check_call([os.path.join(ROOT, "ground", "security", "make-credentials"), creds],
+                          stdout=subprocess.DEVNULL)
     cmd = [os.path.join(HERE, "sil_run.sh"), "--bin", a.bin, "--out", a.out, "--quiet", "--console",
-           "--scenario", os.path.join(ROOT, "sim", "scenarios", scenario)]
+           "--credentials", creds, "--scenario", os.path.join(ROOT, "sim", "scenarios", scenario)]
     for f in fsw_args:
         cmd += ["--fsw-arg", f]
     for c in ["--record", rec, "--summary", summ] + [x for at in console_cmds for x in ("--at-t", at)]:

@@ -5,13 +5,16 @@
 #   tests/sil/sil_run.sh --bin BUILD/bin --out DIR [--scenario FILE] [--can lcm|IFACE]
 #                        [--kill-fsw-after SECONDS] [--fsw-arg ARG]... [--quiet]
 #                        [--ground] [--console] [--console-fg] [--console-arg ARG]...
-#                        -- [sim args...]
+#                        [--credentials DIR | --insecure] -- [sim args...]
 #
 # --ground runs the fsw with its DDS ground link; --console also starts ground-console in the
 # same namespace (headless, log in DIR/console.log; --console-fg: the dashboard on this terminal)
 # with --console-arg ARGs, started before the fsw and stopped a few seconds after the run ends
 # (at once with --console-fg when the operator quits). DDS uses $CYCLONEDDS_URI if set, else the
 # shipped loopback-only configuration (fsw/interfaces/dds/cyclonedds-loopback.xml).
+# The ground link needs --credentials DIR (ground/security/make-credentials: DDS Security as
+# fsw1 and operator, telecommands signed, anti-replay state in DIR/fsw1/auth.state) or an
+# explicit --insecure (neither DDS Security nor telecommand authentication).
 #
 # Writes DIR/{fsw.log,sim.log,summary.json,timing.json,sil.lcmlog}. Exit status: sim's status
 # (0 ok, 4 fsw lost, ...); 77 if a network namespace cannot be created here (needs root and
@@ -21,8 +24,8 @@ set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 bin="" out="" scenario="$root/sim/scenarios/cho2013_sil.toml" can="lcm" kill_after="" quiet=0
-ground=0 console=0 console_fg=0
-fsw_args=() console_args=()
+ground=0 console=0 console_fg=0 creds="" insecure=0
+fsw_args=() console_args=() fsw_env=() console_env=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --bin) bin="$2"; shift 2 ;;
@@ -36,6 +39,8 @@ while [ $# -gt 0 ]; do
     --console) ground=1; console=1; shift ;;
     --console-fg) ground=1; console=1; console_fg=1; shift ;;
     --console-arg) console_args+=("$2"); shift 2 ;;
+    --credentials) creds="$2"; shift 2 ;;
+    --insecure) insecure=1; shift ;;
     --) shift; break ;;
     *) echo "sil_run: unknown option $1" >&2; exit 2 ;;
   esac
@@ -72,9 +77,22 @@ if [ "$ground" = 1 ]; then
   export CYCLONEDDS_URI="${CYCLONEDDS_URI:-file://$root/fsw/interfaces/dds/cyclonedds-loopback.xml}"
   fsw_args+=(--ground)
   [ "$console" = 0 ] || [ -x "$bin/ground-console" ] || { echo "sil_run: $bin/ground-console missing" >&2; exit 2; }
+  if [ -n "$creds" ]; then
+    [ -f "$creds/command_keys" ] || { echo "sil_run: $creds holds no credentials (make-credentials)" >&2; exit 2; }
+    fsw_env=(env "CYCLONEDDS_URI=$CYCLONEDDS_URI,file://$creds/fsw1/cyclonedds.xml")
+    console_env=(env "CYCLONEDDS_URI=$CYCLONEDDS_URI,file://$creds/operator/cyclonedds.xml")
+    fsw_args+=(--command-keys "$creds/command_keys" --auth-state "$creds/fsw1/auth.state")
+    [ -f "$creds/fsw1/auth.state" ] || fsw_args+=(--auth-state-init)
+    console_args+=(--command-key "$creds/operator/command.key")
+  elif [ "$insecure" = 1 ]; then
+    fsw_args+=(--insecure)
+    console_args+=(--insecure)
+  else
+    echo "sil_run: the ground link needs --credentials DIR or --insecure" >&2; exit 2
+  fi
 fi
 console_pid=""
-console_cmd=("${in_ns[@]}" "$bin/ground-console" "${console_args[@]}")
+console_cmd=("${in_ns[@]}" "${console_env[@]}" "$bin/ground-console" "${console_args[@]}")
 if [ "$console" = 1 ] && [ "$console_fg" = 0 ]; then
   "${console_cmd[@]}" --headless > "$out/console.log" 2>&1 &
   console_pid=$!
@@ -84,7 +102,7 @@ fi
 # The session: fsw, then the plant (which ends the run). With --console-fg it runs in the
 # background while the dashboard has the terminal.
 run_session() {
-  "${in_ns[@]}" "$bin/fsw" -c "$scenario" --can "$can" "${fsw_args[@]}" > "$out/fsw.log" 2>&1 &
+  "${in_ns[@]}" "${fsw_env[@]}" "$bin/fsw" -c "$scenario" --can "$can" "${fsw_args[@]}" > "$out/fsw.log" 2>&1 &
   fsw_pid=$!
   # Record the fsw's thread names once it is up (the control thread must be called "gnc").
   # Polled for as long as the fsw lives.

@@ -1,0 +1,428 @@
+#!/usr/bin/env python3
+"""Ground-link security, end to end, with real DDS participants (ctest runs each scenario in a
+fresh network namespace with the loopback-only Cyclone configuration, run_in_netns.sh):
+
+  transport  DDS Security (make-credentials): a participant without credentials gets no
+             telemetry sample and its command (even correctly signed) never reaches the flight
+             side; participants with an expired or a revoked certificate neither; a viewer reads
+             telemetry but cannot create a command writer; an operator commands.
+  replay     transport security off, telecommand authentication on: a valid command executes;
+             a forged one (wrong MAC), one under an unknown key, a replay of a captured valid
+             command, an old sequence number, and the replay after a restart of the flight side
+             are each rejected with their reason; RETIRE_KEY retires a key.
+  flood      a bounded flood of forged commands while an operator's signed command goes
+             through and is executed; every rejection is counted.
+
+The flight side is ground-test-source: the fsw's DDS bridge and authenticator (the same code
+and the same options as fsw --ground) driven by a stand-in executive.
+usage: security_scenarios.py --bin BUILD/bin --idl IDL --work DIR SCENARIO
+"""
+import argparse
+import json
+import os
+import shutil
+import struct
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
+MAKE_CREDENTIALS = os.path.join(ROOT, "ground", "security", "make-credentials")
+
+
+def fail(msg):
+    print("FAIL:", msg)
+    sys.exit(1)
+
+
+def check(cond, msg):
+    if not cond:
+        fail(msg)
+    print("ok:", msg)
+
+
+# A Python DDS participant (cyclonedds, types generated from the IDL). argv: pygen dir, JSON
+# job. Prints one JSON line with what it saw. Signs with the canonical encoding of
+# fsw/security/command_auth.hpp (independently written here).
+PARTICIPANT = r'''
+import hmac, hashlib, json, struct, sys, time
+sys.path.insert(0, sys.argv[1])
+job = json.loads(sys.argv[2])
+out = {"created": False, "telemetry": 0, "writer": False, "sent": 0, "acks": [], "captured": [], "last": None}
+def done():
+    print(json.dumps(out), flush=True)
+    sys.exit(0)
+try:
+    from cyclonedds.domain import DomainParticipant
+    from cyclonedds.pub import DataWriter
+    from cyclonedds.sub import DataReader
+    from cyclonedds.qos import Policy, Qos
+    from cyclonedds.topic import Topic
+    from formation.ground import Telemetry, Telecommand, CommandAck
+    dp = DomainParticipant()
+    out["created"] = True
+except Exception as e:
+    out["error"] = str(e)
+    done()
+
+def canonical(c):
+    bits = [struct.unpack(">Q", struct.pack(">d", a))[0] for a in c["args"]]
+    return struct.pack(">4sIQB6QIQ", b"FTC1", c["spacecraft_id"], c["cmd_id"], c["kind"], *bits, c["key_id"], c["seq"])
+
+def wire(c, mac=None):
+    if mac is None:
+        mac = list(hmac.new(bytes.fromhex(c["key"]), canonical(c), hashlib.sha256).digest()) if c.get("key") else [0] * 32
+    args = list(c["args"]) + [0.0] * (6 - len(c["args"]))
+    return Telecommand(spacecraft_id=c["spacecraft_id"], cmd_id=c["cmd_id"], kind=c["kind"], args=args,
+                       origin=c.get("origin", "python"), key_id=c["key_id"], seq=c["seq"], mac=mac)
+
+readers = {}
+try:
+    readers["tlm"] = DataReader(dp, Topic(dp, "formation/telemetry", Telemetry),
+                                qos=Qos(Policy.Reliability.BestEffort, Policy.History.KeepLast(64)))
+    readers["ack"] = DataReader(dp, Topic(dp, "formation/acks", CommandAck),
+                                qos=Qos(Policy.Reliability.Reliable(0), Policy.Durability.TransientLocal,
+                                        Policy.History.KeepLast(8)))
+    if job.get("capture"):
+        readers["cmd"] = DataReader(dp, Topic(dp, "formation/commands", Telecommand),
+                                    qos=Qos(Policy.Reliability.Reliable(0), Policy.History.KeepLast(16)))
+except Exception as e:
+    out["reader_error"] = str(e)
+writer = None
+if job.get("write", True):
+    try:
+        writer = DataWriter(dp, Topic(dp, "formation/commands", Telecommand),
+                            qos=Qos(Policy.Reliability.Reliable(0), Policy.History.KeepLast(16)))
+        out["writer"] = True
+    except Exception as e:
+        out["writer_error"] = str(e)
+
+def pump():
+    if "tlm" in readers:
+        for s in readers["tlm"].take(N=64):
+            out["telemetry"] += 1
+            out["last"] = {k: getattr(s, k) for k in ("seq", "rho0", "link_insecure", "auth_bad_mac", "auth_replay",
+                                                       "auth_old_sequence", "auth_unknown_key", "auth_unauthenticated",
+                                                       "auth_other", "commands_queue_full", "commands_rejected")}
+    if "ack" in readers:
+        for a in readers["ack"].take(N=256):
+            out["acks"].append([a.cmd_id, a.stage, a.text])
+    if "cmd" in readers:
+        for c in readers["cmd"].take(N=16):
+            out["captured"].append({"spacecraft_id": c.spacecraft_id, "cmd_id": c.cmd_id, "kind": c.kind,
+                                    "args": list(c.args), "key_id": c.key_id, "seq": c.seq, "mac": list(c.mac),
+                                    "origin": c.origin})
+
+end = time.time() + job.get("wait", 2.0)
+while time.time() < end:
+    pump()
+    time.sleep(0.02)
+for step in job.get("send", []):
+    if step.get("sleep"):
+        t_end = time.time() + step["sleep"]
+        while time.time() < t_end:
+            pump()
+            time.sleep(0.02)
+        continue
+    if writer is None:
+        break
+    n = step.get("repeat", 1)
+    for i in range(n):
+        c = dict(step["cmd"])
+        c["cmd_id"] = c["cmd_id"] + (i if n > 1 else 0)
+        if step.get("forge"):
+            c["seq"] = c["seq"] + i
+        writer.write(wire(c, step.get("mac")))
+        out["sent"] += 1
+end = time.time() + job.get("linger", 2.0)
+while time.time() < end:
+    pump()
+    time.sleep(0.02)
+done()
+'''
+
+
+class Env:
+    def __init__(self, a):
+        self.bin, self.idl, self.work = a.bin, a.idl, a.work
+        if os.path.isdir(self.work):
+            shutil.rmtree(self.work)
+        os.makedirs(self.work)
+        self.loopback = os.environ["CYCLONEDDS_URI"]
+        self.pygen = self.python_types()
+        # Credentials outside the repository (the build tree is inside it).
+        self.creds = os.path.join(tempfile.mkdtemp(prefix="fsw-sec-test-"), "creds")
+
+    def path(self, name):
+        return os.path.join(self.work, name)
+
+    def python_types(self):
+        idlc = shutil.which("idlc")
+        check(idlc is not None, "idlc installed")
+        plugin = subprocess.run([sys.executable, "-m", "cyclonedds.__idlc__"], capture_output=True,
+                                text=True).stdout.strip()
+        gen = self.path("pygen")
+        os.makedirs(gen)
+        r = subprocess.run([idlc, "-l", plugin, self.idl], cwd=gen, capture_output=True, text=True)
+        check(r.returncode == 0, "Python types generated from the IDL " + r.stderr[-300:])
+        return gen
+
+    def uri(self, who):
+        return self.loopback if who is None else f"{self.loopback},file://{self.creds}/{who}/cyclonedds.xml"
+
+    def source(self, who, *args, summary="source.json"):
+        env = dict(os.environ, CYCLONEDDS_URI=self.uri(who))
+        cmd = [os.path.join(self.bin, "ground-test-source"), "--summary", self.path(summary)] + list(args)
+        return subprocess.Popen(cmd, env=env, stderr=open(self.path(summary + ".log"), "w"))
+
+    def console(self, who, *args, name="console"):
+        env = dict(os.environ, CYCLONEDDS_URI=self.uri(who))
+        cmd = [os.path.join(self.bin, "ground-console"), "--headless", "--summary", self.path(name + ".json")] + list(args)
+        return subprocess.Popen(cmd, env=env, stdout=open(self.path(name + ".out"), "w"), stderr=subprocess.STDOUT,
+                                stdin=subprocess.DEVNULL)
+
+    def participant(self, who, job):
+        env = dict(os.environ, CYCLONEDDS_URI=self.uri(who))
+        return subprocess.Popen([sys.executable, "-c", PARTICIPANT, self.pygen, json.dumps(job)], env=env,
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+    def load(self, name):
+        with open(self.path(name)) as f:
+            return json.load(f)
+
+
+def result(p, what, timeout=60):
+    try:
+        so, se = p.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        fail(f"{what} did not finish")
+    lines = [x for x in so.splitlines() if x.startswith("{")]
+    if not lines:
+        fail(f"{what} printed nothing: {se[-800:]}")
+    r = json.loads(lines[-1])
+    print(f"{what}: created={r['created']} telemetry={r['telemetry']} writer={r['writer']} sent={r['sent']} "
+          f"acks={len(r['acks'])} {r.get('error', '')}{r.get('writer_error', '')}")
+    return r
+
+
+def wait(p, timeout, what):
+    try:
+        rc = p.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        fail(f"{what} did not finish in {timeout} s")
+    if rc != 0:
+        fail(f"{what} exited with {rc}")
+
+
+def read_key(path):
+    for line in open(path):
+        if line.strip() and not line.startswith("#"):
+            kid, key = line.split()
+            return int(kid), key
+    fail(f"no key in {path}")
+
+
+def cmd(key_id, key, seq, cmd_id, rho0=1500.0, kind=2):
+    return {"spacecraft_id": 1, "cmd_id": cmd_id, "kind": kind, "args": [rho0], "key_id": key_id, "seq": seq, "key": key}
+
+
+def stages(acks, cmd_id):
+    return [(s, t) for i, s, t in acks if i == cmd_id]
+
+
+def scenario_transport(e):
+    mc = lambda *a: subprocess.run([MAKE_CREDENTIALS, e.creds] + list(a), check=True, capture_output=True, text=True)
+    mc()
+    mc("--add", "expired", "--role", "operator", "--expired")
+    mc("--add", "revoked", "--role", "operator")
+    mc("--revoke", "revoked")
+    kid, key = read_key(os.path.join(e.creds, "operator", "command.key"))
+    src = e.source("fsw1", "--rate", "20", "--duration", "9", "--initial-error", "0",
+                   "--command-keys", os.path.join(e.creds, "command_keys"), "--auth-state", e.path("auth.state"),
+                   "--auth-state-init")
+    time.sleep(0.5)
+    seq0 = int(time.time() * 1e6)
+    # Each intruder sends a correctly signed SET_RHO0 9000 (so only the transport can stop it).
+    intruder_job = lambda seq, cid: {"wait": 3.0, "linger": 3.0,
+                                     "send": [{"cmd": cmd(kid, key, seq, cid, rho0=9000.0)}]}
+    intruders = {w: e.participant(w, intruder_job(seq0 + i, 900 + i))
+                 for i, w in enumerate([None, "expired", "revoked"])}
+    viewer_py = e.participant("viewer", {"wait": 3.0, "linger": 1.0, "send": [{"cmd": cmd(kid, key, seq0 + 10, 910, 9000.0)}]})
+    viewer = e.console("viewer", "--duration", "6", "--command-key", os.path.join(e.creds, "operator", "command.key"),
+                       "--at", "1 rho0 1700", name="viewer")
+    operator = e.console("operator", "--duration", "7", "--command-key", os.path.join(e.creds, "operator", "command.key"),
+                         "--at", "1.5 rho0 1500", name="operator")
+    res = {w if w else "uncredentialed": result(p, f"participant {w or 'without credentials'}")
+           for w, p in intruders.items()}
+    vpy = result(viewer_py, "viewer (Python)")
+    wait(operator, 40, "operator console")
+    wait(viewer, 40, "viewer console")
+    wait(src, 40, "flight side")
+    s = e.load("source.json")
+    op = e.load("operator.json")
+    vw = e.load("viewer.json")
+    print(json.dumps({k: s[k] for k in s if "command" in k or "auth" in k}))
+    for w, r in res.items():
+        check(r["telemetry"] == 0, f"{w}: no telemetry sample ({r.get('error', 'participant created')})")
+        check(not any(a[0] >= 900 for a in r["acks"]), f"{w}: no acknowledgement of its command")
+    check(res["uncredentialed"]["created"] and res["uncredentialed"]["sent"] == 1,
+          "the participant without credentials did write its command")
+    check(vpy["telemetry"] > 0, f"viewer (Python) reads telemetry: {vpy['telemetry']} samples")
+    check(not vpy["writer"], "viewer (Python): DDS Security refuses its command writer: " + vpy.get("writer_error", "")[:80])
+    check(vw["telemetry_count"] > 0 and vw["read_only"], "viewer console reads telemetry, read-only")
+    check(not vw["commands"], "viewer console sent no command")
+    c = [x for x in op["commands"] if x["text"].strip() == "rho0 1500"]
+    check(c and c[0]["stages"] == ["RECEIVED", "ACCEPTED", "EXECUTED"], f"operator's command executed: {c}")
+    check(s["commands_received"] == 1, f"only the operator's command reached the flight side ({s['commands_received']})")
+    check(s["rho0"] == 1500.0, "rho0 is the operator's 1500 m, never an intruder's 9000 m")
+
+
+def scenario_replay(e):
+    subprocess.run([MAKE_CREDENTIALS, e.creds], check=True, capture_output=True)
+    keys = os.path.join(e.creds, "command_keys")
+    opkey = os.path.join(e.creds, "operator", "command.key")
+    kid, key = read_key(opkey)
+    state = e.path("auth.state")
+    args = ["--rate", "20", "--initial-error", "0", "--command-keys", keys, "--auth-state", state]
+    src = e.source(None, "--duration", "9", "--auth-state-init", *args)
+    # The operator console signs "rho0 1500"; an eavesdropper on the unprotected transport
+    # captures the sample on the wire.
+    spy = e.participant(None, {"capture": True, "write": False, "wait": 5.0, "linger": 0.0})
+    con = e.console(None, "--duration", "4", "--command-key", opkey, "--at", "1 rho0 1500")
+    wait(con, 30, "operator console")
+    captured = result(spy, "eavesdropper")["captured"]
+    check(len(captured) == 1, "the eavesdropper captured the signed command")
+    cap = captured[0]
+    check(cap["key_id"] == kid and any(cap["mac"]), "it carries key id and MAC")
+    replay = dict(cap, key=None)
+    old = cmd(kid, key, cap["seq"] - 1, 501, rho0=1600.0)
+    forged = cmd(kid, key, cap["seq"] + 10, 502, rho0=9000.0)
+    unknown = cmd(12345, key, cap["seq"] + 11, 503, rho0=9000.0)
+    unsigned = cmd(0, None, 0, 504, rho0=9000.0)
+    valid = cmd(kid, key, cap["seq"] + 20, 505, rho0=1800.0)
+    att = e.participant(None, {"wait": 1.0, "linger": 2.0, "send": [
+        {"cmd": replay, "mac": cap["mac"]},
+        {"cmd": old},
+        {"cmd": forged, "mac": list(range(32))},
+        {"cmd": unknown},
+        {"cmd": unsigned},
+        {"cmd": valid},
+    ]})
+    r = result(att, "attacker 1")
+    wait(src, 30, "flight side")
+    acks = r["acks"]
+    check(stages(acks, cap["cmd_id"])[-1][1].startswith("replay"), f"replayed capture: {stages(acks, cap['cmd_id'])}")
+    check(stages(acks, 501)[-1] == (2, "old sequence number"), f"old sequence: {stages(acks, 501)}")
+    check(stages(acks, 502)[-1] == (2, "bad MAC"), f"forged MAC: {stages(acks, 502)}")
+    check(stages(acks, 503)[-1] == (2, "unknown command key"), f"unknown key: {stages(acks, 503)}")
+    check(stages(acks, 504)[-1][1].startswith("not authenticated"), f"unsigned: {stages(acks, 504)}")
+    check([s for s, _ in stages(acks, 505)] == [0, 1, 3], f"valid command RECEIVED, ACCEPTED, EXECUTED: {stages(acks, 505)}")
+    s = e.load("source.json")
+    check(s["rho0"] == 1800.0, "rho0 = 1800 m: the valid command executed, none of the others")
+    check((s["auth_replay"], s["auth_old_sequence"], s["auth_bad_mac"], s["auth_unknown_key"],
+           s["auth_unauthenticated"]) == (1, 1, 1, 1, 1), f"each rejection counted once by reason: {s}")
+    tl = r["last"]
+    check(tl is not None and tl["auth_bad_mac"] == 1 and tl["auth_replay"] == 1 and tl["link_insecure"] == 0,
+          f"and reported in telemetry: {tl}")
+    # Restart of the flight side (same state file, no init): the captured command and the
+    # last valid one are replays, a fresh one executes.
+    src = e.source(None, "--duration", "6", *args, summary="source2.json")
+    att = e.participant(None, {"wait": 2.0, "linger": 2.0, "send": [
+        {"cmd": replay, "mac": cap["mac"]},
+        {"cmd": dict(valid, cmd_id=506)},
+        {"cmd": cmd(kid, key, cap["seq"] + 30, 507, rho0=1900.0)},
+    ]})
+    r = result(att, "attacker after restart")
+    wait(src, 30, "restarted flight side")
+    acks = r["acks"]
+    check(stages(acks, cap["cmd_id"])[-1][1].startswith("old sequence"), f"capture after restart: {stages(acks, cap['cmd_id'])}")
+    check(stages(acks, 506)[-1][1].startswith("replay"), f"last valid command replayed after restart: {stages(acks, 506)}")
+    check([s for s, _ in stages(acks, 507)] == [0, 1, 3], f"a fresh command executes after restart: {stages(acks, 507)}")
+    check(e.load("source2.json")["rho0"] == 1900.0, "rho0 = 1900 m after the restart")
+    # A missing state (and no init) refuses everything: fail safe.
+    os.remove(state)
+    src = e.source(None, "--duration", "5", *args, summary="source3.json")
+    att = e.participant(None, {"wait": 2.0, "linger": 1.5, "send": [{"cmd": cmd(kid, key, cap["seq"] + 40, 508, 1950.0)}]})
+    r = result(att, "command without anti-replay state")
+    wait(src, 30, "flight side without state")
+    check(stages(r["acks"], 508)[-1][1].startswith("anti-replay state unavailable"), f"refused: {stages(r['acks'], 508)}")
+    check("CRITICAL" in open(e.path("source3.json.log")).read(), "the missing state is reported CRITICAL")
+
+
+def scenario_rotation(e):
+    subprocess.run([MAKE_CREDENTIALS, e.creds, "--operators", "alice bob"], check=True, capture_output=True)
+    ka, kb = read_key(os.path.join(e.creds, "alice", "command.key")), read_key(os.path.join(e.creds, "bob", "command.key"))
+    src = e.source(None, "--rate", "20", "--duration", "6", "--initial-error", "0", "--command-keys",
+                   os.path.join(e.creds, "command_keys"), "--auth-state", e.path("auth.state"), "--auth-state-init")
+    s0 = int(time.time() * 1e6)
+    retire = {"spacecraft_id": 1, "cmd_id": 601, "kind": 6, "args": [float(kb[0])], "key_id": ka[0], "seq": s0 + 1, "key": ka[1]}
+    att = e.participant(None, {"wait": 1.5, "linger": 1.5, "send": [
+        {"cmd": cmd(kb[0], kb[1], s0, 600, 1500.0)},           # bob's key works
+        {"cmd": retire},                                       # alice retires bob's key
+        {"cmd": cmd(kb[0], kb[1], s0 + 2, 602, 1600.0)},       # bob's key is refused now
+        {"cmd": dict(retire, cmd_id=603, args=[float(ka[0])], seq=s0 + 3)},  # alice's is the last one
+    ]})
+    r = result(att, "rotation")
+    wait(src, 30, "flight side")
+    acks = r["acks"]
+    check([s for s, _ in stages(acks, 600)] == [0, 1, 3], f"bob's command executed: {stages(acks, 600)}")
+    check([s for s, _ in stages(acks, 601)] == [0, 1, 3], f"RETIRE_KEY executed: {stages(acks, 601)}")
+    check(stages(acks, 602)[-1] == (2, "command key retired"), f"retired key refused: {stages(acks, 602)}")
+    check(stages(acks, 603)[-1] == (2, "cannot retire the last active key"), f"last key kept: {stages(acks, 603)}")
+    check(e.load("source.json")["rho0"] == 1500.0, "rho0 = 1500 m (bob's first command only)")
+
+
+def scenario_flood(e):
+    subprocess.run([MAKE_CREDENTIALS, e.creds], check=True, capture_output=True)
+    opkey = os.path.join(e.creds, "operator", "command.key")
+    kid, key = read_key(opkey)
+    src = e.source(None, "--rate", "20", "--duration", "9", "--initial-error", "0", "--command-keys",
+                   os.path.join(e.creds, "command_keys"), "--auth-state", e.path("auth.state"), "--auth-state-init")
+    n = 2000
+    seq = int(time.time() * 1e6) + 10**9
+    flood = e.participant(None, {"wait": 1.5, "linger": 4.0, "send": [
+        {"cmd": cmd(kid, key, seq, 10000, 9000.0), "mac": [7] * 32, "repeat": n, "forge": True}]})
+    time.sleep(1.6)  # the operator's command lands in the middle of the flood
+    con = e.console(None, "--duration", "5", "--command-key", opkey, "--at", "0.2 rho0 1500")
+    r = result(flood, "flooder")
+    wait(con, 30, "operator console")
+    wait(src, 30, "flight side")
+    s = e.load("source.json")
+    op = e.load("console.json")
+    print(json.dumps({k: s[k] for k in s if "command" in k or "auth" in k}))
+    c = [x for x in op["commands"] if x["text"].strip() == "rho0 1500"]
+    check(r["sent"] == n, f"the flooder wrote {n} forged commands")
+    check(c and c[0]["stages"] == ["RECEIVED", "ACCEPTED", "EXECUTED"], f"the operator's command executed: {c}")
+    check(s["rho0"] == 1500.0, "rho0 = 1500 m")
+    check(s["commands_received"] == s["auth_bad_mac"] + 1,
+          f"every command seen is accounted for: {s['commands_received']} = {s['auth_bad_mac']} bad MAC + 1")
+    check(s["auth_bad_mac"] >= 0.9 * n, f"{s['auth_bad_mac']} of {n} forged commands seen and refused")
+    check(s["commands_queue_full"] == 0, "no verified command lost to a full queue")
+    tl = r["last"]
+    check(tl is not None and tl["auth_bad_mac"] == s["auth_bad_mac"], f"the count is in telemetry: {tl}")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--bin", required=True)
+    ap.add_argument("--idl", required=True)
+    ap.add_argument("--work", required=True)
+    ap.add_argument("scenario")
+    a = ap.parse_args()
+    if "cyclonedds-loopback.xml" not in os.environ.get("CYCLONEDDS_URI", ""):
+        fail("must run with the loopback-only CYCLONEDDS_URI inside a network namespace (run_in_netns.sh)")
+    import cyclonedds  # noqa: F401  (installed by cmake/install-deps.sh; a missing one is a failure)
+    e = Env(a)
+    try:
+        globals()["scenario_" + a.scenario](e)
+    finally:
+        shutil.rmtree(os.path.dirname(e.creds), ignore_errors=True)
+    print("PASS")
+
+
+if __name__ == "__main__":
+    main()
