@@ -21,8 +21,9 @@ bool GroundLink::open(std::uint32_t domain_id, std::string* error) {
   const dds_entity_t evt = dds_create_topic(participant_, &formation_ground_Event_desc, fd::kEventTopic, nullptr, nullptr);
   const dds_entity_t cmd = dds_create_topic(participant_, &formation_ground_Telecommand_desc, fd::kCommandTopic, nullptr, nullptr);
   const dds_entity_t ack = dds_create_topic(participant_, &formation_ground_CommandAck_desc, fd::kAckTopic, nullptr, nullptr);
-  if (tlm < 0 || evt < 0 || cmd < 0 || ack < 0) {
-    *error = "cannot create DDS topics";
+  // A viewer under DDS Security may not even create the command topic: then read-only.
+  if (tlm < 0 || evt < 0 || ack < 0) {
+    *error = "cannot create DDS topics (with DDS Security: do this participant's permissions allow them?)";
     close();
     return false;
   }
@@ -43,7 +44,7 @@ bool GroundLink::open(std::uint32_t domain_id, std::string* error) {
   // Under DDS Security a viewer's permissions do not allow publishing commands: the writer is
   // refused and the console runs read-only.
   dds_qos_t* q = fd::make_qos(fd::Endpoint::kCommandWriter);
-  cmd_writer_ = dds_create_writer(participant_, cmd, q, nullptr);
+  cmd_writer_ = cmd < 0 ? cmd : dds_create_writer(participant_, cmd, q, nullptr);
   dds_delete_qos(q);
   if (cmd_writer_ < 0) {
     cmd_writer_ = 0;

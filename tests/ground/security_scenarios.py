@@ -68,7 +68,8 @@ except Exception as e:
     done()
 
 def canonical(c):
-    bits = [struct.unpack(">Q", struct.pack(">d", a))[0] for a in c["args"]]
+    args = list(c["args"]) + [0.0] * (6 - len(c["args"]))
+    bits = [struct.unpack(">Q", struct.pack(">d", a))[0] for a in args]
     return struct.pack(">4sIQB6QIQ", b"FTC1", c["spacecraft_id"], c["cmd_id"], c["kind"], *bits, c["key_id"], c["seq"])
 
 def wire(c, mac=None):
@@ -102,15 +103,21 @@ if job.get("write", True):
 def pump():
     if "tlm" in readers:
         for s in readers["tlm"].take(N=64):
+            if type(s).__name__ == "InvalidSample":
+                continue
             out["telemetry"] += 1
             out["last"] = {k: getattr(s, k) for k in ("seq", "rho0", "link_insecure", "auth_bad_mac", "auth_replay",
                                                        "auth_old_sequence", "auth_unknown_key", "auth_unauthenticated",
                                                        "auth_other", "commands_queue_full", "commands_rejected")}
     if "ack" in readers:
         for a in readers["ack"].take(N=256):
-            out["acks"].append([a.cmd_id, a.stage, a.text])
+            if type(a).__name__ == "InvalidSample":
+                continue
+            out["acks"].append([a.cmd_id, a.stage, a.text, time.time()])
     if "cmd" in readers:
         for c in readers["cmd"].take(N=16):
+            if type(c).__name__ == "InvalidSample":
+                continue
             out["captured"].append({"spacecraft_id": c.spacecraft_id, "cmd_id": c.cmd_id, "kind": c.kind,
                                     "args": list(c.args), "key_id": c.key_id, "seq": c.seq, "mac": list(c.mac),
                                     "origin": c.origin})
@@ -136,6 +143,8 @@ for step in job.get("send", []):
             c["seq"] = c["seq"] + i
         writer.write(wire(c, step.get("mac")))
         out["sent"] += 1
+        out.setdefault("t_first_send", time.time())
+        out["t_last_send"] = time.time()
 end = time.time() + job.get("linger", 2.0)
 while time.time() < end:
     pump()
@@ -231,7 +240,7 @@ def cmd(key_id, key, seq, cmd_id, rho0=1500.0, kind=2):
 
 
 def stages(acks, cmd_id):
-    return [(s, t) for i, s, t in acks if i == cmd_id]
+    return [(a[1], a[2]) for a in acks if a[0] == cmd_id]
 
 
 def scenario_transport(e):
@@ -240,6 +249,21 @@ def scenario_transport(e):
     mc("--add", "expired", "--role", "operator", "--expired")
     mc("--add", "revoked", "--role", "operator")
     mc("--revoke", "revoked")
+    # The revoked participant again, but its own configuration without the CRL (so that it
+    # starts): the flight side's CRL must refuse it in the handshake.
+    os.makedirs(os.path.join(e.creds, "revoked-nocrl"))
+    with open(os.path.join(e.creds, "revoked", "cyclonedds.xml")) as f:
+        xml = "".join(line for line in f if "<CRL>" not in line)
+    with open(os.path.join(e.creds, "revoked-nocrl", "cyclonedds.xml"), "w") as f:
+        f.write(xml)
+    # Control: a valid operator configured the same way (no CRL of its own) is admitted, so the
+    # refusal above is the flight side's CRL at work.
+    mc("--add", "control", "--role", "operator")
+    with open(os.path.join(e.creds, "control", "cyclonedds.xml")) as f:
+        xml = "".join(line for line in f if "<CRL>" not in line)
+    with open(os.path.join(e.creds, "control", "cyclonedds.xml"), "w") as f:
+        f.write(xml)
+    control = e.participant("control", {"write": False, "wait": 4.0, "linger": 0.0})
     kid, key = read_key(os.path.join(e.creds, "operator", "command.key"))
     src = e.source("fsw1", "--rate", "20", "--duration", "9", "--initial-error", "0",
                    "--command-keys", os.path.join(e.creds, "command_keys"), "--auth-state", e.path("auth.state"),
@@ -250,7 +274,7 @@ def scenario_transport(e):
     intruder_job = lambda seq, cid: {"wait": 3.0, "linger": 3.0,
                                      "send": [{"cmd": cmd(kid, key, seq, cid, rho0=9000.0)}]}
     intruders = {w: e.participant(w, intruder_job(seq0 + i, 900 + i))
-                 for i, w in enumerate([None, "expired", "revoked"])}
+                 for i, w in enumerate([None, "expired", "revoked", "revoked-nocrl"])}
     viewer_py = e.participant("viewer", {"wait": 3.0, "linger": 1.0, "send": [{"cmd": cmd(kid, key, seq0 + 10, 910, 9000.0)}]})
     viewer = e.console("viewer", "--duration", "6", "--command-key", os.path.join(e.creds, "operator", "command.key"),
                        "--at", "1 rho0 1700", name="viewer")
@@ -259,6 +283,7 @@ def scenario_transport(e):
     res = {w if w else "uncredentialed": result(p, f"participant {w or 'without credentials'}")
            for w, p in intruders.items()}
     vpy = result(viewer_py, "viewer (Python)")
+    ctl = result(control, "control operator without CRL")
     wait(operator, 40, "operator console")
     wait(viewer, 40, "viewer console")
     wait(src, 40, "flight side")
@@ -271,6 +296,11 @@ def scenario_transport(e):
         check(not any(a[0] >= 900 for a in r["acks"]), f"{w}: no acknowledgement of its command")
     check(res["uncredentialed"]["created"] and res["uncredentialed"]["sent"] == 1,
           "the participant without credentials did write its command")
+    check(not res["expired"]["created"] and not res["revoked"]["created"],
+          "expired and revoked certificates: Cyclone refuses to create the participant")
+    check(res["revoked-nocrl"]["created"] and res["revoked-nocrl"]["sent"] == 1,
+          "the revoked certificate without its own CRL check starts and writes its command")
+    check(ctl["telemetry"] > 0, f"control: a valid certificate without the CRL line reads telemetry ({ctl['telemetry']})")
     check(vpy["telemetry"] > 0, f"viewer (Python) reads telemetry: {vpy['telemetry']} samples")
     check(not vpy["writer"], "viewer (Python): DDS Security refuses its command writer: " + vpy.get("writer_error", "")[:80])
     check(vw["telemetry_count"] > 0 and vw["read_only"], "viewer console reads telemetry, read-only")
@@ -380,14 +410,18 @@ def scenario_flood(e):
     subprocess.run([MAKE_CREDENTIALS, e.creds], check=True, capture_output=True)
     opkey = os.path.join(e.creds, "operator", "command.key")
     kid, key = read_key(opkey)
-    src = e.source(None, "--rate", "20", "--duration", "9", "--initial-error", "0", "--command-keys",
+    src = e.source(None, "--rate", "20", "--duration", "11", "--initial-error", "0", "--command-keys",
                    os.path.join(e.creds, "command_keys"), "--auth-state", e.path("auth.state"), "--auth-state-init")
     n = 2000
     seq = int(time.time() * 1e6) + 10**9
-    flood = e.participant(None, {"wait": 1.5, "linger": 4.0, "send": [
-        {"cmd": cmd(kid, key, seq, 10000, 9000.0), "mac": [7] * 32, "repeat": n, "forge": True}]})
-    time.sleep(1.6)  # the operator's command lands in the middle of the flood
-    con = e.console(None, "--duration", "5", "--command-key", opkey, "--at", "0.2 rho0 1500")
+    # 20 bursts of 100, 0.2 s apart (about 4 s); the operator's command lands among them.
+    bursts = []
+    for b in range(20):
+        bursts += [{"cmd": cmd(kid, key, seq + 100 * b, 10000 + 100 * b, 9000.0), "mac": [7] * 32, "repeat": n // 20,
+                    "forge": True}, {"sleep": 0.2}]
+    flood = e.participant(None, {"wait": 1.5, "linger": 3.0, "send": bursts})
+    time.sleep(2.0)
+    con = e.console(None, "--duration", "5", "--command-key", opkey, "--at", "1.0 rho0 1500")
     r = result(flood, "flooder")
     wait(con, 30, "operator console")
     wait(src, 30, "flight side")
@@ -397,6 +431,9 @@ def scenario_flood(e):
     c = [x for x in op["commands"] if x["text"].strip() == "rho0 1500"]
     check(r["sent"] == n, f"the flooder wrote {n} forged commands")
     check(c and c[0]["stages"] == ["RECEIVED", "ACCEPTED", "EXECUTED"], f"the operator's command executed: {c}")
+    seen = [a[3] for a in r["acks"] if a[0] == c[0]["id"] and a[1] == 0]
+    check(seen and r["t_first_send"] < seen[0] < r["t_last_send"],
+          f"its RECEIVED came during the flood ({r['t_first_send']:.2f} < {seen[0] if seen else 0:.2f} < {r['t_last_send']:.2f})")
     check(s["rho0"] == 1500.0, "rho0 = 1500 m")
     check(s["commands_received"] == s["auth_bad_mac"] + 1,
           f"every command seen is accounted for: {s['commands_received']} = {s['auth_bad_mac']} bad MAC + 1")
