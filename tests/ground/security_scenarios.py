@@ -143,7 +143,9 @@ for step in job.get("send", []):
             c["seq"] = c["seq"] + i
         writer.write(wire(c, step.get("mac")))
         out["sent"] += 1
-        out.setdefault("t_first_send", time.time())
+        if "t_first_send" not in out:
+            out["t_first_send"] = time.time()
+            print("SENDING", flush=True)
         out["t_last_send"] = time.time()
 end = time.time() + job.get("linger", 2.0)
 while time.time() < end:
@@ -410,7 +412,7 @@ def scenario_flood(e):
     subprocess.run([MAKE_CREDENTIALS, e.creds], check=True, capture_output=True)
     opkey = os.path.join(e.creds, "operator", "command.key")
     kid, key = read_key(opkey)
-    src = e.source(None, "--rate", "20", "--duration", "11", "--initial-error", "0", "--command-keys",
+    src = e.source(None, "--rate", "20", "--duration", "16", "--initial-error", "0", "--command-keys",
                    os.path.join(e.creds, "command_keys"), "--auth-state", e.path("auth.state"), "--auth-state-init")
     n = 2000
     seq = int(time.time() * 1e6) + 10**9
@@ -419,9 +421,10 @@ def scenario_flood(e):
     for b in range(20):
         bursts += [{"cmd": cmd(kid, key, seq + 100 * b, 10000 + 100 * b, 9000.0), "mac": [7] * 32, "repeat": n // 20,
                     "forge": True}, {"sleep": 0.2}]
-    flood = e.participant(None, {"wait": 1.5, "linger": 3.0, "send": bursts})
-    time.sleep(2.0)
-    con = e.console(None, "--duration", "5", "--command-key", opkey, "--at", "1.0 rho0 1500")
+    flood = e.participant(None, {"wait": 1.5, "linger": 2.0, "send": bursts})
+    line = flood.stdout.readline()  # the flood has begun
+    check(line.strip() == "SENDING", "the flood began")
+    con = e.console(None, "--duration", "6", "--command-key", opkey, "--at", "0.5 rho0 1500")
     r = result(flood, "flooder")
     wait(con, 30, "operator console")
     wait(src, 30, "flight side")
@@ -437,7 +440,7 @@ def scenario_flood(e):
     check(s["rho0"] == 1500.0, "rho0 = 1500 m")
     check(s["commands_received"] == s["auth_bad_mac"] + 1,
           f"every command seen is accounted for: {s['commands_received']} = {s['auth_bad_mac']} bad MAC + 1")
-    check(s["auth_bad_mac"] >= 0.9 * n, f"{s['auth_bad_mac']} of {n} forged commands seen and refused")
+    check(s["auth_bad_mac"] == n, f"{s['auth_bad_mac']} of {n} forged commands seen and refused")
     check(s["commands_queue_full"] == 0, "no verified command lost to a full queue")
     tl = r["last"]
     check(tl is not None and tl["auth_bad_mac"] == s["auth_bad_mac"], f"the count is in telemetry: {tl}")
