@@ -31,7 +31,7 @@ bool in(double v, double lo, double hi) { return v >= lo && v <= hi; }
 
 std::string command_help() {
   return "noop | mode standby|keep|safe|reconfig | rho0 M | gains ALPHA BETA | "
-         "target DX DY DZ (m off the leader's centre, ECI) | reconfig SIZE_M WITHIN_S | ack POINT|all | "
+         "target DX DY DZ (m off the leader's centre, ECI) | reconfig SIZE_M WITHIN_S | retire KEY_ID | ack POINT|all | "
          "!<cmd> (skip ground range check) | quit";
 }
 
@@ -120,6 +120,13 @@ bool parse_command_line(const std::string& raw, ParsedLine* out, std::string* er
     if (checked && (!in(p.cmd.args[0], lim.reconfig_size_min_m, lim.reconfig_size_max_m) ||
                     !in(p.cmd.args[1], lim.reconfig_duration_min_s, lim.reconfig_duration_max_s))) {
       *error = "reconfig: size in [100, 10000] m and duration in [60, 86400] s";
+      return false;
+    }
+  } else if (verb == "retire") {
+    if (!want(1) || !numbers(1)) return false;
+    p.cmd.kind = fd::CommandKind::kRetireKey;
+    if (checked && (p.cmd.args[0] != std::floor(p.cmd.args[0]) || !in(p.cmd.args[0], 1.0, 4294967295.0))) {
+      *error = "retire: a command key id, 1..4294967295";
       return false;
     }
   } else {

@@ -7,6 +7,7 @@
 //   gains <alpha> <beta>
 //   target <x> <y> <z>           (ECI, m)
 //   reconfig <size_m> <duration_s>
+//   retire <key id>              (retires a command key; signed with another one)
 //   ack <point|all>              (console only: acknowledge a latched limit)
 // A leading '!' sends the command without the console's range check (the flight software still
 // validates it); this exists to exercise the flight-side rejection.

@@ -387,25 +387,34 @@ def scenario_replay(e):
 
 def scenario_rotation(e):
     subprocess.run([MAKE_CREDENTIALS, e.creds, "--operators", "alice bob"], check=True, capture_output=True)
-    ka, kb = read_key(os.path.join(e.creds, "alice", "command.key")), read_key(os.path.join(e.creds, "bob", "command.key"))
-    src = e.source(None, "--rate", "20", "--duration", "6", "--initial-error", "0", "--command-keys",
+    alice = os.path.join(e.creds, "alice", "command.key")
+    ka, kb = read_key(alice), read_key(os.path.join(e.creds, "bob", "command.key"))
+    src = e.source(None, "--rate", "20", "--duration", "12", "--initial-error", "0", "--command-keys",
                    os.path.join(e.creds, "command_keys"), "--auth-state", e.path("auth.state"), "--auth-state-init")
     s0 = int(time.time() * 1e6)
-    retire = {"spacecraft_id": 1, "cmd_id": 601, "kind": 6, "args": [float(kb[0])], "key_id": ka[0], "seq": s0 + 1, "key": ka[1]}
-    att = e.participant(None, {"wait": 1.5, "linger": 1.5, "send": [
-        {"cmd": cmd(kb[0], kb[1], s0, 600, 1500.0)},           # bob's key works
-        {"cmd": retire},                                       # alice retires bob's key
-        {"cmd": cmd(kb[0], kb[1], s0 + 2, 602, 1600.0)},       # bob's key is refused now
-        {"cmd": dict(retire, cmd_id=603, args=[float(ka[0])], seq=s0 + 3)},  # alice's is the last one
-    ]})
-    r = result(att, "rotation")
+    r1 = result(e.participant(None, {"wait": 1.5, "linger": 1.0, "send": [{"cmd": cmd(kb[0], kb[1], s0, 600, 1500.0)}]}),
+                "bob")
+    # Alice's console retires bob's key, as an operator types it.
+    con = e.console(None, "--duration", "3", "--command-key", alice, "--at", f"0.5 retire {kb[0]}")
+    wait(con, 30, "alice's console")
+    retire = {"spacecraft_id": 1, "cmd_id": 603, "kind": 6, "args": [float(ka[0])], "key_id": ka[0],
+              "seq": int(time.time() * 1e6) + 10**6, "key": ka[1]}
+    r2 = result(e.participant(None, {"wait": 1.0, "linger": 1.5, "send": [
+        {"cmd": cmd(kb[0], kb[1], s0 + 2, 602, 1600.0)},   # bob's key is refused now
+        {"cmd": retire},                                    # alice's key is the last one
+    ]}), "after the retirement")
     wait(src, 30, "flight side")
-    acks = r["acks"]
-    check([s for s, _ in stages(acks, 600)] == [0, 1, 3], f"bob's command executed: {stages(acks, 600)}")
-    check([s for s, _ in stages(acks, 601)] == [0, 1, 3], f"RETIRE_KEY executed: {stages(acks, 601)}")
-    check(stages(acks, 602)[-1] == (2, "command key retired"), f"retired key refused: {stages(acks, 602)}")
-    check(stages(acks, 603)[-1] == (2, "cannot retire the last active key"), f"last key kept: {stages(acks, 603)}")
-    check(e.load("source.json")["rho0"] == 1500.0, "rho0 = 1500 m (bob's first command only)")
+    check([s for s, _ in stages(r1["acks"], 600)] == [0, 1, 3], f"bob's command executed: {stages(r1['acks'], 600)}")
+    c = [x for x in e.load("console.json")["commands"] if x["text"].strip().startswith("retire")]
+    check(c and c[0]["stages"] == ["RECEIVED", "ACCEPTED", "EXECUTED"], f"alice's 'retire {kb[0]}' executed: {c}")
+    check(stages(r2["acks"], 602)[-1] == (2, "command key retired"), f"retired key refused: {stages(r2['acks'], 602)}")
+    check(stages(r2["acks"], 603)[-1] == (2, "cannot retire the last active key"), f"last key kept: {stages(r2['acks'], 603)}")
+    s = e.load("source.json")
+    check(s["rho0"] == 1500.0 and s["keys_retired"] == 1 and s["retire_refused"] == 1,
+          f"rho0 = 1500 m (bob's first command only), one key retired, one retirement refused: {s}")
+    check(f"key {kb[0]} " in open(e.path("auth.state")).read() and
+          any(l.startswith(f"key {kb[0]} ") and l.strip().endswith(" 1") for l in open(e.path("auth.state"))),
+          "the retirement is in the persisted state")
 
 
 def scenario_flood(e):

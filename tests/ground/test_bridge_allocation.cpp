@@ -11,7 +11,11 @@
 namespace fd = fsw::io::dds;
 
 TEST(BridgeAllocation, ControlThreadCallsAreAllocationFree) {
-  static fd::DdsBridge bridge(fd::BridgeConfig{});
+  // With an authenticator: push_telemetry also reads its counters into the sample.
+  static fsw::security::CommandAuthenticator auth;
+  fd::BridgeConfig config{};
+  config.auth = &auth;
+  static fd::DdsBridge bridge(config);
   fd::TelemetrySample s{};
   s.e1 = 1.0;
   fd::Telecommand cmd{};

@@ -133,11 +133,26 @@ TEST(Telecommand, DecodeChecksKindAndString) {
   EXPECT_EQ(c.spacecraft_id, 3u);
   EXPECT_EQ(c.kind, CommandKind::kSetRho0);
   EXPECT_EQ(c.args[0], 1500.0);
-  w.kind = 6;
+  w.key_id = 77;
+  w.seq = 123456789012345ULL;
+  ASSERT_EQ(fd::decode_telecommand(w, &c), RejectReason::kNone);
+  EXPECT_EQ(c.key_id, 77u);
+  EXPECT_EQ(c.auth_seq, 123456789012345ULL);
+  w.kind = static_cast<std::uint8_t>(CommandKind::kCount);
   EXPECT_EQ(fd::decode_telecommand(w, &c), RejectReason::kUnknownKind);
   w.kind = 0;
   std::memset(w.origin, 'x', sizeof w.origin);
   EXPECT_EQ(fd::decode_telecommand(w, &c), RejectReason::kMalformed);
+}
+
+TEST(Telecommand, RetireKeyTakesAKeyId) {
+  for (const Mode m : {Mode::kBoot, Mode::kStandby, Mode::kKeep, Mode::kSafe}) {
+    EXPECT_TRUE(check(make(CommandKind::kRetireKey, 12345), m).accepted);
+  }
+  EXPECT_EQ(check(make(CommandKind::kRetireKey, 0), Mode::kKeep).reason, RejectReason::kOutOfRange);
+  EXPECT_EQ(check(make(CommandKind::kRetireKey, 4294967296.0), Mode::kKeep).reason, RejectReason::kOutOfRange);
+  EXPECT_EQ(check(make(CommandKind::kRetireKey, 1.5), Mode::kKeep).reason, RejectReason::kNotInteger);
+  EXPECT_EQ(check(make(CommandKind::kRetireKey, std::nan("")), Mode::kKeep).reason, RejectReason::kNotFinite);
 }
 
 TEST(Telecommand, EveryReasonHasText) {
