@@ -12,6 +12,7 @@ debs=(
   clang libclang-rt-14-dev
   qemu-system-x86 linux-image-amd64 busybox-static
   cyclonedds-dev cyclonedds-tools libncurses-dev chromium
+  libssl-dev openssl
 )
 
 missing=()
