@@ -9,7 +9,7 @@ Runs the lockstep paper scenario for --steps control steps in four set-ups, inte
   console-1  as console, a sample every step (10x the telemetry)
   (those three with --insecure), and with the ground link secure (fresh make-credentials set:
   DDS Security, signed telecommands):
-  bridge-sec, console-sec, console-1-sec
+  console-sec, console-1-sec
 and prints the fsw cycle time (tick start -> status published, measured by the fsw itself and
 logged by the plant) p50/p99 and its ratio to the baseline, and the telemetry latency flight ->
 console p50/p99 (CLOCK_MONOTONIC stamp at the push -> the console taking the sample), and the
@@ -19,8 +19,10 @@ usage: bench_ground.py --bin BUILD/bin --out DIR [--steps N] [--repeat R]
 Writes DIR/bench.json. Exit status: 0, 77 without network namespaces, 1 if a run failed.
 """
 import argparse
+import atexit
 import json
 import os
+import shutil
 import statistics
 import subprocess
 import tempfile
@@ -28,12 +30,12 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CREDS = os.path.join(tempfile.mkdtemp(prefix="fsw-bench-creds-"), "c")  # outside the repository
+atexit.register(shutil.rmtree, os.path.dirname(CREDS), True)
 SETUPS = {
     "off": [],
     "bridge": ["--ground", "--insecure"],
     "console": ["--console", "--insecure", "--fsw-arg", "--telemetry-every", "--fsw-arg", "10"],
     "console-1": ["--console", "--insecure", "--fsw-arg", "--telemetry-every", "--fsw-arg", "1"],
-    "bridge-sec": ["--ground", "--credentials", CREDS],
     "console-sec": ["--console", "--credentials", CREDS, "--fsw-arg", "--telemetry-every", "--fsw-arg", "10"],
     "console-1-sec": ["--console", "--credentials", CREDS, "--fsw-arg", "--telemetry-every", "--fsw-arg", "1"],
 }
@@ -87,7 +89,7 @@ def main():
               f"{m['cycle_p99'] / base['cycle_p99']:8.2f} {m['rtf']:7.0f}   {lat}")
     print("secure / insecure (same run):")
     ratios = {}
-    for n in ("bridge", "console", "console-1"):
+    for n in ("console", "console-1"):
         m, sec = med[n], med[n + "-sec"]
         r = {"cycle_p50": sec["cycle_p50"] / m["cycle_p50"], "cycle_p99": sec["cycle_p99"] / m["cycle_p99"]}
         if "lat_p50" in m:

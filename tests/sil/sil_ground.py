@@ -18,10 +18,12 @@ usage: sil_ground.py --bin BUILD/bin --out DIR [--case keep|reconfig]
 Exit status: 0 pass, 1 fail, 77 skipped (no network namespace here).
 """
 import argparse
+import atexit
 import csv
 import json
 import math
 import os
+import shutil
 import re
 import subprocess
 import tempfile
@@ -59,6 +61,7 @@ def run_session(a, scenario, fsw_args, console_cmds, sim_args):
     # Secure, as an operator would run it: fresh credentials (outside the repository), DDS
     # Security for fsw1 and the operator console, signed telecommands.
     creds = os.path.join(tempfile.mkdtemp(prefix="fsw-sil-creds-"), "c")
+    atexit.register(shutil.rmtree, os.path.dirname(creds), True)
     subprocess.check_call([os.path.join(ROOT, "ground", "security", "make-credentials"), creds],
                           stdout=subprocess.DEVNULL)
     cmd = [os.path.join(HERE, "sil_run.sh"), "--bin", a.bin, "--out", a.out, "--quiet", "--console",
