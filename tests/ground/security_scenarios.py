@@ -21,6 +21,7 @@ import argparse
 import json
 import os
 import shutil
+import signal
 import struct
 import subprocess
 import sys
@@ -92,10 +93,15 @@ try:
 except Exception as e:
     out["reader_error"] = str(e)
 writer = None
+matched = [0]
+from cyclonedds.core import Listener
+class Matched(Listener):
+    def on_publication_matched(self, writer, status):
+        matched[0] = status.current_count
 if job.get("write", True):
     try:
         writer = DataWriter(dp, Topic(dp, "formation/commands", Telecommand),
-                            qos=Qos(Policy.Reliability.Reliable(0), Policy.History.KeepLast(16)))
+                            qos=Qos(Policy.Reliability.Reliable(0), Policy.History.KeepLast(16)), listener=Matched())
         out["writer"] = True
     except Exception as e:
         out["writer_error"] = str(e)
@@ -125,7 +131,18 @@ def pump():
 end = time.time() + job.get("wait", 2.0)
 while time.time() < end:
     pump()
+    if job.get("until_telemetry") and out["telemetry"] > 0:
+        break
+    if job.get("until_captured") and out["captured"]:
+        break
     time.sleep(0.02)
+# Commands written before the flight's reader is matched would be lost (volatile): wait for it
+# (a participant the flight side refuses never gets matched; then it writes anyway).
+end = time.time() + job.get("match_timeout", 10.0)
+while writer is not None and matched[0] == 0 and time.time() < end:
+    pump()
+    time.sleep(0.02)
+out["matched"] = matched[0]
 for step in job.get("send", []):
     if step.get("sleep"):
         t_end = time.time() + step["sleep"]
@@ -229,6 +246,13 @@ def wait(p, timeout, what):
         fail(f"{what} exited with {rc}")
 
 
+def stop(p, what):
+    """Ends the flight side (SIGINT: it drains, stops the bridge and writes its summary)."""
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    wait(p, 30, what)
+
+
 def read_key(path):
     for line in open(path):
         if line.strip() and not line.startswith("#"):
@@ -265,22 +289,22 @@ def scenario_transport(e):
         xml = "".join(line for line in f if "<CRL>" not in line)
     with open(os.path.join(e.creds, "control", "cyclonedds.xml"), "w") as f:
         f.write(xml)
-    control = e.participant("control", {"write": False, "wait": 4.0, "linger": 0.0})
+    control = e.participant("control", {"write": False, "wait": 20.0, "until_telemetry": True, "linger": 0.0})
     kid, key = read_key(os.path.join(e.creds, "operator", "command.key"))
-    src = e.source("fsw1", "--rate", "20", "--duration", "9", "--initial-error", "0",
+    src = e.source("fsw1", "--rate", "20", "--duration", "120", "--initial-error", "0",
                    "--command-keys", os.path.join(e.creds, "command_keys"), "--auth-state", e.path("auth.state"),
                    "--auth-state-init")
     time.sleep(0.5)
     seq0 = int(time.time() * 1e6)
     # Each intruder sends a correctly signed SET_RHO0 9000 (so only the transport can stop it).
-    intruder_job = lambda seq, cid: {"wait": 3.0, "linger": 3.0,
+    intruder_job = lambda seq, cid: {"wait": 3.0, "linger": 3.0, "match_timeout": 1.0,
                                      "send": [{"cmd": cmd(kid, key, seq, cid, rho0=9000.0)}]}
     intruders = {w: e.participant(w, intruder_job(seq0 + i, 900 + i))
                  for i, w in enumerate([None, "expired", "revoked", "revoked-nocrl"])}
-    viewer_py = e.participant("viewer", {"wait": 3.0, "linger": 1.0, "send": [{"cmd": cmd(kid, key, seq0 + 10, 910, 9000.0)}]})
-    viewer = e.console("viewer", "--duration", "6", "--command-key", os.path.join(e.creds, "operator", "command.key"),
+    viewer_py = e.participant("viewer", {"wait": 20.0, "until_telemetry": True, "linger": 1.0, "match_timeout": 1.0, "send": [{"cmd": cmd(kid, key, seq0 + 10, 910, 9000.0)}]})
+    viewer = e.console("viewer", "--duration", "12", "--command-key", os.path.join(e.creds, "operator", "command.key"),
                        "--at", "1 rho0 1700", name="viewer")
-    operator = e.console("operator", "--duration", "7", "--command-key", os.path.join(e.creds, "operator", "command.key"),
+    operator = e.console("operator", "--duration", "12", "--command-key", os.path.join(e.creds, "operator", "command.key"),
                          "--at", "1.5 rho0 1500", name="operator")
     res = {w if w else "uncredentialed": result(p, f"participant {w or 'without credentials'}")
            for w, p in intruders.items()}
@@ -288,7 +312,7 @@ def scenario_transport(e):
     ctl = result(control, "control operator without CRL")
     wait(operator, 40, "operator console")
     wait(viewer, 40, "viewer console")
-    wait(src, 40, "flight side")
+    stop(src, "flight side")
     s = e.load("source.json")
     op = e.load("operator.json")
     vw = e.load("viewer.json")
@@ -296,6 +320,8 @@ def scenario_transport(e):
     for w, r in res.items():
         check(r["telemetry"] == 0, f"{w}: no telemetry sample ({r.get('error', 'participant created')})")
         check(not any(a[0] >= 900 for a in r["acks"]), f"{w}: no acknowledgement of its command")
+    for w in ("uncredentialed", "revoked-nocrl"):
+        check(res[w]["matched"] == 0, f"{w}: its command writer was never matched with the flight's reader")
     check(res["uncredentialed"]["created"] and res["uncredentialed"]["sent"] == 1,
           "the participant without credentials did write its command")
     check(not res["expired"]["created"] and not res["revoked"]["created"],
@@ -320,11 +346,12 @@ def scenario_replay(e):
     kid, key = read_key(opkey)
     state = e.path("auth.state")
     args = ["--rate", "20", "--initial-error", "0", "--command-keys", keys, "--auth-state", state]
-    src = e.source(None, "--duration", "9", "--auth-state-init", *args)
+    src = e.source(None, "--duration", "120", "--auth-state-init", *args)
     # The operator console signs "rho0 1500"; an eavesdropper on the unprotected transport
     # captures the sample on the wire.
-    spy = e.participant(None, {"capture": True, "write": False, "wait": 5.0, "linger": 0.0})
-    con = e.console(None, "--duration", "4", "--command-key", opkey, "--at", "1 rho0 1500")
+    spy = e.participant(None, {"capture": True, "write": False, "wait": 30.0, "until_captured": True, "linger": 0.0})
+    time.sleep(1.0)  # the spy's reader is up before the console writes
+    con = e.console(None, "--duration", "8", "--command-key", opkey, "--at", "2 rho0 1500")
     wait(con, 30, "operator console")
     captured = result(spy, "eavesdropper")["captured"]
     check(len(captured) == 1, "the eavesdropper captured the signed command")
@@ -345,7 +372,7 @@ def scenario_replay(e):
         {"cmd": valid},
     ]})
     r = result(att, "attacker 1")
-    wait(src, 30, "flight side")
+    stop(src, "flight side")
     acks = r["acks"]
     check(stages(acks, cap["cmd_id"])[-1][1].startswith("replay"), f"replayed capture: {stages(acks, cap['cmd_id'])}")
     check(stages(acks, 501)[-1] == (2, "old sequence number"), f"old sequence: {stages(acks, 501)}")
@@ -362,14 +389,14 @@ def scenario_replay(e):
           f"and reported in telemetry: {tl}")
     # Restart of the flight side (same state file, no init): the captured command and the
     # last valid one are replays, a fresh one executes.
-    src = e.source(None, "--duration", "6", *args, summary="source2.json")
+    src = e.source(None, "--duration", "120", *args, summary="source2.json")
     att = e.participant(None, {"wait": 2.0, "linger": 2.0, "send": [
         {"cmd": replay, "mac": cap["mac"]},
         {"cmd": dict(valid, cmd_id=506)},
         {"cmd": cmd(kid, key, cap["seq"] + 30, 507, rho0=1900.0)},
     ]})
     r = result(att, "attacker after restart")
-    wait(src, 30, "restarted flight side")
+    stop(src, "restarted flight side")
     acks = r["acks"]
     check(stages(acks, cap["cmd_id"])[-1][1].startswith("old sequence"), f"capture after restart: {stages(acks, cap['cmd_id'])}")
     check(stages(acks, 506)[-1][1].startswith("replay"), f"last valid command replayed after restart: {stages(acks, 506)}")
@@ -377,10 +404,10 @@ def scenario_replay(e):
     check(e.load("source2.json")["rho0"] == 1900.0, "rho0 = 1900 m after the restart")
     # A missing state (and no init) refuses everything: fail safe.
     os.remove(state)
-    src = e.source(None, "--duration", "5", *args, summary="source3.json")
+    src = e.source(None, "--duration", "120", *args, summary="source3.json")
     att = e.participant(None, {"wait": 2.0, "linger": 1.5, "send": [{"cmd": cmd(kid, key, cap["seq"] + 40, 508, 1950.0)}]})
     r = result(att, "command without anti-replay state")
-    wait(src, 30, "flight side without state")
+    stop(src, "flight side without state")
     check(stages(r["acks"], 508)[-1][1].startswith("anti-replay state unavailable"), f"refused: {stages(r['acks'], 508)}")
     check("CRITICAL" in open(e.path("source3.json.log")).read(), "the missing state is reported CRITICAL")
 
@@ -389,13 +416,13 @@ def scenario_rotation(e):
     subprocess.run([MAKE_CREDENTIALS, e.creds, "--operators", "alice bob"], check=True, capture_output=True)
     alice = os.path.join(e.creds, "alice", "command.key")
     ka, kb = read_key(alice), read_key(os.path.join(e.creds, "bob", "command.key"))
-    src = e.source(None, "--rate", "20", "--duration", "12", "--initial-error", "0", "--command-keys",
+    src = e.source(None, "--rate", "20", "--duration", "120", "--initial-error", "0", "--command-keys",
                    os.path.join(e.creds, "command_keys"), "--auth-state", e.path("auth.state"), "--auth-state-init")
     s0 = int(time.time() * 1e6)
     r1 = result(e.participant(None, {"wait": 1.5, "linger": 1.0, "send": [{"cmd": cmd(kb[0], kb[1], s0, 600, 1500.0)}]}),
                 "bob")
     # Alice's console retires bob's key, as an operator types it.
-    con = e.console(None, "--duration", "3", "--command-key", alice, "--at", f"0.5 retire {kb[0]}")
+    con = e.console(None, "--duration", "6", "--command-key", alice, "--at", f"0.5 retire {kb[0]}")
     wait(con, 30, "alice's console")
     retire = {"spacecraft_id": 1, "cmd_id": 603, "kind": 6, "args": [float(ka[0])], "key_id": ka[0],
               "seq": int(time.time() * 1e6) + 10**6, "key": ka[1]}
@@ -403,7 +430,7 @@ def scenario_rotation(e):
         {"cmd": cmd(kb[0], kb[1], s0 + 2, 602, 1600.0)},   # bob's key is refused now
         {"cmd": retire},                                    # alice's key is the last one
     ]}), "after the retirement")
-    wait(src, 30, "flight side")
+    stop(src, "flight side")
     check([s for s, _ in stages(r1["acks"], 600)] == [0, 1, 3], f"bob's command executed: {stages(r1['acks'], 600)}")
     c = [x for x in e.load("console.json")["commands"] if x["text"].strip().startswith("retire")]
     check(c and c[0]["stages"] == ["RECEIVED", "ACCEPTED", "EXECUTED"], f"alice's 'retire {kb[0]}' executed: {c}")
@@ -421,7 +448,7 @@ def scenario_flood(e):
     subprocess.run([MAKE_CREDENTIALS, e.creds], check=True, capture_output=True)
     opkey = os.path.join(e.creds, "operator", "command.key")
     kid, key = read_key(opkey)
-    src = e.source(None, "--rate", "20", "--duration", "16", "--initial-error", "0", "--command-keys",
+    src = e.source(None, "--rate", "20", "--duration", "120", "--initial-error", "0", "--command-keys",
                    os.path.join(e.creds, "command_keys"), "--auth-state", e.path("auth.state"), "--auth-state-init")
     n = 2000
     seq = int(time.time() * 1e6) + 10**9
@@ -434,9 +461,9 @@ def scenario_flood(e):
     line = flood.stdout.readline()  # the flood has begun
     check(line.strip() == "SENDING", "the flood began")
     con = e.console(None, "--duration", "6", "--command-key", opkey, "--at", "0.5 rho0 1500")
-    r = result(flood, "flooder")
+    r = result(flood, "flooder", timeout=120)
     wait(con, 30, "operator console")
-    wait(src, 30, "flight side")
+    stop(src, "flight side")
     s = e.load("source.json")
     op = e.load("console.json")
     print(json.dumps({k: s[k] for k in s if "command" in k or "auth" in k}))

@@ -198,8 +198,8 @@ int main(int argc, char** argv) {
   }
   bridge.push_event(fd::Severity::kInfo, t, "source: end of run");
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  bridge.stop();  // the bridge thread has ended: its counters and the authenticator's agree
   const fd::BridgeCounters c = bridge.counters();
-  bridge.stop();
   std::sort(cycle_ns.begin(), cycle_ns.end());
   auto pct = [&](double p) {
     return cycle_ns.empty() ? 0.0 : static_cast<double>(cycle_ns[static_cast<std::size_t>(p / 100.0 * static_cast<double>(cycle_ns.size() - 1))]) / 1e3;
