@@ -20,7 +20,7 @@ namespace fd = fsw::io::dds;
 
 namespace {
 
-constexpr double kCycleNs = 100e6;
+constexpr double kCycleS = 0.1;
 
 struct Setup {
   fs::CommandAuthenticator auth;
@@ -54,8 +54,9 @@ struct Setup {
 };
 
 void report(benchmark::State& state) {
+  // CPU seconds per iteration / cycle seconds (kIsRate divides by the CPU time, kInvert flips).
   state.counters["fraction_of_cycle"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) / kCycleNs,
+      benchmark::Counter(static_cast<double>(state.iterations()) * kCycleS,
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
@@ -97,7 +98,7 @@ void BM_OpenSslHmac(benchmark::State& state) {
 
 void BM_AcceptPersist(benchmark::State& state) {
   static Setup s;
-  std::uint64_t seq = 1;
+  static std::uint64_t seq = 1;  // across repetitions: every accept advances and persists
   for (auto _ : state) {
     state.PauseTiming();
     s.sign(++seq);
