@@ -60,12 +60,16 @@ def run_session(a, scenario, fsw_args, console_cmds, sim_args):
             os.remove(f)
     # Secure, as an operator would run it: fresh credentials (outside the repository), DDS
     # Security for fsw1 and the operator console, signed telecommands.
-    creds = os.path.join(tempfile.mkdtemp(prefix="fsw-sil-creds-"), "c")
-    atexit.register(shutil.rmtree, os.path.dirname(creds), True)
-    subprocess.check_call([os.path.join(ROOT, "ground", "security", "make-credentials"), creds],
-                          stdout=subprocess.DEVNULL)
-    cmd = [os.path.join(HERE, "sil_run.sh"), "--bin", a.bin, "--out", a.out, "--quiet", "--console",
-           "--credentials", creds, "--scenario", os.path.join(ROOT, "sim", "scenarios", scenario)]
+    if a.insecure:
+        security = ["--insecure"]
+    else:
+        creds = os.path.join(tempfile.mkdtemp(prefix="fsw-sil-creds-"), "c")
+        atexit.register(shutil.rmtree, os.path.dirname(creds), True)
+        subprocess.check_call([os.path.join(ROOT, "ground", "security", "make-credentials"), creds],
+                              stdout=subprocess.DEVNULL)
+        security = ["--credentials", creds]
+    cmd = [os.path.join(HERE, "sil_run.sh"), "--bin", a.bin, "--out", a.out, "--quiet", "--console"] + security + \
+          ["--scenario", os.path.join(ROOT, "sim", "scenarios", scenario)]
     for f in fsw_args:
         cmd += ["--fsw-arg", f]
     for c in ["--record", rec, "--summary", summ] + [x for at in console_cmds for x in ("--at-t", at)]:
@@ -212,6 +216,7 @@ def main():
     ap.add_argument("--bin", required=True)
     ap.add_argument("--out", required=True)
     ap.add_argument("--case", choices=("keep", "reconfig"), default="keep")
+    ap.add_argument("--insecure", action="store_true", help="ground link without DDS Security and command keys (comparison runs)")
     a = ap.parse_args()
     return case_keep(a) if a.case == "keep" else case_reconfig(a)
 

@@ -104,6 +104,10 @@ fi
 run_session() {
   "${in_ns[@]}" "${fsw_env[@]}" "$bin/fsw" -c "$scenario" --can "$can" "${fsw_args[@]}" > "$out/fsw.log" 2>&1 &
   fsw_pid=$!
+  # Under DDS Security the console's authentication handshake with the fsw takes a moment
+  # (~0.5 s measured): let it finish before the plant starts the run (the fsw counts nothing
+  # stale before its first sensor packet), so that the console sees the whole run.
+  if [ -n "$creds" ] && [ "$console" = 1 ]; then sleep 2; fi
   # Record the fsw's thread names once it is up (the control thread must be called "gnc").
   # Polled for as long as the fsw lives.
   ( while kill -0 "$fsw_pid" 2>/dev/null; do
