@@ -384,7 +384,7 @@ def scenario_dashboard(e):
     if pid == 0:
         os.environ["TERM"] = "xterm-256color"
         os.execv(os.path.join(e.bin, "ground-console"),
-                 ["ground-console", "--summary", e.path("console.json"), "--duration", "20"])
+                 ["ground-console", "--insecure", "--summary", e.path("console.json"), "--duration", "20"])
     fcntl.ioctl(fd, termios.TIOCSWINSZ, struct.pack("HHHH", rows, cols, 0, 0))
     screen = bytearray()
 
