@@ -36,7 +36,11 @@ class MemoryPort final : public fi::GroundPort {
     *out = commands[next++];
     return true;
   }
-  bool acknowledge(const fi::Telecommand&, const fi::CommandOutcome&) noexcept override { return ++acks, true; }
+  fi::CommandOutcome last_outcome{};
+  bool acknowledge(const fi::Telecommand&, const fi::CommandOutcome& o) noexcept override {
+    last_outcome = o;
+    return ++acks, true;
+  }
   void push(fi::CommandKind k, double a0, double a1 = 0.0, double a2 = 0.0) {
     fi::Telecommand c{};
     c.cmd_id = queued + 1;
@@ -156,4 +160,18 @@ TEST(ExecutiveLink, TelecommandsAreAppliedWithTheirEventsWithoutAllocating) {
   EXPECT_EQ(gnc.rho0_commanded(), 1500.0);
   EXPECT_EQ(gnc.config().fk.gains[0].alpha, 0.01);
   EXPECT_EQ(gnc.modes().mode(), ex::Mode::kKeep);
+}
+
+// Key management belongs to the link's authenticator: a RETIRE_KEY that reached the executive
+// (e.g. through another port) is rejected "not available" and changes nothing.
+TEST(ExecutiveLink, RetireKeyIsNotTheExecutives) {
+  static MemoryPort port;
+  static ex::GncCycle gnc;
+  gnc.init(ex::GncConfig{});
+  port.push(fi::CommandKind::kRetireKey, 12345.0);
+  ex::ExecutiveCounters h{};
+  EXPECT_EQ(ex::service_telecommands(&port, &gnc, ex::CommandAvailability::for_cycle(gnc), 1, 1.0, &h), 1);
+  EXPECT_EQ(h.commands_rejected, 1u);
+  EXPECT_EQ(port.last_outcome.stage, fi::Stage::kRejected);
+  EXPECT_EQ(port.last_outcome.reason, fi::RejectReason::kNotAvailable);
 }
