@@ -330,6 +330,7 @@ def scenario_transport(e):
           "the revoked certificate without its own CRL check starts and writes its command")
     check(ctl["telemetry"] > 0, f"control: a valid certificate without the CRL line reads telemetry ({ctl['telemetry']})")
     check(vpy["telemetry"] > 0, f"viewer (Python) reads telemetry: {vpy['telemetry']} samples")
+    check(vpy["last"]["link_insecure"] == 0, "link_insecure 0: commands authenticated and DDS Security on")
     check(not vpy["writer"], "viewer (Python): DDS Security refuses its command writer: " + vpy.get("writer_error", "")[:80])
     check(vw["telemetry_count"] > 0 and vw["read_only"], "viewer console reads telemetry, read-only")
     check(not vw["commands"], "viewer console sent no command")
@@ -385,8 +386,8 @@ def scenario_replay(e):
     check((s["auth_replay"], s["auth_old_sequence"], s["auth_bad_mac"], s["auth_unknown_key"],
            s["auth_unauthenticated"]) == (1, 1, 1, 1, 1), f"each rejection counted once by reason: {s}")
     tl = r["last"]
-    check(tl is not None and tl["auth_bad_mac"] == 1 and tl["auth_replay"] == 1 and tl["link_insecure"] == 0,
-          f"and reported in telemetry: {tl}")
+    check(tl is not None and tl["auth_bad_mac"] == 1 and tl["auth_replay"] == 1 and tl["link_insecure"] == 2,
+          f"and reported in telemetry (link_insecure 2: commands authenticated, transport without DDS Security): {tl}")
     # Restart of the flight side (same state file, no init): the captured command and the
     # last valid one are replays, a fresh one executes.
     src = e.source(None, "--duration", "120", *args, summary="source2.json")

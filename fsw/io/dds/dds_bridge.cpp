@@ -111,7 +111,8 @@ bool DdsBridge::push_telemetry(const TelemetrySample& sample) noexcept {
   s.seq = telemetry_seq_++;
   s.stamp_ns = monotonic_now_ns();
   s.telemetry_dropped = static_cast<std::uint32_t>(telemetry_.overflows());
-  s.link_insecure = config_.auth == nullptr ? 1 : 0;
+  // bit 0: telecommands not authenticated (--insecure); bit 1: no DDS Security on the transport
+  s.link_insecure = static_cast<std::uint8_t>((config_.auth == nullptr ? 1u : 0u) | (config_.transport_secured ? 0u : 2u));
   if (config_.auth != nullptr) {
     const security::AuthCounters ac = config_.auth->counters();
     s.auth_unauthenticated = static_cast<std::uint32_t>(ac.unauthenticated);

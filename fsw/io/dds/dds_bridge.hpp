@@ -47,6 +47,8 @@ struct BridgeConfig {
   // Verifies every telecommand (owned by the caller, used by the bridge thread only once
   // started). nullptr: the link is insecure (--insecure), reported in every telemetry sample.
   security::CommandAuthenticator* auth = nullptr;
+  // The Cyclone configuration has a DDS Security section (link_security.hpp); reported only.
+  bool transport_secured = false;
 };
 
 struct BridgeCounters {
@@ -97,6 +99,7 @@ class DdsBridge {
   // Any thread.
   BridgeCounters counters() const noexcept;
   bool insecure() const noexcept { return config_.auth == nullptr; }
+  bool transport_secured() const noexcept { return config_.transport_secured; }
 
  private:
   struct EventItem {

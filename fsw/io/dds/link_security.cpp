@@ -1,12 +1,53 @@
 #include "io/dds/link_security.hpp"
 
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 
 namespace fsw::io::dds {
+
+namespace {
+
+bool has_security_section(const std::string& xml) {
+  return xml.find("<Security") != std::string::npos || xml.find("<DDSSecurity") != std::string::npos;
+}
+
+}  // namespace
+
+bool transport_has_dds_security(const char* cyclonedds_uri) {
+  if (cyclonedds_uri == nullptr) {
+    return false;
+  }
+  std::stringstream list(cyclonedds_uri);
+  std::string item;
+  while (std::getline(list, item, ',')) {
+    const std::size_t start = item.find_first_not_of(" \t");
+    if (start == std::string::npos) continue;
+    item.erase(0, start);
+    if (item[0] == '<') {
+      if (has_security_section(item)) return true;
+      continue;
+    }
+    std::string path = item;
+    for (const char* prefix : {"file://", "file:"}) {
+      if (path.rfind(prefix, 0) == 0) {
+        path.erase(0, std::string(prefix).size());
+        break;
+      }
+    }
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (has_security_section(text.str())) return true;
+  }
+  return false;
+}
 
 bool setup_link_security(const LinkSecurityOptions& o, security::CommandAuthenticator* auth, BridgeConfig* config,
                          std::string* error, std::string* warning) {
   char err[security::kErrorMax] = "";
+  config->transport_secured = transport_has_dds_security(std::getenv("CYCLONEDDS_URI"));
   if (o.insecure) {
     if (!o.command_keys.empty()) {
       *error = "--insecure and --command-keys exclude each other";
@@ -32,6 +73,11 @@ bool setup_link_security(const LinkSecurityOptions& o, security::CommandAuthenti
 }
 
 void announce_link_security(const LinkSecurityOptions& o, DdsBridge* bridge, const std::string& warning) {
+  if (!bridge->transport_secured()) {
+    const char* text = "ground link transport without DDS Security (CYCLONEDDS_URI has no <Security>)";
+    std::fprintf(stderr, "fsw: WARNING: %s\n", text);
+    (void)bridge->push_event(Severity::kWarning, 0.0, text);
+  }
   if (o.insecure) {
     const char* text = "INSECURE ground link: telecommands are NOT authenticated (--insecure)";
     std::fprintf(stderr, "fsw: WARNING: %s\n", text);

@@ -1,6 +1,8 @@
 // The ground link's security settings at start-up (fsw --ground): telecommand authentication
 // (key file, anti-replay state) or an explicit --insecure, which is announced loudly (stderr,
-// a CRITICAL event, and link_insecure = 1 in every telemetry sample). Initialisation only.
+// a CRITICAL event, and bit 0 of link_insecure in every telemetry sample); and whether the
+// Cyclone configuration (CYCLONEDDS_URI) has a DDS Security section: if not, a WARNING on
+// stderr and as an event, and bit 1 of link_insecure. Initialisation only.
 #pragma once
 
 #include <string>
@@ -23,6 +25,10 @@ struct LinkSecurityOptions {
 // (kAuthStateUnavailable) until re-keyed; *warning says so.
 bool setup_link_security(const LinkSecurityOptions& o, security::CommandAuthenticator* auth, BridgeConfig* config,
                          std::string* error, std::string* warning);
+
+// True if the Cyclone configuration string (CYCLONEDDS_URI: comma-separated file URIs and/or
+// XML fragments) has a <Security> (or <DDSSecurity>) section. Reads the files it names.
+bool transport_has_dds_security(const char* cyclonedds_uri);
 
 // After start(): the CRITICAL event of an insecure link (and its line on stderr).
 void announce_link_security(const LinkSecurityOptions& o, DdsBridge* bridge, const std::string& warning);
