@@ -14,6 +14,7 @@
 #include "console/fleet_view.hpp"
 #include "console/limits.hpp"
 #include "console/recorder.hpp"
+#include "console/signer.hpp"
 #include "link/ground_link.hpp"
 
 namespace ground {
@@ -70,6 +71,9 @@ class Console {
     double lost_s = 3.0;            // a follower silent this long is LOST in the fleet view
     double command_timeout_s = 5.0; // no final stage by then: TIMED_OUT
     std::string origin = "ground-console";
+    // Without a command key (signer().open()) telecommands are refused on the ground unless
+    // insecure: then they go out unauthenticated (only an fsw started --insecure takes them).
+    bool insecure = false;
   };
   // Event texts kept for the summary (the newest; the count of older ones is events_dropped()).
   static constexpr std::size_t kKeepEvents = 1000;
@@ -91,6 +95,7 @@ class Console {
   void pump();
   // Executes one command line (telecommand or console command). Returns a message for the log.
   std::string execute(const std::string& line, bool* quit);
+  CommandSigner& signer() { return signer_; }
 
   const std::optional<Telemetry>& latest() const { return latest_; }
   // Every follower seen (one row each); the detail view is the selected one (Options::spacecraft_id,
@@ -148,6 +153,7 @@ class Console {
   std::uint64_t candidate_seq_ = 0;  // the last rejected sample, and how many in a row led to it
   std::uint64_t candidate_run_ = 0;
   std::uint64_t next_cmd_ = 1;
+  CommandSigner signer_;
   std::deque<LogLine> log_;
   LatencyStats latency_;
   std::deque<std::string> event_texts_;

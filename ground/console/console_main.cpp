@@ -50,6 +50,7 @@ nlohmann::json summary(const ground::Console& c, double rate_hz) {
   }
   j["commands"] = cmds;  // outstanding, and the last VerificationTracker::kKeepCompleted completed
   j["commands_dropped"] = c.verification().completed_dropped();
+  j["read_only"] = const_cast<ground::Console&>(c).link().read_only();
   // Samples and acks not taken as real (see docs/ground.md, "Forged samples and acks").
   nlohmann::json tr = {{"total", c.telemetry_rejected_total()}};
   for (int r = 1; r < static_cast<int>(ground::TelemetryRejection::kCount); ++r) {
@@ -107,6 +108,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> at_t;
   app.add_option("--at-t", at_t, "scripted command 'T COMMAND...' sent once the telemetry's mission time reaches T s; repeatable");
   app.add_option("--summary", summary_path, "write a JSON summary here at exit");
+  std::string key_file, seq_file;
+  std::uint32_t key_id = 0;
+  app.add_option("--command-key", key_file, "telecommand key file (make-credentials, mode 0600): commands are signed");
+  app.add_option("--key-id", key_id, "key id in that file (default: its first key)");
+  app.add_option("--command-seq", seq_file, "where the command sequence counter is kept (default: KEYFILE.seq)");
+  app.add_flag("--insecure", opt.insecure, "send telecommands unauthenticated (only an fsw run --insecure takes them)");
   CLI11_PARSE(app, argc, argv);
 
   std::vector<ScriptAction> script;
@@ -139,9 +146,19 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "ground-console: %s\n", err.c_str());
     return 2;
   }
+  if (!key_file.empty() && !console.signer().open(key_file, key_id, seq_file, &err)) {
+    std::fprintf(stderr, "ground-console: %s\n", err.c_str());
+    return 2;
+  }
+  if (opt.insecure) {
+    std::fprintf(stderr, "ground-console: WARNING: --insecure: telecommands go out unauthenticated\n");
+  }
   if (!console.link().open(domain, &err)) {
     std::fprintf(stderr, "ground-console: %s\n", err.c_str());
     return 3;
+  }
+  if (console.link().read_only()) {
+    std::fprintf(stderr, "ground-console: read-only participant (no permission to publish commands)\n");
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

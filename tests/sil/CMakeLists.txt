@@ -45,6 +45,7 @@ set_tests_properties(fsw.signal_clean_exit PROPERTIES LABELS "app" TIMEOUT 60)
 fsw_add_gtest(test_fleet SOURCES test_fleet.cpp LIBS nlohmann_json::nlohmann_json LABELS "sil;fleet;long" TIMEOUT 900)
 target_compile_definitions(test_fleet PRIVATE
   FSW_SIL_RUN="${CMAKE_CURRENT_SOURCE_DIR}/sil_run.sh"
+  FSW_MAKE_CREDENTIALS="${PROJECT_SOURCE_DIR}/ground/security/make-credentials"
   FSW_BIN_DIR="$<TARGET_FILE_DIR:fsw>"
   FSW_SIL_OUT_DIR="${_sil_out}")
 add_dependencies(test_fleet fsw sim)

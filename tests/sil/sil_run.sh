@@ -6,13 +6,16 @@
 #                        [--followers N] [--kill-fsw-after SECONDS [--kill-follower K]]
 #                        [--fsw-arg ARG]... [--quiet]
 #                        [--ground] [--console] [--console-fg] [--console-arg ARG]...
-#                        -- [sim args...]
+#                        [--credentials DIR | --insecure] -- [sim args...]
 #
 # --ground runs the fsw with its DDS ground link; --console also starts ground-console in the
 # same namespace (headless, log in DIR/console.log; --console-fg: the dashboard on this terminal)
 # with --console-arg ARGs, started before the fsw and stopped a few seconds after the run ends
 # (at once with --console-fg when the operator quits). DDS uses $CYCLONEDDS_URI if set, else the
 # shipped loopback-only configuration (fsw/interfaces/dds/cyclonedds-loopback.xml).
+# The ground link needs --credentials DIR (ground/security/make-credentials: DDS Security as
+# fsw1 and operator, telecommands signed, anti-replay state in DIR/fsw1/auth.state) or an
+# explicit --insecure (neither DDS Security nor telecommand authentication).
 #
 # --followers N (or a scenario whose [fleet].followers is N) starts one fsw per follower, each
 # with --spacecraft-id K (its own LCM channels and CAN bus), logs DIR/fsw.log (follower 1) and
@@ -27,8 +30,8 @@ set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 bin="" out="" scenario="$root/sim/scenarios/cho2013_sil.toml" can="lcm" kill_after="" quiet=0
-ground=0 console=0 console_fg=0 followers="" kill_follower=1 kill_pct=""
-fsw_args=() console_args=()
+ground=0 console=0 console_fg=0 followers="" kill_follower=1 kill_pct="" creds="" insecure=0
+fsw_args=() console_args=() console_env=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --bin) bin="$2"; shift 2 ;;
@@ -45,6 +48,8 @@ while [ $# -gt 0 ]; do
     --console) ground=1; console=1; shift ;;
     --console-fg) ground=1; console=1; console_fg=1; shift ;;
     --console-arg) console_args+=("$2"); shift 2 ;;
+    --credentials) creds="$2"; shift 2 ;;
+    --insecure) insecure=1; shift ;;
     --) shift; break ;;
     *) echo "sil_run: unknown option $1" >&2; exit 2 ;;
   esac
@@ -91,9 +96,27 @@ if [ "$ground" = 1 ]; then
   export CYCLONEDDS_URI="${CYCLONEDDS_URI:-file://$root/fsw/interfaces/dds/cyclonedds-loopback.xml}"
   fsw_args+=(--ground)
   [ "$console" = 0 ] || [ -x "$bin/ground-console" ] || { echo "sil_run: $bin/ground-console missing" >&2; exit 2; }
+  if [ -n "$creds" ]; then
+    [ -f "$creds/command_keys" ] || { echo "sil_run: $creds holds no credentials (make-credentials)" >&2; exit 2; }
+    # Follower K is participant fsw<K>: its own identity, permissions and anti-replay state. A
+    # set made for fewer spacecraft gets the missing ones added (same CAs, same command keys).
+    for k in $(seq "$followers"); do
+      [ -d "$creds/fsw$k" ] ||
+        "$root/ground/security/make-credentials" "$creds" --add "fsw$k" --role fsw --spacecraft "$k" >/dev/null ||
+        { echo "sil_run: cannot add fsw$k to $creds" >&2; exit 2; }
+    done
+    fsw_args+=(--command-keys "$creds/command_keys")
+    console_env=(env "CYCLONEDDS_URI=$CYCLONEDDS_URI,file://$creds/operator/cyclonedds.xml")
+    console_args+=(--command-key "$creds/operator/command.key")
+  elif [ "$insecure" = 1 ]; then
+    fsw_args+=(--insecure)
+    console_args+=(--insecure)
+  else
+    echo "sil_run: the ground link needs --credentials DIR or --insecure" >&2; exit 2
+  fi
 fi
 console_pid=""
-console_cmd=("${in_ns[@]}" "$bin/ground-console" "${console_args[@]}")
+console_cmd=("${in_ns[@]}" "${console_env[@]}" "$bin/ground-console" "${console_args[@]}")
 if [ "$console" = 1 ] && [ "$console_fg" = 0 ]; then
   "${console_cmd[@]}" --headless > "$out/console.log" 2>&1 &
   console_pid=$!
@@ -107,10 +130,21 @@ run_session() {
   for k in $(seq "$followers"); do
     log="$out/fsw.log"; [ "$k" = 1 ] || log="$out/fsw_$k.log"
     fsw_can="$can"; [ "$can" = lcm ] || [ "$k" = 1 ] || fsw_can="vcan$k"
-    "${in_ns[@]}" "$bin/fsw" -c "$scenario" --can "$fsw_can" --spacecraft-id "$k" "${fsw_args[@]}" > "$log" 2>&1 &
+    fsw_env=() fsw_auth=()
+    if [ -n "$creds" ] && [ "$ground" = 1 ]; then
+      fsw_env=(env "CYCLONEDDS_URI=$CYCLONEDDS_URI,file://$creds/fsw$k/cyclonedds.xml")
+      fsw_auth=(--auth-state "$creds/fsw$k/auth.state")
+      [ -f "$creds/fsw$k/auth.state" ] || fsw_auth+=(--auth-state-init)
+    fi
+    "${in_ns[@]}" "${fsw_env[@]}" "$bin/fsw" -c "$scenario" --can "$fsw_can" --spacecraft-id "$k" \
+      "${fsw_args[@]}" "${fsw_auth[@]}" > "$log" 2>&1 &
     fsw_pids+=($!)
   done
   fsw_pid=${fsw_pids[0]}
+  # Under DDS Security the console's authentication handshake with the fsw takes a moment
+  # (~0.5 s measured): let it finish before the plant starts the run (the fsw counts nothing
+  # stale before its first sensor packet), so that the console sees the whole run.
+  if [ -n "$creds" ] && [ "$console" = 1 ]; then sleep 2; fi
   # Record the fsw's thread names once it is up (the control thread must be called "gnc").
   # Polled for as long as the fsw lives.
   ( while kill -0 "$fsw_pid" 2>/dev/null; do

@@ -208,7 +208,7 @@ TEST(Fleet, KilledFollowerIsLostWithinTheStepTimeoutAndTheOthersFlyOnUnchanged) 
   ASSERT_EQ(base.rc, 0) << base.sim_log;
   const fs::path rec = fs::path(FSW_SIL_OUT_DIR) / "fleet3_killed" / "ground.csv";
   const FleetRun cut = run_fleet("fleet3_killed",
-                                 "--kill-fsw-at-pct 30 --kill-follower 2 --console --console-arg --record --console-arg " +
+                                 "--kill-fsw-at-pct 30 --kill-follower 2 --insecure --console --console-arg --record --console-arg " +
                                      rec.string(),
                                  args);
   ASSERT_EQ(cut.rc, 6) << cut.sim_log;  // finished, with a follower LOST
@@ -267,14 +267,40 @@ double radius(const std::vector<double>& row, int k) {
   return std::hypot(row[static_cast<std::size_t>(3 * (k - 1) + 1)], row[static_cast<std::size_t>(3 * (k - 1) + 2)]);
 }
 
+// A fresh credential set (ground/security/make-credentials) in a private temporary folder.
+struct TempCredentials {
+  fs::path dir;
+  bool ok = false;
+  TempCredentials() {
+    char tmpl[] = "/tmp/fleet-credentials-XXXXXX";
+    if (mkdtemp(tmpl) == nullptr) return;
+    dir = tmpl;
+    const std::string cmd = std::string(FSW_MAKE_CREDENTIALS) + " " + dir.string() + " --spacecraft '1 2 3' > " +
+                            (dir.string() + ".log") + " 2>&1";
+    ok = std::system(cmd.c_str()) == 0;
+  }
+  ~TempCredentials() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    fs::remove(dir.string() + ".log", ec);
+  }
+  TempCredentials(const TempCredentials&) = delete;
+  TempCredentials& operator=(const TempCredentials&) = delete;
+};
+
 TEST(Fleet, FormationResizeTelecommandMovesEveryFollowerToTheNewRadiusKeepingItsPhase) {
   // One telecommand to every spacecraft (the broadcast id, "@all" at the console) at t = 300 s:
   // rho0 2000 -> 1500 m along the smooth profile of fsw/executive/parameter_profile.hpp (peak
   // rate [fsw].rho0_rate = 0.2 m/s: about 4000 s), then ~1700 s to settle, in 1 P_L.
   const fs::path dir = fs::path(FSW_SIL_OUT_DIR) / "fleet3_resize";
+  // The secure ground link: DDS Security for the console and all three fsws (fsw1..fsw3), the
+  // broadcast signed once by the operator and verified by each spacecraft against its own
+  // anti-replay state. The credentials are made fresh, outside the repository, and removed.
+  const TempCredentials creds;
+  ASSERT_TRUE(creds.ok) << "make-credentials failed";
   const FleetRun r = run_fleet(
       "fleet3_resize",
-      "--console --console-arg --at-t --console-arg '300 @all rho0 1500' --console-arg --record --console-arg " +
+      "--credentials " + creds.dir.string() + " --console --console-arg --at-t --console-arg '300 @all rho0 1500' --console-arg --record --console-arg " +
           (dir / "ground.csv").string(),
       "--noise 0 --duration-periods 1 --step-timeout-ms 20000 --track-every 10 --track " +
           (dir / "track.csv").string());
