@@ -169,15 +169,19 @@ void Console::on_telemetry(const Telemetry& t, std::int64_t now) {
   }
 }
 
+// Every spacecraft's events are kept, logged and recorded (a follower that goes SAFE says so in
+// an event, whichever follower the detail view shows); another follower's carry its id.
 void Console::on_event(const Event& e, std::int64_t now) {
-  if (e.spacecraft_id != opt_.spacecraft_id) return;
+  const bool selected = e.spacecraft_id == opt_.spacecraft_id;
+  char who[24] = "";
+  if (!selected) std::snprintf(who, sizeof who, "sc %u: ", e.spacecraft_id);
   ++evt_count_;
   if (event_texts_.size() == kKeepEvents) event_texts_.pop_front();
-  event_texts_.emplace_back(e.text);
+  event_texts_.emplace_back(std::string(who) + e.text);
   record(recorder_.event(e, now));
   char t[32];
   char buf[200];
-  std::snprintf(buf, sizeof buf, "EVT t=%s %s", engineering(e.t, "s", t, sizeof t, 6), e.text);
+  std::snprintf(buf, sizeof buf, "EVT t=%s %s%s", engineering(e.t, "s", t, sizeof t, 6), who, e.text);
   add_log(e.severity, buf);
 }
 

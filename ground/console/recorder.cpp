@@ -62,13 +62,17 @@ bool Recorder::telemetry(const Telemetry& t, std::int64_t recv_ns) {
   return finish_row(ok);
 }
 
-bool Recorder::tail_row(const char* kind, std::int64_t recv_ns, double seq, double t, int sev, const std::string& text) {
+// An event or ack row: its spacecraft, sequence (or command id) and time in their telemetry
+// columns, the others empty, then severity (or stage) and text.
+bool Recorder::tail_row(const char* kind, std::int64_t recv_ns, std::uint32_t spacecraft_id, double seq, double t, int sev,
+                        const std::string& text) {
   if (failed_) return ++rows_lost_, false;
   errno = 0;
   bool ok = std::fprintf(f_, "%s,%lld", kind, static_cast<long long>(recv_ns)) >= 0;
   for (const auto& p : telemetry_points()) {
     if (p.name == "seq") ok = ok && std::fprintf(f_, ",%.17g", seq) >= 0;
     else if (p.name == "t") ok = ok && std::fprintf(f_, ",%.17g", t) >= 0;
+    else if (p.name == "spacecraft_id") ok = ok && std::fprintf(f_, ",%u", spacecraft_id) >= 0;
     else ok = ok && std::fputc(',', f_) != EOF;
   }
   ok = ok && std::fprintf(f_, ",%d,%s\n", sev, csv_quote(text).c_str()) >= 0;
@@ -77,7 +81,7 @@ bool Recorder::tail_row(const char* kind, std::int64_t recv_ns, double seq, doub
 
 bool Recorder::event(const Event& e, std::int64_t recv_ns) {
   if (f_ == nullptr) return true;
-  return tail_row("EVT", recv_ns, static_cast<double>(e.seq), e.t, e.severity, e.text);
+  return tail_row("EVT", recv_ns, e.spacecraft_id, static_cast<double>(e.seq), e.t, e.severity, e.text);
 }
 
 bool Recorder::ack(const CommandAck& a, std::int64_t recv_ns) {
@@ -86,7 +90,7 @@ bool Recorder::ack(const CommandAck& a, std::int64_t recv_ns) {
   std::string text = std::string(fd::to_string(static_cast<fd::CommandKind>(a.kind))) + " " +
                      fd::to_string(static_cast<fd::Stage>(a.stage));
   if (a.text[0] != '\0') text += std::string(": ") + a.text;
-  return tail_row("ACK", recv_ns, static_cast<double>(a.cmd_id), 0.0, a.stage, text);
+  return tail_row("ACK", recv_ns, a.spacecraft_id, static_cast<double>(a.cmd_id), 0.0, a.stage, text);
 }
 
 }  // namespace ground

@@ -32,7 +32,8 @@ class Recorder {
   std::size_t rows_lost() const { return rows_lost_; }  // rows not written since the failure
 
  private:
-  bool tail_row(const char* kind, std::int64_t recv_ns, double seq, double t, int severity, const std::string& text);
+  bool tail_row(const char* kind, std::int64_t recv_ns, std::uint32_t spacecraft_id, double seq, double t, int severity,
+                const std::string& text);
   bool finish_row(bool printed);  // flush and check; records the first failure
   std::FILE* f_ = nullptr;
   std::string path_;

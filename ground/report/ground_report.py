@@ -441,10 +441,13 @@ def main():
     for name, svg in figs:
         parts.append(f"<h2>{html.escape(name)}</h2>{svg}")
     parts.append(f"<h2>Mode timeline</h2>{mode_timeline(t, modes)}")
-    parts.append("<h2>Events</h2><table><tr><th>t [s]</th><th>severity</th><th>text</th></tr>")
+    parts.append("<h2>Events</h2><table><tr><th>t [s]</th><th>spacecraft</th><th>severity</th><th>text</th></tr>")
     for r in evt:
         sev = int(num(r, "severity"))
-        parts.append(f"<tr class='sev{sev}'><td>{num(r, 't') or 0:.1f}</td><td>{sev}</td><td>{html.escape(r['text'])}</td></tr>")
+        sc = _finite(r.get("spacecraft_id"), 0.0, 4294967295.0)  # blank in older recordings
+        sc = "" if sc is None or sc != int(sc) else str(int(sc))
+        parts.append(f"<tr class='sev{sev}'><td>{num(r, 't') or 0:.1f}</td><td>{sc}</td><td>{sev}</td>"
+                     f"<td>{html.escape(r['text'])}</td></tr>")
     parts.append("</table><h2>Command verification</h2><table><tr><th>command id</th><th>stage</th></tr>")
     for r in ack:
         parts.append(f"<tr><td>{html.escape(r['seq'])}</td><td>{html.escape(r['text'])}</td></tr>")

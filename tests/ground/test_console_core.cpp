@@ -7,12 +7,14 @@
 extern "C" std::size_t __sanitizer_get_current_allocated_bytes();  // libasan's allocator statistics
 #endif
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "interfaces/modes.hpp"
 #include "console/commands.hpp"
@@ -205,6 +207,43 @@ TEST(Recorder, WritesHeaderAndRowsFlushed) {
     EXPECT_EQ(columns(row1), columns(header));
     EXPECT_EQ(columns(row2), columns(header));
   }
+  std::remove(path.c_str());
+}
+
+// Another follower's event is not dropped: counted, logged and recorded with its spacecraft id.
+TEST(Recorder, EveryFollowersEventsKeepTheirSpacecraftId) {
+  const std::string path = ::testing::TempDir() + "/ground_fleet_events.csv";
+  {
+    Console c(Console::Options{});  // the detail view follows spacecraft 1
+    std::string err;
+    ASSERT_TRUE(c.recorder().open(path, &err)) << err;
+    Event e{};
+    e.spacecraft_id = 2;
+    e.seq = 7;
+    e.severity = 3;
+    std::snprintf(e.text, sizeof e.text, "%s", "mode KEEP -> SAFE");
+    c.on_event(e, 300);
+    EXPECT_EQ(c.event_count(), 1u);
+    ASSERT_EQ(c.event_texts().size(), 1u);
+    EXPECT_EQ(c.event_texts().back(), "sc 2: mode KEEP -> SAFE");
+    ASSERT_FALSE(c.log().empty());
+    EXPECT_NE(c.log().back().text.find("sc 2: mode KEEP -> SAFE"), std::string::npos);
+  }
+  std::ifstream in(path);
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  // The spacecraft_id column of the event row holds 2.
+  std::vector<std::string> h, r;
+  for (auto [s, out] : {std::pair{&header, &h}, std::pair{&row, &r}}) {
+    std::stringstream ss(*s);
+    std::string f;
+    while (std::getline(ss, f, ',')) out->push_back(f);
+  }
+  const auto col = std::find(h.begin(), h.end(), "spacecraft_id") - h.begin();
+  ASSERT_LT(static_cast<std::size_t>(col), r.size());
+  EXPECT_EQ(r[0], "EVT");
+  EXPECT_EQ(r[static_cast<std::size_t>(col)], "2");
   std::remove(path.c_str());
 }
 
