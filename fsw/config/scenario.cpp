@@ -67,6 +67,11 @@ ThrustersTable parse_thrusters(const TableReader& r) {
   s.scale_error = r.optional_numbers<interfaces::kNumThrusters>("scale_error",
                                                                 closed(-kMaxThrustScaleError, kMaxThrustScaleError))
                       .value_or(s.scale_error);
+  const Range tilt = closed(-kMaxThrustMisalignmentRad, kMaxThrustMisalignmentRad);
+  s.misalignment_a_rad =
+      r.optional_numbers<interfaces::kNumThrusters>("misalignment_a_rad", tilt).value_or(s.misalignment_a_rad);
+  s.misalignment_b_rad =
+      r.optional_numbers<interfaces::kNumThrusters>("misalignment_b_rad", tilt).value_or(s.misalignment_b_rad);
   return s;
 }
 

@@ -65,11 +65,19 @@ struct SensorsTable {
 // Largest |scale_error| accepted: a thruster delivering half or one and a half times its command
 // is a failed thruster, not a dispersion.
 inline constexpr double kMaxThrustScaleError = 0.5;
+// Largest misalignment angle accepted per axis, rad (about 5.7 deg: beyond it a thruster is
+// mounted wrong, not dispersed).
+inline constexpr double kMaxThrustMisalignmentRad = 0.1;
 struct ThrustersTable {
   double max_thrust = 0.01;  // N per thruster, in (0, kThrustMaxEncodableN]
   // Plant only (the fsw does not know it): thruster i delivers (1 + scale_error[i]) times the
   // thrust it was commanded (after the [0, max_thrust] limit), in [-kMaxThrustScaleError, +...].
   std::array<double, interfaces::kNumThrusters> scale_error{};
+  // Plant only: thruster i's force direction tilted by misalignment_a_rad[i] and
+  // misalignment_b_rad[i] about the two body axes that follow its nominal axis cyclically (a
+  // +-x thruster: about y, then z; +-y: z, x; +-z: x, y), each in [-kMaxThrustMisalignmentRad, +...].
+  std::array<double, interfaces::kNumThrusters> misalignment_a_rad{};
+  std::array<double, interfaces::kNumThrusters> misalignment_b_rad{};
 };
 
 // [fsw.pd]: the PD add-on of Cho & Udwadia 2013, Eq. (89). Absent keys stay empty.

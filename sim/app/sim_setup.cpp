@@ -74,6 +74,8 @@ std::unique_ptr<SilPlant> formation_keeping_plant(const SimScenario& s, int k) {
   pc.inertia = s.paper.inertia;
   pc.max_thrust = s.file.thrusters.max_thrust;
   pc.thrust_scale_error = s.file.thrusters.scale_error;
+  pc.thrust_misalignment_a = s.file.thrusters.misalignment_a_rad;
+  pc.thrust_misalignment_b = s.file.thrusters.misalignment_b_rad;
   pc.substeps = s.file.sil.substeps;
   pc.disturbance = s.file.sil.disturbance;
   pc.disturbance_fd = s.paper.disturbance_fd;
@@ -88,9 +90,13 @@ SimScenario load_sim_scenario(const std::string& path) {
   SimScenario s;
   s.file = config::load_sil_scenario(path);
   s.fleet = config::load_fleet_table(path);
-  const auto& e = s.file.thrusters.scale_error;
-  if (s.reconfig() && std::any_of(e.begin(), e.end(), [](double x) { return x != 0.0; })) {
+  const auto nonzero = [](const auto& v) { return std::any_of(v.begin(), v.end(), [](double x) { return x != 0.0; }); };
+  const auto& th = s.file.thrusters;
+  if (s.reconfig() && nonzero(th.scale_error)) {
     throw config::ConfigError(path + ": [thrusters].scale_error: only the formation-keeping plant applies it");
+  }
+  if (s.reconfig() && (nonzero(th.misalignment_a_rad) || nonzero(th.misalignment_b_rad))) {
+    throw config::ConfigError(path + ": [thrusters].misalignment_a_rad/_b_rad: only the formation-keeping plant applies it");
   }
   if (s.reconfig()) {
     s.rplant = reconfig_plant_config(s.file);

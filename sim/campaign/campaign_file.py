@@ -47,16 +47,20 @@ DISPERSIONS = {
                       "the fsw keeps [fsw].inertia"),
     "thrust_scale_error": (12, "", "fractional error of each thruster's delivered thrust (thrusters 0..11 "
                            "of fsw/interfaces/thruster_layout.hpp): the SIL file's [thrusters].scale_error"),
+    "thrust_misalignment": (24, "rad", "tilt of each thruster's force direction: components 0..11 about the "
+                            "first body axis after the thruster's own (cyclically), 12..23 about the second: the "
+                            "SIL file's [thrusters].misalignment_a_rad and misalignment_b_rad"),
 }
 
 # The plant's accepted range of [thrusters].scale_error (fsw/config/scenario.hpp, kMaxThrustScaleError).
 MAX_THRUST_SCALE_ERROR = 0.5
 
-# Named in the issue but not in the plant yet: refused with this reason instead of being ignored.
-UNSUPPORTED = {
-    "thrust_misalignment": "the plant has no thruster misalignment yet (thruster directions come "
-                           "from fsw/interfaces/thruster_layout.hpp for both fsw and plant)",
-}
+# The plant's accepted range of each misalignment angle (fsw/config/scenario.hpp,
+# kMaxThrustMisalignmentRad).
+MAX_THRUST_MISALIGNMENT_RAD = 0.1
+
+# Dispersions the plant does not have: refused with this reason instead of being ignored.
+UNSUPPORTED = {}
 
 SENSOR_KEYS = {"noise": bool, "position_sigma": float, "velocity_sigma": float,
                "attitude_sigma": float, "rate_sigma": float}
@@ -132,6 +136,9 @@ def _dispersion(path, name, t):
         if name == "thrust_scale_error" and abs(m) + w > MAX_THRUST_SCALE_ERROR:
             _fail(path, f"{key}", t, f"|mean| + {spread} <= {MAX_THRUST_SCALE_ERROR} (component {i}: "
                   "the plant's range of [thrusters].scale_error)")
+        if name == "thrust_misalignment" and abs(m) + w > MAX_THRUST_MISALIGNMENT_RAD:
+            _fail(path, f"{key}", t, f"|mean| + {spread} <= {MAX_THRUST_MISALIGNMENT_RAD} (component {i}: "
+                  "the plant's range of [thrusters].misalignment_a_rad/_b_rad)")
     return d
 
 

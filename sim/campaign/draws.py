@@ -168,4 +168,7 @@ def scenario_files(campaign, drawn):
         fol["inertia"] = [j * (1.0 + e) for j, e in zip(_float_list(fol["inertia"]), v["inertia_error"])]
     if "thrust_scale_error" in v:  # the plant's; the fsw allocates as if every thruster were exact
         sil.setdefault("thrusters", {})["scale_error"] = list(v["thrust_scale_error"])
+    if "thrust_misalignment" in v:  # the plant's; the fsw allocates with the nominal directions
+        m = list(v["thrust_misalignment"])
+        sil.setdefault("thrusters", {}).update(misalignment_a_rad=m[:12], misalignment_b_rad=m[12:])
     return {"scenario.toml": dump_toml(sil), "paper.toml": dump_toml(paper)}

@@ -14,7 +14,38 @@ struct Plant::Deriv {
   gnc::Vec3 wd;
 };
 
-Plant::Plant(const PlantConfig& config, const PlantState& initial) : c_(config), s_(initial) {}
+gnc::Vec3 misaligned_direction(const gnc::Vec3& d, double a, double b) {
+  int k = 0;
+  d.cwiseAbs().maxCoeff(&k);
+  gnc::Vec3 theta = gnc::Vec3::Zero();
+  theta((k + 1) % 3) = a;
+  theta((k + 2) % 3) = b;
+  const double phi = theta.norm();
+  if (phi == 0.0) return d;
+  return std::cos(phi) * d + std::sin(phi) * (theta / phi).cross(d);
+}
+
+Plant::Plant(const PlantConfig& config, const PlantState& initial) : c_(config), s_(initial) {
+  for (std::size_t i = 0; i < interfaces::kNumThrusters; ++i) {
+    const auto& g = interfaces::kThrusterLayout[i];
+    const gnc::Vec3 d(g.direction[0], g.direction[1], g.direction[2]);
+    direction_[i] = misaligned_direction(d, c_.thrust_misalignment_a[i], c_.thrust_misalignment_b[i]);
+    misaligned_ = misaligned_ || c_.thrust_misalignment_a[i] != 0.0 || c_.thrust_misalignment_b[i] != 0.0;
+  }
+}
+
+// The layout's wrench, or with the tilted directions: F = sum T_i d'_i, tau = sum r_i x T_i d'_i.
+interfaces::Wrench Plant::delivered_wrench(const std::array<double, interfaces::kNumThrusters>& thrust) const {
+  if (!misaligned_) return interfaces::thruster_wrench(thrust);
+  gnc::Vec3 f = gnc::Vec3::Zero(), tau = gnc::Vec3::Zero();
+  for (std::size_t i = 0; i < interfaces::kNumThrusters; ++i) {
+    const auto& p = interfaces::kThrusterLayout[i].position;
+    const gnc::Vec3 fi = thrust[i] * direction_[i];
+    f += fi;
+    tau += gnc::Vec3(p[0], p[1], p[2]).cross(fi);
+  }
+  return interfaces::Wrench{{f(0), f(1), f(2)}, {tau(0), tau(1), tau(2)}};
+}
 
 gnc::Vec4 Plant::quaternion_rate() const { return 0.5 * gnc::quat_E1(s_.u).transpose() * s_.w; }
 
@@ -28,7 +59,7 @@ StepUse Plant::advance(double dt, const std::array<double, interfaces::kNumThrus
     thrust[i] *= 1.0 + c_.thrust_scale_error[i];  // what the thruster delivers
     use.impulse += thrust[i] * dt;
   }
-  const interfaces::Wrench w = interfaces::thruster_wrench(thrust);
+  const interfaces::Wrench w = delivered_wrench(thrust);
   const gnc::Vec3 f_body(w.force[0], w.force[1], w.force[2]);
   const gnc::Vec3 tau(w.torque[0], w.torque[1], w.torque[2]);
   const gnc::Vec3 J = c_.inertia;

@@ -3,8 +3,8 @@
 //   attitude: rigid body, quaternion u (scalar first, ECI -> body, Eq. 42) and body rate omega,
 //             u' = 1/2 E1(u)^T omega (Eq. 20 inverted), J omega' = tau - omega x J omega
 //   actuators: the 12 thrusters of fsw/interfaces/thruster_layout.hpp, thrust limited to
-//             [0, max_thrust], scaled by (1 + thrust_scale_error), held constant (body frame)
-//             over the control step
+//             [0, max_thrust], scaled by (1 + thrust_scale_error), along directions tilted by
+//             the misalignment angles, held constant (body frame) over the control step
 //   integrator: classical RK4 with a fixed number of sub-steps per control step (quaternion
 //             renormalised after each sub-step).
 // Not flight code: it may allocate, but it does not need to.
@@ -26,6 +26,10 @@ struct PlantConfig {
   double max_thrust = 0.01;   // N per thruster
   // Thruster i delivers (1 + thrust_scale_error[i]) times its limited command ([thrusters].scale_error).
   std::array<double, interfaces::kNumThrusters> thrust_scale_error{};
+  // Thruster i's force direction tilted by thrust_misalignment_a[i] then _b[i] (rad) about the
+  // two body axes after its nominal axis, cyclically ([thrusters].misalignment_a_rad/_b_rad).
+  std::array<double, interfaces::kNumThrusters> thrust_misalignment_a{};
+  std::array<double, interfaces::kNumThrusters> thrust_misalignment_b{};
   int substeps = 10;          // RK4 sub-steps per control step
   bool disturbance = false;   // Eq. (90)
   double disturbance_fd = 2.418e-6;  // N
@@ -60,8 +64,11 @@ class Plant {
 
  private:
   struct Deriv;
+  interfaces::Wrench delivered_wrench(const std::array<double, interfaces::kNumThrusters>& thrust) const;
   PlantConfig c_;
   PlantState s_;
+  bool misaligned_ = false;
+  std::array<gnc::Vec3, interfaces::kNumThrusters> direction_{};  // delivered force directions, body
 };
 
 // The paper's Fig. 8 errors evaluated on the truth state (target = the leader's centre).
@@ -72,5 +79,10 @@ struct TruthErrors {
   double e4 = 0.0;
 };
 TruthErrors truth_errors(const PlantState& s, double rho0, const gnc::GravityModel& earth);
+
+// Unit vector d tilted by angle a about body axis k+1 and b about k+2 (mod 3), k the axis of
+// d: the rotation by the vector theta = a e_{k+1} + b e_{k+2} (perpendicular to d, Rodrigues):
+// d' = cos|theta| d + sin|theta| (theta / |theta|) x d.
+gnc::Vec3 misaligned_direction(const gnc::Vec3& d, double a, double b);
 
 }  // namespace fsw::sim

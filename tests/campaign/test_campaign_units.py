@@ -98,6 +98,9 @@ sigma = 0.02
 [dispersions.thrust_scale_error]
 dist = "uniform"
 half_width = 0.05
+[dispersions.thrust_misalignment]
+dist = "normal"
+sigma = 0.005
 """
 
 
@@ -167,6 +170,9 @@ def test_scenario_files():
     check(all(paper["follower"]["inertia"][i] == base["follower"]["inertia"][i] * (1 + v["inertia_error"][i])
               for i in range(3)) and sil["fsw"]["inertia"] == base["follower"]["inertia"],
           "true inertia dispersed, the fsw's knowledge is not")
+    check(len(v["thrust_misalignment"]) == 24 and sil["thrusters"]["misalignment_a_rad"] == v["thrust_misalignment"][:12]
+          and sil["thrusters"]["misalignment_b_rad"] == v["thrust_misalignment"][12:],
+          "[thrusters].misalignment_a_rad/_b_rad = the 24 drawn tilts (about the first, then the second axis)")
     check(sil["thrusters"]["scale_error"] == v["thrust_scale_error"] and len(v["thrust_scale_error"]) == 12
           and sil["thrusters"]["max_thrust"] == 0.01, "[thrusters].scale_error = the 12 drawn thruster errors")
     check(all(paper["formation"]["position_error_hill"][i] == base["formation"]["position_error_hill"][i]
@@ -177,8 +183,8 @@ def test_scenario_files():
 def test_refusals():
     check(refused(campaign_text("[faults]\nthruster_stuck = 0.01\n"), ["[faults]", "no fault injection"]),
           "faults refused: no fault injection yet")
-    check(refused(campaign_text("[dispersions.thrust_misalignment]\ndist = \"normal\"\nsigma = 0.01\n"),
-                  ["thrust_misalignment", "not supported"]), "thruster misalignment refused (not in the plant)")
+    check(refused(campaign_text("[dispersions.thrust_misalignment]\ndist = \"normal\"\nsigma = 0.02\nbound = 6\n"),
+                  ["thrust_misalignment", "<= 0.1"]), "a misalignment beyond the plant's +-0.1 rad refused")
     check(refused(campaign_text("[dispersions.thrust_scale_error]\ndist = \"normal\"\nsigma = 0.1\nbound = 6\n"),
                   ["thrust_scale_error", "<= 0.5"]), "a thrust scale error beyond the plant's +-0.5 refused")
     check(refused(campaign_text("[dispersions.position_error_hill]\ndist = \"normal\"\nsigma = -1.0\n"),

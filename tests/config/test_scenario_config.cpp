@@ -158,6 +158,30 @@ TEST(ScenarioChecks, ThrustScaleErrorPerThrusterWithinHalf) {
   expect_scale_error_rejected("[0.1, 0.1]", "array of 12 numbers");
 }
 
+TEST(ScenarioChecks, ThrustMisalignmentPerThrusterWithinATenthOfARadian) {
+  const auto nominal = cfg::load_sil_scenario(kDir + "/" + kKeep).thrusters;
+  EXPECT_EQ(nominal.misalignment_a_rad, (std::array<double, fsw::interfaces::kNumThrusters>{})) << "absent: aligned";
+  EXPECT_EQ(nominal.misalignment_b_rad, (std::array<double, fsw::interfaces::kNumThrusters>{}));
+  const auto sc = cfg::load_sil_scenario(variant(kKeep, "thrusters", "max_thrust",
+                                                 "0.01\nmisalignment_a_rad = [0.01, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -0.1]"
+                                                 "\nmisalignment_b_rad = [0, 0.02, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]"));
+  EXPECT_EQ(sc.thrusters.misalignment_a_rad[0], 0.01);
+  EXPECT_EQ(sc.thrusters.misalignment_a_rad[11], -0.1);
+  EXPECT_EQ(sc.thrusters.misalignment_b_rad[1], 0.02);
+  ASSERT_EQ(cfg::kMaxThrustMisalignmentRad, 0.1);
+  for (const char* key : {"misalignment_a_rad", "misalignment_b_rad"}) {
+    const std::string path = variant(kKeep, "thrusters", "max_thrust",
+                                     std::string("0.01\n") + key + " = [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.11, 0]");
+    try {
+      (void)cfg::load_sil_scenario(path);
+      ADD_FAILURE() << "accepted " << key << "[10] = 0.11";
+    } catch (const cfg::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("[thrusters].") + key), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("out of range"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(ScenarioChecks, SyntaxErrorNamesTheFile) {
   const auto path = std::filesystem::temp_directory_path() / "fsw_config_test_syntax.toml";
   std::ofstream(path) << "[sil]\nrate_hz = = 10\n";

@@ -137,4 +137,57 @@ TEST(Plant, ThrustScaleErrorScalesTheDeliveredForce) {
   EXPECT_LT((dv - expected).norm(), 1e-6 * expected.norm()) << dv.transpose() << " vs " << expected.transpose();
 }
 
+TEST(Plant, MisalignedDirectionIsTheRotationAboutTheTiltAxes) {
+  // Independent truth: Eigen's angle-axis rotation matrix about theta = a e_{k+1} + b e_{k+2}.
+  const double a = 0.03, b = -0.02;
+  for (const auto& g : fsw::interfaces::kThrusterLayout) {
+    const Vec3 d(g.direction[0], g.direction[1], g.direction[2]);
+    int k = 0;
+    d.cwiseAbs().maxCoeff(&k);
+    Vec3 theta = Vec3::Zero();
+    theta((k + 1) % 3) = a;
+    theta((k + 2) % 3) = b;
+    const Vec3 truth = Eigen::AngleAxisd(theta.norm(), theta.normalized()).toRotationMatrix() * d;
+    const Vec3 got = fsw::sim::misaligned_direction(d, a, b);
+    EXPECT_LT((got - truth).norm(), 1e-15);
+    EXPECT_NEAR(std::acos(got.dot(d)), std::hypot(a, b), 1e-12);  // tilted by |theta|, still unit
+    EXPECT_NEAR(got.norm(), 1.0, 1e-15);
+  }
+  EXPECT_EQ(fsw::sim::misaligned_direction(Vec3::UnitY(), 0.0, 0.0), Vec3::UnitY());
+}
+
+TEST(Plant, ThrustMisalignmentTurnsTheForceAndMakesTheTorqueOfTheTiltedForce) {
+  // Thruster 0 alone (+x_b at arm +y_b): from rest in attitude, one step's velocity change
+  // differs from the aligned plant's by F/m dt (d' - d) in ECI (gravity cancels as in the scale
+  // test), and the body rate after the step is J^-1 (r x F d') dt. Neither is exact: the torque
+  // turns each body by about tau/J dt^2 / 6 ~ 1e-6 rad on average during the step (F = 8 mN,
+  // 0.15 m, J = 1.88 kg m^2), which moves the ECI force by that fraction of F/m dt, i.e. ~2e-5
+  // of the difference |d' - d| = 0.054 (bound 1e-4); and omega x J omega, with omega off the
+  // principal axes by the tilt, is ~5e-8 of J omega' at the step's end (bound 1e-6).
+  Scenario st;
+  fsw::sim::PlantState s0 = st.s0();
+  s0.w = Vec3::Zero();
+  const double a = 0.05, b = 0.02, F = 0.008, dt = 0.1;
+  fsw::sim::PlantConfig aligned;
+  fsw::sim::PlantConfig tilted = aligned;
+  tilted.thrust_misalignment_a[0] = a;
+  tilted.thrust_misalignment_b[0] = b;
+  std::array<double, fsw::interfaces::kNumThrusters> thrust{};
+  thrust[0] = F;
+  fsw::sim::Plant pa(aligned, s0), pb(tilted, s0);
+  const auto use_a = pa.advance(dt, thrust);
+  const auto use_b = pb.advance(dt, thrust);
+  EXPECT_DOUBLE_EQ(use_b.impulse, use_a.impulse);
+  EXPECT_NEAR(use_b.delta_v, use_a.delta_v, 1e-15) << "a tilt turns the force, it does not scale it";
+  const Vec3 d = Vec3::UnitX();
+  const Vec3 d_tilted = Eigen::AngleAxisd(std::hypot(a, b), Vec3(0, a, b).normalized()).toRotationMatrix() * d;
+  const fsw::gnc::Mat3 body_to_eci = fsw::gnc::quat_T(s0.u).transpose() / s0.u.squaredNorm();
+  const Vec3 expected_dv = F / aligned.mass * dt * body_to_eci * (d_tilted - d);
+  const Vec3 dv = pb.state().Xd - pa.state().Xd;
+  EXPECT_LT((dv - expected_dv).norm(), 1e-4 * expected_dv.norm()) << dv.transpose() << " vs " << expected_dv.transpose();
+  const Vec3 r(0.0, fsw::interfaces::kThrusterArmM, 0.0);
+  const Vec3 expected_w = (r.cross(F * d_tilted)).cwiseQuotient(aligned.inertia) * dt;
+  EXPECT_LT((pb.state().w - expected_w).norm(), 1e-6 * expected_w.norm()) << pb.state().w.transpose();
+}
+
 }  // namespace
