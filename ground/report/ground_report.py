@@ -200,6 +200,7 @@ MAX_FIELD = 4096
 MAX_ABS = 1e30
 MAX_T = 1e10          # s, three centuries of mission time
 MAX_SEQ = 2.0 ** 53   # sequence numbers and command ids are exact integers below this
+MAX_SPACECRAFT_ID = 2.0 ** 32 - 1  # the IDL's unsigned long
 MAX_LISTED = 50       # skipped rows listed one by one in the report (all are counted)
 # The columns the report reads (the console writes them all, console/recorder.cpp).
 REQUIRED = (["kind", "seq", "t", "mode", "e1", "e2", "e3_deg", "e4", "rho0", "severity", "text"]
@@ -226,6 +227,9 @@ def _check_tlm(r, numeric):
     mode = float(r["mode"])
     if mode != int(mode) or int(mode) not in MODES:
         return f"mode = {r['mode'][:40]!r} is not a mode code of the DBC"
+    sc = r.get("spacecraft_id") or ""  # blank (or absent) in recordings of one follower
+    if sc != "" and (_finite(sc, 0.0, MAX_SPACECRAFT_ID) is None or float(sc) != int(float(sc))):
+        return f"spacecraft_id = {sc[:40]!r} is not a spacecraft id"
     return None
 
 
@@ -444,7 +448,7 @@ def main():
     parts.append("<h2>Events</h2><table><tr><th>t [s]</th><th>spacecraft</th><th>severity</th><th>text</th></tr>")
     for r in evt:
         sev = int(num(r, "severity"))
-        sc = _finite(r.get("spacecraft_id"), 0.0, 4294967295.0)  # blank in older recordings
+        sc = _finite(r.get("spacecraft_id"), 0.0, MAX_SPACECRAFT_ID)  # blank in older recordings
         sc = "" if sc is None or sc != int(sc) else str(int(sc))
         parts.append(f"<tr class='sev{sev}'><td>{num(r, 't') or 0:.1f}</td><td>{sc}</td><td>{sev}</td>"
                      f"<td>{html.escape(r['text'])}</td></tr>")

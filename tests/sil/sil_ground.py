@@ -90,11 +90,20 @@ def case_keep(a):
          f"{T_TARGET:.0f} target {TARGET[0]:.0f} {TARGET[1]:.0f} {TARGET[2]:.0f}"], [])
     f = lambda r, k: float(r[k])
 
-    # Telemetry at the configured rate: one sample every EVERY steps, none lost.
+    # Telemetry at the configured rate: one sample every EVERY steps. The topic is best-effort
+    # (keep-last 1, docs/ground.md): a console starved of CPU may miss samples, and that is
+    # allowed, but every miss must be counted. So: the received samples plus the counted gaps
+    # are exactly one sample per EVERY steps of the run, each hole in the steps is a whole number
+    # of samples, and the loss stays small (5 %: tens of samples are lost on a loaded 2-core
+    # machine, none on an idle one).
     steps = [int(r["step"]) for r in rows]
-    check(len(rows) > 12000 and s["telemetry_gaps"] == 0, f"{len(rows)} samples, no sequence gaps")
-    check(all(b - a == EVERY for a, b in zip(steps, steps[1:])),
-          f"a sample every {EVERY} steps = {RATE_HZ / EVERY:g} Hz of mission time")
+    holes = sum((b - a) // EVERY - 1 for a, b in zip(steps, steps[1:]))
+    expected = (steps[-1] - steps[0]) // EVERY + 1 if steps else 0
+    check(len(rows) > 11500 and len(rows) + s["telemetry_gaps"] == expected and holes == s["telemetry_gaps"]
+          and s["telemetry_gaps"] <= 0.05 * expected,
+          f"{len(rows)} samples + {s['telemetry_gaps']} counted gaps = {expected} (one per {EVERY} steps)")
+    check(all(b > a and (b - a) % EVERY == 0 for a, b in zip(steps, steps[1:])),
+          f"a sample every {EVERY} steps = {RATE_HZ / EVERY:g} Hz of mission time (or a whole number of them)")
 
     # The out-of-range command is rejected with its reason and changes nothing.
     bad = command(s, "!rho0 50000")
