@@ -28,6 +28,8 @@
 #include <string>
 #include <vector>
 
+#include "support/sil_session.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -35,40 +37,15 @@ using nlohmann::json;
 constexpr double kPi = std::numbers::pi;
 constexpr double kRho0 = 2000.0;  // [fsw].rho0 of cho2013_sil.toml (the paper's Section V)
 
-struct FleetRun {
-  int rc = -1;
-  json summary, timing;
-  fs::path dir;
-  std::string sim_log;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using FleetRun = fsw::test::SilSession;
+using fsw::test::slurp;
 
 FleetRun run_fleet(const std::string& name, const std::string& runner_args, const std::string& sim_args) {
-  FleetRun r;
-  r.dir = fs::path(FSW_SIL_OUT_DIR) / name;
-  fs::remove_all(r.dir);
-  fs::create_directories(r.dir);
-  const std::string cmd = std::string(FSW_SIL_RUN) + " --quiet --bin " + FSW_BIN_DIR + " --out " + r.dir.string() +
-                          " --followers 3 " + runner_args + " -- " + sim_args + " 2> " +
-                          (r.dir / "runner.err").string();
-  const int st = std::system(cmd.c_str());
-  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  if (fs::exists(r.dir / "summary.json")) r.summary = json::parse(slurp(r.dir / "summary.json"));
-  if (fs::exists(r.dir / "timing.json")) r.timing = json::parse(slurp(r.dir / "timing.json"));
-  r.sim_log = slurp(r.dir / "sim.log");
-  return r;
+  return fsw::test::run_sil_session(FSW_SIL_RUN, FSW_BIN_DIR, fs::path(FSW_SIL_OUT_DIR) / name,
+                                    "--followers 3 " + runner_args, sim_args);
 }
 
-#define SKIP_IF_NO_NETNS(run)                                                    \
-  if ((run).rc == 77) {                                                          \
-    GTEST_SKIP() << "no network namespace: " << slurp((run).dir / "runner.err"); \
-  }
+#define SKIP_IF_NO_NETNS(run) FSW_SKIP_IF_NO_NETNS(run)
 
 double last5(const json& follower, const char* e) { return follower["errors"][e]["max_abs_last_5pct"].get<double>(); }
 

@@ -15,46 +15,21 @@
 #include <sstream>
 #include <string>
 
+#include "support/sil_session.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct SilRun {
-  int rc = -1;
-  json summary;
-  json timing;
-  fs::path dir;
-  std::string sim_log;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using SilRun = fsw::test::SilSession;
+using fsw::test::slurp;
 
 SilRun run_sil(const std::string& name, const std::string& sim_args, const std::string& runner_args = "") {
-  SilRun r;
-  r.dir = fs::path(FSW_SIL_OUT_DIR) / name;
-  fs::remove_all(r.dir);
-  fs::create_directories(r.dir);
-  const std::string cmd = std::string(FSW_SIL_RUN) + " --quiet --bin " + FSW_BIN_DIR + " --out " +
-                          r.dir.string() + " " + runner_args + " -- " + sim_args + " 2> " +
-                          (r.dir / "runner.err").string();
-  const int st = std::system(cmd.c_str());
-  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  if (fs::exists(r.dir / "summary.json")) r.summary = json::parse(slurp(r.dir / "summary.json"));
-  if (fs::exists(r.dir / "timing.json")) r.timing = json::parse(slurp(r.dir / "timing.json"));
-  r.sim_log = slurp(r.dir / "sim.log");
-  return r;
+  return fsw::test::run_sil_session(FSW_SIL_RUN, FSW_BIN_DIR, fs::path(FSW_SIL_OUT_DIR) / name, runner_args, sim_args);
 }
 
-#define SKIP_IF_NO_NETNS(run)                                                        \
-  if ((run).rc == 77) {                                                              \
-    GTEST_SKIP() << "no network namespace: " << slurp((run).dir / "runner.err");     \
-  }
+#define SKIP_IF_NO_NETNS(run) FSW_SKIP_IF_NO_NETNS(run)
 
 double last5(const json& s, const char* e) { return s["errors"][e]["max_abs_last_5pct"].get<double>(); }
 
