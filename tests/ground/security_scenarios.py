@@ -33,15 +33,8 @@ ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 MAKE_CREDENTIALS = os.path.join(ROOT, "ground", "security", "make-credentials")
 
 
-def fail(msg):
-    print("FAIL:", msg)
-    sys.exit(1)
-
-
-def check(cond, msg):
-    if not cond:
-        fail(msg)
-    print("ok:", msg)
+sys.path.insert(0, HERE)
+from ground_scenarios import check, fail, wait  # noqa: E402  (the ground scenarios' own helpers)
 
 
 # A Python DDS participant (cyclonedds, types generated from the IDL). argv: pygen dir, JSON
@@ -234,16 +227,6 @@ def result(p, what, timeout=60):
     print(f"{what}: created={r['created']} telemetry={r['telemetry']} writer={r['writer']} sent={r['sent']} "
           f"acks={len(r['acks'])} {r.get('error', '')}{r.get('writer_error', '')}")
     return r
-
-
-def wait(p, timeout, what):
-    try:
-        rc = p.wait(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        p.kill()
-        fail(f"{what} did not finish in {timeout} s")
-    if rc != 0:
-        fail(f"{what} exited with {rc}")
 
 
 def stop(p, what):
