@@ -80,16 +80,17 @@ else
   ip netns exec "$ns" ip link set lo multicast on
   ip netns exec "$ns" ip route add 224.0.0.0/4 dev lo
   in_ns=(ip netns exec "$ns")
-  if [ "$can" != lcm ]; then
-    # A SocketCAN bus of the namespace's own per follower (the kernel must have vcan): $can for
-    # follower 1, vcanK for follower K.
-    for k in $(seq "$followers"); do
-      dev="$can"; [ "$k" = 1 ] || dev="vcan$k"
-      ip netns exec "$ns" ip link add dev "$dev" type vcan 2>"$out/vcan.err" &&
-        ip netns exec "$ns" ip link set "$dev" up ||
-        { echo "sil_run: cannot create $dev (kernel without vcan?): $(cat "$out/vcan.err")" >&2; exit 3; }
-    done
-  fi
+fi
+if [ "$can" != lcm ]; then
+  # A SocketCAN bus per follower (the kernel must have vcan): $can for follower 1, vcanK for
+  # follower K; in the namespace's own set, or in the qemu guest (which brings up vcan0 itself).
+  for k in $(seq "$followers"); do
+    dev="$can"; [ "$k" = 1 ] || dev="vcan$k"
+    "${in_ns[@]}" ip link show dev "$dev" >/dev/null 2>&1 && continue
+    "${in_ns[@]}" ip link add dev "$dev" type vcan 2>"$out/vcan.err" &&
+      "${in_ns[@]}" ip link set "$dev" up ||
+      { echo "sil_run: cannot create $dev (kernel without vcan?): $(cat "$out/vcan.err")" >&2; exit 3; }
+  done
 fi
 
 if [ "$ground" = 1 ]; then

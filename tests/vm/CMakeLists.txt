@@ -18,4 +18,10 @@ if(TARGET fsw AND TARGET sim AND Python3_Interpreter_FOUND)
                    $<TARGET_FILE_DIR:fsw> ${CMAKE_CURRENT_BINARY_DIR}/sil_socketcan ${_py_real} 300)
   set_tests_properties(vm_sil_socketcan_candump PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 700
                        LABELS "vm;can;sil" RUN_SERIAL TRUE)
+  # Three followers, one fsw and one bus each (vcan0, vcan2, vcan3), each bus decoded alone.
+  add_test(NAME vm_sil_socketcan_fleet
+           COMMAND ${FSW_RUN_IN_VM} --timeout 600 -- ${CMAKE_CURRENT_SOURCE_DIR}/sil_socketcan_in_vm.sh
+                   $<TARGET_FILE_DIR:fsw> ${CMAKE_CURRENT_BINARY_DIR}/sil_socketcan_fleet ${_py_real} 100 3)
+  set_tests_properties(vm_sil_socketcan_fleet PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 700
+                       LABELS "vm;can;sil;fleet" RUN_SERIAL TRUE)
 endif()
