@@ -99,11 +99,17 @@ FswScenario load_fsw_scenario(const std::string& path) {
   if (s.reconfiguration) map_reconfiguration(s, out.cfg.gnc.reconfig);
   out.cfg.base_period_ns = period_ns(s.fsw.rate_hz.value_or(kFallback.rate_hz));
   out.mode = s.fsw.mode;
+  out.fleet = s.fleet;
   const std::string vehicle = first_missing_vehicle_key(s.fsw);
   const std::string pd = first_missing_pd_key(s.fsw.pd);
   out.keep_missing = vehicle.empty() ? "" : path + ": " + vehicle + " is missing";
   out.pd_missing = pd.empty() ? "" : path + ": " + pd + " is missing";
   return out;
+}
+
+void fly_as_follower(std::uint32_t spacecraft_id, FswScenario* sc) {
+  const int id = static_cast<int>(spacecraft_id);
+  if (id >= 1 && id <= sc->fleet.followers) sc->cfg.gnc.fk.rho0 = sc->fleet.rho0_of(id, sc->cfg.gnc.fk.rho0);
 }
 
 FswScenario fsw_scenario_without_file() {

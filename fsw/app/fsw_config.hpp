@@ -4,6 +4,7 @@
 // fsw_config.cpp -- never from the executive's own struct defaults.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -15,6 +16,7 @@ namespace fsw::app {
 struct FswScenario {
   executive::ExecutiveConfig cfg{};
   std::optional<std::string> mode;  // [fsw].mode, if given
+  config::FleetTable fleet;         // [fleet] of the same file (absent: one follower)
   // Why KEEP cannot fly this configuration ("" if it can): the first of mass, inertia, rho0,
   // alpha, beta the scenario leaves out. Likewise for the PD add-on's kd, kp.
   std::string keep_missing;
@@ -25,5 +27,9 @@ struct FswScenario {
 FswScenario load_fsw_scenario(const std::string& path);
 // No scenario file (-c not given): the fallbacks only.
 FswScenario fsw_scenario_without_file();
+// Follower `spacecraft_id` of the scenario's [fleet] flies its own PCO radius where the fleet
+// gives one ([fleet].radii_m); the law itself is the same for every follower and knows nothing
+// of the others.
+void fly_as_follower(std::uint32_t spacecraft_id, FswScenario* sc);
 
 }  // namespace fsw::app

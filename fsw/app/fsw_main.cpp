@@ -15,7 +15,6 @@
 #include <thread>
 
 #include "app/fsw_config.hpp"
-#include "config/fleet_table.hpp"
 #include "executive/executive.hpp"
 #include "io/dds/dds_bridge.hpp"
 #include "io/dds/link_security.hpp"
@@ -87,20 +86,6 @@ void add_options(CLI::App& app, Options& o) {
   app.add_flag("--insecure", o.security.insecure, "with --ground: accept unauthenticated telecommands (debugging; loudly reported)");
 }
 
-// A fleet scenario with nested PCOs ([fleet].radii_m) gives this follower its own radius; the
-// law itself is the same for every follower and knows nothing of the others.
-bool apply_fleet_radius(const Options& o, fsw::executive::ExecutiveConfig* cfg) {
-  try {
-    const fsw::config::FleetTable fleet = fsw::config::load_fleet_table(o.config_path);
-    const int id = static_cast<int>(o.spacecraft_id);
-    if (id <= fleet.followers) cfg->gnc.fk.rho0 = fleet.rho0_of(id, cfg->gnc.fk.rho0);
-  } catch (const fsw::config::ConfigError& e) {
-    std::fprintf(stderr, "fsw: %s\n", e.what());
-    return false;
-  }
-  return true;
-}
-
 // The scenario file (or the fallbacks) with the command-line overrides; false after the error.
 bool make_config(const Options& o, fsw::executive::ExecutiveConfig* cfg) {
   fsw::app::FswScenario sc;
@@ -110,8 +95,8 @@ bool make_config(const Options& o, fsw::executive::ExecutiveConfig* cfg) {
     std::fprintf(stderr, "fsw: %s\n", e.what());
     return false;
   }
+  fsw::app::fly_as_follower(o.spacecraft_id, &sc);
   *cfg = sc.cfg;
-  if (!o.config_path.empty() && !apply_fleet_radius(o, cfg)) return false;
   if (o.pd >= 0) cfg->gnc.pd.enabled = o.pd == 1;
   const std::string mode = o.mode_given ? o.mode : sc.mode.value_or(o.mode);
   fsw::interfaces::Mode boot_mode{};

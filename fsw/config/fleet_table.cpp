@@ -22,21 +22,24 @@ double checked(const std::string& path, const std::string& key, const toml::node
 }
 
 // An array of exactly `count` numbers in r.
-std::vector<double> number_list(const std::string& path, const toml::table& t, const char* key, int count,
-                                const Range& r) {
-  const toml::array* a = t[key].as_array();
+std::vector<double> number_list(const TableReader& t, const char* key, int count, const Range& r) {
+  const std::string& path = t.file();
+  const toml::node* n = t.get(key);
+  const toml::array* a = n == nullptr ? nullptr : n->as_array();
   if (a == nullptr) fail(path, key, "wrong type, expected an array of numbers");
   if (static_cast<int>(a->size()) != count) {
     fail(path, key, "has " + std::to_string(a->size()) + " entries, followers = " + std::to_string(count));
   }
   std::vector<double> out;
   out.reserve(a->size());
-  for (const toml::node& n : *a) out.push_back(checked(path, key, n, r));
+  for (const toml::node& e : *a) out.push_back(checked(path, key, e, r));
   return out;
 }
 
-std::vector<std::array<double, 6>> state_list(const std::string& path, const toml::table& t, int count) {
-  const toml::array* a = t["hill_states"].as_array();
+std::vector<std::array<double, 6>> state_list(const TableReader& t, int count) {
+  const std::string& path = t.file();
+  const toml::node* n = t.get("hill_states");
+  const toml::array* a = n == nullptr ? nullptr : n->as_array();
   if (a == nullptr) fail(path, "hill_states", "missing (required with placement = \"explicit\": one [x, y, z, x', y', z'] per follower)");
   if (static_cast<int>(a->size()) != count) {
     fail(path, "hill_states", "has " + std::to_string(a->size()) + " entries, followers = " + std::to_string(count));
@@ -70,29 +73,18 @@ double FleetTable::phase_of(int k) const {
   return 2.0 * std::numbers::pi * static_cast<double>(k - 1) / static_cast<double>(followers);
 }
 
-FleetTable load_fleet_table(const std::string& path) {
-  const toml::table root = parse_toml_file(path);
+FleetTable parse_fleet(const TableReader& r) {
+  const std::string& path = r.file();
   FleetTable f;
-  if (!root.contains("fleet")) return f;
-  const toml::table* t = root["fleet"].as_table();
-  if (t == nullptr) fail(path, "", "must be a table");
-  const TableReader r(path, "fleet", t);
   f.followers = static_cast<int>(r.optional_integer("followers", closed(1, kMaxFollowers)).value_or(1));
   f.placement = placement_of(path, r.optional_string("placement").value_or("pco"));
   f.keep_out_m = r.optional_number("keep_out_m", non_negative()).value_or(0.0);
-  if (f.placement == Placement::kNested || t->contains("radii_m")) {
-    if (!t->contains("radii_m")) fail(path, "radii_m", "missing (required with placement = \"nested\")");
-    f.radii_m = number_list(path, *t, "radii_m", f.followers, closed(1.0, 1e6));
+  if (f.placement == Placement::kNested || r.has("radii_m")) {
+    if (!r.has("radii_m")) fail(path, "radii_m", "missing (required with placement = \"nested\")");
+    f.radii_m = number_list(r, "radii_m", f.followers, closed(1.0, 1e6));
   }
-  if (t->contains("phases_deg")) f.phases_deg = number_list(path, *t, "phases_deg", f.followers, closed(-360.0, 360.0));
-  if (f.placement == Placement::kExplicit) f.hill_states = state_list(path, *t, f.followers);
-  for (const auto& [key, node] : *t) {
-    const std::string k(key.str());
-    if (k != "followers" && k != "placement" && k != "keep_out_m" && k != "radii_m" && k != "phases_deg" &&
-        k != "hill_states") {
-      fail(path, k, "unknown key");
-    }
-  }
+  if (r.has("phases_deg")) f.phases_deg = number_list(r, "phases_deg", f.followers, closed(-360.0, 360.0));
+  if (f.placement == Placement::kExplicit) f.hill_states = state_list(r, f.followers);
   return f;
 }
 

@@ -1,16 +1,22 @@
-// [fleet]: how many followers a SIL scenario flies and where they start. Read by sim (the plant
-// of every follower) and by fsw (the PCO radius of its own follower, --spacecraft-id K). A file
-// without [fleet] is the single follower of the paper (followers = 1).
+// [fleet]: how many followers a SIL scenario flies and where they start. Read with the rest of
+// the file by load_sil_scenario (SilScenario::fleet), for sim (the plant of every follower) and
+// fsw (the PCO radius of its own follower, --spacecraft-id K). A file without [fleet] is the
+// single follower of the paper (followers = 1).
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace fsw::config {
 
 inline constexpr int kMaxFollowers = 32;
+
+// The keys of [fleet] (any other is refused by the unknown-key check, fsw/config/known_keys.hpp).
+inline constexpr std::string_view kFleetKeys[] = {"followers", "placement", "keep_out_m",
+                                                  "radii_m", "phases_deg", "hill_states"};
 
 enum class Placement : std::uint8_t {
   kPco,       // one PCO of radius [fsw].rho0, follower k (1..N) at phase 2 pi (k-1)/N
@@ -31,8 +37,9 @@ struct FleetTable {
   double phase_of(int k) const;
 };
 
-// The [fleet] table of a scenario file (absent: one follower). Throws ConfigError naming the
+class TableReader;
+// The [fleet] table through its reader (absent: one follower). Throws ConfigError naming the
 // file, key, value and accepted range.
-FleetTable load_fleet_table(const std::string& path);
+FleetTable parse_fleet(const TableReader& r);
 
 }  // namespace fsw::config

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "config/known_keys.hpp"
 #include "config/table_reader.hpp"
 #include "interfaces/can_bus.hpp"
 
@@ -13,8 +14,46 @@ namespace {
 Range thrust_range() { return open_closed(0.0, interfaces::can::kThrustMaxEncodableN); }
 Range rate_range() { return open_closed(0.0, kMaxRateHz); }
 
-TableReader reader(const std::string& file, const toml::table& root, const char* name) {
-  return TableReader(file, name, root[name].as_table());
+// Every table and key of a SIL scenario file; the parse_* functions below read these and no
+// others (TableReader enforces it), and anything else in a file is refused (known_keys.hpp).
+constexpr std::string_view kScenarioKeys[] = {"kind", "paper"};
+constexpr std::string_view kSilKeys[] = {"rate_hz", "duration_periods", "substeps", "step_timeout_ms",
+                                         "max_consecutive_missed", "disturbance", "seed"};
+constexpr std::string_view kSensorsKeys[] = {"noise", "position_sigma", "velocity_sigma", "attitude_sigma",
+                                             "rate_sigma"};
+constexpr std::string_view kThrustersKeys[] = {"max_thrust", "scale_error", "misalignment_a_rad",
+                                               "misalignment_b_rad"};
+constexpr std::string_view kFswKeys[] = {"mode", "rate_hz", "mass", "inertia", "j0", "rho0",
+                                         "alpha", "beta", "max_thrust", "stale_limit", "midpoint_hold",
+                                         "rho0_rate", "target_rate", "k_angle", "k_rate", "torque_margin"};
+constexpr std::string_view kFswPdKeys[] = {"enabled", "kd", "kp"};
+constexpr std::string_view kReconfigurationKeys[] = {"omega", "mu", "x_initial", "y_initial", "a_initial",
+                                                     "a_final", "psi_offset_deg", "t0", "tf"};
+constexpr std::string_view kVehicleKeys[] = {"mass", "jz", "beta1", "beta2"};
+constexpr TableSchema kSilFile[] = {
+    {"scenario", kScenarioKeys}, {"sil", kSilKeys},       {"sensors", kSensorsKeys},
+    {"thrusters", kThrustersKeys}, {"fsw", kFswKeys},     {"fsw.pd", kFswPdKeys},
+    {"reconfiguration", kReconfigurationKeys}, {"vehicle", kVehicleKeys}, {"fleet", kFleetKeys},
+};
+
+// The paper file (cho2013.toml): every key required.
+constexpr std::string_view kEarthKeys[] = {"gm", "radius", "j2"};
+constexpr std::string_view kLeaderKeys[] = {"radius", "raan_deg", "inclination_deg", "argument_of_latitude_deg"};
+constexpr std::string_view kFollowerKeys[] = {"mass", "inertia", "j0"};
+constexpr std::string_view kFormationKeys[] = {"rho0", "position_error_hill", "velocity_error_hill"};
+constexpr std::string_view kAttitudeKeys[] = {"u", "ud"};
+constexpr std::string_view kControlKeys[] = {"alpha", "beta"};
+constexpr std::string_view kPaperPdKeys[] = {"disturbance_fd", "kd", "kp"};
+constexpr std::string_view kRunKeys[] = {"duration_periods", "rel_tol", "abs_tol"};
+constexpr TableSchema kPaperFile[] = {
+    {"earth", kEarthKeys},     {"leader", kLeaderKeys},   {"follower", kFollowerKeys}, {"formation", kFormationKeys},
+    {"attitude", kAttitudeKeys}, {"control", kControlKeys}, {"pd", kPaperPdKeys},        {"run", kRunKeys},
+};
+
+// The reader of table `name` (a schema table of `schema`); the table may be absent.
+TableReader reader(const std::string& file, const toml::table& root, std::span<const TableSchema> schema,
+                   const char* name) {
+  return TableReader(file, name, root[name].as_table(), find_table(schema, name));
 }
 
 // A table that is present must be a table.
@@ -110,7 +149,7 @@ FswTable parse_fsw(const TableReader& r, const toml::table* fsw_table, const std
   if (fsw_table != nullptr && fsw_table->contains("pd")) {
     const toml::table* pd = (*fsw_table)["pd"].as_table();
     if (pd == nullptr) throw ConfigError(file + ": [fsw.pd] must be a table");
-    f.pd = parse_fsw_pd(TableReader(file, "fsw.pd", pd));
+    f.pd = parse_fsw_pd(TableReader(file, "fsw.pd", pd, find_table(kSilFile, "fsw.pd")));
   }
   return f;
 }
@@ -145,45 +184,54 @@ std::string SilScenario::paper_path() const {
 
 SilScenario load_sil_scenario(const std::string& path) {
   const toml::table root = parse_toml_file(path);
-  for (const char* t : {"scenario", "sil", "sensors", "thrusters", "fsw", "reconfiguration", "vehicle"}) {
-    require_table_type(path, root, t);
+  for (const TableSchema& t : kSilFile) {
+    if (t.name.find('.') == std::string_view::npos) require_table_type(path, root, std::string(t.name).c_str());
   }
+  reject_unknown(path, root, kSilFile);
+  const auto table = [&](const char* name) { return reader(path, root, kSilFile, name); };
   SilScenario s;
   s.path = path;
-  s.scenario = parse_scenario(reader(path, root, "scenario"));
-  s.sil = parse_sil(reader(path, root, "sil"));
-  s.sensors = parse_sensors(reader(path, root, "sensors"));
-  s.thrusters = parse_thrusters(reader(path, root, "thrusters"));
-  s.fsw = parse_fsw(reader(path, root, "fsw"), root["fsw"].as_table(), path);
+  s.scenario = parse_scenario(table("scenario"));
+  s.sil = parse_sil(table("sil"));
+  s.sensors = parse_sensors(table("sensors"));
+  s.thrusters = parse_thrusters(table("thrusters"));
+  s.fsw = parse_fsw(table("fsw"), root["fsw"].as_table(), path);
   if (s.scenario.is_reconfiguration() || root.contains("reconfiguration")) {
-    s.reconfiguration = parse_reconfiguration(reader(path, root, "reconfiguration"));
-    s.vehicle = parse_vehicle(reader(path, root, "vehicle"));
+    s.reconfiguration = parse_reconfiguration(table("reconfiguration"));
+    s.vehicle = parse_vehicle(table("vehicle"));
+  } else if (root.contains("vehicle")) {
+    throw ConfigError(path + ": [vehicle]: only read with [reconfiguration] (the two-thruster vehicle of "
+                      "[scenario].kind = \"reconfiguration\")");
   }
+  s.fleet = parse_fleet(table("fleet"));
   return s;
 }
 
 PaperScenario load_paper_scenario(const std::string& path) {
   const toml::table root = parse_toml_file(path);
+  for (const TableSchema& t : kPaperFile) require_table_type(path, root, std::string(t.name).c_str());
+  reject_unknown(path, root, kPaperFile);
   PaperScenario p;
   p.path = path;
-  const TableReader earth = reader(path, root, "earth");
+  const auto table = [&](const char* name) { return reader(path, root, kPaperFile, name); };
+  const TableReader earth = table("earth");
   p.earth = {earth.number("gm", positive()), earth.number("radius", positive()), earth.number("j2", any_finite())};
-  const TableReader leader = reader(path, root, "leader");
+  const TableReader leader = table("leader");
   p.leader = {leader.number("radius", positive()), leader.number("raan_deg", any_finite()),
               leader.number("inclination_deg", any_finite()), leader.number("argument_of_latitude_deg", any_finite())};
-  const TableReader follower = reader(path, root, "follower");
+  const TableReader follower = table("follower");
   p.follower = {follower.number("mass", positive()), follower.numbers<3>("inertia", positive()),
                 follower.number("j0", positive())};
-  const TableReader formation = reader(path, root, "formation");
+  const TableReader formation = table("formation");
   p.formation = {formation.number("rho0", positive()), formation.numbers<3>("position_error_hill", any_finite()),
                  formation.numbers<3>("velocity_error_hill", any_finite())};
-  const TableReader attitude = reader(path, root, "attitude");
+  const TableReader attitude = table("attitude");
   p.attitude = {attitude.numbers<4>("u", any_finite()), attitude.numbers<4>("ud", any_finite())};
-  const TableReader control = reader(path, root, "control");
+  const TableReader control = table("control");
   p.control = {control.number("alpha", non_negative()), control.number("beta", non_negative())};
-  const TableReader pd = reader(path, root, "pd");
+  const TableReader pd = table("pd");
   p.pd = {pd.number("disturbance_fd", non_negative()), pd.number("kd", non_negative()), pd.number("kp", non_negative())};
-  const TableReader run = reader(path, root, "run");
+  const TableReader run = table("run");
   p.run = {run.number("duration_periods", positive()), run.number("rel_tol", positive()),
            run.number("abs_tol", positive())};
   return p;

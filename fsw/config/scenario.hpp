@@ -1,11 +1,14 @@
 // The scenario files (sim/scenarios/*.toml), parsed and validated once for fsw, sim and the
 // reference programs. One plain struct per table; every value is checked here, and a bad one
-// raises ConfigError naming the file, the key, the value and the accepted range. Start-up code
-// only (toml++, exceptions): nothing here runs on the control path.
+// raises ConfigError naming the file, the key, the value and the accepted range. A table or key
+// the file kind does not have (a misspelling, a key in the wrong table) is refused the same way,
+// with the nearest accepted name (fsw/config/known_keys.hpp). Start-up code only (toml++,
+// exceptions): nothing here runs on the control path.
 //
 // Two kinds of file:
-//   a SIL scenario (*_sil.toml): [scenario], [sil], [sensors], [thrusters], [fsw], [fsw.pd] and,
-//     for the two-thruster reconfiguration (Yoshimura 2018), [reconfiguration] and [vehicle];
+//   a SIL scenario (*_sil.toml): [scenario], [sil], [sensors], [thrusters], [fsw], [fsw.pd],
+//     [fleet] and, for the two-thruster reconfiguration (Yoshimura 2018), [reconfiguration] and
+//     [vehicle] (the two together);
 //   the formation-keeping paper file (cho2013.toml, Cho & Udwadia 2013, Section V): [earth],
 //     [leader], [follower], [formation], [attitude], [control], [pd], [run].
 #pragma once
@@ -17,6 +20,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "config/fleet_table.hpp"
 #include "interfaces/thruster_layout.hpp"
 
 namespace fsw::config {
@@ -141,6 +145,7 @@ struct SilScenario {
   FswTable fsw;
   std::optional<ReconfigurationTable> reconfiguration;  // with [vehicle]
   std::optional<VehicleTable> vehicle;
+  FleetTable fleet;  // [fleet] (absent: one follower)
   std::string paper_path() const;  // [scenario].paper next to this file
 };
 

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
+#include <stdexcept>
 #include <utility>
 
 namespace fsw::config {
@@ -59,16 +60,20 @@ Range above(double lo) { return Range{lo, std::nullopt, true, false}; }
 Range open_closed(double lo, double hi) { return Range{lo, hi, true, false}; }
 Range closed(double lo, double hi) { return Range{lo, hi, false, false}; }
 
-TableReader::TableReader(std::string file, std::string table_name, const toml::table* table)
-    : file_(std::move(file)), table_name_(std::move(table_name)), table_(table) {}
+TableReader::TableReader(std::string file, std::string table_name, const toml::table* table,
+                         const TableSchema* schema)
+    : file_(std::move(file)), table_name_(std::move(table_name)), table_(table), schema_(schema) {}
 
-const toml::node* TableReader::node(const char* key) const {
+const toml::node* TableReader::get(const char* key) const {
+  if (schema_ != nullptr && !schema_->accepts(key)) {
+    throw std::logic_error("[" + table_name_ + "]." + key + " is read but not in the table's schema");
+  }
   return table_ == nullptr ? nullptr : table_->get(key);
 }
 
-bool TableReader::has(const char* key) const { return node(key) != nullptr; }
+bool TableReader::has(const char* key) const { return get(key) != nullptr; }
 
-void TableReader::fail(const char* key, const std::string& reason) const { fail_at(key, node(key), reason); }
+void TableReader::fail(const char* key, const std::string& reason) const { fail_at(key, get(key), reason); }
 
 void TableReader::fail_at(const char* key, const toml::node* n, const std::string& reason) const {
   throw ConfigError(file_ + ": [" + table_name_ + "]." + key + (n ? " = " + show(*n) : "") + ": " + reason);
@@ -89,7 +94,7 @@ double TableReader::checked_number(const char* key, const toml::node& n, const R
 }
 
 double TableReader::number(const char* key, const Range& r) const {
-  const toml::node* n = node(key);
+  const toml::node* n = get(key);
   if (n == nullptr) fail_missing(key, ("a number, " + r.describe()).c_str());
   return checked_number(key, *n, r);
 }
@@ -100,7 +105,7 @@ std::optional<double> TableReader::optional_number(const char* key, const Range&
 }
 
 std::int64_t TableReader::integer(const char* key, const Range& r) const {
-  const toml::node* n = node(key);
+  const toml::node* n = get(key);
   if (n == nullptr) fail_missing(key, ("an integer, " + r.describe()).c_str());
   const auto* i = n->as_integer();
   if (i == nullptr) fail(key, "wrong type, expected an integer (accepted: " + r.describe() + ")");
@@ -114,7 +119,7 @@ std::optional<std::int64_t> TableReader::optional_integer(const char* key, const
 }
 
 std::optional<bool> TableReader::optional_boolean(const char* key) const {
-  const toml::node* n = node(key);
+  const toml::node* n = get(key);
   if (n == nullptr) return std::nullopt;
   const auto* b = n->as_boolean();
   if (b == nullptr) fail(key, "wrong type, expected true or false");
@@ -122,7 +127,7 @@ std::optional<bool> TableReader::optional_boolean(const char* key) const {
 }
 
 std::optional<std::string> TableReader::optional_string(const char* key) const {
-  const toml::node* n = node(key);
+  const toml::node* n = get(key);
   if (n == nullptr) return std::nullopt;
   const auto* s = n->as_string();
   if (s == nullptr) fail(key, "wrong type, expected a string");
@@ -132,7 +137,7 @@ std::optional<std::string> TableReader::optional_string(const char* key) const {
 std::array<double, TableReader::kMaxArrayLength> TableReader::array_of(const char* key, std::size_t count,
                                                                        const Range& r) const {
   const std::string what = "an array of " + std::to_string(count) + " numbers, each " + r.describe();
-  const toml::node* n = node(key);
+  const toml::node* n = get(key);
   if (n == nullptr) fail_missing(key, what.c_str());
   const toml::array* a = n->as_array();
   if (a == nullptr || a->size() != count) fail(key, "expected " + what);

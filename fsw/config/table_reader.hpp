@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "config/known_keys.hpp"
 #include "config/scenario.hpp"
 
 namespace fsw::config {
@@ -31,10 +32,14 @@ Range closed(double lo, double hi);       // [lo, hi]
 
 class TableReader {
  public:
-  // `table` may be null (the table is absent: every key is then missing).
-  TableReader(std::string file, std::string table_name, const toml::table* table);
+  // `table` may be null (the table is absent: every key is then missing). With a schema, a read
+  // of a key the schema does not list is a programming error (std::logic_error): a key the
+  // parser reads is always one the unknown-key check accepts.
+  TableReader(std::string file, std::string table_name, const toml::table* table,
+              const TableSchema* schema = nullptr);
 
   bool has(const char* key) const;
+  const toml::node* get(const char* key) const;  // null when absent
   double number(const char* key, const Range& r) const;  // required, finite, in r
   std::optional<double> optional_number(const char* key, const Range& r) const;
   std::int64_t integer(const char* key, const Range& r) const;
@@ -49,9 +54,9 @@ class TableReader {
   // "<file>: [table].key = <value>: <reason>" for a check across keys (e.g. tf > t0).
   [[noreturn]] void fail(const char* key, const std::string& reason) const;
   const std::string& file() const { return file_; }
+  const std::string& table_name() const { return table_name_; }
 
  private:
-  const toml::node* node(const char* key) const;
   [[noreturn]] void fail_at(const char* key, const toml::node* n, const std::string& reason) const;
   [[noreturn]] void fail_missing(const char* key, const char* what) const;
   double checked_number(const char* key, const toml::node& n, const Range& r) const;
@@ -62,6 +67,7 @@ class TableReader {
   std::string file_;
   std::string table_name_;
   const toml::table* table_;
+  const TableSchema* schema_;
 };
 
 template <std::size_t N>

@@ -89,7 +89,7 @@ std::unique_ptr<SilPlant> formation_keeping_plant(const SimScenario& s, int k) {
 SimScenario load_sim_scenario(const std::string& path) {
   SimScenario s;
   s.file = config::load_sil_scenario(path);
-  s.fleet = config::load_fleet_table(path);
+  s.fleet = s.file.fleet;
   const auto nonzero = [](const auto& v) { return std::any_of(v.begin(), v.end(), [](double x) { return x != 0.0; }); };
   const auto& th = s.file.thrusters;
   if (s.reconfig() && nonzero(th.scale_error)) {

@@ -10,3 +10,14 @@ target_compile_definitions(test_fsw_config PRIVATE FSW_SCENARIO_DIR="${CMAKE_SOU
 add_test(NAME sim.cli_rejects_out_of_range_overrides
          COMMAND sh -c "for a in 'inf' '1e300' 'nan' '-1'; do $<TARGET_FILE:sim> -s ${CMAKE_SOURCE_DIR}/sim/scenarios/cho2013_sil.toml --lcm-url memq:// --lcm-url-fsw memq:// --can lcm --wait-fsw 0 --max-steps 1 -q --duration-periods $a; rc=$?; [ $rc -ne 0 ] && [ $rc -lt 128 ] || exit 1; done; for o in '--noise 2' '--disturbance 7' '--step-timeout-ms 99999999'; do $<TARGET_FILE:sim> -s ${CMAKE_SOURCE_DIR}/sim/scenarios/cho2013_sil.toml --lcm-url memq:// --lcm-url-fsw memq:// --can lcm --wait-fsw 0 --max-steps 1 -q $o; rc=$?; [ $rc -ne 0 ] && [ $rc -lt 128 ] || exit 1; done")
 set_tests_properties(sim.cli_rejects_out_of_range_overrides PROPERTIES LABELS unit TIMEOUT 60)
+# An unknown table or key (misspelt, or in the wrong table) is refused naming the nearest
+# accepted one; every shipped scenario file has only accepted names.
+fsw_add_gtest(test_scenario_keys SOURCES test_scenario_keys.cpp LIBS fsw_config LABELS unit TIMEOUT 60)
+target_compile_definitions(test_scenario_keys PRIVATE FSW_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/sim/scenarios")
+# sim and fsw refuse a misspelt key or table before opening any socket (strace), with the
+# library's message; inside a network namespace of its own (the control run opens LCM sockets).
+add_test(NAME config.cli_rejects_unknown_keys
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/ground/run_in_netns.sh ${FSW_DDS_CONFIG_FILE}
+                 bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_rejects_unknown_keys.sh $<TARGET_FILE_DIR:sim>
+                 ${CMAKE_SOURCE_DIR}/sim/scenarios ${CMAKE_CURRENT_BINARY_DIR}/cli_unknown_keys)
+set_tests_properties(config.cli_rejects_unknown_keys PROPERTIES LABELS unit TIMEOUT 60 SKIP_RETURN_CODE 77)

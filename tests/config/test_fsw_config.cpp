@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <sstream>
 
 #include "app/fsw_config.hpp"
 
@@ -82,6 +85,26 @@ TEST(FswConfig, WithoutAFileOnlyDesignFallbacksAndNoKeep) {
   EXPECT_FALSE(g.pd.enabled);
   EXPECT_FALSE(g.reconfig.enabled);
   EXPECT_EQ(s.cfg.base_period_ns, 100000000);
+}
+
+// The [fleet] table comes with the one load of the file: follower K of nested PCOs flies
+// radii_m[K-1]; a follower the fleet does not list (and a PCO fleet) keeps [fsw].rho0.
+TEST(FswConfig, EachFollowerOfNestedPcosFliesItsOwnRadius) {
+  std::stringstream base;
+  base << std::ifstream(kDir + "/cho2013_sil.toml").rdbuf();
+  const std::string path = (std::filesystem::temp_directory_path() / "fsw_config_nested_fleet.toml").string();
+  std::ofstream(path) << base.str() << "\n[fleet]\nfollowers = 3\nplacement = \"nested\"\nradii_m = [1000, 3000.5, 2500]\n";
+  const double expected[] = {1000.0, 3000.5, 2500.0, 2000.0};  // follower 4: not in the fleet, [fsw].rho0
+  for (std::uint32_t id = 1; id <= 4; ++id) {
+    fsw::app::FswScenario s = fsw::app::load_fsw_scenario(path);
+    EXPECT_EQ(s.fleet.followers, 3);
+    EXPECT_EQ(s.cfg.gnc.fk.rho0, 2000.0) << "before fly_as_follower: [fsw].rho0";
+    fsw::app::fly_as_follower(id, &s);
+    EXPECT_EQ(s.cfg.gnc.fk.rho0, expected[id - 1]) << "follower " << id;
+  }
+  fsw::app::FswScenario pco = fsw::app::load_fsw_scenario(kDir + "/cho2013_sil.toml");
+  fsw::app::fly_as_follower(2, &pco);
+  EXPECT_EQ(pco.cfg.gnc.fk.rho0, 2000.0);
 }
 
 }  // namespace

@@ -143,7 +143,7 @@ TEST(FleetSafety, MinimumDistancePairAndKeepOutEntries) {
 
 namespace {
 
-// A scenario file holding only `text` ([fleet] is read on its own).
+// A scenario file holding only `text` (every other table absent: its defaults).
 std::string fleet_file(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + "/fleet_" + name + ".toml";
   std::FILE* f = std::fopen(path.c_str(), "w");
@@ -154,7 +154,7 @@ std::string fleet_file(const std::string& name, const std::string& text) {
 
 std::string error_of(const std::string& name, const std::string& text) {
   try {
-    (void)fsw::config::load_fleet_table(fleet_file(name, text));
+    (void)fsw::config::load_sil_scenario(fleet_file(name, text));
   } catch (const fsw::config::ConfigError& e) {
     return e.what();
   }
@@ -162,14 +162,15 @@ std::string error_of(const std::string& name, const std::string& text) {
 }
 
 TEST(FleetTable, ParsesEachPlacementAndRefusesBadEntriesNamingTheKey) {
-  EXPECT_EQ(fsw::config::load_fleet_table(fleet_file("absent", "[sil]\nrate_hz = 10.0\n")).followers, 1);
-  const auto n = fsw::config::load_fleet_table(
-      fleet_file("nested", "[fleet]\nfollowers = 2\nplacement = \"nested\"\nradii_m = [1000, 3000.5]\nkeep_out_m = 50\n"));
+  EXPECT_EQ(fsw::config::load_sil_scenario(fleet_file("absent", "[sil]\nrate_hz = 10.0\n")).fleet.followers, 1);
+  const auto n = fsw::config::load_sil_scenario(
+                     fleet_file("nested", "[fleet]\nfollowers = 2\nplacement = \"nested\"\nradii_m = [1000, 3000.5]\nkeep_out_m = 50\n"))
+                     .fleet;
   EXPECT_EQ(n.followers, 2);
   EXPECT_EQ(n.placement, fsw::config::Placement::kNested);
   EXPECT_DOUBLE_EQ(n.rho0_of(2, 2000.0), 3000.5);
   EXPECT_DOUBLE_EQ(n.keep_out_m, 50.0);
-  const auto p = fsw::config::load_fleet_table(fleet_file("pco", "[fleet]\nfollowers = 4\n"));
+  const auto p = fsw::config::load_sil_scenario(fleet_file("pco", "[fleet]\nfollowers = 4\n")).fleet;
   EXPECT_DOUBLE_EQ(p.phase_of(3), std::numbers::pi);
   EXPECT_DOUBLE_EQ(p.rho0_of(3, 2000.0), 2000.0);
   EXPECT_NE(error_of("many", "[fleet]\nfollowers = 33\n").find("[fleet].followers"), std::string::npos);
