@@ -18,6 +18,7 @@ import json
 import os
 import signal
 import sys
+import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -41,6 +42,22 @@ def job_for(campaign, index, bin_dir, isolation):
     files = draws.scenario_files(campaign, drawn)
     return drawn, {"index": index, "files": files, "bin": os.path.abspath(bin_dir),
                    "timeout_s": campaign["timeout_s"], "isolation": isolation}
+
+
+def check_scenarios(campaign, bin_dir, isolation):
+    """Before anything flies: the campaign's base scenario and run 0's files (the base with the
+    campaign's overrides and draws) as sim reads them; CampaignError with sim's message if not."""
+    err = flight.scenario_error(bin_dir, campaign["scenario"])
+    if err:
+        raise campaign_file.CampaignError(f"{campaign['path']}: [campaign].scenario: {err}")
+    _, job = job_for(campaign, 0, bin_dir, isolation)
+    with tempfile.TemporaryDirectory(prefix="campaign-check-") as d:
+        for name, text in job["files"].items():
+            with open(os.path.join(d, name), "w") as f:
+                f.write(text)
+        err = flight.scenario_error(bin_dir, os.path.join(d, "scenario.toml"))
+    if err:
+        raise campaign_file.CampaignError(f"{campaign['path']}: the scenario written for run 0: {err}")
 
 
 def refly_command(campaign_path, index, out=None):
@@ -109,6 +126,7 @@ def _client(args):
 
 def cmd_run(args):
     campaign = campaign_file.load(args.campaign)
+    check_scenarios(campaign, args.bin, args.isolation)
     st = store.Store(args.out, campaign)
     modes = flight.mode_names(ROOT)
     pending = [i for i in range(campaign["runs"]) if not st.done(i)]
@@ -179,6 +197,7 @@ def cmd_refly(args):
     if not 0 <= args.run < campaign["runs"]:
         print(f"campaign: --run {args.run}: not in [0, {campaign['runs']})", file=sys.stderr)
         return 2
+    check_scenarios(campaign, args.bin, args.isolation)
     d, job = job_for(campaign, args.run, args.bin, args.isolation)
     result = flight.fly(job)
     r = flight.row(campaign, flight.mode_names(ROOT), args.run, d, result)

@@ -27,7 +27,10 @@
     end_mode = "KEEP"
 
 Every key is checked here; a bad one raises CampaignError naming the file, the key and what is
-accepted. The dispersions are offsets from the base scenario (see DISPERSIONS); draws.py makes them.
+accepted. A table or key the file does not have (a misspelling, a key in the wrong table) is refused
+the same way, with the nearest accepted name ("did you mean"), as the scenario files are
+(fsw/config/known_keys.hpp). The dispersions are offsets from the base scenario (see DISPERSIONS);
+draws.py makes them.
 """
 import math
 import os
@@ -70,6 +73,14 @@ FIGURES = ["e1_final_m", "e1_max_m", "e1_last5_m", "e2_final_m", "e2_max_m", "e2
            "e3_final_deg", "e3_max_deg", "e3_last5_deg", "e4_max", "delta_v_m_s", "energy_m2_s3",
            "impulse_N_s", "saturations", "limited_steps", "missed_steps"]
 
+CAMPAIGN_KEYS = ["name", "scenario", "runs", "seed", "duration_periods", "disturbance", "timeout_s",
+                 "step_timeout_ms"]
+CRITERIA_KEYS = ["end_mode"] + FIGURES
+DISPERSION_KEYS = {"normal": ["dist", "mean", "sigma", "bound"], "uniform": ["dist", "mean", "half_width"]}
+# The tables of the file and their keys ([dispersions.NAME] has the keys of its dist).
+TABLES = {"campaign": CAMPAIGN_KEYS, "sensors": list(SENSOR_KEYS), "dispersions": list(DISPERSIONS),
+          "criteria": CRITERIA_KEYS}
+
 MAX_RUNS = 1_000_000
 MAX_BOUND_SIGMAS = 10.0
 
@@ -80,6 +91,43 @@ class CampaignError(ValueError):
 
 def _fail(path, key, value, accepted):
     raise CampaignError(f"{path}: {key} = {value!r}: accepted: {accepted}")
+
+
+def edit_distance(a, b):
+    """Optimal-string-alignment distance (Levenshtein with adjacent transpositions, each edit 1),
+    as fsw/config/known_keys.cpp computes it."""
+    before, prev = None, list(range(len(b) + 1))
+    for i in range(1, len(a) + 1):
+        cur = [i] + [0] * len(b)
+        for j in range(1, len(b) + 1):
+            cur[j] = min(prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1]))
+            if i > 1 and j > 1 and a[i - 1] == b[j - 2] and a[i - 2] == b[j - 1]:
+                cur[j] = min(cur[j], before[j - 2] + 1)
+        before, prev = prev, cur
+    return prev[len(b)]
+
+
+def _nearest(name, accepted):
+    """The accepted name nearest to `name` (the first of equals)."""
+    return min(accepted, key=lambda a: edit_distance(name, a))
+
+
+def _unknown(path, table, name, is_table=False):
+    """CampaignError for the unknown `name` in `table` ("" for the file's top level):
+    "<file>: [campaign].runz: unknown key (did you mean [campaign].runs?)". A key that another
+    table has is pointed there."""
+    shown = (f"[{table}.{name}]" if table else f"[{name}]") if is_table else \
+        (f"[{table}].{name}" if table else name)
+    others = [t for t, keys in TABLES.items() if t != table and t != "dispersions" and name in keys]
+    if not is_table and others:
+        hint = " or ".join(f"[{t}].{name}" for t in others)
+    elif table == "dispersions":
+        hint = f"[dispersions.{_nearest(name, list(DISPERSIONS))}]"
+    elif not table:
+        hint = f"[{_nearest(name, list(TABLES))}]"
+    else:
+        hint = f"[{table}].{_nearest(name, TABLES[table])}"
+    raise CampaignError(f"{path}: {shown}: unknown {'table' if is_table else 'key'} (did you mean {hint}?)")
 
 
 def _number(path, key, v, lo=None, hi=None, lo_open=False):
@@ -107,17 +155,19 @@ def _dispersion(path, name, t):
     if name in UNSUPPORTED:
         raise CampaignError(f"{path}: {key}: not supported: {UNSUPPORTED[name]}")
     if name not in DISPERSIONS:
-        _fail(path, key, name, ", ".join(sorted(DISPERSIONS)))
+        _unknown(path, "dispersions", name, is_table=True)
     if not isinstance(t, dict):
         _fail(path, key, t, "a table")
     n = DISPERSIONS[name][0]
     dist = t.get("dist")
-    allowed = {"normal": {"dist", "mean", "sigma", "bound"}, "uniform": {"dist", "mean", "half_width"}}
-    if dist not in allowed:
+    if dist not in DISPERSION_KEYS:
         _fail(path, f"{key}.dist", dist, '"normal" or "uniform"')
-    extra = set(t) - allowed[dist]
-    if extra:
-        _fail(path, f"{key}.{sorted(extra)[0]}", t[sorted(extra)[0]], ", ".join(sorted(allowed[dist])))
+    for k in t:
+        if k not in DISPERSION_KEYS[dist]:
+            other = [d for d, keys in DISPERSION_KEYS.items() if k in keys]
+            hint = f"[dispersions.{name}].{_nearest(k, DISPERSION_KEYS[dist])}"
+            why = f" (a key of dist = \"{other[0]}\")" if other else f" (did you mean {hint}?)"
+            raise CampaignError(f"{path}: [dispersions.{name}].{k}: unknown key for dist = \"{dist}\"{why}")
     d = {"dist": dist, "n": n, "mean": _vector(path, f"{key}.mean", t.get("mean", 0.0), n)}
     if dist == "normal":
         if "sigma" not in t:
@@ -143,6 +193,8 @@ def _dispersion(path, name, t):
 
 
 def _criteria(path, t):
+    if not isinstance(t, dict):
+        _fail(path, "[criteria]", t, "a table")
     out = {}
     for k, v in t.items():
         if k == "end_mode":
@@ -152,7 +204,7 @@ def _criteria(path, t):
         elif k in FIGURES:
             out[k] = _number(path, f"[criteria].{k}", v, lo=0.0)
         else:
-            _fail(path, f"[criteria].{k}", v, "end_mode or one of " + ", ".join(FIGURES))
+            _unknown(path, "criteria", k)
     return out
 
 
@@ -164,19 +216,17 @@ def load(path):
             raw = tomllib.load(f)
     except (OSError, tomllib.TOMLDecodeError) as e:
         raise CampaignError(f"{path}: {e}") from None
-    extra = set(raw) - {"campaign", "sensors", "dispersions", "criteria", "faults"}
-    if extra:
-        _fail(path, f"[{sorted(extra)[0]}]", "...", "[campaign], [sensors], [dispersions.*], [criteria]")
     if "faults" in raw:
         raise CampaignError(f"{path}: [faults]: not supported: the fsw and plant have no fault injection yet")
+    for k, v in raw.items():  # in file order (tomllib keeps it)
+        if k not in TABLES:
+            _unknown(path, "", k, is_table=isinstance(v, dict))
     c = raw.get("campaign")
     if not isinstance(c, dict):
         raise CampaignError(f"{path}: [campaign] table missing")
-    known = {"name", "scenario", "runs", "seed", "duration_periods", "disturbance", "timeout_s",
-             "step_timeout_ms"}
     for k in c:
-        if k not in known:
-            _fail(path, f"[campaign].{k}", c[k], ", ".join(sorted(known)))
+        if k not in CAMPAIGN_KEYS:
+            _unknown(path, "campaign", k)
     for k in ("name", "scenario", "runs", "seed"):
         if k not in c:
             _fail(path, f"[campaign].{k}", None, "required")
@@ -206,9 +256,11 @@ def load(path):
             _fail(path, "[campaign].disturbance", c["disturbance"], "true or false")
         out["disturbance"] = c["disturbance"]
     sensors = {}
+    if not isinstance(raw.get("sensors", {}), dict):
+        _fail(path, "[sensors]", raw["sensors"], "a table")
     for k, v in raw.get("sensors", {}).items():
         if k not in SENSOR_KEYS:
-            _fail(path, f"[sensors].{k}", v, ", ".join(SENSOR_KEYS))
+            _unknown(path, "sensors", k)
         if SENSOR_KEYS[k] is bool:
             if not isinstance(v, bool):
                 _fail(path, f"[sensors].{k}", v, "true or false")

@@ -53,6 +53,22 @@ def fly(job):
         shutil.rmtree(scratch, ignore_errors=True)
 
 
+def scenario_error(bin_dir, path):
+    """'' when sim accepts the SIL scenario at `path` and its paper file, else sim's message. sim
+    reads them with the library the fsw uses (fsw/config: every key range-checked, an unknown
+    table or key refused) and --print-followers exits before any socket is opened."""
+    sim = os.path.join(bin_dir, "sim")
+    if not os.access(sim, os.X_OK):
+        return f"{sim}: no sim program (--bin)"
+    try:
+        p = subprocess.run([sim, "-s", path, "--print-followers"], capture_output=True, text=True, timeout=60)
+    except subprocess.TimeoutExpired:
+        return f"{sim} -s {path} --print-followers did not end"
+    if p.returncode == 0:
+        return ""
+    return (p.stderr.strip().splitlines() or [f"sim exit status {p.returncode}"])[-1]
+
+
 def task_command():
     return [sys.executable, os.path.abspath(__file__)]
 

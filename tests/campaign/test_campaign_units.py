@@ -195,13 +195,62 @@ def test_refusals():
                   ["positive"]), "a mass error that could make the mass <= 0 refused")
     check(refused(campaign_text("[dispersions.position_error_hill]\ndist = \"lognormal\"\nsigma = 1.0\n"),
                   ["dist"]), "unknown distribution refused")
-    check(refused(campaign_text("[criteria]\ne9 = 1.0\n"), ["e9", "accepted"]), "unknown criterion refused")
+    check(refused(campaign_text("[criteria]\ne9 = 1.0\n"), ["[criteria].e9: unknown key (did you mean"]),
+          "unknown criterion refused")
     check(refused(campaign_text("", runs=0), ["runs"]), "runs = 0 refused")
     check(refused(campaign_text("").replace("seed = 7", "seed = 7\nstep_timeout_ms = 0"), ["step_timeout_ms"]),
           "step_timeout_ms = 0 refused")
     check(refused(campaign_text("", seed=-1), ["seed"]), "negative seed refused")
     check(refused(campaign_text("[sensors]\nnoise = 1\n"), ["noise", "true or false"]),
           "[sensors].noise must be a boolean")
+
+
+def error_of(text):
+    """(the file's path, the CampaignError text of loading `text`; "" if it loads)."""
+    with tempfile.NamedTemporaryFile("w", suffix=".toml", delete=False) as f:
+        f.write(text)
+    try:
+        campaign_file.load(f.name)
+        return f.name, ""
+    except campaign_file.CampaignError as e:
+        return f.name, str(e)
+    finally:
+        os.unlink(f.name)
+
+
+def test_unknown_names():
+    # OSA distance: kitten -> sitting 3 (Wagner-Fischer), "CA" -> "ABC" 3 (OSA; 2 unrestricted), a swap 1.
+    check([campaign_file.edit_distance(a, b) for a, b in (("kitten", "sitting"), ("CA", "ABC"), ("ab", "ba"),
+                                                          ("", "abc"), ("runs", "runs"))] == [3, 3, 1, 3, 0],
+          "edit distance: kitten/sitting 3, CA/ABC 3, ab/ba 1, ''/abc 3, equal 0")
+    cases = [  # (file text, the error after "<file>: ")
+        (campaign_text("").replace("runs = 20", "runz = 20"),
+         "[campaign].runz: unknown key (did you mean [campaign].runs?)"),
+        (campaign_text("[sensor]\nnoise = true\n"), "[sensor]: unknown table (did you mean [sensors]?)"),
+        (campaign_text("[sensors]\nnoise = true\nposition_sigm = 0.05\n"),
+         "[sensors].position_sigm: unknown key (did you mean [sensors].position_sigma?)"),
+        (campaign_text("").replace("seed = 7", "seed = 7\nnoise = true"),
+         "[campaign].noise: unknown key (did you mean [sensors].noise?)"),
+        (campaign_text("[sensors]\nduration_periods = 0.5\n"),
+         "[sensors].duration_periods: unknown key (did you mean [campaign].duration_periods?)"),
+        ("runs = 20\n" + campaign_text(""), "runs: unknown key (did you mean [campaign].runs?)"),
+        (campaign_text("[dispersions.position_eror_hill]\ndist = \"normal\"\nsigma = 0.03\n"),
+         "[dispersions.position_eror_hill]: unknown table (did you mean [dispersions.position_error_hill]?)"),
+        (campaign_text("[dispersions.mass_error]\ndist = \"uniform\"\nhalf_widht = 0.02\n"),
+         "[dispersions.mass_error].half_widht: unknown key for dist = \"uniform\" "
+         "(did you mean [dispersions.mass_error].half_width?)"),
+        (campaign_text("[dispersions.mass_error]\ndist = \"uniform\"\nhalf_width = 0.02\nsigma = 0.01\n"),
+         "[dispersions.mass_error].sigma: unknown key for dist = \"uniform\" (a key of dist = \"normal\")"),
+        (campaign_text("[criteria]\ne1_last5 = 0.1\n"), "[criteria].e1_last5: unknown key (did you mean [criteria].e1_last5_m?)"),
+    ]
+    for text, want in cases:
+        path, got = error_of(text)
+        check(got == f"{path}: {want}", f"refused: {want} (got: {got[len(path) + 2:] if got else 'loaded'})")
+    # The examples shipped with the runner have only accepted names.
+    for name in sorted(os.listdir(os.path.join(ROOT, "sim", "campaign", "examples"))):
+        if name.endswith(".toml"):
+            c = campaign_file.load(os.path.join(ROOT, "sim", "campaign", "examples", name))
+            check(c["runs"] >= 1, f"examples/{name} loads")
 
 
 def test_toml_roundtrip():
