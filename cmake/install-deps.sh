@@ -13,6 +13,7 @@ debs=(
   qemu-system-x86 linux-image-amd64 busybox-static
   cyclonedds-dev cyclonedds-tools libncurses-dev chromium
   libssl-dev openssl
+  strace
 )
 
 missing=()

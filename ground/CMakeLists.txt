@@ -17,6 +17,8 @@ add_library(ground_core STATIC
 target_include_directories(ground_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ground_core PUBLIC fsw_dds_bridge fsw_telecommand fsw_dds_types fsw_security PkgConfig::TOMLPP
   PRIVATE project_warnings)
+# The limits file's "did you mean" (fsw/config/known_keys.hpp: edit distance).
+target_link_libraries(ground_core PRIVATE fsw_config)
 
 add_executable(ground-console console/console_main.cpp console/dashboard.cpp)
 target_include_directories(ground-console SYSTEM PRIVATE ${CURSES_INCLUDE_DIRS})

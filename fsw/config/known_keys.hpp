@@ -24,6 +24,9 @@ struct TableSchema {
 // "stale_limt" -> "stale_limit" 1, "reconfiguartion" -> "reconfiguration" 1.
 std::size_t edit_distance(std::string_view a, std::string_view b);
 
+// The candidate nearest to `name` by edit_distance (the first of equals); empty without any.
+std::string_view nearest_name(std::string_view name, std::span<const std::string_view> candidates);
+
 // The schema table called `name`, or null.
 const TableSchema* find_table(std::span<const TableSchema> schema, std::string_view name);
 

@@ -2,8 +2,13 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <sstream>
+#include <span>
+#include <string_view>
+#include <vector>
 
+#include "config/known_keys.hpp"
 #include "console/points.hpp"
 
 namespace ground {
@@ -46,8 +51,49 @@ void LimitsMonitor::add(const LimitDef& def) {
 
 namespace {
 
+constexpr std::string_view kTables[] = {"limits"};  // the file's tables
+constexpr std::string_view kThresholds[] = {"red_low", "yellow_low", "yellow_high", "red_high"};
+
+std::string nearest(std::string_view name, std::span<const std::string_view> accepted) {
+  return std::string(fsw::config::nearest_name(name, accepted));  // by edit distance
+}
+
+// An unknown table, point or key: the file, the name and the nearest accepted one.
+bool unknown_names(const toml::table& t, const std::string& origin, std::string* error) {
+  for (const auto& [key, node] : t) {
+    const std::string_view k = key.str();
+    if (std::find(std::begin(kTables), std::end(kTables), k) != std::end(kTables)) continue;
+    *error = origin + ": [" + std::string(k) + "]: unknown table (did you mean [" +
+             nearest(k, kTables) + "]?)";
+    return false;
+  }
+  const toml::table* lim = t["limits"].as_table();
+  if (lim == nullptr) return true;
+  std::vector<std::string_view> points;
+  for (const Point& p : telemetry_points()) points.emplace_back(p.name);
+  for (const auto& [key, node] : *lim) {
+    const std::string name(key.str());
+    if (point_index(name) < 0) {
+      *error = origin + ": [limits." + name + "]: unknown telemetry point (did you mean [limits." +
+               nearest(name, points) + "]?)";
+      return false;
+    }
+    const toml::table* p = node.as_table();
+    if (p == nullptr) continue;  // load_table reports it
+    for (const auto& [k, v] : *p) {
+      const std::string_view kn = k.str();
+      if (std::find(std::begin(kThresholds), std::end(kThresholds), kn) != std::end(kThresholds)) continue;
+      *error = origin + ": [limits." + name + "]." + std::string(kn) + ": unknown key (did you mean [limits." + name +
+               "]." + nearest(kn, kThresholds) + "?)";
+      return false;
+    }
+  }
+  return true;
+}
+
 bool load_table(const toml::table& t, const std::string& origin, std::vector<LimitDef>* defs,
                 std::string* error) {
+  if (!unknown_names(t, origin, error)) return false;
   const toml::table* lim = t["limits"].as_table();
   if (lim == nullptr) {
     *error = origin + ": no [limits] table";

@@ -8,6 +8,9 @@ set -u
 bin=$1 scenarios=$2 work=$3
 command -v strace >/dev/null 2>&1 || { echo "SKIP: strace not installed"; exit 77; }
 rm -rf "$work" && mkdir -p "$work" || exit 1
+# Under the asan preset LeakSanitizer's exit-time check clones a tracer task (and cannot ptrace
+# under strace): leaks are the asan runs' business, not this test's.
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
 failures=0
 
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }

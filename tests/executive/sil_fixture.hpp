@@ -8,8 +8,7 @@
 #include <numbers>
 #include <string>
 
-#include <toml++/toml.h>
-
+#include "app/fsw_config.hpp"
 #include "executive/gnc_cycle.hpp"
 #include "gnc/attitude/quaternion.hpp"
 #include "plant/plant.hpp"
@@ -66,28 +65,10 @@ inline std::string scenario_path(const char* file) {
 }
 
 // RECONFIG: case 1 of Yoshimura 2018, the [reconfiguration], [vehicle] and [fsw] tables of the
-// scenario file (read as fsw reads them).
+// scenario file, read and mapped as fsw reads them (fsw/config, fsw/app/fsw_config).
 inline executive::GncConfig reconfig_gnc_config(const char* file = "yoshimura2018_case1_sil.toml") {
-  const toml::table t = toml::parse_file(scenario_path(file));
   executive::GncConfig c;
-  auto& r = c.reconfig;
-  const auto num = [&](const char* table, const char* key) { return t[table][key].value_or(0.0); };
-  r.enabled = true;
-  r.omega = num("reconfiguration", "omega");
-  r.x_i = num("reconfiguration", "x_initial");
-  r.y_i = num("reconfiguration", "y_initial");
-  r.a_final = num("reconfiguration", "a_final");
-  r.psi_offset = num("reconfiguration", "psi_offset_deg") * std::numbers::pi / 180.0;
-  r.t0 = num("reconfiguration", "t0");
-  r.tf = num("reconfiguration", "tf");
-  r.vehicle.mass = num("vehicle", "mass");
-  r.vehicle.jz = num("vehicle", "jz");
-  r.vehicle.beta1 = num("vehicle", "beta1");
-  r.vehicle.beta2 = num("vehicle", "beta2");
-  r.step.gains.k_angle = num("fsw", "k_angle");
-  r.step.gains.k_rate = num("fsw", "k_rate");
-  r.step.torque_margin = num("fsw", "torque_margin");
-  r.max_thrust = num("fsw", "max_thrust");
+  c.reconfig = app::load_fsw_scenario(scenario_path(file)).cfg.gnc.reconfig;
   c.initial_mode = executive::Mode::kReconfig;
   return c;
 }

@@ -7,7 +7,8 @@
 // The custom mutator works on lines: a `key = value` line gets a value on or across a range
 // bound (0, -0, +-1, nan, inf, huge, tiny, 1000, integers past 64 bits, strings, booleans, arrays
 // of every length), a line is dropped, duplicated or moved to another table, a table header is
-// renamed or repeated; otherwise libFuzzer's byte mutation (with the keys' dictionary) runs.
+// renamed (to another table, or a misspelt one), nested or repeated; otherwise libFuzzer's byte
+// mutation (with the keys' dictionary) runs.
 #include <unistd.h>
 
 #include <cstddef>
@@ -110,7 +111,8 @@ extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t* data, std::size_t s
         static const char* const kTables[] = {"[scenario]", "[sil]", "[sensors]", "[thrusters]", "[fsw]",
                                               "[fsw.pd]", "[reconfiguration]", "[vehicle]", "[earth]",
                                               "[leader]", "[follower]", "[formation]", "[attitude]",
-                                              "[control]", "[pd]", "[run]", "[[sil]]", "[fsw.pd.x]"};
+                                              "[control]", "[pd]", "[run]", "[[sil]]", "[fsw.pd.x]",
+                                              "[fleet]", "[recofiguration]", "[fsw.pdd]"};
         lines[j] = kTables[r.below(sizeof kTables / sizeof kTables[0])];
       }
       break;

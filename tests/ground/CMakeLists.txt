@@ -98,3 +98,7 @@ endforeach()
 # Benchmark (a program): telecommand verification time against the control cycle.
 add_executable(bench-auth bench_auth.cpp)
 target_link_libraries(bench-auth PRIVATE fsw_telecommand fsw_security benchmark::benchmark test_warnings)
+
+# The limits file's unknown tables, points and keys, each with the nearest accepted name.
+fsw_add_gtest(test_ground_limits_keys SOURCES test_limits_keys.cpp LIBS ground_core LABELS ground TIMEOUT 60)
+target_compile_definitions(test_ground_limits_keys PRIVATE GROUND_SOURCE_DIR="${CMAKE_SOURCE_DIR}/ground")
