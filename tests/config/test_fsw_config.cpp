@@ -89,7 +89,7 @@ TEST(FswConfig, WithoutAFileOnlyDesignFallbacksAndNoKeep) {
 
 // The [fleet] table comes with the one load of the file: follower K of nested PCOs flies
 // radii_m[K-1]; a follower the fleet does not list (and a PCO fleet) keeps [fsw].rho0.
-TEST(FswConfig, EachFollowerOfNestedPcosFliesItsOwnRadius) {
+TEST(FswConfig, NestedPcoScenarioGivesEachFollowerItsOwnRadius) {
   std::stringstream base;
   base << std::ifstream(kDir + "/cho2013_sil.toml").rdbuf();
   const std::string path = (std::filesystem::temp_directory_path() / "fsw_config_nested_fleet.toml").string();
