@@ -13,9 +13,12 @@ add_library(ground_core STATIC
   console/signer.cpp
   console/console.cpp
   console/fleet_view.cpp
+  console/latency_stats.cpp
+  console/summary.cpp
 )
 target_include_directories(ground_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ground_core PUBLIC fsw_dds_bridge fsw_telecommand fsw_dds_types fsw_security PkgConfig::TOMLPP
+  nlohmann_json::nlohmann_json
   PRIVATE project_warnings)
 
 add_executable(ground-console console/console_main.cpp console/dashboard.cpp)

@@ -156,34 +156,142 @@ const char* to_string(AckRejection r) {
     case AckRejection::kOutOfOrder: return "out_of_order";
     case AckRejection::kBadStage: return "bad_stage";
     case AckRejection::kKindMismatch: return "kind_mismatch";
+    case AckRejection::kNotAddressed: return "not_addressed";
     case AckRejection::kCount: break;
   }
   return "?";
 }
 
-void VerificationTracker::sent(std::uint64_t cmd_id, const std::string& text, std::int64_t now_ns, int kind) {
+const CommandLeg* CommandRecord::leg(std::uint32_t spacecraft_id) const {
+  for (const auto& l : legs) {
+    if (l.spacecraft_id == spacecraft_id) return &l;
+  }
+  return nullptr;
+}
+
+namespace {
+
+bool bad_final(fd::Stage s) { return s == fd::Stage::kRejected || s == fd::Stage::kFailed || s == fd::Stage::kTimedOut; }
+
+// The record's own fields from its legs (see CommandRecord).
+void aggregate(CommandRecord* r) {
+  r->final = !r->legs.empty();
+  r->any = false;
+  r->stages = r->legs.empty() ? std::vector<fd::Stage>{} : r->legs.front().stages;
+  for (const auto& l : r->legs) {
+    r->final = r->final && l.final;
+    r->any = r->any || l.any;
+    std::size_t n = 0;
+    while (n < r->stages.size() && n < l.stages.size() && r->stages[n] == l.stages[n]) ++n;
+    r->stages.resize(n);
+  }
+  if (r->legs.size() == 1) {
+    r->last = r->legs.front().last;
+    r->reason = r->legs.front().reason;
+    return;
+  }
+  r->reason.clear();
+  r->last = r->stages.empty() ? fd::Stage::kReceived : r->stages.back();
+  bool bad = false;
+  for (const auto& l : r->legs) {
+    if (!bad && l.final && bad_final(l.last)) {
+      r->last = l.last;
+      bad = true;
+    }
+    if (!l.reason.empty()) {
+      if (!r->reason.empty()) r->reason += "; ";
+      r->reason += "sc " + std::to_string(l.spacecraft_id) + ": " + l.reason;
+    }
+  }
+}
+
+// The stages the flight software sends, in order: RECEIVED, then ACCEPTED or REJECTED, then
+// (after ACCEPTED) EXECUTED or FAILED.
+AckRejection next_stage_check(const CommandLeg& r, fd::Stage s) {
+  if (s > fd::Stage::kFailed) return AckRejection::kBadStage;  // kTimedOut is the ground's
+  if (r.final) return AckRejection::kAfterFinal;
+  for (const auto seen : r.stages) {
+    if (seen == s) return AckRejection::kDuplicateStage;
+  }
+  const bool ok = r.any ? ((r.last == fd::Stage::kReceived && (s == fd::Stage::kAccepted || s == fd::Stage::kRejected)) ||
+                           (r.last == fd::Stage::kAccepted && (s == fd::Stage::kExecuted || s == fd::Stage::kFailed)))
+                        : s == fd::Stage::kReceived;
+  return ok ? AckRejection::kNone : AckRejection::kOutOfOrder;
+}
+
+}  // namespace
+
+FollowerCommandStats* VerificationTracker::stats(std::uint32_t spacecraft_id) {
+  for (auto& [id, s] : per_follower_) {
+    if (id == spacecraft_id) return &s;
+  }
+  return nullptr;
+}
+
+const FollowerCommandStats* VerificationTracker::stats_of(std::uint32_t spacecraft_id) const {
+  for (const auto& [id, s] : per_follower_) {
+    if (id == spacecraft_id) return &s;
+  }
+  return nullptr;
+}
+
+void VerificationTracker::sent(std::uint64_t cmd_id, const std::string& text, std::int64_t now_ns, int kind,
+                               std::uint32_t target, const std::vector<std::uint32_t>& addressed) {
   CommandRecord r;
   r.cmd_id = cmd_id;
   r.text = text;
   r.sent_ns = now_ns;
   r.kind = kind;
+  r.target = target;
+  for (const auto id : addressed) {
+    if (r.legs.size() == kMaxFollowers || r.leg(id) != nullptr) continue;
+    r.legs.push_back(CommandLeg{id, {}, {}, false, fd::Stage::kReceived, false});
+    FollowerCommandStats* st = stats(id);
+    if (st == nullptr && per_follower_.size() < kMaxFollowers) {
+      per_follower_.emplace_back(id, FollowerCommandStats{});
+      st = &per_follower_.back().second;
+    }
+    if (st != nullptr) ++st->sent;
+  }
+  aggregate(&r);
   const auto old = records_.find(cmd_id);
   if (old != records_.end()) {  // an id used twice (not by this console): forget the old one
     if (old->second.final) completed_.erase(std::find(completed_.begin(), completed_.end(), cmd_id));
     records_.erase(old);
   }
+  const bool final = r.final;  // no leg at all: nothing to wait for
   records_.emplace(cmd_id, std::move(r));
+  if (final) completed(cmd_id);
   if (outstanding() > kMaxOutstanding) {
     for (auto& [id, o] : records_) {
       if (o.final) continue;
-      o.final = true;
-      o.last = fd::Stage::kTimedOut;
-      o.stages.push_back(fd::Stage::kTimedOut);
-      o.reason = "too many outstanding commands";
+      for (auto& l : o.legs) {
+        if (!l.final) apply(&o, &l, fd::Stage::kTimedOut, "too many outstanding commands");
+      }
       completed(id);
       break;
     }
   }
+}
+
+void VerificationTracker::apply(CommandRecord* r, CommandLeg* leg, fd::Stage stage, const std::string& reason) {
+  FollowerCommandStats* st = stats(leg->spacecraft_id);
+  if (st != nullptr && !leg->any && stage != fd::Stage::kTimedOut) ++st->acked;
+  leg->stages.push_back(stage);
+  leg->last = stage;
+  if (stage != fd::Stage::kTimedOut) leg->any = true;
+  if (stage == fd::Stage::kRejected || stage == fd::Stage::kFailed || stage == fd::Stage::kTimedOut) leg->reason = reason;
+  if (stage == fd::Stage::kRejected || stage == fd::Stage::kExecuted || stage == fd::Stage::kFailed ||
+      stage == fd::Stage::kTimedOut) {
+    leg->final = true;
+    if (st != nullptr) {
+      if (stage == fd::Stage::kExecuted) ++st->executed;
+      else if (stage == fd::Stage::kRejected) ++st->rejected;
+      else if (stage == fd::Stage::kFailed) ++st->failed;
+      else ++st->timed_out;
+    }
+  }
+  aggregate(r);
 }
 
 void VerificationTracker::completed(std::uint64_t cmd_id) {
@@ -201,74 +309,71 @@ std::uint64_t VerificationTracker::rejected_total() const {
   return n;
 }
 
-namespace {
-// The stages the flight software sends, in order: RECEIVED, then ACCEPTED or REJECTED, then
-// (after ACCEPTED) EXECUTED or FAILED.
-AckRejection next_stage_check(const CommandRecord& r, fd::Stage s) {
-  if (s > fd::Stage::kFailed) return AckRejection::kBadStage;  // kTimedOut is the ground's
-  if (r.final) return AckRejection::kAfterFinal;
-  for (const auto seen : r.stages) {
-    if (seen == s) return AckRejection::kDuplicateStage;
-  }
-  const bool ok = r.any ? ((r.last == fd::Stage::kReceived && (s == fd::Stage::kAccepted || s == fd::Stage::kRejected)) ||
-                           (r.last == fd::Stage::kAccepted && (s == fd::Stage::kExecuted || s == fd::Stage::kFailed)))
-                        : s == fd::Stage::kReceived;
-  return ok ? AckRejection::kNone : AckRejection::kOutOfOrder;
-}
-}  // namespace
-
 bool VerificationTracker::on_ack(const CommandAck& ack, std::int64_t /*now_ns*/, AckRejection* why) {
   AckRejection rej = AckRejection::kNone;
   const auto it = records_.find(ack.cmd_id);
   const auto stage = static_cast<fd::Stage>(ack.stage);
+  CommandLeg* leg = nullptr;
   if (it == records_.end()) {
     rej = AckRejection::kUnknownCommand;
-  } else if (it->second.kind >= 0 && it->second.kind != static_cast<int>(ack.kind) && !it->second.final) {
-    rej = AckRejection::kKindMismatch;
   } else {
-    rej = next_stage_check(it->second, stage);
+    for (auto& l : it->second.legs) {
+      if (l.spacecraft_id == ack.spacecraft_id) leg = &l;
+    }
+    if (leg == nullptr) rej = AckRejection::kNotAddressed;
+    else if (it->second.kind >= 0 && it->second.kind != static_cast<int>(ack.kind) && !leg->final) rej = AckRejection::kKindMismatch;
+    else rej = next_stage_check(*leg, stage);
   }
   if (why != nullptr) *why = rej;
   if (rej != AckRejection::kNone) {
     ++rejected_[static_cast<std::size_t>(rej)];
+    if (FollowerCommandStats* st = stats(ack.spacecraft_id)) ++st->acks_rejected;
     return false;
   }
   CommandRecord& r = it->second;
-  r.stages.push_back(stage);
-  r.last = stage;
-  r.any = true;
-  if (stage == fd::Stage::kRejected || stage == fd::Stage::kFailed) {
-    r.reason = ack.text;
-  }
-  if (stage == fd::Stage::kRejected || stage == fd::Stage::kExecuted || stage == fd::Stage::kFailed) {
-    r.final = true;
-    completed(r.cmd_id);
-  }
+  const bool was_final = r.final;
+  apply(&r, leg, stage, ack.text);
+  if (r.final && !was_final) completed(r.cmd_id);
   return true;
 }
 
-std::vector<std::uint64_t> VerificationTracker::check_timeouts(std::int64_t now_ns, std::int64_t timeout_ns) {
-  std::vector<std::uint64_t> out;
+std::vector<TimedOut> VerificationTracker::check_timeouts(std::int64_t now_ns, std::int64_t timeout_ns) {
+  std::vector<TimedOut> out;
+  std::vector<std::uint64_t> done;
   for (auto& [id, r] : records_) {
-    if (!r.final && now_ns - r.sent_ns > timeout_ns) {
-      r.final = true;
-      r.last = fd::Stage::kTimedOut;
-      r.stages.push_back(fd::Stage::kTimedOut);
-      out.push_back(id);
+    if (r.final || now_ns - r.sent_ns <= timeout_ns) continue;
+    for (auto& l : r.legs) {
+      if (l.final) continue;
+      apply(&r, &l, fd::Stage::kTimedOut, "");
+      out.push_back(TimedOut{id, l.spacecraft_id});
     }
+    if (r.final) done.push_back(id);
   }
-  for (const auto id : out) completed(id);
+  for (const auto id : done) completed(id);
   return out;
 }
 
 std::string VerificationTracker::stages_text(const CommandRecord& r) {
-  std::string s;
-  for (std::size_t i = 0; i < r.stages.size(); ++i) {
-    if (i) s += " > ";
-    s += fd::to_string(r.stages[i]);
+  auto leg_text = [](const std::vector<fd::Stage>& stages) {
+    std::string s;
+    for (std::size_t i = 0; i < stages.size(); ++i) {
+      if (i) s += " > ";
+      s += fd::to_string(stages[i]);
+    }
+    return s.empty() ? std::string("SENT") : s;
+  };
+  if (r.legs.size() <= 1) {
+    std::string s = leg_text(r.stages);
+    if (!r.reason.empty()) s += " (" + r.reason + ")";
+    return s;
   }
-  if (s.empty()) s = "SENT";
-  if (!r.reason.empty()) s += " (" + r.reason + ")";
+  // A broadcast: where each follower is ("sc 1 EXECUTED, sc 2 REJECTED (reason), sc 3 SENT").
+  std::string s;
+  for (const auto& l : r.legs) {
+    if (!s.empty()) s += ", ";
+    s += "sc " + std::to_string(l.spacecraft_id) + " " + (l.stages.empty() ? "SENT" : fd::to_string(l.last));
+    if (!l.reason.empty()) s += " (" + l.reason + ")";
+  }
   return s;
 }
 

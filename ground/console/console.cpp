@@ -25,61 +25,65 @@ double percentile(std::vector<std::int64_t> v, double p) {
   return static_cast<double>(v[std::min(i, v.size() - 1)]);
 }
 
-std::size_t LatencyStats::bin(std::uint64_t v) {
-  if (v < kSub) return static_cast<std::size_t>(v);
-  const int k = 63 - __builtin_clzll(v);  // >= kSubBits
-  const std::uint64_t sub = (v >> (k - kSubBits)) & (kSub - 1);
-  return kSub + static_cast<std::size_t>(k - kSubBits) * kSub + static_cast<std::size_t>(sub);
+Console::Console(const Options& o) : opt_(o), fleet_(o.stale_s, o.lost_s) {
+  next_cmd_ = (static_cast<std::uint64_t>(getpid()) << 32) | 1u;
 }
 
-double LatencyStats::bin_mid(std::size_t b) {
-  if (b < kSub) return static_cast<double>(b);
-  const int k = static_cast<int>((b - kSub) / kSub) + kSubBits;
-  const double sub = static_cast<double>((b - kSub) % kSub);
-  const double width = std::ldexp(1.0, k - kSubBits);
-  return std::ldexp(1.0, k) + (sub + 0.5) * width;
+void Console::set_limits(const LimitsConfig& c) {
+  limits_config_ = c;
+  fleet_.configure(c);
+  unseen_limits_ = LimitsMonitor(c.defs_for(opt_.spacecraft_id));
 }
 
-void LatencyStats::add(std::int64_t v) {
-  if (n_ == 0 || v < min_) min_ = v;
-  if (n_ == 0 || v > max_) max_ = v;
-  ++n_;
-  ++bins_[bin(v < 0 ? 0u : static_cast<std::uint64_t>(v))];  // negative (clock skew): bin 0
+const LimitsMonitor& Console::limits() const {
+  const FleetRow* r = fleet_.row(opt_.spacecraft_id);
+  return r != nullptr ? r->limits : unseen_limits_;
 }
 
-double LatencyStats::percentile(double p) const {
-  if (n_ == 0) return 0.0;
-  if (p >= 100.0) return static_cast<double>(max_);
-  const auto rank = static_cast<std::uint64_t>(p / 100.0 * static_cast<double>(n_ - 1) + 0.5);
-  std::uint64_t seen = 0;
-  for (std::size_t b = 0; b < kBins; ++b) {
-    seen += bins_[b];
-    if (seen > rank) {
-      return std::clamp(bin_mid(b), static_cast<double>(min_), static_cast<double>(max_));
-    }
-  }
-  return static_cast<double>(max_);
+const Telemetry* Console::latest() const {
+  const FleetRow* r = fleet_.row(opt_.spacecraft_id);
+  return r != nullptr ? &r->latest : nullptr;
 }
 
-const char* to_string(TelemetryRejection r) {
-  switch (r) {
-    case TelemetryRejection::kNone: return "none";
-    case TelemetryRejection::kJumpAhead: return "jump_ahead";
-    case TelemetryRejection::kBackwards: return "backwards";
-    case TelemetryRejection::kDuplicate: return "duplicate";
-    case TelemetryRejection::kCount: break;
-  }
-  return "?";
+std::int64_t Console::latest_recv_ns() const {
+  const FleetRow* r = fleet_.row(opt_.spacecraft_id);
+  return r != nullptr ? r->recv_ns : 0;
+}
+
+std::uint64_t Console::telemetry_count() const {
+  const FleetRow* r = fleet_.row(opt_.spacecraft_id);
+  return r != nullptr ? r->samples : 0;
+}
+
+std::uint64_t Console::telemetry_gaps() const {
+  const FleetRow* r = fleet_.row(opt_.spacecraft_id);
+  return r != nullptr ? r->gaps : 0;
+}
+
+std::int64_t Console::first_recv_ns() const {
+  const FleetRow* r = fleet_.row(opt_.spacecraft_id);
+  return r != nullptr ? r->first_recv_ns : 0;
+}
+
+const LatencyStats& Console::latency() const {
+  static const LatencyStats kNone{};
+  const FleetRow* r = fleet_.row(opt_.spacecraft_id);
+  return r != nullptr ? r->latency : kNone;
+}
+
+std::uint64_t Console::telemetry_rejected(TelemetryRejection why) const {
+  const FleetRow* r = fleet_.row(opt_.spacecraft_id);
+  return r != nullptr ? r->rejected[static_cast<std::size_t>(why)] : 0;
 }
 
 std::uint64_t Console::telemetry_rejected_total() const {
-  std::uint64_t n = 0;
-  for (const auto c : tlm_rejected_) n += c;
-  return n;
+  const FleetRow* r = fleet_.row(opt_.spacecraft_id);
+  return r != nullptr ? r->rejected_total() : 0;
 }
 
-Console::Console(const Options& o) : opt_(o), fleet_(o.stale_s, o.lost_s) {
-  next_cmd_ = (static_cast<std::uint64_t>(getpid()) << 32) | 1u;
+std::uint64_t Console::telemetry_resyncs() const {
+  const FleetRow* r = fleet_.row(opt_.spacecraft_id);
+  return r != nullptr ? r->resyncs : 0;
 }
 
 void Console::add_log(int severity, const std::string& text) {
@@ -90,7 +94,7 @@ void Console::add_log(int severity, const std::string& text) {
 }
 
 bool Console::stale(std::int64_t now) const {
-  return !latest_ || static_cast<double>(now - latest_recv_ns_) > opt_.stale_s * 1e9;
+  return latest() == nullptr || static_cast<double>(now - latest_recv_ns()) > opt_.stale_s * 1e9;
 }
 
 // The first row the recorder cannot write is an error on the console (once: a full disk fails
@@ -105,117 +109,121 @@ void Console::log_rejection(std::uint64_t count, const std::string& text) {
   if (count <= 10 || count % 1000 == 0) add_log(3, text + " (" + std::to_string(count) + " so far)");
 }
 
-TelemetryRejection Console::check_sequence(const Telemetry& t, std::int64_t now, bool* resync) {
-  *resync = false;
-  if (!latest_) return TelemetryRejection::kNone;  // the first sample (a late joiner's too)
-  const std::uint64_t last = latest_->seq;
-  TelemetryRejection r = TelemetryRejection::kNone;
-  if (t.seq == last) r = TelemetryRejection::kDuplicate;
-  else if (t.seq < last) r = TelemetryRejection::kBackwards;
-  else if (t.seq - last > kSeqWindow) r = TelemetryRejection::kJumpAhead;
-  if (r == TelemetryRejection::kNone) {
-    candidate_run_ = 0;
-    return r;
-  }
-  const bool follows = candidate_run_ > 0 && t.seq > candidate_seq_ && t.seq - candidate_seq_ <= kSeqWindow;
-  candidate_run_ = follows ? candidate_run_ + 1 : 1;
-  candidate_seq_ = t.seq;
-  const bool silent = static_cast<double>(now - latest_recv_ns_) > opt_.stale_s * 1e9;
-  if (candidate_run_ >= kResyncSamples && silent) {
-    candidate_run_ = 0;
-    *resync = true;
-    return TelemetryRejection::kNone;
-  }
-  return r;
+std::string Console::who(std::uint32_t spacecraft_id) const {
+  return spacecraft_id == opt_.spacecraft_id ? std::string() : "sc " + std::to_string(spacecraft_id) + ": ";
 }
 
-void Console::on_telemetry(const Telemetry& t, std::int64_t now) {
-  const bool fleet_ok = fleet_.on_telemetry(t, now, limits_);
-  if (t.spacecraft_id != opt_.spacecraft_id) {  // another follower: its fleet row and the recording
-    if (fleet_ok) record(recorder_.telemetry(t, now));
+void Console::fleet_event(std::uint32_t spacecraft_id, int severity, double t, const std::string& text,
+                          std::int64_t now) {
+  Event e{};
+  e.spacecraft_id = spacecraft_id;
+  e.severity = static_cast<std::uint8_t>(severity);
+  e.t = t;
+  std::snprintf(e.text, sizeof e.text, "%s", text.c_str());
+  ++evt_count_;
+  if (event_texts_.size() == kKeepEvents) event_texts_.pop_front();
+  event_texts_.emplace_back(text);
+  record(recorder_.event(e, now));
+  add_log(severity, text);
+}
+
+// The log lines of one sample: its rejection, the new stream or the rejoin, its limit changes.
+void Console::log_take(const Telemetry& t, const FleetTake& k, std::int64_t now) {
+  const std::string w = who(t.spacecraft_id);
+  if (k.rejected != TelemetryRejection::kNone) {
+    log_rejection(k.row->rejected[static_cast<std::size_t>(k.rejected)],
+                  "TLM-REJECTED " + w + "seq=" + std::to_string(t.seq) + " after seq=" + std::to_string(k.prev_seq) +
+                      " (" + to_string(k.rejected) + ")");
     return;
   }
-  bool resync = false;
-  const TelemetryRejection rej = check_sequence(t, now, &resync);
-  if (rej != TelemetryRejection::kNone) {
-    const auto n = ++tlm_rejected_[static_cast<std::size_t>(rej)];
-    log_rejection(n, "TLM-REJECTED seq=" + std::to_string(t.seq) + " after seq=" + std::to_string(latest_->seq) +
-                         " (" + to_string(rej) + ")");
-    return;
+  char buf[200];
+  if (k.rejoined) {
+    std::snprintf(buf, sizeof buf, "FLEET sc %u rejoined after %.1f s LOST: seq %llu -> %llu (%s), %llu samples lost",
+                  t.spacecraft_id, static_cast<double>(k.silence_ns) / 1e9, static_cast<unsigned long long>(k.prev_seq),
+                  static_cast<unsigned long long>(t.seq),
+                  k.lost_samples > 0 || t.seq == k.prev_seq + 1 ? "stream continued" : "new stream",
+                  static_cast<unsigned long long>(k.lost_samples));
+    fleet_event(t.spacecraft_id, 2, t.t, buf, now);
+  } else if (k.resync) {
+    add_log(2, "TLM " + w + "resynchronised: seq " + std::to_string(k.prev_seq) + " -> " + std::to_string(t.seq) +
+                   " after " + std::to_string(kResyncSamples) + " consistent samples (stream silent before)");
   }
-  if (resync) {
-    ++tlm_resyncs_;
-    add_log(2, "TLM resynchronised: seq " + std::to_string(latest_->seq) + " -> " + std::to_string(t.seq) + " after " +
-                   std::to_string(kResyncSamples) + " consistent samples (stream silent before)");
-  } else if (latest_ && t.seq > latest_->seq + 1) {
-    tlm_gaps_ += t.seq - latest_->seq - 1;
-  }
-  if (tlm_count_ == 0) first_recv_ns_ = now;
-  ++tlm_count_;
-  // stamp_ns is the flight CLOCK_MONOTONIC: comparable on the same host only (the SIL).
-  latency_.add(now - t.stamp_ns);
-  latest_ = t;
-  latest_recv_ns_ = now;
-  record(recorder_.telemetry(t, now));
-  for (const auto& tr : limits_.update(t)) {
+  for (const auto& tr : k.transitions) {
     char value[48];
     const int idx = point_index(tr.point);
     if (idx >= 0) show_with_unit(telemetry_points()[static_cast<std::size_t>(idx)], tr.value, value, sizeof value);
     else std::snprintf(value, sizeof value, "%.17g", tr.value);
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "LIMIT %s %s -> %s value=%s (latched until ack)", tr.point.c_str(),
+    std::snprintf(buf, sizeof buf, "LIMIT %s%s %s -> %s value=%s (latched until ack)", w.c_str(), tr.point.c_str(),
                   to_string(tr.from_latched), to_string(tr.to_latched), value);
     add_log(severity(tr.to_latched) >= 2 ? 3 : 2, buf);
   }
 }
 
+// Every follower's samples go through its own row's checks (FleetView); the taken ones are
+// recorded, and each follower's limit changes, rejections and rejoins are logged.
+void Console::on_telemetry(const Telemetry& t, std::int64_t now) {
+  const FleetTake k = fleet_.on_telemetry(t, now, limits_config_);
+  if (k.row == nullptr) return;  // no room for another follower (counted in fleet().dropped())
+  log_take(t, k, now);
+  if (!k.taken) return;
+  if (fleet_first_recv_ns_ == 0) fleet_first_recv_ns_ = now;
+  record(recorder_.telemetry(t, now));
+}
+
 // Every spacecraft's events are kept, logged and recorded (a follower that goes SAFE says so in
 // an event, whichever follower the detail view shows); another follower's carry its id.
 void Console::on_event(const Event& e, std::int64_t now) {
-  const bool selected = e.spacecraft_id == opt_.spacecraft_id;
-  char who[24] = "";
-  if (!selected) std::snprintf(who, sizeof who, "sc %u: ", e.spacecraft_id);
+  const std::string w = who(e.spacecraft_id);
   ++evt_count_;
   if (event_texts_.size() == kKeepEvents) event_texts_.pop_front();
-  event_texts_.emplace_back(std::string(who) + e.text);
+  event_texts_.emplace_back(w + e.text);
   record(recorder_.event(e, now));
   char t[32];
   char buf[200];
-  std::snprintf(buf, sizeof buf, "EVT t=%s %s%s", engineering(e.t, "s", t, sizeof t, 6), who, e.text);
+  std::snprintf(buf, sizeof buf, "EVT t=%s %s%s", engineering(e.t, "s", t, sizeof t, 6), w.c_str(), e.text);
   add_log(e.severity, buf);
 }
 
+// Every follower's acks go to the leg of its own (VerificationTracker): a command to another
+// follower, or to all, is verified per follower.
 void Console::on_ack(const CommandAck& a, std::int64_t now) {
-  if (a.spacecraft_id != opt_.spacecraft_id) return;
   AckRejection why = AckRejection::kNone;
   const auto stage = static_cast<fd::Stage>(a.stage);
+  const std::string w = who(a.spacecraft_id);
   char buf[200];
   if (!verification_.on_ack(a, now, &why)) {
-    std::snprintf(buf, sizeof buf, "ACK-REJECTED id=%llu %s %s (%s)", static_cast<unsigned long long>(a.cmd_id),
+    std::snprintf(buf, sizeof buf, "ACK-REJECTED %sid=%llu %s %s (%s)", w.c_str(), static_cast<unsigned long long>(a.cmd_id),
                   fd::to_string(static_cast<fd::CommandKind>(a.kind)), fd::to_string(stage), to_string(why));
     log_rejection(verification_.rejected(why), buf);
     return;
   }
   record(recorder_.ack(a, now));
-  std::snprintf(buf, sizeof buf, "ACK id=%llu %s %s%s%s", static_cast<unsigned long long>(a.cmd_id),
+  std::snprintf(buf, sizeof buf, "ACK %sid=%llu %s %s%s%s", w.c_str(), static_cast<unsigned long long>(a.cmd_id),
                 fd::to_string(static_cast<fd::CommandKind>(a.kind)), fd::to_string(stage),
                 a.text[0] ? ": " : "", a.text);
   const int sev = (stage == fd::Stage::kRejected || stage == fd::Stage::kFailed) ? 3 : 1;
   add_log(sev, buf);
 }
 
+void Console::check_fleet(std::int64_t now) {
+  for (const auto id : fleet_.newly_lost(now)) {
+    if (fleet_.rows().size() < 2) break;  // a single spacecraft: the stale marking says it
+    const FleetRow* r = fleet_.row(id);
+    fleet_event(id, 3, r != nullptr ? r->latest.t : 0.0,
+                "FLEET sc " + std::to_string(id) + " LOST: no telemetry for " +
+                    std::to_string(static_cast<int>(opt_.lost_s)) + " s",
+                now);
+  }
+  for (const auto& to : verification_.check_timeouts(now, static_cast<std::int64_t>(opt_.command_timeout_s * 1e9))) {
+    add_log(3, "ACK " + who(to.spacecraft_id) + "id=" + std::to_string(to.cmd_id) + " TIMED_OUT (no final stage in time)");
+  }
+}
+
 void Console::pump() {
   link_.poll([this](const Telemetry& t) { on_telemetry(t, now_ns()); },
              [this](const Event& e) { on_event(e, now_ns()); },
              [this](const CommandAck& a) { on_ack(a, now_ns()); });
-  for (const auto id : fleet_.newly_lost(now_ns())) {
-    if (fleet_.rows().size() < 2) break;  // a single spacecraft: the stale marking says it
-    add_log(3, "FLEET sc " + std::to_string(id) + " LOST: no telemetry for " +
-                   std::to_string(static_cast<int>(opt_.lost_s)) + " s");
-  }
-  for (const auto id : verification_.check_timeouts(now_ns(), static_cast<std::int64_t>(opt_.command_timeout_s * 1e9))) {
-    add_log(3, "ACK id=" + std::to_string(id) + " TIMED_OUT (no final stage in time)");
-  }
+  check_fleet(now_ns());
 }
 
 bool Console::take_address(std::string* line, std::uint32_t* target, bool* handled, std::string* message) {
@@ -240,9 +248,8 @@ bool Console::take_address(std::string* line, std::uint32_t* target, bool* handl
       add_log(3, *message);
       return false;
     }
-    opt_.spacecraft_id = id;
-    latest_.reset();  // the detail view follows the newly selected stream from its next sample
-    candidate_run_ = 0;
+    opt_.spacecraft_id = id;  // the detail view shows that follower's own row from now on
+    unseen_limits_ = LimitsMonitor(limits_config_.defs_for(id));
     *message = "SELECT sc " + std::to_string(id);
     add_log(1, *message);
     return true;
@@ -260,7 +267,24 @@ bool Console::take_address(std::string* line, std::uint32_t* target, bool* handl
   return true;
 }
 
-std::string Console::execute(const std::string& line_in, bool* quit) {
+// "ack POINT|all" clears the selected follower's latches, "@K ack ..." follower K's, "@all ack
+// ..." every follower's.
+std::string Console::acknowledge_limit(std::uint32_t target, const std::string& point) {
+  bool ok = false;
+  bool any_row = false;
+  for (const auto& r : fleet_.rows()) {
+    if (target != fsw::interfaces::kBroadcastSpacecraftId && r.id != target) continue;
+    any_row = true;
+    ok = fleet_.row(r.id)->limits.acknowledge(point) || ok;
+  }
+  if (!any_row) ok = unseen_limits_.acknowledge(point);
+  const std::string scope = target == fsw::interfaces::kBroadcastSpacecraftId ? "all: " : who(target);
+  const std::string m = ok ? "LIMIT-ACK " + scope + point : "LIMIT-ACK " + scope + "unknown point '" + point + "'";
+  add_log(ok ? 1 : 3, m);
+  return m;
+}
+
+std::string Console::execute(const std::string& line_in, bool* quit, std::int64_t now) {
   std::string line = line_in;
   std::uint32_t target = 0;
   bool handled = false;
@@ -279,12 +303,8 @@ std::string Console::execute(const std::string& line_in, bool* quit) {
     case ParsedLine::Type::kHelp:
       add_log(1, command_help());
       return command_help();
-    case ParsedLine::Type::kAckLimit: {
-      const bool ok = limits_.acknowledge(p.argument);
-      const std::string m = ok ? "LIMIT-ACK " + p.argument : "LIMIT-ACK unknown point '" + p.argument + "'";
-      add_log(ok ? 1 : 3, m);
-      return m;
-    }
+    case ParsedLine::Type::kAckLimit:
+      return acknowledge_limit(target, p.argument);
     case ParsedLine::Type::kTelecommand:
       break;
   }
@@ -299,6 +319,20 @@ std::string Console::execute(const std::string& line_in, bool* quit) {
     add_log(3, m);
     return m;
   }
+  // Who is to answer: the one follower addressed, or for a broadcast every follower not LOST.
+  std::vector<std::uint32_t> addressed;
+  if (target == fsw::interfaces::kBroadcastSpacecraftId) {
+    for (const auto& r : fleet_.rows()) {
+      if (fleet_.health(r, now) != FleetHealth::kLost) addressed.push_back(r.id);
+    }
+    if (addressed.empty()) {
+      const std::string m = "CMD-REFUSED @all: no live follower to answer it: " + line_in;
+      add_log(3, m);
+      return m;
+    }
+  } else {
+    addressed.push_back(target);
+  }
   p.cmd.cmd_id = next_cmd_++;
   if (link_.command_readers() == 0) {
     add_log(2, "CMD no flight command reader matched yet; sending anyway (will time out if lost)");
@@ -311,7 +345,7 @@ std::string Console::execute(const std::string& line_in, bool* quit) {
     return m;
   }
   const bool ok = link_.send(wire);
-  verification_.sent(p.cmd.cmd_id, line_in, now_ns(), static_cast<int>(p.cmd.kind));
+  verification_.sent(p.cmd.cmd_id, line_in, now, static_cast<int>(p.cmd.kind), target, addressed);
   const std::string m = std::string(ok ? "SENT id=" : "SEND-FAILED id=") + std::to_string(p.cmd.cmd_id) + " " + line_in;
   add_log(ok ? 1 : 3, m);
   return m;

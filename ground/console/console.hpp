@@ -2,11 +2,9 @@
 // event log, limits, command verification, recording and latency statistics.
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <deque>
 #include <functional>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,42 +25,6 @@ struct LogLine {
   std::string text;
 };
 
-// Latency statistics in constant memory: exact count, min and max; p50/p99 from a log-linear
-// histogram (32 bins per power of two: a quantile is within 1.6 % of the true sample value).
-class LatencyStats {
- public:
-  static constexpr int kSubBits = 5;
-  static constexpr std::size_t kSub = std::size_t{1} << kSubBits;
-  static constexpr std::size_t kBins = kSub + (63 - kSubBits) * kSub;
-
-  void add(std::int64_t v);
-  std::uint64_t count() const { return n_; }
-  std::int64_t min() const { return n_ ? min_ : 0; }
-  std::int64_t max() const { return n_ ? max_ : 0; }
-  // The p-th percentile (0..100), with the rank rule of percentile() below; 100 is the max.
-  double percentile(double p) const;
-
- private:
-  static std::size_t bin(std::uint64_t v);
-  static double bin_mid(std::size_t b);
-  std::array<std::uint64_t, kBins> bins_{};
-  std::uint64_t n_ = 0;
-  std::int64_t min_ = 0;
-  std::int64_t max_ = 0;
-};
-
-// Why a telemetry sample was not taken as real. Until the link is authenticated anyone on the
-// domain can write a sample; one whose seq is not plausibly the next of the stream shown is
-// counted and dropped instead of being shown, latching limits or counting "lost" samples.
-enum class TelemetryRejection : std::uint8_t {
-  kNone = 0,
-  kJumpAhead,  // more than Console::kSeqWindow ahead of the last sample
-  kBackwards,  // behind the last sample
-  kDuplicate,  // the last sample's seq again
-  kCount
-};
-const char* to_string(TelemetryRejection r);
-
 class Console {
  public:
   struct Options {
@@ -77,45 +39,56 @@ class Console {
   };
   // Event texts kept for the summary (the newest; the count of older ones is events_dropped()).
   static constexpr std::size_t kKeepEvents = 1000;
-  // A sample up to this many seqs ahead of the last one continues the stream (the difference
-  // minus one is counted as lost); anything else is rejected.
-  static constexpr std::uint64_t kSeqWindow = 10000;
-  // Rejected samples become the new stream (a restarted source, an outage longer than the
-  // window) only when this many arrive in a row, each within the window of the one before, and
-  // the stream shown has been silent for Options::stale_s: a forger cannot take over a live
-  // stream, and a single sample never moves the reference.
-  static constexpr std::uint64_t kResyncSamples = 10;
+  // The sequence checks, per follower (FleetView): a sample up to kSeqWindow seqs ahead of the
+  // last one continues the stream; a new stream is followed after kResyncSamples in a row once
+  // the stream shown has been silent for Options::stale_s; a LOST follower rejoins likewise.
+  static constexpr std::uint64_t kSeqWindow = FleetView::kSeqWindow;
+  static constexpr std::uint64_t kResyncSamples = FleetView::kResyncSamples;
 
   explicit Console(const Options& o);
   GroundLink& link() { return link_; }
-  LimitsMonitor& limits() { return limits_; }
+  const GroundLink& link() const { return link_; }
+  // The limits file's sets; set_limits() gives every follower its own (latches cleared).
+  const LimitsConfig& limits_config() const { return limits_config_; }
+  void set_limits(const LimitsConfig& c);
+  // The selected follower's limits (its set, and its latches once it has been heard).
+  const LimitsMonitor& limits() const;
   Recorder& recorder() { return recorder_; }
+  const Recorder& recorder() const { return recorder_; }
 
   // Takes what arrived, updates everything, checks command timeouts.
   void pump();
-  // Executes one command line (telecommand or console command). Returns a message for the log.
-  std::string execute(const std::string& line, bool* quit);
+  // Executes one command line (telecommand or console command) at time `now` (the clock of
+  // on_telemetry's arrivals; now_ns() without it). Returns a message for the log.
+  std::string execute(const std::string& line, bool* quit) { return execute(line, quit, now_ns()); }
+  std::string execute(const std::string& line, bool* quit, std::int64_t now);
   CommandSigner& signer() { return signer_; }
 
-  const std::optional<Telemetry>& latest() const { return latest_; }
   // Every follower seen (one row each); the detail view is the selected one (Options::spacecraft_id,
   // changed with "select K").
   const FleetView& fleet() const { return fleet_; }
   std::uint32_t selected() const { return opt_.spacecraft_id; }
-  std::int64_t latest_recv_ns() const { return latest_recv_ns_; }
+  const Options& options() const { return opt_; }
+  // The selected follower's stream (null / zero before it has been heard).
+  const Telemetry* latest() const;
+  std::int64_t latest_recv_ns() const;
   bool stale(std::int64_t now) const;
+  std::uint64_t telemetry_count() const;
+  std::uint64_t telemetry_gaps() const;
+  std::int64_t first_recv_ns() const;
+  const LatencyStats& latency() const;
+  std::uint64_t telemetry_rejected(TelemetryRejection r) const;
+  std::uint64_t telemetry_rejected_total() const;
+  std::uint64_t telemetry_resyncs() const;
+  // The first sample of any follower (0: none yet): scripted commands count from it.
+  std::int64_t fleet_first_recv_ns() const { return fleet_first_recv_ns_; }
+
   const std::deque<LogLine>& log() const { return log_; }
   const VerificationTracker& verification() const { return verification_; }
-  std::uint64_t telemetry_count() const { return tlm_count_; }
-  std::uint64_t telemetry_gaps() const { return tlm_gaps_; }
+  // Events of every follower, and the console's own fleet events (LOST, rejoined).
   std::uint64_t event_count() const { return evt_count_; }
-  std::int64_t first_recv_ns() const { return first_recv_ns_; }
-  const LatencyStats& latency() const { return latency_; }
   const std::deque<std::string>& event_texts() const { return event_texts_; }
   std::uint64_t events_dropped() const { return evt_count_ - event_texts_.size(); }
-  std::uint64_t telemetry_rejected(TelemetryRejection r) const { return tlm_rejected_[static_cast<std::size_t>(r)]; }
-  std::uint64_t telemetry_rejected_total() const;
-  std::uint64_t telemetry_resyncs() const { return tlm_resyncs_; }
   // Sink for log lines as they happen (headless mode prints them).
   std::function<void(const LogLine&)> on_log;
 
@@ -123,39 +96,38 @@ class Console {
   void on_telemetry(const Telemetry& t, std::int64_t now);
   void on_event(const Event& e, std::int64_t now);
   void on_ack(const CommandAck& a, std::int64_t now);
+  // What pump() does after taking samples: LOST followers and command time-outs.
+  void check_fleet(std::int64_t now);
 
  private:
   void add_log(int severity, const std::string& text);
   void record(bool written);
   // Logs a rejection: the first ten of a kind, then every thousandth (the counts are exact).
   void log_rejection(std::uint64_t count, const std::string& text);
-  TelemetryRejection check_sequence(const Telemetry& t, std::int64_t now, bool* resync);
+  // "" for the selected follower, "sc K: " for another (log lines, event texts).
+  std::string who(std::uint32_t spacecraft_id) const;
+  // An event the console itself raises about a follower: kept, logged and recorded as its events are.
+  void fleet_event(std::uint32_t spacecraft_id, int severity, double t, const std::string& text, std::int64_t now);
+  void log_take(const Telemetry& t, const FleetTake& k, std::int64_t now);
 
   // "@all CMD" (every spacecraft: the broadcast id), "@K CMD" (spacecraft K), "select K";
   // false after the error line. `line` is left with the command itself.
   bool take_address(std::string* line, std::uint32_t* target, bool* handled, std::string* message);
+  std::string acknowledge_limit(std::uint32_t target, const std::string& point);
 
   Options opt_;
   FleetView fleet_;
   GroundLink link_;
-  LimitsMonitor limits_;
+  LimitsConfig limits_config_;
+  LimitsMonitor unseen_limits_;  // the selected follower's set before it is heard
   Recorder recorder_;
   bool record_error_reported_ = false;
   VerificationTracker verification_;
-  std::optional<Telemetry> latest_;
-  std::int64_t latest_recv_ns_ = 0;
-  std::int64_t first_recv_ns_ = 0;
-  std::uint64_t tlm_count_ = 0;
-  std::uint64_t tlm_gaps_ = 0;
+  std::int64_t fleet_first_recv_ns_ = 0;
   std::uint64_t evt_count_ = 0;
-  std::array<std::uint64_t, static_cast<std::size_t>(TelemetryRejection::kCount)> tlm_rejected_{};
-  std::uint64_t tlm_resyncs_ = 0;
-  std::uint64_t candidate_seq_ = 0;  // the last rejected sample, and how many in a row led to it
-  std::uint64_t candidate_run_ = 0;
   std::uint64_t next_cmd_ = 1;
   CommandSigner signer_;
   std::deque<LogLine> log_;
-  LatencyStats latency_;
   std::deque<std::string> event_texts_;
 };
 

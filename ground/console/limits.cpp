@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <sstream>
 
 #include "console/points.hpp"
@@ -46,18 +47,19 @@ void LimitsMonitor::add(const LimitDef& def) {
 
 namespace {
 
-bool load_table(const toml::table& t, const std::string& origin, std::vector<LimitDef>* defs,
-                std::string* error) {
+// The [limits] table of `t` (the file itself, or one follower's section): one table per point.
+bool load_table(const toml::table& t, const std::string& origin, const std::string& where,
+                std::vector<LimitDef>* defs, std::string* error) {
   const toml::table* lim = t["limits"].as_table();
   if (lim == nullptr) {
-    *error = origin + ": no [limits] table";
+    *error = origin + ": no [" + where + "limits] table";
     return false;
   }
   for (const auto& [key, node] : *lim) {
     const std::string name(key.str());
     const toml::table* p = node.as_table();
     if (p == nullptr) {
-      *error = origin + ": limits." + name + " is not a table";
+      *error = origin + ": " + where + "limits." + name + " is not a table";
       return false;
     }
     LimitDef d;
@@ -71,7 +73,7 @@ bool load_table(const toml::table& t, const std::string& origin, std::vector<Lim
       const std::string kn(k.str());
       const auto x = v.value<double>();
       if (!x) {
-        *error = origin + ": limits." + name + "." + kn + " is not a number";
+        *error = origin + ": " + where + "limits." + name + "." + kn + " is not a number";
         return false;
       }
       if (kn == "red_low") d.red_low = *x;
@@ -79,7 +81,7 @@ bool load_table(const toml::table& t, const std::string& origin, std::vector<Lim
       else if (kn == "yellow_high") d.yellow_high = *x;
       else if (kn == "red_high") d.red_high = *x;
       else {
-        *error = origin + ": limits." + name + ": unknown key '" + kn + "'";
+        *error = origin + ": " + where + "limits." + name + ": unknown key '" + kn + "'";
         return false;
       }
     }
@@ -87,7 +89,7 @@ bool load_table(const toml::table& t, const std::string& origin, std::vector<Lim
         (d.red_high && d.yellow_high && *d.red_high < *d.yellow_high) ||
         (d.yellow_low && d.yellow_high && *d.yellow_low > *d.yellow_high) ||
         (d.red_low && d.red_high && *d.red_low > *d.red_high)) {
-      *error = origin + ": limits." + name + ": thresholds out of order";
+      *error = origin + ": " + where + "limits." + name + ": thresholds out of order";
       return false;
     }
     defs->push_back(d);
@@ -95,16 +97,85 @@ bool load_table(const toml::table& t, const std::string& origin, std::vector<Lim
   return true;
 }
 
+// A follower id as a section name: a spacecraft id 1..999 written plainly ("2", not "02").
+bool follower_id(const std::string& s, std::uint32_t* id) {
+  if (s.empty() || s.size() > 3 || s[0] == '0' || s.find_first_not_of("0123456789") != std::string::npos) return false;
+  *id = static_cast<std::uint32_t>(std::stoul(s));
+  return true;
+}
+
+// [follower.<K>] sections: each holds only a limits table of the same form as the file's.
+bool load_followers(const toml::table& t, const std::string& origin,
+                    std::vector<std::pair<std::uint32_t, std::vector<LimitDef>>>* out, std::string* error) {
+  const toml::node* node = t.get("follower");
+  if (node == nullptr) return true;
+  const toml::table* f = node->as_table();
+  if (f == nullptr) {
+    *error = origin + ": follower is not a table (want [follower.<K>.limits.<point>])";
+    return false;
+  }
+  if (f->size() > kMaxFollowers) {
+    *error = origin + ": " + std::to_string(f->size()) + " follower sections, at most " + std::to_string(kMaxFollowers);
+    return false;
+  }
+  for (const auto& [key, sec] : *f) {
+    const std::string name(key.str());
+    std::uint32_t id = 0;
+    if (!follower_id(name, &id)) {
+      *error = origin + ": follower." + name + ": not a spacecraft id (1..999)";
+      return false;
+    }
+    const toml::table* st = sec.as_table();
+    if (st == nullptr) {
+      *error = origin + ": follower." + name + " is not a table";
+      return false;
+    }
+    for (const auto& [k, v] : *st) {
+      if (k.str() != "limits") {
+        *error = origin + ": follower." + name + ": unknown key '" + std::string(k.str()) + "' (only limits)";
+        return false;
+      }
+    }
+    std::vector<LimitDef> defs;
+    if (!load_table(*st, origin, "follower." + name + ".", &defs, error)) return false;
+    out->emplace_back(id, std::move(defs));
+  }
+  std::sort(out->begin(), out->end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  return true;
+}
+
+// The whole file: the default set ([limits], required unless follower sections are given) and
+// the follower sections. The file's top-level tables are these two.
+bool load_document(const toml::table& t, const std::string& origin, std::vector<LimitDef>* defaults,
+                   std::vector<std::pair<std::uint32_t, std::vector<LimitDef>>>* followers, std::string* error) {
+  if (!load_followers(t, origin, followers, error)) return false;
+  if (t.get("limits") == nullptr && !followers->empty()) return true;
+  return load_table(t, origin, "", defaults, error);
+}
+
 }  // namespace
 
-bool LimitsMonitor::load_file(const std::string& path, std::string* error) {
+std::vector<LimitDef> LimitsConfig::defs_for(std::uint32_t id) const {
+  std::vector<LimitDef> out = defaults_;
+  for (const auto& [fid, defs] : overrides_) {
+    if (fid != id) continue;
+    for (const auto& d : defs) {
+      auto it = std::find_if(out.begin(), out.end(), [&](const LimitDef& x) { return x.point == d.point; });
+      if (it != out.end()) *it = d;
+      else out.push_back(d);
+    }
+  }
+  return out;
+}
+
+bool LimitsConfig::load_file(const std::string& path, std::string* error) {
   try {
     const toml::table t = toml::parse_file(path);
-    std::vector<LimitDef> defs;
-    if (!load_table(t, path, &defs, error)) return false;
-    defs_.clear();
-    status_.clear();
-    for (const auto& d : defs) add(d);
+    std::vector<LimitDef> defaults;
+    std::vector<std::pair<std::uint32_t, std::vector<LimitDef>>> followers;
+    if (!load_document(t, path, &defaults, &followers, error)) return false;
+    defaults_ = std::move(defaults);
+    overrides_ = std::move(followers);
     return true;
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
@@ -114,14 +185,14 @@ bool LimitsMonitor::load_file(const std::string& path, std::string* error) {
   }
 }
 
-bool LimitsMonitor::load_string(const std::string& toml_text, std::string* error) {
+bool LimitsConfig::load_string(const std::string& toml_text, std::string* error) {
   try {
     const toml::table t = toml::parse(toml_text);
-    std::vector<LimitDef> defs;
-    if (!load_table(t, "limits", &defs, error)) return false;
-    defs_.clear();
-    status_.clear();
-    for (const auto& d : defs) add(d);
+    std::vector<LimitDef> defaults;
+    std::vector<std::pair<std::uint32_t, std::vector<LimitDef>>> followers;
+    if (!load_document(t, "limits", &defaults, &followers, error)) return false;
+    defaults_ = std::move(defaults);
+    overrides_ = std::move(followers);
     return true;
   } catch (const toml::parse_error& e) {
     std::ostringstream os;

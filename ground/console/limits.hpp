@@ -3,8 +3,10 @@
 // operator acknowledges it, and then falls back to the current state.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "link/ground_link.hpp"
@@ -36,12 +38,33 @@ struct LimitTransition {
   double value;
 };
 
-class LimitsMonitor {
+// A limits file (TOML): the default set, one [limits.<point>] table per point with any of
+// red_low, yellow_low, yellow_high, red_high, applied to every follower; and per-follower
+// sections [follower.<K>.limits.<point>] (K a spacecraft id, 1..999, at most kMaxFollowers
+// sections): a point named there replaces the default's definition of that point for follower K
+// (or adds it); the points it does not name keep the default's.
+class LimitsConfig {
  public:
-  // Parses a limits file (TOML: one [limits.<point>] table per point with any of red_low,
-  // yellow_low, yellow_high, red_high). Returns false with a message on any error.
+  // Each returns false with a message on any error (and then leaves the configuration as it was).
   bool load_file(const std::string& path, std::string* error);
   bool load_string(const std::string& toml_text, std::string* error);
+  const std::vector<LimitDef>& defaults() const { return defaults_; }
+  // The set that applies to follower `id`: the defaults, with its section's points in their place.
+  std::vector<LimitDef> defs_for(std::uint32_t id) const;
+  // The followers that have a section of their own, with their points (as written), by id.
+  const std::vector<std::pair<std::uint32_t, std::vector<LimitDef>>>& overrides() const { return overrides_; }
+
+ private:
+  std::vector<LimitDef> defaults_;
+  std::vector<std::pair<std::uint32_t, std::vector<LimitDef>>> overrides_;
+};
+
+class LimitsMonitor {
+ public:
+  LimitsMonitor() = default;
+  explicit LimitsMonitor(const std::vector<LimitDef>& defs) {
+    for (const auto& d : defs) add(d);
+  }
   void add(const LimitDef& def);
 
   // Updates every monitored point; returns the changes of the latched states.

@@ -2,6 +2,7 @@
 // acknowledgements and a writer for telecommands (topics and QoS from fsw/io/dds/topics.hpp).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -13,6 +14,10 @@ namespace ground {
 using Telemetry = formation_ground_Telemetry;
 using Event = formation_ground_Event;
 using CommandAck = formation_ground_CommandAck;
+
+// Followers the console keeps state for (fleet rows, per-follower limits and command counts):
+// the fleet's maximum (sim [fleet], 1..32 followers). Samples of further spacecraft are dropped.
+inline constexpr std::size_t kMaxFollowers = 32;
 
 class GroundLink {
  public:

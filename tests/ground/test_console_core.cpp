@@ -1,6 +1,6 @@
 // Console logic without DDS: command-line parsing and argument checking, limits latching and
 // acknowledgement, command verification stages and time-outs, CSV recording, and how values are
-// shown (engineering notation, mode names).
+// shown (engineering notation, mode names); the fleet: per-follower acks, limits, rejoin, summary.
 #include <gtest/gtest.h>
 #include <malloc.h>
 #if defined(__SANITIZE_ADDRESS__)
@@ -23,6 +23,7 @@ extern "C" std::size_t __sanitizer_get_current_allocated_bytes();  // libasan's 
 #include "console/limits.hpp"
 #include "console/points.hpp"
 #include "console/recorder.hpp"
+#include "console/summary.hpp"
 
 using namespace ground;
 namespace fd = fsw::io::dds;
@@ -86,12 +87,24 @@ Telemetry with_e1(double e1) {
   t.e1 = e1;
   return t;
 }
+
+LimitsConfig limits_from(const std::string& text) {
+  LimitsConfig c;
+  std::string err;
+  EXPECT_TRUE(c.load_string(text, &err)) << err;
+  return c;
+}
+
+// The file's errors as LimitsConfig reports them ("" when it loads).
+std::string limits_error(const std::string& text) {
+  LimitsConfig c;
+  std::string err;
+  return c.load_string(text, &err) ? std::string() : err;
+}
 }  // namespace
 
 TEST(Limits, LatchUntilAcknowledged) {
-  LimitsMonitor m;
-  std::string err;
-  ASSERT_TRUE(m.load_string("[limits.e1]\nred_low = -100.0\nyellow_low = -20.0\nyellow_high = 20.0\nred_high = 100.0\n", &err)) << err;
+  LimitsMonitor m(limits_from("[limits.e1]\nred_low = -100.0\nyellow_low = -20.0\nyellow_high = 20.0\nred_high = 100.0\n").defaults());
   EXPECT_TRUE(m.update(with_e1(0.0)).empty());
   auto tr = m.update(with_e1(30.0));
   ASSERT_EQ(tr.size(), 1u);
@@ -116,30 +129,28 @@ TEST(Limits, LatchUntilAcknowledged) {
 }
 
 TEST(Limits, FileErrorsAreReported) {
-  LimitsMonitor m;
-  std::string err;
-  EXPECT_FALSE(m.load_string("[limits.no_such_point]\nred_high = 1.0\n", &err));
-  EXPECT_NE(err.find("unknown telemetry point"), std::string::npos);
-  EXPECT_FALSE(m.load_string("[limits.e1]\nred_high = 1.0\nyellow_high = 5.0\n", &err));
-  EXPECT_NE(err.find("out of order"), std::string::npos);
-  EXPECT_FALSE(m.load_string("[limits.e1]\nred_hi = 1.0\n", &err));
-  EXPECT_NE(err.find("unknown key"), std::string::npos);
-  EXPECT_FALSE(m.load_string("[limits.e1\n", &err));
-  EXPECT_FALSE(m.load_string("x = 1\n", &err));
+  EXPECT_NE(limits_error("[limits.no_such_point]\nred_high = 1.0\n").find("unknown telemetry point"), std::string::npos);
+  EXPECT_NE(limits_error("[limits.e1]\nred_high = 1.0\nyellow_high = 5.0\n").find("out of order"), std::string::npos);
+  EXPECT_NE(limits_error("[limits.e1]\nred_hi = 1.0\n").find("unknown key"), std::string::npos);
+  EXPECT_NE(limits_error("[limits.e1\n"), "");
+  EXPECT_NE(limits_error("x = 1\n"), "");
 }
 
 TEST(Limits, ShippedLimitsFileLoads) {
-  LimitsMonitor m;
+  LimitsConfig c;
   std::string err;
-  ASSERT_TRUE(m.load_file(std::string(GROUND_SOURCE_DIR) + "/config/limits.toml", &err)) << err;
+  ASSERT_TRUE(c.load_file(std::string(GROUND_SOURCE_DIR) + "/config/limits.toml", &err)) << err;
+  const LimitsMonitor m(c.defs_for(1));
   EXPECT_NE(m.status_of("e1"), nullptr);
+  EXPECT_TRUE(c.overrides().empty());  // its follower section is an example, commented out
 }
 
 TEST(Verification, StagesAndTimeout) {
   VerificationTracker v;
-  v.sent(1, "rho0 1500", 0);
-  v.sent(2, "mode keep", 0);
+  v.sent(1, "rho0 1500", 0, -1, 1, {1});
+  v.sent(2, "mode keep", 0, -1, 1, {1});
   CommandAck a{};
+  a.spacecraft_id = 1;
   a.cmd_id = 1;
   a.kind = 2;
   a.stage = static_cast<std::uint8_t>(fd::Stage::kReceived);
@@ -154,10 +165,11 @@ TEST(Verification, StagesAndTimeout) {
   EXPECT_EQ(VerificationTracker::stages_text(r1), "RECEIVED > ACCEPTED > EXECUTED");
   const auto timed_out = v.check_timeouts(6'000'000'000, 5'000'000'000);
   ASSERT_EQ(timed_out.size(), 1u);
-  EXPECT_EQ(timed_out[0], 2u);
+  EXPECT_EQ(timed_out[0].cmd_id, 2u);
+  EXPECT_EQ(timed_out[0].spacecraft_id, 1u);
   EXPECT_EQ(v.records().at(2).last, fd::Stage::kTimedOut);
   // Rejection keeps its reason.
-  v.sent(3, "!rho0 50000", 0);
+  v.sent(3, "!rho0 50000", 0, -1, 1, {1});
   a.cmd_id = 3;
   a.stage = static_cast<std::uint8_t>(fd::Stage::kReceived);  // the flight always sends it first
   EXPECT_TRUE(v.on_ack(a, 1));
@@ -446,7 +458,7 @@ TEST(ConsoleMemory, CompletedCommandsAreBoundedAndOutstandingOnesKept) {
   VerificationTracker v;
   const std::size_t n = VerificationTracker::kKeepCompleted * 3;
   for (std::uint64_t id = 1; id <= n; ++id) {
-    v.sent(id, "noop", 0, 0);
+    v.sent(id, "noop", 0, 0, 1, {1});
     EXPECT_TRUE(v.on_ack(ack(id, fd::Stage::kReceived), 1));
     if (id % 2 == 0) {  // even ids complete, odd ones stay outstanding
       EXPECT_TRUE(v.on_ack(ack(id, fd::Stage::kAccepted), 2));
@@ -460,7 +472,7 @@ TEST(ConsoleMemory, CompletedCommandsAreBoundedAndOutstandingOnesKept) {
   EXPECT_EQ(v.records().count(2), 0u);                 // an old completed one: forgotten
   EXPECT_TRUE(v.records().at(n).final);                // the newest completed: kept
   // Outstanding commands are bounded too: the oldest times out early.
-  for (std::uint64_t id = n + 1; id <= n + 2 * VerificationTracker::kMaxOutstanding; ++id) v.sent(id, "noop", 0, 0);
+  for (std::uint64_t id = n + 1; id <= n + 2 * VerificationTracker::kMaxOutstanding; ++id) v.sent(id, "noop", 0, 0, 1, {1});
   EXPECT_EQ(v.outstanding(), VerificationTracker::kMaxOutstanding);
 }
 
@@ -502,8 +514,7 @@ bool logged(const Console& c, const std::string& what) {
 
 TEST(ForgedTelemetry, AFarJumpIsRejectedNotCountedAsLostAndDoesNotLatchLimits) {
   Console c(Console::Options{});
-  std::string err;
-  ASSERT_TRUE(c.limits().load_string("[limits.e1]\nred_low = -100.0\nyellow_low = -20.0\nyellow_high = 20.0\nred_high = 100.0\n", &err));
+  c.set_limits(limits_from("[limits.e1]\nred_low = -100.0\nyellow_low = -20.0\nyellow_high = 20.0\nred_high = 100.0\n"));
   std::int64_t now = 1'000'000'000'000;
   genuine(&c, 1, 100, &now);
   // 20 forged samples far ahead, with a red e1, interleaved with the live stream.
@@ -579,7 +590,7 @@ TEST(ForgedAcks, AcksForCommandsNotSentAreRejectedAndCounted) {
 TEST(ForgedAcks, OutOfOrderDuplicateAndAfterFinalStagesAreRejected) {
   VerificationTracker v;
   const int rho0 = static_cast<int>(fd::CommandKind::kSetRho0);
-  v.sent(7, "rho0 1500", 0, rho0);
+  v.sent(7, "rho0 1500", 0, rho0, 1, {1});
   AckRejection why{};
   // EXECUTED or ACCEPTED before RECEIVED.
   EXPECT_FALSE(v.on_ack(ack(7, fd::Stage::kExecuted, rho0), 1, &why));
@@ -608,7 +619,7 @@ TEST(ForgedAcks, OutOfOrderDuplicateAndAfterFinalStagesAreRejected) {
   EXPECT_EQ(why, AckRejection::kAfterFinal);
   EXPECT_EQ(VerificationTracker::stages_text(v.records().at(7)), "RECEIVED > ACCEPTED > EXECUTED");
   // A forged EXECUTED after a time-out does not rewrite the record.
-  v.sent(8, "noop", 0, 0);
+  v.sent(8, "noop", 0, 0, 1, {1});
   v.check_timeouts(10'000'000'000, 5'000'000'000);
   EXPECT_FALSE(v.on_ack(ack(8, fd::Stage::kReceived), 11, &why));
   EXPECT_EQ(why, AckRejection::kAfterFinal);
@@ -635,4 +646,405 @@ TEST(ForgedAcks, TheConsoleLogsRejectedAcksAndDoesNotRecordThem) {
     EXPECT_EQ(c.recorder().rows(), 0u);
   }
   std::remove(path.c_str());
+}
+
+// ---- The fleet: per-follower acks, limits, rejoin and summary --------------------------------
+
+namespace {
+constexpr std::int64_t kS = 1'000'000'000;
+
+Telemetry follower_sample(std::uint32_t id, std::uint64_t seq, std::int64_t stamp_ns) {
+  Telemetry t = sample(seq, stamp_ns);
+  t.spacecraft_id = id;
+  t.step = static_cast<std::int64_t>(seq) + 1;  // the run is under way (LOST applies)
+  return t;
+}
+
+CommandAck ack_from(std::uint32_t sc, std::uint64_t id, fd::Stage stage, int kind) {
+  CommandAck a = ack(id, stage, kind);
+  a.spacecraft_id = sc;
+  return a;
+}
+
+// The id of the command sent with this text (the newest such).
+std::uint64_t sent_id(const Console& c, const std::string& text) {
+  std::uint64_t id = 0;
+  for (const auto& [k, r] : c.verification().records()) {
+    if (r.text == text) id = k;
+  }
+  return id;
+}
+
+Console::Options insecure_options() {
+  Console::Options o;
+  o.insecure = true;  // no key: the command goes out unsigned (the link is not open: SEND-FAILED, still tracked)
+  return o;
+}
+
+// Followers 1..n heard once each at `now` (seq 1).
+void hear(Console* c, std::uint32_t n, std::uint64_t seq, std::int64_t now) {
+  for (std::uint32_t id = 1; id <= n; ++id) c->on_telemetry(follower_sample(id, seq, now - kMs), now);
+}
+}  // namespace
+
+TEST(FleetAcks, ACommandToAnotherFollowerIsVerifiedByThatFollowersAcks) {
+  Console c(insecure_options());  // the detail view shows follower 1
+  const std::int64_t now = 100 * kS;
+  hear(&c, 3, 1, now);
+  bool quit = false;
+  c.execute("@2 rho0 1500", &quit, now);
+  const std::uint64_t id = sent_id(c, "@2 rho0 1500");
+  ASSERT_NE(id, 0u);
+  const int rho0 = static_cast<int>(fd::CommandKind::kSetRho0);
+  ASSERT_EQ(c.verification().records().at(id).legs.size(), 1u);
+  EXPECT_EQ(c.verification().records().at(id).legs[0].spacecraft_id, 2u);
+  // The selected follower did not get it: its ack is not applied.
+  c.on_ack(ack_from(1, id, fd::Stage::kReceived, rho0), now);
+  EXPECT_EQ(c.verification().rejected(AckRejection::kNotAddressed), 1u);
+  for (const auto st : {fd::Stage::kReceived, fd::Stage::kAccepted, fd::Stage::kExecuted}) {
+    c.on_ack(ack_from(2, id, st, rho0), now);
+  }
+  const CommandRecord& r = c.verification().records().at(id);
+  EXPECT_TRUE(r.final);
+  EXPECT_EQ(VerificationTracker::stages_text(r), "RECEIVED > ACCEPTED > EXECUTED");
+  EXPECT_TRUE(logged(c, "ACK sc 2: id=" + std::to_string(id) + " SET_RHO0 EXECUTED"));
+  ASSERT_NE(c.verification().stats_of(2), nullptr);
+  EXPECT_EQ(c.verification().stats_of(2)->executed, 1u);
+  EXPECT_EQ(c.verification().stats_of(1), nullptr);  // nothing was sent to follower 1
+  EXPECT_EQ(c.verification().rejected_total(), 1u);
+}
+
+TEST(FleetAcks, ACommandToAllIsOutstandingUntilEveryLiveFollowerAnsweredOrTimedOut) {
+  Console::Options o = insecure_options();
+  o.lost_s = 3.0;
+  o.command_timeout_s = 5.0;
+  Console c(o);
+  std::int64_t now = 100 * kS;
+  hear(&c, 4, 1, now);
+  for (std::uint64_t seq = 2; seq <= 41; ++seq) {  // 4 s: follower 4 falls silent, LOST
+    now += 100 * kMs;
+    hear(&c, 3, seq, now);
+  }
+  c.check_fleet(now);
+  EXPECT_TRUE(logged(c, "FLEET sc 4 LOST"));
+  bool quit = false;
+  c.execute("@all noop", &quit, now);
+  const std::uint64_t id = sent_id(c, "@all noop");
+  ASSERT_NE(id, 0u);
+  const auto& legs = c.verification().records().at(id).legs;
+  ASSERT_EQ(legs.size(), 3u);  // the LOST follower is not waited for
+  EXPECT_EQ(c.verification().records().at(id).target, fsw::interfaces::kBroadcastSpacecraftId);
+  const int noop = 0;
+  for (std::uint32_t sc : {1u, 2u}) {
+    for (const auto st : {fd::Stage::kReceived, fd::Stage::kAccepted, fd::Stage::kExecuted}) {
+      c.on_ack(ack_from(sc, id, st, noop), now);
+    }
+  }
+  c.on_ack(ack_from(3, id, fd::Stage::kReceived, noop), now);
+  // Two followers done, one on its way: outstanding, each follower's stage visible.
+  EXPECT_FALSE(c.verification().records().at(id).final);
+  EXPECT_EQ(VerificationTracker::stages_text(c.verification().records().at(id)), "sc 1 EXECUTED, sc 2 EXECUTED, sc 3 RECEIVED");
+  EXPECT_EQ(c.verification().outstanding(), 1u);
+  // The forged-ack checks hold per follower: follower 1 is final (after_final), follower 3
+  // cannot skip ACCEPTED (out_of_order) nor repeat RECEIVED (duplicate_stage), follower 4 was
+  // not addressed, and one follower's progress is not another's.
+  AckRejection why{};
+  c.on_ack(ack_from(1, id, fd::Stage::kFailed, noop), now);
+  c.on_ack(ack_from(3, id, fd::Stage::kExecuted, noop), now);
+  c.on_ack(ack_from(3, id, fd::Stage::kReceived, noop), now);
+  c.on_ack(ack_from(4, id, fd::Stage::kReceived, noop), now);
+  (void)why;
+  EXPECT_EQ(c.verification().rejected(AckRejection::kAfterFinal), 1u);
+  EXPECT_EQ(c.verification().rejected(AckRejection::kOutOfOrder), 1u);
+  EXPECT_EQ(c.verification().rejected(AckRejection::kDuplicateStage), 1u);
+  EXPECT_EQ(c.verification().rejected(AckRejection::kNotAddressed), 1u);
+  EXPECT_EQ(c.verification().stats_of(3)->acks_rejected, 2u);
+  EXPECT_EQ(c.verification().records().at(id).legs[2].stages, std::vector<fd::Stage>{fd::Stage::kReceived});
+  // Follower 3 never completes: at the time-out its leg alone is TIMED_OUT, and the command is final.
+  c.check_fleet(now + 6 * kS);
+  const CommandRecord& r = c.verification().records().at(id);
+  EXPECT_TRUE(r.final);
+  EXPECT_EQ(r.last, fd::Stage::kTimedOut);
+  EXPECT_EQ(VerificationTracker::stages_text(r), "sc 1 EXECUTED, sc 2 EXECUTED, sc 3 TIMED_OUT");
+  EXPECT_EQ(r.stages, std::vector<fd::Stage>{fd::Stage::kReceived});  // what every follower reached
+  EXPECT_TRUE(logged(c, "ACK sc 3: id=" + std::to_string(id) + " TIMED_OUT"));
+  EXPECT_EQ(c.verification().stats_of(1)->executed, 1u);
+  EXPECT_EQ(c.verification().stats_of(3)->timed_out, 1u);
+  EXPECT_EQ(c.verification().stats_of(4), nullptr);
+  EXPECT_EQ(c.verification().outstanding(), 0u);
+}
+
+TEST(FleetAcks, ABroadcastWithNoLiveFollowerIsRefused) {
+  Console c(insecure_options());
+  bool quit = false;
+  EXPECT_NE(c.execute("@all noop", &quit, 100 * kS).find("CMD-REFUSED @all: no live follower"), std::string::npos);
+  EXPECT_TRUE(c.verification().records().empty());
+}
+
+TEST(FleetLimits, FollowerSectionsOverrideNamedPointsOfTheDefaultSet) {
+  const LimitsConfig cfg = limits_from(
+      "[limits.e1]\nyellow_high = 20.0\nred_high = 100.0\n"
+      "[limits.e2]\nred_high = 100.0\n"
+      "[follower.2.limits.e1]\nred_high = 1000.0\n"
+      "[follower.3.limits.e3_deg]\nred_high = 1.0\n");
+  ASSERT_EQ(cfg.overrides().size(), 2u);
+  const auto one = cfg.defs_for(1), two = cfg.defs_for(2), three = cfg.defs_for(3);
+  ASSERT_EQ(one.size(), 2u);
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(*two[0].red_high, 1000.0);      // replaced as a whole: no yellow_high left
+  EXPECT_FALSE(two[0].yellow_high.has_value());
+  EXPECT_EQ(*two[1].red_high, 100.0);       // e2 not named: the default's
+  ASSERT_EQ(three.size(), 3u);              // e3_deg added
+  EXPECT_EQ(three[2].point, "e3_deg");
+  EXPECT_EQ(*one[0].red_high, 100.0);
+
+  Console c(Console::Options{});
+  c.set_limits(cfg);
+  const std::int64_t now = 100 * kS;
+  for (std::uint32_t id = 1; id <= 3; ++id) {
+    Telemetry t = follower_sample(id, 1, now);
+    t.e1 = 500.0;
+    t.e3_deg = 2.0;
+    c.on_telemetry(t, now);
+  }
+  // Each follower latches against its own set.
+  EXPECT_EQ(c.fleet().row(1)->limits.status_of("e1")->latched, LimitState::kRedHigh);
+  EXPECT_EQ(c.fleet().row(2)->limits.status_of("e1")->latched, LimitState::kGreen);
+  EXPECT_EQ(c.fleet().row(3)->limits.status_of("e1")->latched, LimitState::kRedHigh);
+  EXPECT_EQ(c.fleet().row(3)->limits.status_of("e3_deg")->latched, LimitState::kRedHigh);
+  EXPECT_EQ(c.fleet().row(1)->limits.status_of("e3_deg"), nullptr);
+  EXPECT_EQ(c.limits().status_of("e1")->latched, LimitState::kRedHigh);  // the selected one's
+  EXPECT_TRUE(logged(c, "LIMIT e1 GREEN -> RED_HIGH"));
+  EXPECT_TRUE(logged(c, "LIMIT sc 3: e3_deg GREEN -> RED_HIGH"));
+  EXPECT_FALSE(logged(c, "LIMIT sc 2: e1"));
+  // "@3 ack e1" clears follower 3's latch only; "ack all" the selected one's.
+  bool quit = false;
+  Telemetry calm = follower_sample(3, 2, now + 10 * kMs);
+  c.on_telemetry(calm, now + 10 * kMs);
+  c.execute("@3 ack e1", &quit, now);
+  EXPECT_EQ(c.fleet().row(3)->limits.status_of("e1")->latched, LimitState::kGreen);
+  EXPECT_EQ(c.fleet().row(1)->limits.status_of("e1")->latched, LimitState::kRedHigh);
+  EXPECT_EQ(c.fleet().row(3)->limit_violations, 2u);
+}
+
+TEST(FleetLimits, FollowerSectionErrorsAreReported) {
+  EXPECT_NE(limits_error("[follower.0.limits.e1]\nred_high = 1.0\n").find("follower.0: not a spacecraft id"), std::string::npos);
+  EXPECT_NE(limits_error("[follower.02.limits.e1]\nred_high = 1.0\n").find("not a spacecraft id"), std::string::npos);
+  EXPECT_NE(limits_error("[follower.1000.limits.e1]\nred_high = 1.0\n").find("not a spacecraft id"), std::string::npos);
+  EXPECT_NE(limits_error("[follower.two.limits.e1]\nred_high = 1.0\n").find("not a spacecraft id"), std::string::npos);
+  EXPECT_NE(limits_error("follower = 3\n").find("follower is not a table"), std::string::npos);
+  EXPECT_NE(limits_error("[follower.2]\ncolour = 1\n").find("follower.2: unknown key 'colour'"), std::string::npos);
+  EXPECT_NE(limits_error("[follower.2]\n").find("no [follower.2.limits] table"), std::string::npos);
+  EXPECT_NE(limits_error("[follower.2.limits.nope]\nred_high = 1.0\n").find("unknown telemetry point 'nope'"), std::string::npos);
+  EXPECT_NE(limits_error("[follower.2.limits.e1]\nred_hi = 1.0\n").find("follower.2.limits.e1: unknown key"), std::string::npos);
+  EXPECT_NE(limits_error("[follower.2.limits.e1]\nred_high = 1.0\nyellow_high = 2.0\n").find("out of order"), std::string::npos);
+  std::string many;
+  for (int i = 1; i <= 33; ++i) many += "[follower." + std::to_string(i) + ".limits.e1]\nred_high = 1.0\n";
+  EXPECT_NE(limits_error(many).find("33 follower sections, at most 32"), std::string::npos);
+  // Follower sections alone are a complete file; a file with neither is not.
+  EXPECT_EQ(limits_error("[follower.2.limits.e1]\nred_high = 1.0\n"), "");
+  EXPECT_NE(limits_error("x = 1\n").find("no [limits] table"), std::string::npos);
+}
+
+TEST(FleetRejoin, ALostFollowerRejoinsAfterTenConsistentSamplesWithTheGapCounted) {
+  const std::string path = ::testing::TempDir() + "/ground_fleet_rejoin.csv";
+  Console::Options o;
+  o.stale_s = 1.0;
+  o.lost_s = 3.0;
+  Console c(o);
+  std::string err;
+  ASSERT_TRUE(c.recorder().open(path, &err)) << err;
+  std::int64_t now = 100 * kS;
+  for (std::uint64_t s = 1; s <= 50; ++s) {
+    now += 100 * kMs;
+    c.on_telemetry(follower_sample(1, s, now - kMs), now);
+    c.on_telemetry(follower_sample(2, s, now - kMs), now);
+  }
+  // Follower 2 goes silent for 10 s (follower 1 goes on): LOST.
+  for (std::uint64_t s = 51; s <= 150; ++s) {
+    now += 100 * kMs;
+    c.on_telemetry(follower_sample(1, s, now - kMs), now);
+    c.check_fleet(now);
+  }
+  EXPECT_EQ(c.fleet().health(*c.fleet().row(2), now), FleetHealth::kLost);
+  EXPECT_TRUE(logged(c, "FLEET sc 2 LOST"));
+  // One forged sample (the next seq, or far ahead) does not revive it.
+  c.on_telemetry(follower_sample(2, 51, now), now);
+  c.on_telemetry(follower_sample(2, 900'000'000, now), now);
+  EXPECT_EQ(c.fleet().health(*c.fleet().row(2), now), FleetHealth::kLost);
+  EXPECT_EQ(c.fleet().row(2)->samples, 50u);
+  EXPECT_EQ(c.fleet().row(2)->rejected[static_cast<std::size_t>(TelemetryRejection::kUnconfirmed)], 1u);
+  EXPECT_EQ(c.fleet().row(2)->rejected[static_cast<std::size_t>(TelemetryRejection::kJumpAhead)], 1u);
+  // Its telemetry resumes on the old stream after an outage of 100 seqs (151..160 now):
+  // held until the tenth, then live again, with the 109 seqs not shown counted as lost.
+  for (std::uint64_t s = 151; s <= 160; ++s) {
+    now += 100 * kMs;
+    c.on_telemetry(follower_sample(2, s, now - kMs), now);
+    EXPECT_EQ(c.fleet().row(2)->samples, s < 160 ? 50u : 51u) << s;
+  }
+  const FleetRow& r = *c.fleet().row(2);
+  EXPECT_EQ(c.fleet().health(r, now), FleetHealth::kLive);
+  EXPECT_EQ(r.latest.seq, 160u);
+  EXPECT_EQ(r.gaps, 109u);
+  EXPECT_EQ(r.rejoins, 1u);
+  EXPECT_EQ(r.times_lost, 1u);
+  EXPECT_TRUE(logged(c, "FLEET sc 2 rejoined after"));
+  EXPECT_TRUE(logged(c, "seq 50 -> 160 (stream continued), 109 samples lost"));
+  EXPECT_NE(c.event_texts().back().find("FLEET sc 2 rejoined"), std::string::npos);
+  // Silent from the last sample of the first 50 to the rejoin: 11 s, of which 2 s STALE and 8 s LOST.
+  std::int64_t stale_ns = 0, lost_ns = 0;
+  c.fleet().silence(r, r.recv_ns, &stale_ns, &lost_ns);
+  EXPECT_NEAR(static_cast<double>(stale_ns) / 1e9, 2.0, 1e-9);
+  EXPECT_NEAR(static_cast<double>(lost_ns) / 1e9, 8.0, 1e-9);
+  // Its fsw restarts (seq from 0) after another LOST outage: a new stream, followed likewise.
+  now += 5 * kS;
+  c.check_fleet(now);
+  for (std::uint64_t s = 0; s < 10; ++s) {
+    now += 100 * kMs;
+    c.on_telemetry(follower_sample(2, s, now - kMs), now);
+  }
+  EXPECT_EQ(c.fleet().row(2)->latest.seq, 9u);
+  EXPECT_EQ(c.fleet().row(2)->rejoins, 2u);
+  EXPECT_EQ(c.fleet().row(2)->gaps, 109u);  // a new stream's seqs say nothing of what was missed
+  EXPECT_TRUE(logged(c, "seq 160 -> 9 (new stream)"));
+  // The rejoin is in the recording (flushed row by row), as follower 2's event.
+  std::ifstream in(path);
+  std::string line;
+  int rejoined_rows = 0;
+  while (std::getline(in, line)) {
+    if (line.rfind("EVT,", 0) == 0 && line.find("FLEET sc 2 rejoined") != std::string::npos) ++rejoined_rows;
+  }
+  EXPECT_EQ(rejoined_rows, 2);
+  std::remove(path.c_str());
+}
+
+TEST(FleetSummary, OneBlockPerFollowerAFleetBlockAndTheSelectedFollowerAtTheTop) {
+  Console::Options o = insecure_options();
+  o.spacecraft_id = 2;
+  Console c(o);
+  c.set_limits(limits_from("[limits.e1]\nred_high = 100.0\n[follower.1.limits.e1]\nred_high = 1000.0\n"));
+  std::int64_t now = 100 * kS;
+  for (std::uint64_t s = 1; s <= 20; ++s) {
+    now += 100 * kMs;
+    if (s != 5) c.on_telemetry(follower_sample(1, s, now - kMs), now);  // one lost
+    Telemetry t = follower_sample(2, s, now - kMs);
+    t.e1 = s == 10 ? 500.0 : 0.0;
+    t.mode = static_cast<std::uint8_t>(fsw::interfaces::Mode::kSafe);
+    c.on_telemetry(t, now);
+  }
+  bool quit = false;
+  c.execute("@1 !rho0 50000", &quit, now);
+  const std::uint64_t id = sent_id(c, "@1 !rho0 50000");
+  const int rho0 = static_cast<int>(fd::CommandKind::kSetRho0);
+  c.on_ack(ack_from(1, id, fd::Stage::kReceived, rho0), now);
+  CommandAck rej = ack_from(1, id, fd::Stage::kRejected, rho0);
+  std::snprintf(rej.text, sizeof rej.text, "%s", "argument out of range");
+  c.on_ack(rej, now);
+  const auto j = summary(c, now);
+  ASSERT_EQ(j["followers"].size(), 2u);
+  const auto& f1 = j["followers"][0];
+  const auto& f2 = j["followers"][1];
+  EXPECT_EQ(f1["id"], 1);
+  EXPECT_EQ(f1["samples"], 19);
+  EXPECT_EQ(f1["lost_samples"], 1);
+  EXPECT_EQ(f1["limits_violated"].size(), 0u);
+  EXPECT_EQ(f1["commands"]["sent"], 1);
+  EXPECT_EQ(f1["commands"]["acked"], 1);
+  EXPECT_EQ(f1["commands"]["rejected"], 1);
+  EXPECT_EQ(f1["health"], "LIVE");
+  EXPECT_EQ(f2["samples"], 20);
+  EXPECT_EQ(f2["lost_samples"], 0);
+  ASSERT_EQ(f2["limits_violated"].size(), 1u);
+  EXPECT_EQ(f2["limits_violated"][0]["point"], "e1");
+  EXPECT_EQ(f2["limits_violated"][0]["worst_value"], 500.0);
+  EXPECT_EQ(f2["commands"]["sent"], 0);
+  EXPECT_EQ(f2["last_mode"], "SAFE");
+  EXPECT_TRUE(f2["selected"].get<bool>());
+  // The top-level keys are the selected follower's (2), as a single-follower console's.
+  EXPECT_EQ(j["spacecraft_id"], 2);
+  EXPECT_EQ(j["telemetry_count"], 20);
+  EXPECT_EQ(j["telemetry_gaps"], 0);
+  EXPECT_EQ(j["last"]["spacecraft_id"], 2.0);
+  EXPECT_EQ(j["limits"][0]["latched"], "RED_HIGH");
+  const auto& cmd = j["commands"][0];
+  EXPECT_EQ(cmd["target"], 1);
+  EXPECT_EQ(cmd["stages"], nlohmann::json::array({"RECEIVED", "REJECTED"}));
+  EXPECT_EQ(cmd["followers"][0]["reason"], "argument out of range");
+  EXPECT_EQ(j["fleet"]["followers"], 2);
+  EXPECT_EQ(j["fleet"]["samples"], 39);
+  EXPECT_EQ(j["fleet"]["lost_samples"], 1);
+  EXPECT_EQ(j["fleet"]["limit_violations"], 1);
+  const auto lines = summary_lines(c, now);
+  ASSERT_EQ(lines.size(), 4u);  // the selected one's, one per follower, the fleet's
+  EXPECT_NE(lines[0].find("20 telemetry samples"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[1].find("sc 1: 19 samples, 1 lost, 0 rejected; 0 limits violated; commands 1 sent, 1 acked, 0 executed, 1 rejected"),
+            std::string::npos) << lines[1];
+  EXPECT_NE(lines[2].find("sc 2 (selected): 20 samples"), std::string::npos) << lines[2];
+  EXPECT_NE(lines[2].find("last mode SAFE; LIVE"), std::string::npos) << lines[2];
+  EXPECT_NE(lines[3].find("fleet: 2 followers (2 live, 0 stale, 0 lost), 39 samples, 1 lost"), std::string::npos) << lines[3];
+}
+
+TEST(FleetSummary, ASingleFollowerKeepsTheSingleFollowerKeysAndLine) {
+  Console c(Console::Options{});
+  std::int64_t now = 100 * kS;
+  genuine(&c, 1, 10, &now);
+  const auto j = summary(c, now);
+  for (const char* k : {"telemetry_count", "telemetry_gaps", "telemetry_rate_hz", "event_count", "events", "events_dropped",
+                        "latency_us", "commands", "commands_dropped", "read_only", "telemetry_rejected",
+                        "telemetry_resyncs", "acks_rejected", "limits", "last"}) {
+    EXPECT_TRUE(j.contains(k)) << k;
+  }
+  EXPECT_EQ(j["telemetry_count"], 10);
+  EXPECT_NEAR(j["telemetry_rate_hz"].get<double>(), 100.0, 1e-9);
+  EXPECT_EQ(j["followers"].size(), 1u);
+  EXPECT_EQ(summary_lines(c, now).size(), 1u);
+}
+
+TEST(ConsoleMemory, PerFollowerStateIsBoundedByTheFleetMaximum) {
+  Console c(insecure_options());
+  const std::int64_t now = 100 * kS;
+  hear(&c, 40, 1, now);  // 40 spacecraft ids: rows for 32, the rest counted
+  EXPECT_EQ(c.fleet().rows().size(), kMaxFollowers);
+  EXPECT_EQ(c.fleet().dropped(), 8u);
+  bool quit = false;
+  c.execute("@all noop", &quit, now);
+  EXPECT_EQ(c.verification().records().at(sent_id(c, "@all noop")).legs.size(), kMaxFollowers);
+  for (std::uint32_t id = 33; id <= 40; ++id) {
+    char line[16];
+    std::snprintf(line, sizeof line, "@%u noop", id);
+    c.execute(line, &quit, now);
+  }
+  for (std::uint32_t id = 1; id <= 32; ++id) EXPECT_NE(c.verification().stats_of(id), nullptr);
+  EXPECT_EQ(c.verification().stats_of(33), nullptr);  // the per-follower counts stop at 32
+}
+
+TEST(ConsoleMemory, AFleetOf32WithBroadcastsUsesNoMoreMemoryInTheSecondRound) {
+  Console c(insecure_options());
+  std::int64_t now = 100 * kS;
+  std::uint64_t seq = 0;
+  auto round = [&] {
+    bool quit = false;
+    for (int i = 0; i < 4000; ++i) {
+      now += 10 * kMs;
+      ++seq;
+      hear(&c, static_cast<std::uint32_t>(kMaxFollowers), seq, now);
+      if (i % 10 == 0) {
+        c.execute("@all noop", &quit, now);
+        const std::uint64_t id = sent_id(c, "@all noop");
+        for (std::uint32_t sc = 1; sc <= kMaxFollowers; ++sc) {
+          c.on_ack(ack_from(sc, id, fd::Stage::kReceived, 0), now);
+          c.on_ack(ack_from(sc, id + 1000, fd::Stage::kExecuted, 0), now);  // forged
+        }
+      }
+      c.check_fleet(now);
+    }
+  };
+  round();
+  const std::size_t after_one = heap_in_use();
+  round();
+  const std::size_t after_two = heap_in_use();
+  EXPECT_LE(c.verification().records().size(),
+            VerificationTracker::kKeepCompleted + VerificationTracker::kMaxOutstanding);
+  EXPECT_EQ(c.fleet().row(32)->samples, 8000u);
+  EXPECT_LT(after_two, after_one + 64 * 1024) << "heap grew from " << after_one << " to " << after_two << " bytes";
 }

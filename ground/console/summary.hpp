@@ -1,0 +1,25 @@
+// What the console writes at exit: the JSON summary (--summary) and the lines on stderr.
+//
+// The top-level keys are the selected follower's (with one follower: everything, as before the
+// fleet); "followers" has one block per follower and "fleet" the totals (docs/ground.md).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "console/console.hpp"
+
+namespace ground {
+
+// The selected follower's telemetry rate: samples over the time from its first to its last.
+double telemetry_rate_hz(const FleetRow& r);
+nlohmann::json follower_summary(const Console& c, const FleetRow& r, std::int64_t now);
+nlohmann::json fleet_summary(const Console& c, std::int64_t now);
+nlohmann::json summary(const Console& c, std::int64_t now);
+// The exit lines: the selected follower's (as before), then with several followers one per
+// follower and one for the fleet.
+std::vector<std::string> summary_lines(const Console& c, std::int64_t now);
+
+}  // namespace ground
