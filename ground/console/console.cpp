@@ -209,10 +209,9 @@ void Console::check_fleet(std::int64_t now) {
   for (const auto id : fleet_.newly_lost(now)) {
     if (fleet_.rows().size() < 2) break;  // a single spacecraft: the stale marking says it
     const FleetRow* r = fleet_.row(id);
-    fleet_event(id, 3, r != nullptr ? r->latest.t : 0.0,
-                "FLEET sc " + std::to_string(id) + " LOST: no telemetry for " +
-                    std::to_string(static_cast<int>(opt_.lost_s)) + " s",
-                now);
+    char buf[80];
+    std::snprintf(buf, sizeof buf, "FLEET sc %u LOST: no telemetry for %g s", id, opt_.lost_s);
+    fleet_event(id, 3, r != nullptr ? r->latest.t : 0.0, buf, now);
   }
   for (const auto& to : verification_.check_timeouts(now, static_cast<std::int64_t>(opt_.command_timeout_s * 1e9))) {
     add_log(3, "ACK " + who(to.spacecraft_id) + "id=" + std::to_string(to.cmd_id) + " TIMED_OUT (no final stage in time)");

@@ -627,6 +627,78 @@ def scenario_forged(e):
     check(s["last"]["rho0"] == 1500.0 and s["last"]["e1"] != 5000.0, "last values are the flight's")
 
 
+def scenario_fleet(e):
+    """Two followers (two sources, spacecraft 1 and 2) and one console selecting follower 1:
+    a command to all is verified per follower; a command to follower 2 by its acks; a command
+    to all while follower 2 is LOST waits only for follower 1; follower 2's own limits (a
+    [follower.2] section) latch for it alone; follower 2's source stops (LOST) and restarts from
+    seq 0 (its fsw restarted): it rejoins, with the event logged and recorded; the summary has a
+    block per follower and the fleet's."""
+    lim = e.path("limits.toml")
+    with open(lim, "w") as f:
+        f.write("[limits.e1]\nyellow_high = 1500.0\nred_high = 2000.0\n"
+                "[follower.2.limits.e1]\nyellow_high = 50.0\nred_high = 100.0\n")
+    rec = e.path("rec.csv")
+    t0 = time.time()
+    con = e.console("--duration", "16", "--limits", lim, "--record", rec, "--stale", "0.5", "--lost", "1.5",
+                    "--command-timeout", "3", "--at", "2 @all rho0 1500", "--at", "2.5 @2 !rho0 50000",
+                    "--at", "7 @all noop")
+    time.sleep(0.5)
+    common = ["--rate", "10", "--initial-error", "0"]
+    src1 = e.source("--spacecraft", "1", "--duration", "14", *common, "--spike-at", "2", "--spike-value", "300",
+                    summary="source1.json")
+    src2 = e.source("--spacecraft", "2", "--duration", "4", *common, "--spike-at", "2", "--spike-value", "300",
+                    summary="source2.json")
+    wait(src2, 30, "source 2")
+    time.sleep(max(0.0, 10.0 - (time.time() - t0)))  # follower 2 silent past --lost, then its fsw restarts
+    src2b = e.source("--spacecraft", "2", "--duration", "4", *common, summary="source2b.json")
+    wait(src2b, 30, "source 2 (restarted)")
+    wait(src1, 30, "source 1")
+    wait(con, 30, "console")
+    s = e.load("console.json")
+    out = e.text("console.out")
+    ids = [f["id"] for f in s["followers"]]
+    check(ids == [1, 2], f"one summary block per follower: {ids}")
+    f1, f2 = s["followers"]
+    rho = command(s, "@all rho0 1500")
+    check(rho is not None and rho["target"] == "all" and [l["id"] for l in rho["followers"]] == [1, 2],
+          f"@all addressed both followers: {rho}")
+    check(all(l["stages"] == ["RECEIVED", "ACCEPTED", "EXECUTED"] for l in rho["followers"]) and rho["final"],
+          "each follower's stages RECEIVED > ACCEPTED > EXECUTED")
+    two = command(s, "@2 !rho0 50000")
+    check(two is not None and two["stages"] == ["RECEIVED", "REJECTED"] and two["reason"] == "argument out of range",
+          f"a command to follower 2 verified by its acks: {two}")
+    noop = command(s, "@all noop")
+    check(noop is not None and [l["id"] for l in noop["followers"]] == [1] and noop["stages"][-1] == "EXECUTED",
+          f"@all while follower 2 is LOST waits for follower 1 only: {noop}")
+    check(f1["commands"]["sent"] == 2 and f1["commands"]["executed"] == 2, f"follower 1's commands: {f1['commands']}")
+    check(f2["commands"]["sent"] == 2 and f2["commands"]["executed"] == 1 and f2["commands"]["rejected"] == 1,
+          f"follower 2's commands: {f2['commands']}")
+    check(f1["limits_violated"] == [] and f1["limit_violations"] == 0, "follower 1 (default limits) latched nothing")
+    check([v["point"] for v in f2["limits_violated"]] == ["e1"] and f2["limits_violated"][0]["latched"] == "RED_HIGH",
+          f"follower 2 latched its own e1 limit: {f2['limits_violated']}")
+    check(next(x for x in s["limits"] if x["point"] == "e1")["latched"] == "GREEN",
+          "top-level limits are the selected follower's (1)")
+    lost_at, back_at = out.find("FLEET sc 2 LOST"), out.find("FLEET sc 2 rejoined")
+    check(0 <= lost_at < back_at, "follower 2 LOST, then rejoined, on the log")
+    check("(new stream)" in out[back_at:back_at + 200], "the restart is a new stream: " + out[back_at:back_at + 200])
+    # (LOST once, and once more if the console outlives the restarted source)
+    check(f2["rejoins"] == 1 and f2["times_lost"] in (1, 2) and f2["lost_s"] > 1.0,
+          f"follower 2: rejoined once, LOST {f2['times_lost']} times for {f2['lost_s']:.2f} s")
+    check(f2["health"] in ("LIVE", "STALE", "LOST") and f2["samples"] > 40, f"follower 2 took {f2['samples']} samples")
+    rows = list(csv.DictReader(open(rec)))
+    evt = [r for r in rows if r["kind"] == "EVT" and "FLEET sc 2 rejoined" in r["text"]]
+    check(len(evt) == 1 and evt[0]["spacecraft_id"] == "2", "the rejoin is recorded as follower 2's event")
+    at = rows.index(evt[0])
+    after = [r for r in rows[at:] if r["kind"] == "TLM" and r["spacecraft_id"] == "2"]
+    check(len(after) > 10 and int(float(after[0]["seq"])) < 60,
+          f"{len(after)} samples of the restarted follower 2 recorded from seq {after[0]['seq'] if after else '-'}")
+    check(s["fleet"]["followers"] == 2 and s["fleet"]["rejoins"] == 1 and s["fleet"]["limit_violations"] >= 1,
+          f"fleet block: {s['fleet']}")
+    check(s["telemetry_count"] == f1["samples"], "top-level telemetry_count is the selected follower's")
+    check("ground-console: sc 2: " in out and "ground-console: fleet: 2 followers" in out, "exit lines per follower")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--bin", required=True)
