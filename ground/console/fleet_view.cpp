@@ -60,19 +60,16 @@ TelemetryRejection FleetView::check_sequence(FleetRow* r, const Telemetry& t, st
   return why;
 }
 
-void FleetView::add_silence(FleetRow* r, std::int64_t silence_ns) const {
+void FleetView::add_silence(std::int64_t silence_ns, std::int64_t* stale_ns, std::int64_t* lost_ns) const {
   const auto s = static_cast<double>(silence_ns);
-  if (s > stale_ns_) r->stale_ns += static_cast<std::int64_t>(std::min(s, lost_ns_) - stale_ns_);
-  if (s > lost_ns_) r->lost_ns += static_cast<std::int64_t>(s - lost_ns_);
+  if (s > stale_ns_) *stale_ns += static_cast<std::int64_t>(std::min(s, lost_ns_) - stale_ns_);
+  if (s > lost_ns_) *lost_ns += static_cast<std::int64_t>(s - lost_ns_);
 }
 
 void FleetView::silence(const FleetRow& r, std::int64_t now, std::int64_t* stale_ns, std::int64_t* lost_ns) const {
-  FleetRow copy_counts;  // only the two totals are touched
-  copy_counts.stale_ns = r.stale_ns;
-  copy_counts.lost_ns = r.lost_ns;
-  add_silence(&copy_counts, now - r.recv_ns);
-  *stale_ns = copy_counts.stale_ns;
-  *lost_ns = copy_counts.lost_ns;
+  *stale_ns = r.stale_ns;
+  *lost_ns = r.lost_ns;
+  add_silence(now - r.recv_ns, stale_ns, lost_ns);
 }
 
 FleetTake FleetView::on_telemetry(const Telemetry& t, std::int64_t now, const LimitsConfig& limits) {
@@ -102,7 +99,7 @@ FleetTake FleetView::on_telemetry(const Telemetry& t, std::int64_t now, const Li
       return out;
     }
     out.silence_ns = now - r.recv_ns;
-    add_silence(&r, out.silence_ns);
+    add_silence(out.silence_ns, &r.stale_ns, &r.lost_ns);
     out.rejoined = lost;
     if (out.rejoined) {
       ++r.rejoins;
@@ -177,10 +174,12 @@ std::string FleetView::row_text(const FleetRow& r, std::int64_t now) const {
   int worst = 0;
   for (const auto& s : r.limits.status()) worst = std::max(worst, severity(s.latched));
   char buf[200];
-  std::snprintf(buf, sizeof buf, "sc %-3u %-8s e1 %+.2e m  e2 %+.2e m  e3 %.2e deg  |F| %.2e N  %-6s %-5s age %.1f s",
+  std::snprintf(buf, sizeof buf,
+                "sc %-3u %-8s e1 %+.2e m  e2 %+.2e m  e3 %.2e deg  |F| %.2e N  %-6s %-5s age %.1f s  lost %llu%s",
                 r.id, fsw::interfaces::mode_name(static_cast<fsw::io::dds::Mode>(t.mode)), t.e1, t.e2, t.e3_deg,
                 thrust, worst == 0 ? "ok" : (worst == 1 ? "YELLOW" : "RED"), to_string(health(r, now)),
-                static_cast<double>(now - r.recv_ns) / 1e9);
+                static_cast<double>(now - r.recv_ns) / 1e9, static_cast<unsigned long long>(r.gaps),
+                r.rejoins > 0 ? "  rejoined" : "");
   return buf;
 }
 

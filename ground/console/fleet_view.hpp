@@ -95,12 +95,13 @@ class FleetView {
   const FleetRow* row(std::uint32_t id) const;
   FleetRow* row(std::uint32_t id);
   std::uint64_t dropped() const { return dropped_; }
-  // "id mode e1 e2 e3 |F| limits health age" per row, for the log and the headless summary.
+  // "id mode e1 e2 e3 |F| limits health age lost rejoined" per row, for the dashboard.
   std::string row_text(const FleetRow& r, std::int64_t now) const;
 
  private:
   TelemetryRejection check_sequence(FleetRow* r, const Telemetry& t, std::int64_t now, bool lost, bool* resync) const;
-  void add_silence(FleetRow* r, std::int64_t silence_ns) const;
+  // Adds a silence of silence_ns to the time spent STALE and LOST.
+  void add_silence(std::int64_t silence_ns, std::int64_t* stale_ns, std::int64_t* lost_ns) const;
   double stale_ns_, lost_ns_;
   std::vector<FleetRow> rows_;
   std::uint64_t dropped_ = 0;
