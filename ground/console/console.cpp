@@ -35,55 +35,25 @@ void Console::set_limits(const LimitsConfig& c) {
   unseen_limits_ = LimitsMonitor(c.defs_for(opt_.spacecraft_id));
 }
 
-const LimitsMonitor& Console::limits() const {
-  const FleetRow* r = fleet_.row(opt_.spacecraft_id);
-  return r != nullptr ? r->limits : unseen_limits_;
-}
+const FleetRow* Console::selected_row() const { return fleet_.row(opt_.spacecraft_id); }
 
-const Telemetry* Console::latest() const {
-  const FleetRow* r = fleet_.row(opt_.spacecraft_id);
-  return r != nullptr ? &r->latest : nullptr;
+const LimitsMonitor& Console::limits() const { return selected_row() != nullptr ? selected_row()->limits : unseen_limits_; }
+const Telemetry* Console::latest() const { return selected_row() != nullptr ? &selected_row()->latest : nullptr; }
+std::int64_t Console::latest_recv_ns() const { return selected_row() != nullptr ? selected_row()->recv_ns : 0; }
+std::uint64_t Console::telemetry_count() const { return selected_row() != nullptr ? selected_row()->samples : 0; }
+std::uint64_t Console::telemetry_gaps() const { return selected_row() != nullptr ? selected_row()->gaps : 0; }
+std::int64_t Console::first_recv_ns() const { return selected_row() != nullptr ? selected_row()->first_recv_ns : 0; }
+std::uint64_t Console::telemetry_resyncs() const { return selected_row() != nullptr ? selected_row()->resyncs : 0; }
+std::uint64_t Console::telemetry_rejected_total() const {
+  return selected_row() != nullptr ? selected_row()->rejected_total() : 0;
 }
-
-std::int64_t Console::latest_recv_ns() const {
-  const FleetRow* r = fleet_.row(opt_.spacecraft_id);
-  return r != nullptr ? r->recv_ns : 0;
-}
-
-std::uint64_t Console::telemetry_count() const {
-  const FleetRow* r = fleet_.row(opt_.spacecraft_id);
-  return r != nullptr ? r->samples : 0;
-}
-
-std::uint64_t Console::telemetry_gaps() const {
-  const FleetRow* r = fleet_.row(opt_.spacecraft_id);
-  return r != nullptr ? r->gaps : 0;
-}
-
-std::int64_t Console::first_recv_ns() const {
-  const FleetRow* r = fleet_.row(opt_.spacecraft_id);
-  return r != nullptr ? r->first_recv_ns : 0;
+std::uint64_t Console::telemetry_rejected(TelemetryRejection why) const {
+  return selected_row() != nullptr ? selected_row()->rejected[static_cast<std::size_t>(why)] : 0;
 }
 
 const LatencyStats& Console::latency() const {
   static const LatencyStats kNone{};
-  const FleetRow* r = fleet_.row(opt_.spacecraft_id);
-  return r != nullptr ? r->latency : kNone;
-}
-
-std::uint64_t Console::telemetry_rejected(TelemetryRejection why) const {
-  const FleetRow* r = fleet_.row(opt_.spacecraft_id);
-  return r != nullptr ? r->rejected[static_cast<std::size_t>(why)] : 0;
-}
-
-std::uint64_t Console::telemetry_rejected_total() const {
-  const FleetRow* r = fleet_.row(opt_.spacecraft_id);
-  return r != nullptr ? r->rejected_total() : 0;
-}
-
-std::uint64_t Console::telemetry_resyncs() const {
-  const FleetRow* r = fleet_.row(opt_.spacecraft_id);
-  return r != nullptr ? r->resyncs : 0;
+  return selected_row() != nullptr ? selected_row()->latency : kNone;
 }
 
 void Console::add_log(int severity, const std::string& text) {

@@ -100,6 +100,7 @@ class Console {
   void check_fleet(std::int64_t now);
 
  private:
+  const FleetRow* selected_row() const;  // null before the selected follower is heard
   void add_log(int severity, const std::string& text);
   void record(bool written);
   // Logs a rejection: the first ten of a kind, then every thousandth (the counts are exact).
