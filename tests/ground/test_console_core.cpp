@@ -1046,5 +1046,7 @@ TEST(ConsoleMemory, AFleetOf32WithBroadcastsUsesNoMoreMemoryInTheSecondRound) {
   EXPECT_LE(c.verification().records().size(),
             VerificationTracker::kKeepCompleted + VerificationTracker::kMaxOutstanding);
   EXPECT_EQ(c.fleet().row(32)->samples, 8000u);
+  std::printf("32 followers: heap in use %zu bytes after the first round, %zu after the second; %zu bytes per fleet row\n",
+              after_one, after_two, sizeof(FleetRow));
   EXPECT_LT(after_two, after_one + 64 * 1024) << "heap grew from " << after_one << " to " << after_two << " bytes";
 }
