@@ -11,7 +11,7 @@
 namespace {
 
 std::string error_of(const std::string& text) {
-  ground::LimitsMonitor m;
+  ground::LimitsConfig m;
   std::string err;
   EXPECT_FALSE(m.load_string(text, &err)) << text;
   return err;
@@ -26,6 +26,12 @@ TEST(LimitsFile, UnknownPointKeyOrTableNamesTheNearestAccepted) {
             "limits: [limits.e1].yelow_low: unknown key (did you mean [limits.e1].yellow_low?)");
   EXPECT_EQ(error_of("[limit.e1]\nred_high = 200.0\n"), "limits: [limit]: unknown table (did you mean [limits]?)");
   EXPECT_EQ(error_of("x = 1\n[limits.e1]\nred_high = 1.0\n"), "limits: [x]: unknown table (did you mean [limits]?)");
+  EXPECT_EQ(error_of("[followr.2.limits.e1]\nred_high = 1.0\n"),
+            "limits: [followr]: unknown table (did you mean [follower]?)");
+  EXPECT_EQ(error_of("[follower.2.limits.e1]\nred_hihg = 1.0\n"),
+            "limits: [follower.2.limits.e1].red_hihg: unknown key (did you mean [follower.2.limits.e1].red_high?)");
+  EXPECT_EQ(error_of("[follower.2.limits.e3_dg]\nred_high = 1.0\n"),
+            "limits: [follower.2.limits.e3_dg]: unknown telemetry point (did you mean [follower.2.limits.e3_deg]?)");
 }
 
 TEST(LimitsFile, AFileNamesItselfAndTheShippedFileLoads) {
@@ -34,7 +40,7 @@ TEST(LimitsFile, AFileNamesItselfAndTheShippedFileLoads) {
   ASSERT_NE(f, nullptr);
   std::fputs("[limits.e1]\nred_low = -200.0\n\n[limits.cycle_max]\nred_high = 2000.0\n", f);
   std::fclose(f);
-  ground::LimitsMonitor m;
+  ground::LimitsConfig m;
   std::string err;
   EXPECT_FALSE(m.load_file(path, &err));
   EXPECT_EQ(err, path + ": [limits.cycle_max]: unknown telemetry point (did you mean [limits.cycle_max_us]?)");
