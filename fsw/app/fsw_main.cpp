@@ -84,6 +84,8 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--auth-state", o.security.auth_state, "with --ground: anti-replay state file (last sequence number per key)");
   app.add_flag("--auth-state-init", o.security.auth_state_init, "create the anti-replay state if missing (first run with fresh keys)");
   app.add_flag("--insecure", o.security.insecure, "with --ground: accept unauthenticated telecommands (debugging; loudly reported)");
+  app.add_flag("--insecure-transport", o.security.insecure_transport,
+               "with --ground: run without DDS Security (telecommands still authenticated; loudly reported)");
 }
 
 // The scenario file (or the fallbacks) with the command-line overrides; false after the error.

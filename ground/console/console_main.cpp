@@ -15,6 +15,7 @@
 #include "console/dashboard.hpp"
 #include "console/format.hpp"
 #include "console/points.hpp"
+#include "io/dds/link_security.hpp"
 
 namespace {
 
@@ -114,7 +115,18 @@ int main(int argc, char** argv) {
   app.add_option("--key-id", key_id, "key id in that file (default: its first key)");
   app.add_option("--command-seq", seq_file, "where the command sequence counter is kept (default: KEYFILE.seq)");
   app.add_flag("--insecure", opt.insecure, "send telecommands unauthenticated (only an fsw run --insecure takes them)");
+  bool insecure_transport = false;
+  app.add_flag("--insecure-transport", insecure_transport, "run without DDS Security (commands still signed)");
   CLI11_PARSE(app, argc, argv);
+  {  // Secure mode fails closed: no DDS participant without a usable DDS Security configuration.
+    bool secured = false;
+    std::string crl, why;
+    if (!fsw::io::dds::transport_allowed(opt.insecure || insecure_transport, &secured, &crl, &why)) {
+      std::fprintf(stderr, "ground-console: %s\n", why.c_str());
+      return 2;
+    }
+    if (!secured) std::fprintf(stderr, "ground-console: WARNING: transport without DDS Security\n");
+  }
 
   std::vector<ScriptAction> script;
   for (const auto* list : {&at, &at_t}) {

@@ -188,7 +188,7 @@ def scenario_limits(e):
 def scenario_kill9(e):
     rec = e.path("rec.csv")
     src = e.source("--rate", "20", "--duration", "8")
-    con = subprocess.Popen([os.path.join(e.bin, "ground-console"), "--headless", "--record", rec],
+    con = subprocess.Popen([os.path.join(e.bin, "ground-console"), "--headless", "--insecure", "--record", rec],
                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, stdin=subprocess.DEVNULL)
     time.sleep(4.0)
     con.send_signal(signal.SIGKILL)

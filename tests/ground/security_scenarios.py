@@ -12,6 +12,10 @@ fresh network namespace with the loopback-only Cyclone configuration, run_in_net
              are each rejected with their reason; RETIRE_KEY retires a key.
   flood      a bounded flood of forged commands while an operator's signed command goes
              through and is executed; every rejection is counted.
+  fail_closed  secure mode without a usable DDS Security configuration (no <Security>, one only
+             in a comment, a missing CRL or key, a plugin that does not load): fsw and console
+             refuse to start, naming what is missing, before any thread or participant exists;
+             with the complete configuration, or an explicit opt-out, they start.
 
 The flight side is ground-test-source: the fsw's DDS bridge and authenticator (the same code
 and the same options as fsw --ground) driven by a stand-in executive.
@@ -195,12 +199,17 @@ class Env:
 
     def source(self, who, *args, summary="source.json"):
         env = dict(os.environ, CYCLONEDDS_URI=self.uri(who))
-        cmd = [os.path.join(self.bin, "ground-test-source"), "--summary", self.path(summary)] + list(args)
+        # Without credentials the transport is unprotected on purpose (replay, rotation, flood):
+        # an explicit opt-out, since a secure link refuses to start without DDS Security.
+        opt_out = ["--insecure-transport"] if who is None else []
+        cmd = [os.path.join(self.bin, "ground-test-source"), "--summary", self.path(summary)] + opt_out + list(args)
         return subprocess.Popen(cmd, env=env, stderr=open(self.path(summary + ".log"), "w"))
 
     def console(self, who, *args, name="console"):
         env = dict(os.environ, CYCLONEDDS_URI=self.uri(who))
-        cmd = [os.path.join(self.bin, "ground-console"), "--headless", "--summary", self.path(name + ".json")] + list(args)
+        opt_out = ["--insecure-transport"] if who is None else []
+        cmd = [os.path.join(self.bin, "ground-console"), "--headless", "--summary", self.path(name + ".json")] + \
+            opt_out + list(args)
         return subprocess.Popen(cmd, env=env, stdout=open(self.path(name + ".out"), "w"), stderr=subprocess.STDOUT,
                                 stdin=subprocess.DEVNULL)
 
@@ -464,6 +473,96 @@ def scenario_flood(e):
     check(s["commands_queue_full"] == 0, "no verified command lost to a full queue")
     tl = r["last"]
     check(tl is not None and tl["auth_bad_mac"] == s["auth_bad_mac"], f"the count is in telemetry: {tl}")
+
+
+def run_refused(e, name, argv, uri, expect):
+    """Runs argv (under strace -f: every thread creation is a clone) with CYCLONEDDS_URI=uri;
+    checks it exits non-zero at once, says `expect` on stderr, and created no thread."""
+    trace = e.path(name + ".strace")
+    env = dict(os.environ, CYCLONEDDS_URI=uri)
+    r = subprocess.run(["strace", "-f", "-qq", "-e", "trace=clone,clone3,fork,vfork", "-o", trace] + argv, env=env,
+                       capture_output=True, text=True, timeout=30, stdin=subprocess.DEVNULL)
+    err = r.stderr.strip().splitlines()
+    print(f"{name}: rc={r.returncode}: {err[-1] if err else ''}")
+    check(r.returncode != 0, f"{name}: refused to start (exit {r.returncode})")
+    check(expect in r.stderr, f"{name}: the error names what is missing ({expect!r})")
+    clones = [x for x in open(trace) if "clone" in x or "fork" in x]
+    check(not clones, f"{name}: no thread was started ({len(clones)} clone calls)")
+    check("fsw: up" not in r.stderr, f"{name}: the control loop never started")
+
+
+def started(e, name, argv, uri, up_text, expect_warning=None):
+    """Starts argv with CYCLONEDDS_URI=uri, waits for up_text on stderr, stops it (SIGINT)."""
+    log = e.path(name + ".log")
+    p = subprocess.Popen(argv, env=dict(os.environ, CYCLONEDDS_URI=uri), stderr=open(log, "w"),
+                         stdout=subprocess.DEVNULL, stdin=subprocess.DEVNULL)
+    end = time.time() + 30
+    while time.time() < end and p.poll() is None and up_text not in open(log).read():
+        time.sleep(0.05)
+    text = open(log).read()
+    alive = p.poll() is None
+    if alive:
+        p.send_signal(signal.SIGINT)
+    wait(p, 30, name)
+    check(alive and up_text in text, f"{name}: started ({up_text!r}): {text[-300:]}")
+    if expect_warning:
+        check(expect_warning in text, f"{name}: and says {expect_warning!r}")
+
+
+def scenario_fail_closed(e):
+    check(shutil.which("strace") is not None, "strace installed (cmake/install-deps.sh)")
+    subprocess.run([MAKE_CREDENTIALS, e.creds], check=True, capture_output=True)
+    fsw = [os.path.join(e.bin, "fsw"), "-c", os.path.join(ROOT, "sim", "scenarios", "cho2013_sil.toml"), "--can", "lcm",
+           "--ground", "--command-keys", os.path.join(e.creds, "command_keys"), "--auth-state", e.path("auth.state"),
+           "--auth-state-init"]
+    con = [os.path.join(e.bin, "ground-console"), "--headless", "--duration", "3"]
+    opkey = ["--command-key", os.path.join(e.creds, "operator", "command.key")]
+    fsw1 = os.path.join(e.creds, "fsw1", "cyclonedds.xml")
+    xml = open(fsw1).read()
+
+    def variant(name, text):
+        path = e.path(name + ".xml")
+        with open(path, "w") as f:
+            f.write(text)
+        return f"{e.loopback},file://{path}"
+
+    # 1. No <Security> at all (the loopback configuration alone), and one only in a comment.
+    run_refused(e, "fsw-no-security", fsw, e.loopback, "has no <Security> section")
+    commented = xml.replace("<Security>", "<!-- <Security>").replace("</Security>", "</Security> -->")
+    run_refused(e, "fsw-commented-security", fsw, variant("commented", commented), "has no <Security> section")
+    # 2. Credentials missing or unreadable: the CRL, the private key.
+    crl = os.path.join(e.creds, "crl.pem")
+    run_refused(e, "fsw-no-crl", fsw, variant("nocrl", xml.replace(crl, crl + ".gone")), f"CRL {crl}.gone")
+    key = os.path.join(e.creds, "fsw1", "key.pem")
+    run_refused(e, "fsw-no-key", fsw, variant("nokey", xml.replace(key, key + ".gone")), f"PrivateKey {key}.gone")
+    empty = e.path("empty.pem")
+    open(empty, "w").close()
+    run_refused(e, "fsw-empty-cert", fsw,
+                variant("emptycert", xml.replace(os.path.join(e.creds, "fsw1", "cert.pem"), empty)),
+                f"IdentityCertificate {empty} is missing, unreadable or empty")
+    no_element = "".join(line for line in xml.splitlines(True) if "<Governance>" not in line)
+    run_refused(e, "fsw-no-governance", fsw, variant("nogov", no_element), "<Governance> missing")
+    # 3. A security plugin that does not load.
+    run_refused(e, "fsw-bad-plugin", fsw, variant("badplugin", xml.replace('path="dds_security_auth"',
+                                                                          'path="dds_security_nonexistent"')),
+                "Authentication plugin 'dds_security_nonexistent' cannot be loaded")
+    # 4. The console in secure mode: an operator (signing key) and a viewer (no key).
+    run_refused(e, "console-operator-no-security", con + opkey, e.loopback, "has no <Security> section")
+    run_refused(e, "console-viewer-no-security", con, e.loopback, "has no <Security> section")
+    opxml = open(os.path.join(e.creds, "operator", "cyclonedds.xml")).read()
+    run_refused(e, "console-no-crl", con + opkey, variant("opnocrl", opxml.replace(crl, crl + ".gone")),
+                f"CRL {crl}.gone")
+    # Controls: the complete configuration starts; so does an explicit opt-out, loudly.
+    started(e, "fsw-secure", fsw, f"{e.loopback},file://{fsw1}", "fsw: up")
+    started(e, "fsw-insecure-transport", fsw + ["--insecure-transport"], e.loopback, "fsw: up",
+            "WARNING: ground link transport without DDS Security")
+    r = subprocess.run(con + opkey, env=dict(os.environ, CYCLONEDDS_URI=f"{e.loopback},file://{e.creds}/operator/cyclonedds.xml"),
+                       capture_output=True, text=True, timeout=60, stdin=subprocess.DEVNULL)
+    check(r.returncode == 0, f"console-secure: runs and ends normally (exit {r.returncode}): {r.stderr[-300:]}")
+    r = subprocess.run(con + ["--insecure"], env=dict(os.environ, CYCLONEDDS_URI=e.loopback), capture_output=True,
+                       text=True, timeout=60, stdin=subprocess.DEVNULL)
+    check(r.returncode == 0 and "transport without DDS Security" in r.stderr,
+          f"console --insecure: runs, with a warning (exit {r.returncode})")
 
 
 def main():

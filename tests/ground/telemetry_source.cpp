@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
   app.add_option("--auth-state", sec.auth_state, "anti-replay state file");
   app.add_flag("--auth-state-init", sec.auth_state_init, "create the state if missing");
   app.add_flag("--insecure", sec.insecure, "accept unauthenticated telecommands");
+  app.add_flag("--insecure-transport", sec.insecure_transport, "run without DDS Security (commands authenticated)");
   CLI11_PARSE(app, argc, argv);
 
   fd::BridgeConfig bc{};

@@ -2,52 +2,30 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
+
+#include "io/dds/transport_security.hpp"
 
 namespace fsw::io::dds {
 
-namespace {
-
-bool has_security_section(const std::string& xml) {
-  return xml.find("<Security") != std::string::npos || xml.find("<DDSSecurity") != std::string::npos;
-}
-
-}  // namespace
-
-bool transport_has_dds_security(const char* cyclonedds_uri) {
-  if (cyclonedds_uri == nullptr) {
-    return false;
-  }
-  std::stringstream list(cyclonedds_uri);
-  std::string item;
-  while (std::getline(list, item, ',')) {
-    const std::size_t start = item.find_first_not_of(" \t");
-    if (start == std::string::npos) continue;
-    item.erase(0, start);
-    if (item[0] == '<') {
-      if (has_security_section(item)) return true;
-      continue;
-    }
-    std::string path = item;
-    for (const char* prefix : {"file://", "file:"}) {
-      if (path.rfind(prefix, 0) == 0) {
-        path.erase(0, std::string(prefix).size());
-        break;
-      }
-    }
-    std::ifstream in(path);
-    std::stringstream text;
-    text << in.rdbuf();
-    if (has_security_section(text.str())) return true;
-  }
+bool transport_allowed(bool insecure_transport, bool* secured, std::string* crl_path, std::string* error) {
+  TransportSecurity ts{};
+  std::string why;
+  *secured = check_transport_security(std::getenv("CYCLONEDDS_URI"), &ts, &why);
+  *crl_path = *secured ? ts.crl_path : std::string();
+  if (*secured || insecure_transport) return true;
+  *error = "secure ground link refused: " + why +
+           " (give the participant's make-credentials cyclonedds.xml after the base configuration in "
+           "CYCLONEDDS_URI; --insecure-transport or --insecure opt out explicitly)";
   return false;
 }
 
 bool setup_link_security(const LinkSecurityOptions& o, security::CommandAuthenticator* auth, BridgeConfig* config,
                          std::string* error, std::string* warning) {
   char err[security::kErrorMax] = "";
-  config->transport_secured = transport_has_dds_security(std::getenv("CYCLONEDDS_URI"));
+  std::string crl;
+  if (!transport_allowed(o.insecure || o.insecure_transport, &config->transport_secured, &crl, error)) {
+    return false;
+  }
   if (o.insecure) {
     if (!o.command_keys.empty()) {
       *error = "--insecure and --command-keys exclude each other";
@@ -74,7 +52,7 @@ bool setup_link_security(const LinkSecurityOptions& o, security::CommandAuthenti
 
 void announce_link_security(const LinkSecurityOptions& o, DdsBridge* bridge, const std::string& warning) {
   if (!bridge->transport_secured()) {
-    const char* text = "ground link transport without DDS Security (CYCLONEDDS_URI has no <Security>)";
+    const char* text = "ground link transport without DDS Security (--insecure-transport/--insecure)";
     std::fprintf(stderr, "fsw: WARNING: %s\n", text);
     (void)bridge->push_event(Severity::kWarning, 0.0, text);
   }
