@@ -56,6 +56,9 @@ std::vector<Point> make_points() {
       {"commands_rejected", "", count<&Telemetry::commands_rejected>, Show::kCount},
       // Last, so that the columns before it keep their places: which follower a row is from.
       {"spacecraft_id", "", count<&Telemetry::spacecraft_id>, Show::kCount},
+      // The ground link's flood and revocation counters (docs/ground.md "Security").
+      {"commands_reader_full", "", count<&Telemetry::commands_reader_full>, Show::kCount},
+      {"crl_reloads", "", count<&Telemetry::crl_reloads>, Show::kCount},
   };
   return p;
 }

@@ -452,6 +452,10 @@ def main():
         sc = "" if sc is None or sc != int(sc) else str(int(sc))
         parts.append(f"<tr class='sev{sev}'><td>{num(r, 't') or 0:.1f}</td><td>{sc}</td><td>{sev}</td>"
                      f"<td>{html.escape(r['text'])}</td></tr>")
+    link = [(k, num(last, k)) for k in ("commands_rejected", "commands_reader_full", "crl_reloads")]
+    if any(v is not None for _, v in link):  # older recordings lack some of these columns
+        parts.append("</table><h2>Ground link</h2><table><tr>" + "".join(f"<th>{k}</th>" for k, _ in link) + "</tr><tr>"
+                     + "".join(f"<td>{'' if v is None else int(v)}</td>" for _, v in link) + "</tr>")
     parts.append("</table><h2>Command verification</h2><table><tr><th>command id</th><th>stage</th></tr>")
     for r in ack:
         parts.append(f"<tr><td>{html.escape(r['seq'])}</td><td>{html.escape(r['text'])}</td></tr>")

@@ -7,6 +7,9 @@ set(GROUND_NETNS ${CMAKE_CURRENT_SOURCE_DIR}/run_in_netns.sh ${FSW_DDS_CONFIG_FI
 # Stand-in for the executive on the ground link (synthetic telemetry through the real bridge).
 add_executable(ground-test-source telemetry_source.cpp)
 target_link_libraries(ground-test-source PRIVATE fsw_dds_bridge CLI11::CLI11 nlohmann_json::nlohmann_json test_warnings)
+# A fast bounded flood of forged telecommands (KEEP_ALL writer) for ground.auth_flood.
+add_executable(ground-test-flood flood_source.cpp)
+target_link_libraries(ground-test-flood PRIVATE fsw_dds_bridge CLI11::CLI11 test_warnings)
 
 fsw_add_gtest(test_ground_queue SOURCES test_spsc_queue.cpp LIBS fsw_dds_bridge Threads::Threads LABELS ground TIMEOUT 120)
 fsw_add_gtest(test_ground_telecommand SOURCES test_telecommand.cpp LIBS fsw_telecommand LABELS ground TIMEOUT 60)
@@ -87,7 +90,7 @@ fsw_count_allocations(test_ground_auth_allocation)
 # Ground-link security end to end: DDS Security (make-credentials) and authenticated
 # telecommands (replay, rotation, flood). Real participants in a network namespace; no skip.
 # Label scenario: Release only (the unit tests and fuzz runs of the same code also run under ASan).
-foreach(s IN ITEMS security_transport security_fail_closed auth_replay auth_rotation auth_flood)
+foreach(s IN ITEMS security_transport security_fail_closed security_revocation auth_replay auth_rotation auth_flood)
   string(REGEX REPLACE "^(security|auth)_" "" _scenario ${s})
   add_test(NAME ground.${s}
     COMMAND ${GROUND_NETNS} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/security_scenarios.py

@@ -12,6 +12,10 @@ fresh network namespace with the loopback-only Cyclone configuration, run_in_net
              are each rejected with their reason; RETIRE_KEY retires a key.
   flood      a bounded flood of forged commands while an operator's signed command goes
              through and is executed; every rejection is counted.
+  revocation a console commands; its certificate is revoked (make-credentials --revoke) while
+             the flight side runs: the flight side sees the new CRL, recreates its participant
+             (counted, an event), the revoked console's next command never reaches it, and
+             another operator's still does.
   fail_closed  secure mode without a usable DDS Security configuration (no <Security>, one only
              in a comment, a missing CRL or key, a plugin that does not load): fsw and console
              refuse to start, naming what is missing, before any thread or participant exists;
@@ -111,7 +115,8 @@ def pump():
             out["telemetry"] += 1
             out["last"] = {k: getattr(s, k) for k in ("seq", "rho0", "link_insecure", "auth_bad_mac", "auth_replay",
                                                        "auth_old_sequence", "auth_unknown_key", "auth_unauthenticated",
-                                                       "auth_other", "commands_queue_full", "commands_rejected")}
+                                                       "auth_other", "commands_queue_full", "commands_rejected",
+                                                       "commands_reader_full", "crl_reloads")}
     if "ack" in readers:
         for a in readers["ack"].take(N=256):
             if type(a).__name__ == "InvalidSample":
@@ -456,6 +461,19 @@ def scenario_flood(e):
     con = e.console(None, "--duration", "6", "--command-key", opkey, "--at", "0.5 rho0 1500")
     r = result(flood, "flooder", timeout=120)
     wait(con, 30, "operator console")
+    # A flood faster than the flight reader's 512-sample limit: every forged command written
+    # (reliable, KEEP_ALL, each write acknowledged by the flight reader) must be answered, or
+    # counted lost. The reader refuses what is beyond its limit (counted) and Cyclone delivers
+    # it again, so none is lost: sent = answered exactly.
+    n_fast = 5000
+    fast = subprocess.run([os.path.join(e.bin, "ground-test-flood"), "--count", str(n_fast), "--key-id", str(kid),
+                           "--seq-base", str(seq + 10**6)], env=dict(os.environ, CYCLONEDDS_URI=e.uri(None)),
+                          capture_output=True, text=True, timeout=120)
+    check(fast.returncode == 0, f"the fast flooder ran: {fast.stderr[-300:]}")
+    fr = json.loads(fast.stdout.strip().splitlines()[-1])
+    print(f"fast flood: {fr}")
+    time.sleep(1.0)  # the bridge answers the last ones; then the telemetry holds the final counts
+    viewer = result(e.participant(None, {"write": False, "wait": 1.5, "linger": 0.0}), "telemetry reader")
     stop(src, "flight side")
     s = e.load("source.json")
     op = e.load("console.json")
@@ -469,10 +487,74 @@ def scenario_flood(e):
     check(s["rho0"] == 1500.0, "rho0 = 1500 m")
     check(s["commands_received"] == s["auth_bad_mac"] + 1,
           f"every command seen is accounted for: {s['commands_received']} = {s['auth_bad_mac']} bad MAC + 1")
-    check(s["auth_bad_mac"] == n, f"{s['auth_bad_mac']} of {n} forged commands seen and refused")
+    check(fr["sent"] == n_fast and fr["failed"] == 0 and fr["acked"],
+          f"the fast flooder wrote {n_fast} in {fr['seconds']:.3f} s, all acknowledged by the flight reader")
+    check(s["commands_reader_full"] > 0,
+          f"the fast flood overflowed the 512-sample reader ({s['commands_reader_full']} refusals, each redelivered)")
+    check(r["sent"] + fr["sent"] + 1 == s["commands_received"],
+          f"sent = answered + lost: {r['sent']} + {fr['sent']} forged + 1 operator = {s['commands_received']} "
+          f"answered + 0 lost (KEEP_ALL: a refused sample is delivered again)")
+    check(s["auth_bad_mac"] == n + n_fast, f"{s['auth_bad_mac']} of {n + n_fast} forged commands seen and refused")
     check(s["commands_queue_full"] == 0, "no verified command lost to a full queue")
     tl = r["last"]
-    check(tl is not None and tl["auth_bad_mac"] == s["auth_bad_mac"], f"the count is in telemetry: {tl}")
+    check(tl is not None and tl["auth_bad_mac"] == n, f"the count is in telemetry: {tl}")
+    tl = viewer["last"]
+    check(tl is not None and tl["auth_bad_mac"] == n + n_fast and tl["commands_reader_full"] == s["commands_reader_full"],
+          f"and the fast flood's counts, refusals at the reader included: {tl}")
+
+
+def wait_text(path, text, timeout, what, count=1):
+    end = time.time() + timeout
+    while time.time() < end:
+        if os.path.exists(path) and open(path).read().count(text) >= count:
+            return
+        time.sleep(0.1)
+    fail(f"{what}: not {count} x {text!r} in {path} within {timeout} s")
+
+
+def scenario_revocation(e):
+    mc = lambda *a: subprocess.run([MAKE_CREDENTIALS, e.creds] + list(a), check=True, capture_output=True, text=True)
+    mc("--operators", "alice bob")
+    src = e.source("fsw1", "--rate", "20", "--duration", "120", "--initial-error", "0",
+                   "--command-keys", os.path.join(e.creds, "command_keys"), "--auth-state", e.path("auth.state"),
+                   "--auth-state-init")
+    key = lambda who: os.path.join(e.creds, who, "command.key")
+    # alice: rho0 1500, then (after a CRL change that revokes nobody) 1550, then (after her own
+    # revocation) 1600; bob: rho0 1700 after that.
+    alice = e.console("alice", "--duration", "45", "--command-key", key("alice"), "--at", "1 rho0 1500",
+                      "--at", "12 rho0 1550", "--at", "24 rho0 1600", "--command-timeout", "5", name="alice")
+    bob = e.console("bob", "--duration", "45", "--command-key", key("bob"), "--at", "30 rho0 1700", name="bob")
+    wait_text(e.path("alice.out"), "EXECUTED", 30, "alice's first command")
+    # Control: the CRL file changes but revokes nobody. The flight side recreates its
+    # participant all the same, and alice, re-authenticated, still commands: what stops her
+    # below is the revocation, not the recreation.
+    os.utime(os.path.join(e.creds, "crl.pem"))
+    wait_text(e.path("bob.out"), "CRL changed", 15, "the flight side's CRL event (bob's console)")
+    wait_text(e.path("alice.out"), "EXECUTED", 30, "alice's command after the CRL change", count=2)
+    t_revoke = time.time()
+    mc("--revoke", "alice")
+    wait_text(e.path("bob.out"), "CRL changed", 15, "the flight side's second CRL event", count=2)
+    print(f"revoked alice; the flight side's event reached bob after {time.time() - t_revoke:.1f} s")
+    wait(alice, 90, "alice's console")
+    wait(bob, 90, "bob's console")
+    stop(src, "flight side")
+    s = e.load("source.json")
+    a, b = e.load("alice.json"), e.load("bob.json")
+    print(json.dumps({k: s[k] for k in s if "command" in k or "crl" in k}))
+    mine = lambda c, text: [x for x in c["commands"] if x["text"].strip() == text]
+    done = ["RECEIVED", "ACCEPTED", "EXECUTED"]
+    first, second, third, bobs = mine(a, "rho0 1500"), mine(a, "rho0 1550"), mine(a, "rho0 1600"), mine(b, "rho0 1700")
+    check(first and first[0]["stages"] == done, f"alice commanded: {first}")
+    check(second and second[0]["stages"] == done, f"and still did after a CRL change that revokes nobody: {second}")
+    check(s["crl_reloads"] == 2 and s["crl_reload_failures"] == 0,
+          f"the flight side recreated its participant once per CRL change ({s['crl_reloads']}, "
+          f"{s['crl_reload_failures']} failures)")
+    check(third and "RECEIVED" not in third[0]["stages"] and "EXECUTED" not in third[0]["stages"],
+          f"alice's command after her revocation never reached the flight side (no ack): {third}")
+    check(bobs and bobs[0]["stages"] == done, f"bob still commands: {bobs}")
+    check(s["commands_received"] == 3, f"the flight side received alice's two and bob's ({s['commands_received']})")
+    check(s["rho0"] == 1700.0, f"rho0 = bob's 1700 m, never alice's late 1600 m ({s['rho0']})")
+    check(sum("CRL changed" in t for t in b["events"]) == 2, "each recreation is an event on the ground")
 
 
 def run_refused(e, name, argv, uri, expect):

@@ -2,6 +2,7 @@
 
 #include <poll.h>
 #include <sys/eventfd.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstring>
@@ -29,21 +30,24 @@ void copy_text(char* dst, std::size_t cap, const char* src) noexcept {
   dst[i] = '\0';
 }
 
+// The file's modification time (ns), -1 if it cannot be read.
+std::int64_t file_mtime_ns(const std::string& path) noexcept {
+  struct stat st{};
+  if (path.empty() || ::stat(path.c_str(), &st) != 0) return -1;
+  return static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
+}
+
 }  // namespace
 
 DdsBridge::~DdsBridge() { stop(); }
 
-bool DdsBridge::start() {
-  if (running()) {
-    return true;
-  }
-  doorbell_ = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
-  if (doorbell_ < 0) {
-    return false;
-  }
+// The participant, its topics and endpoints. Called by start() and, after a CRL change, by
+// the bridge thread (the only thread that uses the entities once started).
+bool DdsBridge::create_entities() {
+  crl_mtime_ns_ = file_mtime_ns(config_.crl_path);  // before: a change while creating is seen next time
   participant_ = dds_create_participant(config_.domain_id, nullptr, nullptr);
   if (participant_ < 0) {
-    stop();
+    participant_ = 0;
     return false;
   }
   const dds_entity_t tlm = dds_create_topic(participant_, &formation_ground_Telemetry_desc, kTelemetryTopic, nullptr, nullptr);
@@ -51,7 +55,7 @@ bool DdsBridge::start() {
   const dds_entity_t cmd = dds_create_topic(participant_, &formation_ground_Telecommand_desc, kCommandTopic, nullptr, nullptr);
   const dds_entity_t ack = dds_create_topic(participant_, &formation_ground_CommandAck_desc, kAckTopic, nullptr, nullptr);
   if (tlm < 0 || evt < 0 || cmd < 0 || ack < 0) {
-    stop();
+    delete_entities();
     return false;
   }
   dds_qos_t* q = make_qos(Endpoint::kTelemetryWriter);
@@ -67,9 +71,37 @@ bool DdsBridge::start() {
   cmd_reader_ = dds_create_reader(participant_, cmd, q, nullptr);
   dds_delete_qos(q);
   if (tlm_writer_ < 0 || evt_writer_ < 0 || ack_writer_ < 0 || cmd_reader_ < 0) {
+    delete_entities();
+    return false;
+  }
+  return true;
+}
+
+void DdsBridge::delete_entities() {
+  if (cmd_reader_ > 0) {
+    update_reader_status();
+    reader_full_base_ = reader_full_.load();
+  }
+  if (participant_ > 0) {
+    dds_delete(participant_);
+  }
+  participant_ = 0;
+  tlm_writer_ = evt_writer_ = ack_writer_ = cmd_reader_ = 0;
+}
+
+bool DdsBridge::start() {
+  if (running()) {
+    return true;
+  }
+  doorbell_ = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  if (doorbell_ < 0) {
+    return false;
+  }
+  if (!create_entities()) {
     stop();
     return false;
   }
+  crl_next_check_ns_ = monotonic_now_ns() + config_.crl_check_ns;
   stop_.store(false);
   running_.store(true, std::memory_order_release);
   thread_ = std::thread([this] { run(); });
@@ -86,11 +118,7 @@ void DdsBridge::stop() {
     thread_.join();
   }
   running_.store(false, std::memory_order_release);
-  if (participant_ > 0) {
-    dds_delete(participant_);
-  }
-  participant_ = 0;
-  tlm_writer_ = evt_writer_ = ack_writer_ = cmd_reader_ = 0;
+  delete_entities();
   if (doorbell_ >= 0) {
     ::close(doorbell_);
     doorbell_ = -1;
@@ -123,6 +151,8 @@ bool DdsBridge::push_telemetry(const TelemetrySample& sample) noexcept {
     s.auth_other = static_cast<std::uint32_t>(ac.key_retired + ac.state_unavailable);
   }
   s.commands_queue_full = static_cast<std::uint32_t>(commands_.overflows());
+  s.commands_reader_full = static_cast<std::uint32_t>(reader_full_.load(std::memory_order_relaxed));
+  s.crl_reloads = static_cast<std::uint32_t>(crl_reloads_.load(std::memory_order_relaxed));
   const bool ok = telemetry_.push(s);
   ring();
   return ok;
@@ -168,6 +198,9 @@ BridgeCounters DdsBridge::counters() const noexcept {
   c.events_written = events_written_.load();
   c.acks_written = acks_written_.load();
   c.write_errors = write_errors_.load();
+  c.commands_reader_full = reader_full_.load();
+  c.crl_reloads = crl_reloads_.load();
+  c.crl_reload_failures = crl_reload_failures_.load();
   return c;
 }
 
@@ -184,6 +217,54 @@ void DdsBridge::write_ack(const AckItem& a) {
     write_errors_.fetch_add(1);
   } else {
     acks_written_.fetch_add(1);
+  }
+}
+
+// An event of the bridge thread's own, written at once (the event queue's producer is the
+// control thread).
+void DdsBridge::write_event(Severity severity, const char* text) {
+  formation_ground_Event m{};
+  m.spacecraft_id = config_.spacecraft_id;
+  m.seq = event_seq_++;
+  m.stamp_ns = monotonic_now_ns();
+  m.severity = static_cast<std::uint8_t>(severity);
+  copy_text(m.text, sizeof m.text, text);
+  if (dds_write(evt_writer_, &m) < 0) {
+    write_errors_.fetch_add(1);
+  } else {
+    events_written_.fetch_add(1);
+  }
+}
+
+// Cyclone's SAMPLE_REJECTED count of the command reader (cumulative over recreations).
+void DdsBridge::update_reader_status() {
+  dds_sample_rejected_status_t st{};
+  if (cmd_reader_ > 0 && dds_get_sample_rejected_status(cmd_reader_, &st) == DDS_RETCODE_OK) {
+    reader_full_.store(reader_full_base_ + st.total_count);
+  }
+}
+
+// Once per crl_check_ns: a changed CRL (mtime) recreates the participant, so that every remote
+// participant goes through the authentication handshake again, now against the new CRL. A
+// failed recreation (e.g. a CRL caught mid-write, or one that revokes this participant itself)
+// leaves the link down and is retried at each check.
+void DdsBridge::watch_crl(std::int64_t now_ns) {
+  if (config_.crl_path.empty() || now_ns < crl_next_check_ns_) {
+    return;
+  }
+  crl_next_check_ns_ = now_ns + config_.crl_check_ns;
+  const std::int64_t mtime = file_mtime_ns(config_.crl_path);
+  if (!crl_pending_ && mtime == crl_mtime_ns_) {
+    return;
+  }
+  delete_entities();
+  if (create_entities()) {
+    crl_pending_ = false;
+    crl_reloads_.fetch_add(1);
+    write_event(Severity::kWarning, "CRL changed: DDS participant recreated, every remote authenticates again");
+  } else {
+    crl_pending_ = true;
+    crl_reload_failures_.fetch_add(1);
   }
 }
 
@@ -322,6 +403,8 @@ void DdsBridge::run() {
     }
     drain();
     take_commands();
+    update_reader_status();
+    watch_crl(monotonic_now_ns());
   }
   drain();
 }

@@ -16,10 +16,19 @@
 // for the control thread to validate (validate_telecommand) and answer with acknowledge():
 // ACCEPTED or REJECTED, then EXECUTED or FAILED. start()/stop() allocate and must be called
 // outside the control loop.
+//
+// The command reader keeps every sample (KEEP_ALL, at most kCommandReaderHistory): a flood
+// faster than the bridge thread takes is refused by Cyclone at that limit and delivered again
+// later (reliable), so no command is overwritten unseen; each refusal is counted
+// (commands_reader_full). With a CRL (BridgeConfig::crl_path) the bridge thread checks the
+// file's mtime once a second; when it changes, it deletes and recreates the participant, so
+// that every remote participant authenticates again against the new CRL (Cyclone's
+// authentication plugin reads the CRL only when a participant is created).
 #pragma once
 
 #include <atomic>
 #include <cstdint>
+#include <string>
 #include <thread>
 
 #include "interfaces/ground_port.hpp"
@@ -47,8 +56,11 @@ struct BridgeConfig {
   // Verifies every telecommand (owned by the caller, used by the bridge thread only once
   // started). nullptr: the link is insecure (--insecure), reported in every telemetry sample.
   security::CommandAuthenticator* auth = nullptr;
-  // The Cyclone configuration has a DDS Security section (link_security.hpp); reported only.
+  // The Cyclone configuration secures the link (link_security.hpp); reported in telemetry.
   bool transport_secured = false;
+  // The CRL file of that configuration; empty: none to watch.
+  std::string crl_path;
+  std::int64_t crl_check_ns = 1000000000;  // how often the bridge thread looks at its mtime
 };
 
 struct BridgeCounters {
@@ -65,6 +77,9 @@ struct BridgeCounters {
   std::uint64_t events_written = 0;
   std::uint64_t acks_written = 0;
   std::uint64_t write_errors = 0;
+  std::uint64_t commands_reader_full = 0;  // samples Cyclone refused at the reader's limit (retried)
+  std::uint64_t crl_reloads = 0;           // participant recreated after the CRL changed
+  std::uint64_t crl_reload_failures = 0;   // recreation failed (retried each check)
 };
 
 class DdsBridge {
@@ -116,6 +131,11 @@ class DdsBridge {
     RejectReason reason;
   };
 
+  bool create_entities();
+  void delete_entities();
+  void watch_crl(std::int64_t now_ns);
+  void write_event(Severity severity, const char* text);
+  void update_reader_status();
   void run();
   void ring() noexcept;
   void drain();
@@ -149,6 +169,13 @@ class DdsBridge {
   std::atomic<std::uint64_t> events_written_{0};
   std::atomic<std::uint64_t> acks_written_{0};
   std::atomic<std::uint64_t> write_errors_{0};
+  std::atomic<std::uint64_t> reader_full_{0};        // this reader's count + reader_full_base_
+  std::uint64_t reader_full_base_ = 0;               // counts of the readers deleted before (bridge thread)
+  std::atomic<std::uint64_t> crl_reloads_{0};
+  std::atomic<std::uint64_t> crl_reload_failures_{0};
+  std::int64_t crl_mtime_ns_ = 0;   // bridge thread: the CRL's mtime when the participant was made
+  std::int64_t crl_next_check_ns_ = 0;
+  bool crl_pending_ = false;        // a changed CRL not yet in effect (recreation failed)
 };
 
 std::int64_t monotonic_now_ns() noexcept;

@@ -26,6 +26,7 @@ bool setup_link_security(const LinkSecurityOptions& o, security::CommandAuthenti
   if (!transport_allowed(o.insecure || o.insecure_transport, &config->transport_secured, &crl, error)) {
     return false;
   }
+  config->crl_path = crl;  // the bridge thread watches it (revocation on a running link)
   if (o.insecure) {
     if (!o.command_keys.empty()) {
       *error = "--insecure and --command-keys exclude each other";

@@ -36,8 +36,13 @@ dds_qos_t* make_qos(Endpoint e) {
       dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kCommandHistory);
       break;
     case Endpoint::kCommandReader:
+      // KEEP_ALL, bounded: at the limit Cyclone refuses a sample (SAMPLE_REJECTED, counted) and
+      // delivers it again later, where KEEP_LAST would overwrite the oldest unseen one silently
+      // (Cyclone 0.10 raises no status for that). Instances (spacecraft ids) are not limited:
+      // a refused new instance would be retried for ever.
       dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
-      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kCommandReaderHistory);
+      dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+      dds_qset_resource_limits(q, kCommandReaderHistory, DDS_LENGTH_UNLIMITED, kCommandReaderHistory);
       break;
   }
   return q;

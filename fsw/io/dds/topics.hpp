@@ -14,9 +14,9 @@ inline constexpr const char* kAckTopic = "formation/acks";
 inline constexpr int kEventHistory = 64;     // events a late joiner gets (per spacecraft)
 inline constexpr int kAckHistory = 8;        // stages kept per command instance
 inline constexpr int kCommandHistory = 16;
-// The flight reader keeps more: under a flood of forged commands the bridge thread must see
-// (and refuse) each of them before the next poll, so that a genuine one is not overwritten in
-// the reader's history (docs/ground.md "A command flood").
+// The flight reader keeps every sample up to this many (KEEP_ALL with resource limits): a
+// flood beyond it is refused at the reader, counted, and delivered again later, never
+// overwritten unseen (docs/ground.md "A command flood").
 inline constexpr int kCommandReaderHistory = 512;
 
 enum class Endpoint { kTelemetryWriter, kTelemetryReader, kEventWriter, kEventReader,
@@ -25,7 +25,8 @@ enum class Endpoint { kTelemetryWriter, kTelemetryReader, kEventWriter, kEventRe
 // Returns a new QoS object (caller deletes it with dds_delete_qos):
 //   telemetry: best-effort, volatile, keep-last 1 (writer) / keep-last 64 (reader)
 //   events, acks: reliable, transient-local, keep-last kEventHistory / kAckHistory
-//   commands: reliable, volatile, keep-last kCommandHistory
+//   commands: reliable, volatile, keep-last kCommandHistory (writer) / keep-all, at most
+//             kCommandReaderHistory samples (the flight reader)
 dds_qos_t* make_qos(Endpoint e);
 
 }  // namespace fsw::io::dds
