@@ -16,7 +16,7 @@ namespace fd = fsw::io::dds;
 
 namespace {
 
-class TransportSecurityConfig : public ::testing::Test {
+class transport_security_config : public ::testing::Test {
  protected:
   void SetUp() override {
     char tmpl[] = "/tmp/fsw-transport-security-XXXXXX";
@@ -45,7 +45,7 @@ class TransportSecurityConfig : public ::testing::Test {
 
 }  // namespace
 
-TEST_F(TransportSecurityConfig, CompleteSectionWithCycloneDefaultPluginsIsAccepted) {
+TEST_F(transport_security_config, CompleteSectionWithCycloneDefaultPluginsIsAccepted) {
   std::string error;
   fd::TransportSecurity ts{};
   ASSERT_TRUE(check("<CycloneDDS><Domain>" + security() + "</Domain></CycloneDDS>", &error, &ts)) << error;
@@ -53,7 +53,7 @@ TEST_F(TransportSecurityConfig, CompleteSectionWithCycloneDefaultPluginsIsAccept
   EXPECT_EQ(ts.crl_path, dir_ + "/crl.pem");  // the file the bridge thread watches
 }
 
-TEST_F(TransportSecurityConfig, NoSectionOrOnlyACommentedOneIsRefused) {
+TEST_F(transport_security_config, NoSectionOrOnlyACommentedOneIsRefused) {
   std::string error;
   EXPECT_FALSE(check("<CycloneDDS><Domain/></CycloneDDS>", &error));
   EXPECT_NE(error.find("has no <Security> section"), std::string::npos) << error;
@@ -62,13 +62,13 @@ TEST_F(TransportSecurityConfig, NoSectionOrOnlyACommentedOneIsRefused) {
   EXPECT_FALSE(check("", &error));
 }
 
-TEST_F(TransportSecurityConfig, UnreadableConfigurationFileIsRefused) {
+TEST_F(transport_security_config, UnreadableConfigurationFileIsRefused) {
   std::string error;
   EXPECT_FALSE(check("file://" + dir_ + "/no-such.xml", &error));
   EXPECT_NE(error.find("cannot read the Cyclone configuration file " + dir_ + "/no-such.xml"), std::string::npos) << error;
 }
 
-TEST_F(TransportSecurityConfig, MissingOrEmptyCredentialIsNamed) {
+TEST_F(transport_security_config, MissingOrEmptyCredentialIsNamed) {
   std::string error;
   EXPECT_FALSE(check(security("", "gone.pem"), &error));
   EXPECT_NE(error.find("CRL " + dir_ + "/gone.pem is missing, unreadable or empty"), std::string::npos) << error;
@@ -82,7 +82,7 @@ TEST_F(TransportSecurityConfig, MissingOrEmptyCredentialIsNamed) {
   EXPECT_NE(error.find("<Governance> missing"), std::string::npos) << error;
 }
 
-TEST_F(TransportSecurityConfig, PluginThatDoesNotLoadIsNamed) {
+TEST_F(transport_security_config, PluginThatDoesNotLoadIsNamed) {
   std::string error;
   EXPECT_FALSE(check(security("<Library path=\"dds_security_nonexistent\"/>"), &error));
   EXPECT_NE(error.find("Authentication plugin 'dds_security_nonexistent' cannot be loaded"), std::string::npos) << error;
@@ -91,7 +91,7 @@ TEST_F(TransportSecurityConfig, PluginThatDoesNotLoadIsNamed) {
   EXPECT_NE(error.find("has no init_nothing"), std::string::npos) << error;
 }
 
-TEST_F(TransportSecurityConfig, TheLastSectionOfTheListCounts) {
+TEST_F(transport_security_config, TheLastSectionOfTheListCounts) {
   // Cyclone merges the list in order: a later, broken section overrides an earlier good one.
   std::string error;
   EXPECT_FALSE(check(security() + "," + security("", "gone.pem"), &error));
