@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
   app.add_option("--auth-state", sec.auth_state, "anti-replay state file");
   app.add_flag("--auth-state-init", sec.auth_state_init, "create the state if missing");
   app.add_flag("--insecure", sec.insecure, "accept unauthenticated telecommands");
+  app.add_flag("--insecure-transport", sec.insecure_transport, "run without DDS Security (commands authenticated)");
   CLI11_PARSE(app, argc, argv);
 
   fd::BridgeConfig bc{};
@@ -217,6 +218,9 @@ int main(int argc, char** argv) {
                       {"commands_queue_full", c.commands_dropped},
                       {"keys_retired", c.keys_retired},
                       {"retire_refused", c.retire_refused},
+                      {"commands_reader_full", c.commands_reader_full},
+                      {"crl_reloads", c.crl_reloads},
+                      {"crl_reload_failures", c.crl_reload_failures},
                       {"auth_bad_mac", auth.counters().bad_mac},
                       {"auth_unknown_key", auth.counters().unknown_key},
                       {"auth_unauthenticated", auth.counters().unauthenticated},
