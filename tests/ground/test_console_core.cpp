@@ -836,14 +836,15 @@ TEST(FleetLimits, FollowerSectionErrorsAreReported) {
   EXPECT_NE(limits_error("[follower.2]\ncolour = 1\n").find("follower.2: unknown key 'colour'"), std::string::npos);
   EXPECT_NE(limits_error("[follower.2]\n").find("no [follower.2.limits] table"), std::string::npos);
   EXPECT_NE(limits_error("[follower.2.limits.nope]\nred_high = 1.0\n").find("[follower.2.limits.nope]: unknown telemetry point"), std::string::npos);
-  EXPECT_NE(limits_error("[follower.2.limits.e1]\nred_hi = 1.0\n").find("follower.2.limits.e1: unknown key"), std::string::npos);
+  EXPECT_NE(limits_error("[follower.2.limits.e1]\nred_hi = 1.0\n").find("[follower.2.limits.e1].red_hi: unknown key (did you mean [follower.2.limits.e1].red_high?)"), std::string::npos);
   EXPECT_NE(limits_error("[follower.2.limits.e1]\nred_high = 1.0\nyellow_high = 2.0\n").find("out of order"), std::string::npos);
   std::string many;
   for (int i = 1; i <= 33; ++i) many += "[follower." + std::to_string(i) + ".limits.e1]\nred_high = 1.0\n";
   EXPECT_NE(limits_error(many).find("33 follower sections, at most 32"), std::string::npos);
   // Follower sections alone are a complete file; a file with neither is not.
   EXPECT_EQ(limits_error("[follower.2.limits.e1]\nred_high = 1.0\n"), "");
-  EXPECT_NE(limits_error("x = 1\n").find("no [limits] table"), std::string::npos);
+  EXPECT_NE(limits_error("").find("no [limits] table"), std::string::npos);
+  EXPECT_NE(limits_error("x = 1\n").find("[x]: unknown table (did you mean [limits]?)"), std::string::npos);
 }
 
 TEST(FleetRejoin, ALostFollowerRejoinsAfterTenConsistentSamplesWithTheGapCounted) {
