@@ -71,19 +71,13 @@ void Executive::run_gnc(std::uint64_t tick) {
     // No packet drove this cycle: in a zero-thrust mode (SAFE above all) the drive still gets
     // a complete all-off set every base tick. No status: there is no step to report.
     if (gnc_.zero_thrust_hold(&hold_frames_)) {
-      for (const auto& f : hold_frames_) {
-        if (can_->send(f) != io::TxStatus::kOk) {
-          ++counters_.can_tx_errors;
-        }
-      }
+      counters_.can_tx_errors += static_cast<std::uint32_t>(hold_frames_.size() - can_->send_burst(hold_frames_));
     }
     return;
   }
-  for (const auto& f : out_.frames) {
-    if (can_->send(f) != io::TxStatus::kOk) {
-      ++counters_.can_tx_errors;  // counted, never retried in the loop: the next cycle resends
-    }
-  }
+  // One burst (CAN over LCM: one message); a frame not sent is counted, never retried in the
+  // loop: the next cycle resends.
+  counters_.can_tx_errors += static_cast<std::uint32_t>(out_.frames.size() - can_->send_burst(out_.frames));
   const GncCounters& gc = gnc_.counters();
   formation_fsw_status_t s{};
   s.step = out_.step;

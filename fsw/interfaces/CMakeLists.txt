@@ -6,7 +6,7 @@ find_program(LCM_GEN lcm-gen REQUIRED)
 find_path(LCM_INCLUDE_DIR lcm/lcm.h REQUIRED)
 find_library(LCM_LIBRARY lcm REQUIRED)
 
-set(FSW_LCM_TYPES sensor_t fsw_status_t can_frame_t)
+set(FSW_LCM_TYPES sensor_t fsw_status_t can_frame_t can_burst_t)
 set(_gen_dir ${CMAKE_CURRENT_BINARY_DIR}/lcmgen)
 set(_lcm_files)
 set(_gen_src)

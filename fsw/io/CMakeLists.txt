@@ -1,6 +1,7 @@
 # Flight-software I/O: CAN codec and transports (SocketCAN, loopback, CAN over LCM), the LCM
 # bus layer and message validation.
 add_library(fsw_io STATIC
+  can_burst.cpp
   can_codec.cpp
   loopback_can.cpp
   socketcan_transport.cpp

@@ -3,7 +3,9 @@
 // send() never blocks; receive() waits at most timeout_us. Every failure is counted.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <span>
 
 #include "io/can_frame.hpp"
 
@@ -20,7 +22,14 @@ struct TransportCounters {
   std::uint32_t rx_ok = 0;
   std::uint32_t rx_dropped = 0;    // malformed or overflowed frames discarded on receive
   std::uint32_t rx_error = 0;
+  std::uint32_t tx_bursts = 0;         // CAN over LCM: messages sent (a burst each)
+  std::uint32_t rx_bursts = 0;         // bursts taken from the bus (own ones excluded)
+  std::uint32_t rx_burst_rejected = 0; // bursts discarded whole (frame count out of range)
 };
+
+// receive() timeout meaning "only what is queued already": a transport on a shared bus (CAN over
+// LCM) does not service that bus, because its owner just did (the SIL's receive loop).
+inline constexpr std::int64_t kQueuedOnly = -1;
 
 class CanTransport {
  public:
@@ -30,6 +39,17 @@ class CanTransport {
   virtual ~CanTransport() = default;
 
   virtual TxStatus send(const CanFrame& frame) = 0;
+  // One control tick's frames, sent together where the medium allows it (CAN over LCM: one
+  // message). Returns the number of frames accepted; each frame refused is counted as send()
+  // counts it. This default sends them one by one, in order (SocketCAN: one write per frame,
+  // as on the wire; the loopback bus).
+  virtual std::size_t send_burst(std::span<const CanFrame> frames) {
+    std::size_t sent = 0;
+    for (const CanFrame& f : frames) {  // bounded by the span
+      sent += send(f) == TxStatus::kOk ? 1u : 0u;
+    }
+    return sent;
+  }
   virtual RxStatus receive(CanFrame* frame, std::int64_t timeout_us) = 0;
   virtual const TransportCounters& counters() const = 0;
 };

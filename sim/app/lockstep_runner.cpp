@@ -168,10 +168,14 @@ void LockstepRunner::publish_sensors(std::int64_t k, double* t) {
 }
 
 void LockstepRunner::drain(Follower& f, std::int64_t step, Clock::time_point t_pub) {
-  // Frames first: receiving them services the bus, which also delivers the statuses taken below.
+  // Only what the last poll of the shared LCM bus queued (one poll services every follower's
+  // channels; a SocketCAN bus is read here). Bounded: a few steps' worth of frames per pass; a
+  // frame the transport rejected (counted there) does not end the pass.
   io::CanFrame fr{};
-  // Bounded: at most one step's worth of queued frames per pass.
-  for (int i = 0; i < 64 && f.link.can->receive(&fr, 0) == io::RxStatus::kFrame; ++i) {
+  for (int i = 0; i < 64; ++i) {
+    const io::RxStatus rs = f.link.can->receive(&fr, io::kQueuedOnly);
+    if (rs == io::RxStatus::kDropped) continue;
+    if (rs != io::RxStatus::kFrame) break;
     f.heard = true;
     take_frame(f, fr, step, t_pub);
   }
@@ -219,8 +223,9 @@ void LockstepRunner::wait_for_commands(std::int64_t step, Clock::time_point t_pu
     const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now()).count();
     (void)links_.in->poll(std::max<std::int64_t>(0, std::min<std::int64_t>(left, links_.socketcan ? 200 : 2000)));
   }
+  (void)links_.in->poll(0);  // what arrived with the deadline
   for (auto& f : f_) {
-    if (!f->rec.lost) drain(*f, step, t_pub);  // what arrived with the deadline
+    if (!f->rec.lost) drain(*f, step, t_pub);
   }
 }
 

@@ -4,6 +4,7 @@ fsw_add_gtest(test_io_can_codec SOURCES test_can_codec.cpp LIBS fsw_io LABELS io
 fsw_add_gtest(test_io_loopback_can SOURCES test_loopback_can.cpp LIBS fsw_io LABELS io TIMEOUT 60)
 fsw_add_gtest(test_io_socketcan SOURCES test_socketcan.cpp LIBS fsw_io LABELS io can TIMEOUT 60)
 fsw_add_gtest(test_io_lcm SOURCES test_lcm_messages.cpp LIBS fsw_io LABELS io lcm TIMEOUT 60)
+fsw_add_gtest(test_io_can_burst SOURCES test_can_burst.cpp LIBS fsw_io LABELS io lcm TIMEOUT 60)
 
 add_executable(can_codec_vectors can_codec_vectors.cpp)
 target_link_libraries(can_codec_vectors PRIVATE fsw_io project_warnings)
