@@ -2,7 +2,9 @@
 // on hosts without CAN), printing command sets and heartbeats and flagging bad checksums and
 // sequence gaps. With --followers N it follows every follower's bus at once (follower K's bus
 // from fsw/io/channel_names.hpp: vcan0 / CAN0 for 1, vcanK / CAN_K otherwise) and prefixes each
-// line with "[sc K]". Exit status 1 if any problem was seen (for scripts).
+// line with "[sc K]". On LCM every frame of a burst (a control tick's frames in one message) is
+// decoded on its own, as on the wire; bursts and frames the transport rejected are summed up in
+// a TRANSPORT line. Exit status 1 if any problem was seen (for scripts).
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -106,6 +108,13 @@ int main(int argc, char** argv) {
     else std::printf("SUMMARY %s\n", mon[k].summary().c_str());
     const auto& c = mon[k].counters();
     problems += c.bad_crc + c.seq_gaps + c.malformed + c.sets_incomplete + c.heartbeat_gaps;
+    const fsw::io::TransportCounters& t = buses[k]->counters();
+    const auto* lcm_bus = dynamic_cast<const fsw::io::LcmCanTransport*>(buses[k].get());
+    const fsw::io::InboxCounters in = lcm_bus != nullptr ? lcm_bus->inbox_counters() : fsw::io::InboxCounters{};
+    const std::string tag = followers > 0 ? "TRANSPORT [sc " + std::to_string(k + 1) + "]" : "TRANSPORT";
+    std::printf("%s frames=%u bursts=%u bursts_rejected=%u frames_dropped=%u bad_messages=%u overflows=%u\n",
+                tag.c_str(), t.rx_ok, t.rx_bursts, t.rx_burst_rejected, t.rx_dropped, in.decode_errors, in.overflows);
+    problems += t.rx_burst_rejected + t.rx_dropped + in.decode_errors + in.overflows;
   }
   return problems > 0 ? 1 : 0;
 }

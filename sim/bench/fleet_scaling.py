@@ -3,7 +3,8 @@
 
 In one invocation, in one private network namespace (root), runs:
   * the floor: lcm-round-trip, one sensor-sized message out and one status-sized message back
-    between two processes over the SIL's LCM URLs;
+    between two processes over the SIL's LCM URLs; and the same with the two answers a step
+    sends back (a CAN burst, then the status), for comparison;
   * the lockstep SIL (tests/sil/sil_run.sh) with N = 1, 2, 4, 8, 16 followers, each for the same
     number of steps (same simulated time), noise off, LCM loopback CAN.
 and prints a Markdown table: step time p50/p99 (first sensor packet published -> every live
@@ -34,12 +35,13 @@ def netns():
     return name
 
 
-def round_trip(ns, bin_dir, count):
-    echo = subprocess.Popen(["ip", "netns", "exec", ns, os.path.join(bin_dir, "lcm-round-trip"), "--role", "echo",
-                             "--idle-exit", "5"])
+def round_trip(ns, bin_dir, count, replies=1):
+    rt = os.path.join(bin_dir, "lcm-round-trip")
+    echo = subprocess.Popen(["ip", "netns", "exec", ns, rt, "--role", "echo", "--idle-exit", "5", "--replies",
+                             str(replies)])
     try:
-        out = subprocess.check_output(["ip", "netns", "exec", ns, os.path.join(bin_dir, "lcm-round-trip"), "--role",
-                                       "ping", "--count", str(count)], text=True)
+        out = subprocess.check_output(["ip", "netns", "exec", ns, rt, "--role", "ping", "--count", str(count),
+                                       "--replies", str(replies)], text=True)
     finally:
         echo.wait(timeout=30)
     return json.loads(out)
@@ -70,6 +72,7 @@ def main():
     ns = netns()
     try:
         rt = round_trip(ns, a.bin, a.round_trips)
+        rt2 = round_trip(ns, a.bin, a.round_trips, replies=2)
     finally:
         subprocess.call(["ip", "netns", "del", ns])
     rows = []
@@ -79,6 +82,8 @@ def main():
     one = next(r for r in rows if r["n"] == 1)
     print(f"LCM round trip (floor), {rt['round_trips']} round trips: p50 {rt['p50_us']:.1f} us, "
           f"p99 {rt['p99_us']:.1f} us, mean {rt['mean_us']:.1f} us")
+    print(f"LCM round trip with a step's two answers (CAN burst, status): p50 {rt2['p50_us']:.1f} us, "
+          f"p99 {rt2['p99_us']:.1f} us, mean {rt2['mean_us']:.1f} us")
     print(f"{a.steps} lockstep steps of 0.1 s per run ({a.steps / 10:.0f} s simulated)\n")
     print("| followers N | step p50 (us) | step p99 (us) | real-time factor | N=1 step / round trip (p50) | "
           "step / (N x N=1 step) (p50) |")

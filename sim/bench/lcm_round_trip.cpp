@@ -1,7 +1,10 @@
 // lcm-round-trip: the floor of a lockstep step -- one message out and one back between two
 // processes over LCM udpm, nothing else. `--role echo` answers every ping on the fsw side's URL;
 // `--role ping` sends a sensor-packet-sized message, waits for the answer, and prints the round
-// trip's p50 / p99 / mean (us) as one JSON line. Same URLs and message sizes as the SIL.
+// trip's p50 / p99 / mean (us) as one JSON line. Same URLs and message sizes as the SIL: the
+// answer is status-sized; with `--replies 2` (both roles) the echo answers with a CAN-burst-sized
+// message and then a status-sized one, what a lockstep step sends back, and the ping waits for
+// both.
 #include <lcm/lcm.h>
 
 #include <CLI/CLI.hpp>
@@ -16,6 +19,7 @@
 #include "io/lcm_bus.hpp"
 
 extern "C" {
+#include "formation_can_burst_t.h"
 #include "formation_fsw_status_t.h"
 #include "formation_sensor_t.h"
 }
@@ -26,6 +30,7 @@ using Clock = std::chrono::steady_clock;
 
 struct State {
   lcm_t* reply_to = nullptr;
+  std::vector<std::uint8_t> burst;  // sent first when not empty (--replies 2)
   std::vector<std::uint8_t> reply;
   long received = 0;
 };
@@ -35,6 +40,9 @@ void on_ping(const lcm_recv_buf_t* rb, const char*, void* user) {
   (void)rb;
   ++s->received;
   if (s->reply_to != nullptr) {
+    if (!s->burst.empty()) {
+      lcm_publish(s->reply_to, "RT_PONG", s->burst.data(), static_cast<unsigned>(s->burst.size()));
+    }
     lcm_publish(s->reply_to, "RT_PONG", s->reply.data(), static_cast<unsigned>(s->reply.size()));
   }
 }
@@ -56,6 +64,9 @@ int main(int argc, char** argv) {
   app.add_option("--role", role, "ping (measures) or echo (answers)")->check(CLI::IsMember({"ping", "echo"}));
   app.add_option("--count", count, "round trips to measure")->check(CLI::Range(10, 10000000));
   app.add_option("--idle-exit", idle_s, "echo: exit after this long without a ping (s)");
+  int replies = 1;
+  app.add_option("--replies", replies, "answers per ping: 1 (status-sized) or 2 (CAN-burst-sized, then status-sized)")
+      ->check(CLI::Range(1, 2));
   CLI11_PARSE(app, argc, argv);
 
   fsw::io::LcmBus to_fsw, from_fsw;  // the SIL's two URLs: plant -> fsw, fsw -> plant
@@ -69,6 +80,11 @@ int main(int argc, char** argv) {
   if (role == "echo") {
     st.reply.resize(static_cast<std::size_t>(formation_fsw_status_t_encoded_size(&status)));
     formation_fsw_status_t_encode(st.reply.data(), 0, static_cast<int>(st.reply.size()), &status);
+    if (replies == 2) {
+      formation_can_burst_t burst{};
+      st.burst.resize(static_cast<std::size_t>(formation_can_burst_t_encoded_size(&burst)));
+      formation_can_burst_t_encode(st.burst.data(), 0, static_cast<int>(st.burst.size()), &burst);
+    }
     st.reply_to = from_fsw.handle();
     lcm_subscribe(to_fsw.handle(), "RT_PING", &on_ping, &st);
     auto last = Clock::now();
@@ -90,8 +106,10 @@ int main(int argc, char** argv) {
     const long before = st.received;
     const auto t0 = Clock::now();
     lcm_publish(to_fsw.handle(), "RT_PING", ping.data(), static_cast<unsigned>(ping.size()));
-    while (st.received == before && Clock::now() - t0 < std::chrono::milliseconds(500)) (void)from_fsw.poll(2000);
-    if (st.received == before) {
+    while (st.received < before + replies && Clock::now() - t0 < std::chrono::milliseconds(500)) {
+      (void)from_fsw.poll(2000);
+    }
+    if (st.received < before + replies) {
       ++lost;
       if (i >= 0) --i;
       if (lost > 50) {
@@ -105,7 +123,7 @@ int main(int argc, char** argv) {
   double mean = 0.0;
   for (double v : rt) mean += v;
   mean /= static_cast<double>(rt.size());
-  std::printf("{\"round_trips\": %zu, \"p50_us\": %.2f, \"p99_us\": %.2f, \"mean_us\": %.2f}\n", rt.size(),
-              pct(rt, 0.5), pct(rt, 0.99), mean);
+  std::printf("{\"round_trips\": %zu, \"replies\": %d, \"p50_us\": %.2f, \"p99_us\": %.2f, \"mean_us\": %.2f}\n",
+              rt.size(), replies, pct(rt, 0.5), pct(rt, 0.99), mean);
   return 0;
 }

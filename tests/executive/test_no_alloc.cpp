@@ -15,6 +15,7 @@
 #include "interfaces/ground_port.hpp"
 #include "io/dds/dds_bridge.hpp"
 #include "io/dds/executive_link.hpp"
+#include "io/lcm_can_transport.hpp"
 #include "io/loopback_can.hpp"
 #include "sil_fixture.hpp"
 #include "support/allocation_counter.hpp"
@@ -126,6 +127,12 @@ struct ExecutiveLoop {
   std::unique_ptr<fsw::executive::Executive> exec;
   std::unique_ptr<fsw::io::LcmOutbox<formation_sensor_t>> sensors;
   std::int64_t k = 0;
+  // Set before start(): the executive's CAN bus instead of the loopback one, and the node that
+  // takes its frames after each tick (outside the counted region), assembling the sets.
+  fsw::io::CanTransport* can_tx = nullptr;
+  fsw::io::CanTransport* can_rx = nullptr;
+  fsw::io::ThrusterCommandAssembler assembler;
+  std::uint32_t sets = 0;
 
   fsw::executive::ExecutiveConfig config() const {
     fsw::executive::ExecutiveConfig cfg;
@@ -134,7 +141,7 @@ struct ExecutiveLoop {
   }
   bool start(const fsw::executive::ExecutiveConfig& cfg) {
     if (!bus.open("memq://")) return false;
-    exec = std::make_unique<fsw::executive::Executive>(&bus, &bus, &can.endpoint(0), cfg);
+    exec = std::make_unique<fsw::executive::Executive>(&bus, &bus, can_tx != nullptr ? can_tx : &can.endpoint(0), cfg);
     sensors = std::make_unique<fsw::io::LcmOutbox<formation_sensor_t>>(&bus, "SIL_SENSOR", &formation_sensor_t_encode);
     return exec->init();
   }
@@ -149,7 +156,9 @@ struct ExecutiveLoop {
       Eigen::internal::set_is_malloc_allowed(true);
       allocs += heap_events() - a0;
       fsw::io::CanFrame f{};
-      while (can.endpoint(1).receive(&f, 0) == fsw::io::RxStatus::kFrame) {
+      fsw::io::CanTransport& rx = can_rx != nullptr ? *can_rx : can.endpoint(1);
+      while (rx.receive(&f, 0) == fsw::io::RxStatus::kFrame) {
+        sets += assembler.accept(f) == fsw::io::ThrusterCommandAssembler::Result::kComplete ? 1u : 0u;
       }
     }
     return allocs;
@@ -165,6 +174,32 @@ TEST(NoAllocation, ExecutiveTickOverNAnd2NCycles) {
   EXPECT_EQ(loop.cycles(2 * kN), 0);
   EXPECT_EQ(loop.exec->gnc().counters().sensor_accepted, static_cast<std::uint32_t>(3 * kN + 2));
   EXPECT_EQ(loop.exec->gnc().counters().gnc_failures, 0u);
+}
+
+// The same tick with the commands on the CAN bus carried over LCM, as the SIL runs it: each set
+// packed into one burst and published allocates nothing, and a node on the bus gets every set
+// whole, one LCM message per tick (plus one per heartbeat).
+TEST(NoAllocation, ExecutiveTickSendingLcmCanBurstsOverNAnd2NCycles) {
+  constexpr int kN = 300;
+  ExecutiveLoop loop;
+  fsw::io::LcmCanTransport tx(&loop.bus, "CAN0", 1);
+  fsw::io::LcmCanTransport rx(&loop.bus, "CAN0", 2);
+  loop.can_tx = &tx;
+  loop.can_rx = &rx;
+  ASSERT_TRUE(loop.start(loop.config()));
+  ASSERT_TRUE(tx.start(false));
+  ASSERT_TRUE(rx.start(true));
+  (void)loop.cycles(2);  // warm-up
+  EXPECT_EQ(loop.cycles(kN), 0);
+  EXPECT_EQ(loop.cycles(2 * kN), 0);
+  constexpr auto kTicks = static_cast<std::uint32_t>(3 * kN + 2);
+  EXPECT_EQ(loop.exec->gnc().counters().sensor_accepted, kTicks);
+  EXPECT_EQ(loop.sets, kTicks);
+  const std::uint32_t heartbeats = (kTicks + 9) / 10;  // housekeeping on ticks 0, 10, 20, ...
+  EXPECT_EQ(tx.counters().tx_bursts, kTicks + heartbeats);
+  EXPECT_EQ(tx.counters().tx_ok, kTicks * 6 + heartbeats);
+  EXPECT_EQ(rx.counters().rx_ok, kTicks * 6 + heartbeats);
+  EXPECT_EQ(loop.exec->counters().can_tx_errors, 0u);
 }
 
 TEST(NoAllocation, ExecutiveTickWithPdAddonOverNAnd2NCycles) {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdlib>
 
+#include "io/can_burst.hpp"
 #include "io/message_validation.hpp"
 
 extern "C" {
@@ -27,6 +28,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   formation_can_frame_t f{};
   if (formation_can_frame_t_decode(data, 0, n, &f) >= 0) {
     formation_can_frame_t_decode_cleanup(&f);
+  }
+  // A CAN-over-LCM burst: what the receive checks let through is a classic frame in range.
+  formation_can_burst_t b{};
+  if (formation_can_burst_t_decode(data, 0, n, &b) >= 0) {
+    const std::size_t count = fsw::io::burst_count(b);
+    if (count > fsw::io::kMaxBurstFrames) std::abort();
+    for (std::size_t i = 0; i < count; ++i) {
+      fsw::io::CanFrame fr{};
+      if (fsw::io::unpack_burst_frame(b, i, &fr) && (fr.id > 0x7FFu || fr.dlc > 8 || fr.extended)) std::abort();
+    }
+    formation_can_burst_t_decode_cleanup(&b);
   }
   return 0;
 }

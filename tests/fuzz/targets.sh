@@ -40,6 +40,6 @@ fuzz_sources() {  # path suffixes, as llvm-cov names the files
     fuzz_can_decode) echo "fsw/io/can_codec.cpp" ;;
     fuzz_telecommand_wire) echo "fsw/io/dds/telecommand.cpp" ;;
     fuzz_scenario) echo "fsw/config/scenario.cpp fsw/config/table_reader.cpp" ;;
-    fuzz_lcm_decode) echo "lcmgen/formation_sensor_t.c lcmgen/formation_can_frame_t.c" ;;
+    fuzz_lcm_decode) echo "lcmgen/formation_sensor_t.c lcmgen/formation_can_frame_t.c lcmgen/formation_can_burst_t.c fsw/io/can_burst.cpp" ;;
   esac
 }

@@ -69,7 +69,9 @@ add_test(NAME ground.can.cantools_decode
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can_inspection.sh cantools ${CMAKE_BINARY_DIR}/bin ${FSW_DBC_FILE})
 add_test(NAME ground.can.monitor_lcm
          COMMAND ${GROUND_NETNS} ${CMAKE_CURRENT_SOURCE_DIR}/can_inspection.sh monitor ${CMAKE_BINARY_DIR}/bin ${FSW_DBC_FILE})
-set_tests_properties(ground.can.cantools_decode ground.can.monitor_lcm PROPERTIES
+add_test(NAME ground.can.monitor_lcm_fleet_bursts
+         COMMAND ${GROUND_NETNS} ${CMAKE_CURRENT_SOURCE_DIR}/can_inspection.sh monitor-fleet ${CMAKE_BINARY_DIR}/bin ${FSW_DBC_FILE})
+set_tests_properties(ground.can.cantools_decode ground.can.monitor_lcm ground.can.monitor_lcm_fleet_bursts PROPERTIES
   LABELS ground TIMEOUT 120 SKIP_RETURN_CODE 77)
 
 # ground-report against crafted and truncated recordings (bad rows skipped with line numbers).

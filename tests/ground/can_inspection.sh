@@ -38,6 +38,32 @@ if [ "$mode" = monitor ]; then
   grep -q "GAP: 2 set(s) missing" "$tmp" || fail "sequence gap (3, 4) not flagged"
   grep -q "BAD-CRC 100#" "$tmp" || fail "bad checksum not flagged"
   grep -q "SUMMARY frames=33 thr_frames=29 sets=4 .*seq_gaps=2 heartbeats=3 .*bad_crc=1" "$tmp" || fail "summary counts"
+  # Every frame came in a burst (a heartbeat alone, each set of six in one), none was rejected.
+  grep -q "TRANSPORT frames=33 bursts=8 bursts_rejected=0 frames_dropped=0 bad_messages=0 overflows=0" "$tmp" || fail "transport counts"
+  [ "$rc" -eq 1 ] || fail "can-monitor should exit 1 when it saw problems (rc $rc)"
+  rm -f "$tmp"
+  echo "PASS"
+  exit 0
+fi
+if [ "$mode" = monitor-fleet ]; then
+  # can-monitor --followers 2: follower 2's bus (CAN_2) with two hostile bursts after the
+  # sequence; every frame is shown under [sc 2], follower 1's bus stays empty.
+  ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo 2>/dev/null
+  url="udpm://239.255.76.67:7667?ttl=0"
+  tmp=$(mktemp)
+  "$bin/can-monitor" --can lcm --lcm-url "$url" --followers 2 --duration 3 > "$tmp" 2>&1 &
+  mon=$!
+  "$bin/ground-can-sample" --to lcm --lcm-url "$url" --channel CAN_2 --forge --delay 0.5 || fail "sender failed"
+  wait $mon
+  rc=$?
+  cat "$tmp"
+  grep -q "^\[sc 2\] THR_CMD seq= 0 mode=KEEP" "$tmp" || fail "follower 2's set not shown under [sc 2]"
+  grep -q "^\[sc 2\] HEARTBEAT cycle=30 mode=KEEP" "$tmp" || fail "the forged burst's good heartbeat not shown"
+  grep -q "^\[sc 1\]" "$tmp" && fail "a frame shown for follower 1"
+  grep -q "SUMMARY \[sc 1\] frames=0 " "$tmp" || fail "follower 1 summary"
+  grep -q "SUMMARY \[sc 2\] frames=34 thr_frames=29 sets=4 .*heartbeats=4 " "$tmp" || fail "follower 2 summary"
+  grep -q "TRANSPORT \[sc 2\] frames=34 bursts=9 bursts_rejected=1 frames_dropped=1 bad_messages=0 overflows=0" "$tmp" \
+    || fail "hostile bursts not counted"
   [ "$rc" -eq 1 ] || fail "can-monitor should exit 1 when it saw problems (rc $rc)"
   rm -f "$tmp"
   echo "PASS"

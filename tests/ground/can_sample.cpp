@@ -2,11 +2,15 @@
 // codec, either on stdout in candump's log format (for the documented
 // `candump vcan0 | python3 -m cantools decode formation.dbc` pipeline) or on the bus carried
 // over LCM (for can-monitor --can lcm). The sequence: heartbeats 0..2, command sets with Seq
-// 0, 1, 2, 5 (3 and 4 missing), then a set whose first frame has a corrupted checksum.
+// 0, 1, 2, 5 (3 and 4 missing), then a set whose first frame has a corrupted checksum. On LCM
+// (--channel: whose bus) each set goes as one burst, a heartbeat alone; --forge then adds two
+// hostile bursts: one whose frame count is out of range, and heartbeat 3 with a frame of DLC 12.
 #include <CLI/CLI.hpp>
 
+#include <array>
 #include <chrono>
 #include <cstdio>
+#include <span>
 #include <thread>
 #include <vector>
 
@@ -42,6 +46,28 @@ std::vector<CanFrame> sequence() {
   }
   return out;
 }
+
+// Raw LCM messages, past the transport's send-side checks.
+void forge_bursts(fsw::io::LcmBus& lcm, const char* channel) {
+  fsw::io::Heartbeat hb{};
+  hb.cycle = 30;
+  hb.mode = fsw::interfaces::Mode::kKeep;
+  hb.seq = 3;
+  std::array<CanFrame, 2> f{};
+  fsw::io::encode_heartbeat(hb, &f[0]);
+  f[1] = f[0];
+  formation_can_burst_t m{};
+  fsw::io::pack_burst(f, 0, 1, &m);
+  m.dlc[1] = 12;  // the heartbeat passes, this frame is dropped
+  formation_can_burst_t over = m;
+  over.count = 9;  // discarded whole
+  for (const formation_can_burst_t* b : {&over, &m}) {
+    std::array<std::uint8_t, 256> buf{};
+    const int n = formation_can_burst_t_encode(buf.data(), 0, static_cast<int>(buf.size()), b);
+    lcm_publish(lcm.handle(), channel, buf.data(), static_cast<unsigned>(n));
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -52,6 +78,10 @@ int main(int argc, char** argv) {
   app.add_option("--to", to, "candump (stdout) or lcm")->check(CLI::IsMember({"candump", "lcm"}));
   app.add_option("--lcm-url", lcm_url, "LCM URL");
   app.add_option("--delay", delay, "seconds to wait before sending on LCM (subscriber start-up)");
+  std::string channel = "CAN0";
+  bool forge = false;
+  app.add_option("--channel", channel, "LCM channel of the bus (CAN0: follower 1, CAN_K: follower K)");
+  app.add_flag("--forge", forge, "after the sequence, two hostile bursts (LCM only)");
   CLI11_PARSE(app, argc, argv);
   const auto frames = sequence();
   if (to == "candump") {
@@ -67,17 +97,21 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "ground-can-sample: cannot open LCM %s\n", lcm_url.c_str());
     return 2;
   }
-  fsw::io::LcmCanTransport t(&lcm, "CAN0", 1);
+  fsw::io::LcmCanTransport t(&lcm, channel.c_str(), 1);
   if (!t.start(false)) return 2;
   std::this_thread::sleep_for(std::chrono::duration<double>(delay));
-  for (const auto& f : frames) {
-    if (t.send(f) != fsw::io::TxStatus::kOk) {
+  // As the fsw sends them: a heartbeat on its own, each command set as one burst.
+  for (std::size_t i = 0; i < frames.size();) {
+    const std::size_t n = frames[i].id == bus::kHeartbeatId ? 1 : bus::kThrCmdFrames;
+    if (t.send_burst(std::span<const CanFrame>(frames).subspan(i, n)) != n) {
       std::fprintf(stderr, "ground-can-sample: send failed\n");
       return 1;
     }
+    i += n;
     lcm.poll(0);
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
+  if (forge) forge_bursts(lcm, channel.c_str());
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   return 0;
 }
