@@ -11,11 +11,16 @@ and prints a Markdown table: step time p50/p99 (first sensor packet published ->
 follower's command set and status received, plant side), real-time factor, N=1 step time over
 the round trip, and step time over N x the N=1 step time.
 
-usage: sim/bench/fleet_scaling.py --bin build/release/bin [--steps 3000] [--followers 1,2,4,8,16]
+usage: sim/bench/fleet_scaling.py --bin build/release/bin [--steps 3000] [--followers 1,2,4,8,16] [--repeat R]
+
+With --repeat R the whole round (floor, then every N) runs R times and the table gives the
+median of the rounds with its range: on a shared 2-core virtual machine a single round's floor
+varies by 4x with the load of the moment.
 """
 import argparse
 import json
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -65,10 +70,40 @@ def main():
     ap.add_argument("--steps", type=int, default=3000)
     ap.add_argument("--followers", default="1,2,4,8,16")
     ap.add_argument("--round-trips", type=int, default=20000)
+    ap.add_argument("--repeat", type=int, default=1, help="rounds (floor, then every N); >1 prints their median")
     a = ap.parse_args()
     if os.geteuid() != 0:
         print("SKIP: needs root (network namespaces)")
         return 77
+    rounds = [one_round(a) for _ in range(a.repeat)]
+    if a.repeat == 1:
+        print_round(a, *rounds[0])
+        return 0
+    # Several rounds, each floor then fleets in turn (so that a change in the machine's load hits
+    # both): per-round lines, then the median of the rounds with its range.
+    for i, (rt, rt2, rows) in enumerate(rounds):
+        print(f"round {i + 1}: floor p50 {rt['p50_us']:.1f} us, two answers {rt2['p50_us']:.1f} us, step p50 " +
+              ", ".join(f"N={r['n']} {r['p50']:.0f} us ({r['rtf']:.0f}x)" for r in rows))
+    med = statistics.median
+    floor = [r[0]["p50_us"] for r in rounds]
+    two = [r[1]["p50_us"] for r in rounds]
+    print(f"\nmedian of {a.repeat} rounds: LCM round trip (floor) p50 {med(floor):.1f} us ({min(floor):.1f}-"
+          f"{max(floor):.1f}), with a step's two answers p50 {med(two):.1f} us ({min(two):.1f}-{max(two):.1f})")
+    print(f"{a.steps} lockstep steps of 0.1 s per run ({a.steps / 10:.0f} s simulated)\n")
+    print("| followers N | step p50 (us) | step p99 (us) | real-time factor | N=1 step / round trip (p50) | "
+          "step / (N x N=1 step) (p50) |")
+    print("|---|---|---|---|---|---|")
+    for j, n in enumerate(r["n"] for r in rounds[0][2]):
+        col = lambda key: [rd[2][j][key] for rd in rounds]
+        rng = lambda v, f: f"{f % med(v)} ({f % min(v)}-{f % max(v)})"
+        lin = [rd[2][j]["p50"] / (n * next(r for r in rd[2] if r["n"] == 1)["p50"]) for rd in rounds]
+        ratio = [next(r for r in rd[2] if r["n"] == 1)["p50"] / rd[0]["p50_us"] for rd in rounds]
+        print(f"| {n} | {rng(col('p50'), '%.0f')} | {med(col('p99')):.0f} | {rng(col('rtf'), '%.0fx')} | "
+              f"{rng(ratio, '%.2f') if n == 1 else '-'} | {med(lin):.2f} |")
+    return 0
+
+
+def one_round(a):
     ns = netns()
     try:
         rt = round_trip(ns, a.bin, a.round_trips)
@@ -79,6 +114,10 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         for n in [int(x) for x in a.followers.split(",")]:
             rows.append(sil(a.bin, n, a.steps, os.path.join(tmp, f"n{n}")))
+    return rt, rt2, rows
+
+
+def print_round(a, rt, rt2, rows):
     one = next(r for r in rows if r["n"] == 1)
     print(f"LCM round trip (floor), {rt['round_trips']} round trips: p50 {rt['p50_us']:.1f} us, "
           f"p99 {rt['p99_us']:.1f} us, mean {rt['mean_us']:.1f} us")
@@ -92,8 +131,6 @@ def main():
         ratio_rt = one["p50"] / rt["p50_us"] if r["n"] == 1 else None
         print(f"| {r['n']} | {r['p50']:.0f} | {r['p99']:.0f} | {r['rtf']:.0f}x | "
               f"{'%.2f' % ratio_rt if ratio_rt else '-'} | {r['p50'] / (r['n'] * one['p50']):.2f} |")
-    return 0
-
 
 if __name__ == "__main__":
     sys.exit(main())
