@@ -1,6 +1,7 @@
 #include "app/lockstep_runner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,22 +11,22 @@
 #include "gnc/attitude/quaternion.hpp"
 #include "gnc/orbit/hill_frame.hpp"
 #include "interfaces/can_bus.hpp"
+#include "io/can_burst.hpp"
 
 namespace fsw::sim {
 namespace {
 
 namespace bus = interfaces::can;
 
-// The command frame as logged: stamped with the packet's time, from the fsw (source 1).
-formation_can_frame_t logged_frame(const io::CanFrame& f, double t) {
-  formation_can_frame_t lf{};
-  lf.utime = static_cast<std::int64_t>(std::llround(t * 1e6));
-  lf.source = 1;
-  lf.id = static_cast<std::int32_t>(f.id);
-  lf.dlc = static_cast<std::int8_t>(f.dlc);
-  std::memcpy(lf.data, f.data.data(), 8);
-  return lf;
-}
+// A command frame as logged: stamped with the time of the step it answers. The log carries the
+// frames as the live CAN-over-LCM channel does (can_burst_t, io/can_burst.hpp), so that a log
+// played back with lcm-logplayer is what can-monitor --can lcm and the plant read live.
+struct LoggedFrame {
+  io::CanFrame frame;
+  std::int64_t utime;
+};
+
+constexpr std::int32_t kLoggedSource = 1;  // the fsw's node on the follower's bus
 
 }  // namespace
 
@@ -59,7 +60,7 @@ struct LockstepRunner::Follower {
   // Log order per step is canonical -- every SIL_SENSOR k, then per follower its command frames
   // of step k and its FSW_STATUS k -- whatever the arrival interleaving, so that a lockstep
   // run's log is reproducible bit for bit.
-  std::vector<formation_can_frame_t> step_frames;
+  std::vector<LoggedFrame> step_frames;
   std::vector<formation_fsw_status_t> step_status;
 };
 
@@ -197,7 +198,12 @@ void LockstepRunner::take_frame(Follower& f, const io::CanFrame& fr, std::int64_
     ++f.rec.heartbeats;  // not logged: when they fall relative to steps depends on start-up timing
     return;
   }
-  f.step_frames.push_back(logged_frame(fr, static_cast<double>(step) * s_.dt));
+  // An extended, remote or error frame (SocketCAN) is not a command frame: the assembler
+  // refuses and counts it (can_frames_rejected), and the log, whose bursts carry classic frames
+  // only, leaves it out.
+  if (io::burst_frame_is_sendable(fr)) {
+    f.step_frames.push_back({fr, std::llround(static_cast<double>(step) * s_.dt * 1e6)});
+  }
   if (f.assembler.accept(fr) != io::ThrusterCommandAssembler::Result::kComplete) return;
   if (f.assembler.command().seq == static_cast<std::uint8_t>(step % bus::kSeqModulo)) {
     f.complete = true;
@@ -229,11 +235,27 @@ void LockstepRunner::wait_for_commands(std::int64_t step, Clock::time_point t_pu
   }
 }
 
+// The step's frames in arrival order, as bursts of consecutive frames of one step (at most
+// kMaxBurstFrames each; a step's set is six THR_CMD frames, so one burst per step and follower).
+void LockstepRunner::log_step_bursts(const Follower& f, double t) {
+  std::array<io::CanFrame, io::kMaxBurstFrames> chunk{};
+  std::size_t i = 0;
+  while (i < f.step_frames.size()) {  // bounded: every pass consumes at least one frame
+    const std::int64_t utime = f.step_frames[i].utime;
+    std::size_t n = 0;
+    while (i < f.step_frames.size() && n < chunk.size() && f.step_frames[i].utime == utime) {
+      chunk[n++] = f.step_frames[i++].frame;
+    }
+    formation_can_burst_t b{};
+    if (io::pack_burst(std::span<const io::CanFrame>(chunk.data(), n), utime, kLoggedSource, &b)) {
+      log_.write(f.link.names.can, t, b, &formation_can_burst_t_encode, &formation_can_burst_t_encoded_size);
+    }
+  }
+}
+
 void LockstepRunner::flush_step_log(double t) {
   for (auto& f : f_) {
-    for (const auto& lf : f->step_frames) {
-      log_.write(f->link.names.can, t, lf, &formation_can_frame_t_encode, &formation_can_frame_t_encoded_size);
-    }
+    log_step_bursts(*f, t);
     for (const auto& st : f->step_status) {
       log_.write(f->link.names.status, t, st, &formation_fsw_status_t_encode, &formation_fsw_status_t_encoded_size);
     }

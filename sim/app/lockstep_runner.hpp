@@ -26,7 +26,7 @@
 #include "plant/sil_plant.hpp"
 
 extern "C" {
-#include "formation_can_frame_t.h"
+#include "formation_can_burst_t.h"
 #include "formation_fsw_status_t.h"
 #include "formation_sensor_t.h"
 }
@@ -124,6 +124,7 @@ class LockstepRunner {
   void wait_for_commands(std::int64_t step, Clock::time_point t_pub, Clock::time_point deadline,
                          const volatile std::sig_atomic_t& stop);
   void take_frame(Follower& f, const io::CanFrame& fr, std::int64_t step, Clock::time_point t_pub);
+  void log_step_bursts(const Follower& f, double t);
   void flush_step_log(double t);
   void count_misses(std::int64_t k, double t, Clock::time_point t_pub);
   void record_fleet(std::int64_t k, double t);

@@ -74,7 +74,11 @@ add_test(NAME ground.can.monitor_lcm
          COMMAND ${GROUND_NETNS} ${CMAKE_CURRENT_SOURCE_DIR}/can_inspection.sh monitor ${CMAKE_BINARY_DIR}/bin ${FSW_DBC_FILE})
 add_test(NAME ground.can.monitor_lcm_fleet_bursts
          COMMAND ${GROUND_NETNS} ${CMAKE_CURRENT_SOURCE_DIR}/can_inspection.sh monitor-fleet ${CMAKE_BINARY_DIR}/bin ${FSW_DBC_FILE})
-set_tests_properties(ground.can.cantools_decode ground.can.monitor_lcm ground.can.monitor_lcm_fleet_bursts PROPERTIES
+add_test(NAME ground.can.monitor_replays_sil_log
+         COMMAND ${GROUND_NETNS} ${CMAKE_CURRENT_SOURCE_DIR}/can_inspection.sh replay ${CMAKE_BINARY_DIR}/bin ${FSW_DBC_FILE}
+                 ${CMAKE_SOURCE_DIR}/tests/sil/sil_run.sh)
+set_tests_properties(ground.can.cantools_decode ground.can.monitor_lcm ground.can.monitor_lcm_fleet_bursts
+                     ground.can.monitor_replays_sil_log PROPERTIES
   LABELS ground TIMEOUT 120 SKIP_RETURN_CODE 77)
 
 # ground-report against crafted and truncated recordings (bad rows skipped with line numbers).

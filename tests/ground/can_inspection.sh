@@ -6,6 +6,10 @@
 #   can_inspection.sh monitor BIN DBC  : can-monitor --can lcm decodes the frames live from the
 #       bus carried over LCM (run inside a network namespace: run_in_netns.sh) and flags the
 #       sequence gap and the bad checksum.
+#   can_inspection.sh replay BIN DBC SIL_RUN : a short lockstep SIL (SIL_RUN = tests/sil/sil_run.sh,
+#       its own namespace) records sil.lcmlog; lcm-logplayer plays it into this namespace and
+#       can-monitor --can lcm decodes every logged command set, with no bad message: the log
+#       carries the frames as the live channel does.
 set -u
 mode=$1 bin=$2 dbc=$3
 fail() { echo "FAIL: $*"; exit 1; }
@@ -66,6 +70,36 @@ if [ "$mode" = monitor-fleet ]; then
     || fail "hostile bursts not counted"
   [ "$rc" -eq 1 ] || fail "can-monitor should exit 1 when it saw problems (rc $rc)"
   rm -f "$tmp"
+  echo "PASS"
+  exit 0
+fi
+if [ "$mode" = replay ]; then
+  command -v lcm-logplayer >/dev/null || { echo "SKIP: lcm-logplayer not installed (liblcm-bin)"; exit 77; }
+  sil_run=$4 steps=40
+  out=$(mktemp -d)
+  "$sil_run" --bin "$bin" --out "$out" --can lcm --quiet -- --max-steps "$steps" --noise 0 > "$out/sil_run.log" 2>&1
+  rc=$?
+  [ "$rc" -eq 0 ] || { cat "$out/sil_run.log"; [ "$rc" -eq 77 ] && exit 77; fail "SIL run failed (rc $rc)"; }
+  ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo 2>/dev/null
+  url="udpm://239.255.76.67:7667?ttl=0"
+  tmp=$(mktemp)
+  "$bin/can-monitor" --can lcm --lcm-url "$url" --quiet --duration 3 > "$tmp" 2>&1 &
+  mon=$!
+  sleep 0.5
+  lcm-logplayer --speed 10 --lcm-url "$url" "$out/sil.lcmlog" || fail "lcm-logplayer failed"
+  wait $mon
+  rc=$?
+  cat "$tmp"
+  # One set of six THR_CMD frames per sensor packet (heartbeats are not logged), in order, each
+  # set one burst. Packets go out for steps 0..steps_done (the last one's command is not
+  # applied, sim/app/lockstep_runner.cpp), so steps_done + 1 sets.
+  sets=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["steps_done"] + 1)' "$out/summary.json")
+  frames=$((6 * sets))
+  grep -q "SUMMARY frames=$frames thr_frames=$frames sets=$sets .*seq_gaps=0 " "$tmp" || fail "expected $sets sets of 6 frames, no gap"
+  grep -q "TRANSPORT frames=$frames bursts=$sets bursts_rejected=0 frames_dropped=0 bad_messages=0 overflows=0" "$tmp" \
+    || fail "transport counts of the replay"
+  [ "$rc" -eq 0 ] || fail "can-monitor saw problems in the replay (rc $rc)"
+  rm -rf "$tmp" "$out"
   echo "PASS"
   exit 0
 fi

@@ -91,8 +91,8 @@ TEST(CanBurst, RoundTripThroughLcmBytesGivesTheWireFramesAndTheirCommand) {
 }
 
 TEST(CanBurst, EachFrameEqualsTheSingleFrameMessageOfTheSameFrame) {
-  // The single-frame LCM type (can_frame_t, what the bus carried before bursts and what the SIL
-  // log records) holds the same id, DLC and bytes for every frame.
+  // The single-frame LCM type (can_frame_t, what the bus and the SIL log carried before bursts)
+  // holds the same id, DLC and bytes for every frame.
   const std::vector<CanFrame> frames = tick_frames(3);
   formation_can_burst_t m{};
   ASSERT_TRUE(fsw::io::pack_burst(frames, 0, 1, &m));
