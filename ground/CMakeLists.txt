@@ -13,6 +13,7 @@ add_library(ground_core STATIC
   console/signer.cpp
   console/console.cpp
   console/fleet_view.cpp
+  console/fleet_ids.cpp
   console/latency_stats.cpp
   console/summary.cpp
 )

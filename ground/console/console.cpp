@@ -25,7 +25,18 @@ double percentile(std::vector<std::int64_t> v, double p) {
   return static_cast<double>(v[std::min(i, v.size() - 1)]);
 }
 
+const char* to_string(NotInFleet k) {
+  switch (k) {
+    case NotInFleet::kTelemetry: return "telemetry";
+    case NotInFleet::kEvent: return "events";
+    case NotInFleet::kAck: return "acks";
+    case NotInFleet::kCount: break;
+  }
+  return "?";
+}
+
 Console::Console(const Options& o) : opt_(o), fleet_(o.stale_s, o.lost_s) {
+  fleet_.expect(o.fleet);
   next_cmd_ = (static_cast<std::uint64_t>(getpid()) << 32) | 1u;
 }
 
@@ -97,6 +108,20 @@ void Console::fleet_event(std::uint32_t spacecraft_id, int severity, double t, c
   add_log(severity, text);
 }
 
+std::uint64_t Console::not_in_fleet_total() const {
+  std::uint64_t n = 0;
+  for (const auto c : not_in_fleet_) n += c;
+  return n;
+}
+
+bool Console::in_fleet(NotInFleet kind, std::uint32_t spacecraft_id) {
+  if (fleet_.listed(spacecraft_id)) return true;
+  const std::uint64_t n = ++not_in_fleet_[static_cast<std::size_t>(kind)];
+  log_rejection(n, std::string("FLEET-REFUSED ") + to_string(kind) + " from sc " + std::to_string(spacecraft_id) +
+                       ": not in --fleet");
+  return false;
+}
+
 // The log lines of one sample: its rejection, the new stream or the rejoin, its limit changes.
 void Console::log_take(const Telemetry& t, const FleetTake& k, std::int64_t now) {
   const std::string w = who(t.spacecraft_id);
@@ -132,6 +157,7 @@ void Console::log_take(const Telemetry& t, const FleetTake& k, std::int64_t now)
 // Every follower's samples go through its own row's checks (FleetView); the taken ones are
 // recorded, and each follower's limit changes, rejections and rejoins are logged.
 void Console::on_telemetry(const Telemetry& t, std::int64_t now) {
+  if (!in_fleet(NotInFleet::kTelemetry, t.spacecraft_id)) return;
   const FleetTake k = fleet_.on_telemetry(t, now, limits_config_);
   if (k.row == nullptr) return;  // no room for another follower (counted in fleet().dropped())
   log_take(t, k, now);
@@ -143,6 +169,7 @@ void Console::on_telemetry(const Telemetry& t, std::int64_t now) {
 // Every spacecraft's events are kept, logged and recorded (a follower that goes SAFE says so in
 // an event, whichever follower the detail view shows); another follower's carry its id.
 void Console::on_event(const Event& e, std::int64_t now) {
+  if (!in_fleet(NotInFleet::kEvent, e.spacecraft_id)) return;
   const std::string w = who(e.spacecraft_id);
   ++evt_count_;
   if (event_texts_.size() == kKeepEvents) event_texts_.pop_front();
@@ -157,6 +184,7 @@ void Console::on_event(const Event& e, std::int64_t now) {
 // Every follower's acks go to the leg of its own (VerificationTracker): a command to another
 // follower, or to all, is verified per follower.
 void Console::on_ack(const CommandAck& a, std::int64_t now) {
+  if (!in_fleet(NotInFleet::kAck, a.spacecraft_id)) return;
   AckRejection why = AckRejection::kNone;
   const auto stage = static_cast<fd::Stage>(a.stage);
   const std::string w = who(a.spacecraft_id);
@@ -212,8 +240,9 @@ bool Console::take_address(std::string* line, std::uint32_t* target, bool* handl
   if (first == "select") {
     std::uint32_t id = 0;
     *handled = true;
-    if (!parse_id(rest, &id)) {
-      *message = "CMD-ERROR select: a spacecraft id 1..999";
+    if (!parse_id(rest, &id) || !fleet_.listed(id)) {
+      *message = fleet_.expected().empty() ? "CMD-ERROR select: a spacecraft id 1..999"
+                                           : "CMD-ERROR select: a spacecraft id of --fleet";
       add_log(3, *message);
       return false;
     }
@@ -226,9 +255,10 @@ bool Console::take_address(std::string* line, std::uint32_t* target, bool* handl
   if (first.empty() || first[0] != '@') return true;
   if (first == "@all") {
     *target = fsw::interfaces::kBroadcastSpacecraftId;
-  } else if (!parse_id(first.substr(1), target)) {
+  } else if (!parse_id(first.substr(1), target) || !fleet_.listed(*target)) {
     *handled = true;
-    *message = "CMD-ERROR address: @all or @K (K a spacecraft id 1..999)";
+    *message = fleet_.expected().empty() ? "CMD-ERROR address: @all or @K (K a spacecraft id 1..999)"
+                                         : "CMD-ERROR address: @all or @K (K a spacecraft id of --fleet)";
     add_log(3, *message);
     return false;
   }
@@ -288,7 +318,8 @@ std::string Console::execute(const std::string& line_in, bool* quit, std::int64_
     add_log(3, m);
     return m;
   }
-  // Who is to answer: the one follower addressed, or for a broadcast every follower not LOST.
+  // Who is to answer: the one follower addressed, or for a broadcast every follower not LOST
+  // (with --fleet the rows are the listed ids only; one never heard has no row, is not waited for).
   std::vector<std::uint32_t> addressed;
   if (target == fsw::interfaces::kBroadcastSpacecraftId) {
     for (const auto& r : fleet_.rows()) {

@@ -2,6 +2,7 @@
 // event log, limits, command verification, recording and latency statistics.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <functional>
@@ -18,6 +19,10 @@
 namespace ground {
 
 std::int64_t now_ns();
+
+// What came from a spacecraft id outside Options::fleet (refused, counted, never a row).
+enum class NotInFleet : std::uint8_t { kTelemetry = 0, kEvent, kAck, kCount };
+const char* to_string(NotInFleet k);
 
 struct LogLine {
   std::int64_t recv_ns = 0;
@@ -36,6 +41,9 @@ class Console {
     // Without a command key (signer().open()) telecommands are refused on the ground unless
     // insecure: then they go out unauthenticated (only an fsw started --insecure takes them).
     bool insecure = false;
+    // The spacecraft ids expected (--fleet, parse_fleet_ids: sorted, at most kMaxFollowers).
+    // Empty: any id's first sample opens a row (a forger can fill the rows with ids nobody flies).
+    std::vector<std::uint32_t> fleet;
   };
   // Event texts kept for the summary (the newest; the count of older ones is events_dropped()).
   static constexpr std::size_t kKeepEvents = 1000;
@@ -83,6 +91,10 @@ class Console {
   // The first sample of any follower (0: none yet): scripted commands count from it.
   std::int64_t fleet_first_recv_ns() const { return fleet_first_recv_ns_; }
 
+  // Samples, events and acks refused because their id is not in Options::fleet.
+  std::uint64_t not_in_fleet(NotInFleet k) const { return not_in_fleet_[static_cast<std::size_t>(k)]; }
+  std::uint64_t not_in_fleet_total() const;
+
   const std::deque<LogLine>& log() const { return log_; }
   const VerificationTracker& verification() const { return verification_; }
   // Events of every follower, and the console's own fleet events (LOST, rejoined).
@@ -109,6 +121,8 @@ class Console {
   std::string who(std::uint32_t spacecraft_id) const;
   // An event the console itself raises about a follower: kept, logged and recorded as its events are.
   void fleet_event(std::uint32_t spacecraft_id, int severity, double t, const std::string& text, std::int64_t now);
+  // False (counted and logged) for an id outside Options::fleet.
+  bool in_fleet(NotInFleet kind, std::uint32_t spacecraft_id);
   void log_take(const Telemetry& t, const FleetTake& k, std::int64_t now);
 
   // "@all CMD" (every spacecraft: the broadcast id), "@K CMD" (spacecraft K), "select K";
@@ -126,6 +140,7 @@ class Console {
   VerificationTracker verification_;
   std::int64_t fleet_first_recv_ns_ = 0;
   std::uint64_t evt_count_ = 0;
+  std::array<std::uint64_t, static_cast<std::size_t>(NotInFleet::kCount)> not_in_fleet_{};
   std::uint64_t next_cmd_ = 1;
   CommandSigner signer_;
   std::deque<LogLine> log_;

@@ -13,6 +13,7 @@
 
 #include "console/console.hpp"
 #include "console/dashboard.hpp"
+#include "console/fleet_ids.hpp"
 #include "console/format.hpp"
 #include "console/points.hpp"
 #include "console/summary.hpp"
@@ -61,7 +62,24 @@ int main(int argc, char** argv) {
   app.add_flag("--insecure", opt.insecure, "send telecommands unauthenticated (only an fsw run --insecure takes them)");
   bool insecure_transport = false;
   app.add_flag("--insecure-transport", insecure_transport, "run without DDS Security (commands still signed)");
+  std::string fleet_spec;
+  app.add_option("--fleet", fleet_spec,
+                 "the spacecraft ids expected, e.g. 1-3 or 1,2,5 (1..999, at most 32): any other id's telemetry, "
+                 "events and acks are refused and counted (default: any id takes a row)");
   CLI11_PARSE(app, argc, argv);
+  // Checked before any DDS participant exists.
+  if (app.count("--fleet") > 0) {
+    std::string why;
+    if (!ground::parse_fleet_ids(fleet_spec, &opt.fleet, &why)) {
+      std::fprintf(stderr, "ground-console: %s\n", why.c_str());
+      return 2;
+    }
+    if (!std::binary_search(opt.fleet.begin(), opt.fleet.end(), opt.spacecraft_id)) {
+      std::fprintf(stderr, "ground-console: --spacecraft %u is not in --fleet '%s'\n", opt.spacecraft_id,
+                   fleet_spec.c_str());
+      return 2;
+    }
+  }
   {  // Secure mode fails closed: no DDS participant without a usable DDS Security configuration.
     bool secured = false;
     std::string crl, why;

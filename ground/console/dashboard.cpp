@@ -107,6 +107,11 @@ void Dashboard::draw() {
            static_cast<unsigned long long>(ack_rej));
     attroff(COLOR_PAIR(kRed));
   }
+  if (c_->not_in_fleet_total() > 0) {  // ids outside --fleet
+    attron(COLOR_PAIR(kRed));
+    printw("  not in fleet %llu", static_cast<unsigned long long>(c_->not_in_fleet_total()));
+    attroff(COLOR_PAIR(kRed));
+  }
   if (stale) {
     attron(COLOR_PAIR(kRed) | A_BOLD);
     printw("  STALE");
@@ -140,7 +145,9 @@ void Dashboard::draw() {
   const int rx = std::min(cols / 2 + 10, std::max(0, cols - 60));
   int r = 2;
   const auto& fleet = c_->fleet().rows();
-  if (fleet.size() > 1) {
+  const std::vector<std::uint32_t> unheard = c_->fleet().not_heard();  // listed in --fleet, never heard
+  const bool show_fleet = fleet.size() + unheard.size() > 1;
+  if (show_fleet) {
     attron(A_BOLD);
     mvprintw(r++, rx, "FLEET (select K: detail; @K / @all CMD: command one / all)");
     attroff(A_BOLD);
@@ -151,6 +158,12 @@ void Dashboard::draw() {
       mvprintw(r++, rx, "%c%.*s", fleet[i].id == c_->selected() ? '>' : ' ', std::max(0, cols - rx - 2),
                c_->fleet().row_text(fleet[i], now).c_str());
       attroff(COLOR_PAIR(col));
+    }
+    for (std::size_t i = 0; i < unheard.size() && r < rows / 2; ++i) {
+      attron(COLOR_PAIR(kYellow));
+      mvprintw(r++, rx, "%c%.*s", unheard[i] == c_->selected() ? '>' : ' ', std::max(0, cols - rx - 2),
+               FleetView::not_heard_text(unheard[i]).c_str());
+      attroff(COLOR_PAIR(kYellow));
     }
     ++r;
   }
@@ -169,7 +182,7 @@ void Dashboard::draw() {
              VerificationTracker::stages_text(rec).c_str());
     attroff(COLOR_PAIR(col));
   }
-  r = std::max(r + 1, fleet.size() > 1 ? r + 1 : 12);
+  r = std::max(r + 1, show_fleet ? r + 1 : 12);
   attron(A_BOLD);
   mvprintw(r++, rx, "EVENTS / LOG");
   attroff(A_BOLD);

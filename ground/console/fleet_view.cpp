@@ -74,6 +74,7 @@ void FleetView::silence(const FleetRow& r, std::int64_t now, std::int64_t* stale
 
 FleetTake FleetView::on_telemetry(const Telemetry& t, std::int64_t now, const LimitsConfig& limits) {
   FleetTake out;
+  if (!listed(t.spacecraft_id)) return out;  // not in the expected fleet (the console counts it)
   auto it = std::lower_bound(rows_.begin(), rows_.end(), t.spacecraft_id,
                              [](const FleetRow& r, std::uint32_t id) { return r.id < id; });
   if (it == rows_.end() || it->id != t.spacecraft_id) {
@@ -130,6 +131,24 @@ FleetTake FleetView::on_telemetry(const Telemetry& t, std::int64_t now, const Li
 
 void FleetView::configure(const LimitsConfig& limits) {
   for (auto& r : rows_) r.limits = LimitsMonitor(limits.defs_for(r.id));
+}
+
+bool FleetView::listed(std::uint32_t id) const {
+  return expected_.empty() || std::binary_search(expected_.begin(), expected_.end(), id);
+}
+
+std::vector<std::uint32_t> FleetView::not_heard() const {
+  std::vector<std::uint32_t> out;
+  for (const auto id : expected_) {
+    if (row(id) == nullptr) out.push_back(id);
+  }
+  return out;
+}
+
+std::string FleetView::not_heard_text(std::uint32_t id) {
+  char buf[80];
+  std::snprintf(buf, sizeof buf, "sc %-3u NOT HEARD (listed in --fleet, no telemetry yet)", id);
+  return buf;
 }
 
 FleetHealth FleetView::health(const FleetRow& r, std::int64_t now) const {

@@ -3,6 +3,10 @@
 // state (the sequence checks below), latest sample, limits (its set from the limits file),
 // latency statistics and health: LIVE, STALE (no sample for stale_s) or LOST (none for lost_s).
 //
+// With an expected fleet (expect(), the console's --fleet) only the listed ids get a row: a
+// sample of another id is not taken (the console counts it), and a listed id not yet heard is
+// listed by not_heard(). Without one, any id's first sample opens a row.
+//
 // Sequence checks, per row (until the link is authenticated anyone on the domain can write a
 // sample): a sample continues the row's stream if its seq is 1..kSeqWindow ahead of the last one
 // (the difference minus one is counted as lost); anything else is rejected and counted by
@@ -63,7 +67,7 @@ struct FleetRow {
 
 // What became of one sample.
 struct FleetTake {
-  FleetRow* row = nullptr;  // null: a new spacecraft and no room for it
+  FleetRow* row = nullptr;  // null: a new spacecraft and no room for it, or not in the expected fleet
   TelemetryRejection rejected = TelemetryRejection::kNone;
   bool taken = false;
   bool first = false;       // the row's first sample
@@ -86,6 +90,14 @@ class FleetView {
   FleetTake on_telemetry(const Telemetry& t, std::int64_t now, const LimitsConfig& limits);
   // Every row takes its set from `limits` again (latches cleared).
   void configure(const LimitsConfig& limits);
+  // The ids the fleet is to have (sorted, at most kMaxSpacecraft; empty: any id).
+  void expect(const std::vector<std::uint32_t>& ids) { expected_ = ids; }
+  const std::vector<std::uint32_t>& expected() const { return expected_; }
+  bool listed(std::uint32_t id) const;
+  // Listed ids that have no row yet (never heard).
+  std::vector<std::uint32_t> not_heard() const;
+  // "sc K  NOT HEARD", for the dashboard.
+  static std::string not_heard_text(std::uint32_t id);
   FleetHealth health(const FleetRow& r, std::int64_t now) const;
   // Rows that have just gone LOST (each reported once until it is heard again).
   std::vector<std::uint32_t> newly_lost(std::int64_t now);
@@ -104,6 +116,7 @@ class FleetView {
   void add_silence(std::int64_t silence_ns, std::int64_t* stale_ns, std::int64_t* lost_ns) const;
   double stale_ns_, lost_ns_;
   std::vector<FleetRow> rows_;
+  std::vector<std::uint32_t> expected_;
   std::uint64_t dropped_ = 0;
 };
 

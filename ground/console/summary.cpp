@@ -1,6 +1,7 @@
 #include "console/summary.hpp"
 
 #include <cstdio>
+#include <cstring>
 
 #include "console/format.hpp"
 #include "console/points.hpp"
@@ -26,6 +27,16 @@ nlohmann::json rejected_json(const FleetRow* r) {
     tr[to_string(k)] = r != nullptr ? r->rejected[static_cast<std::size_t>(i)] : 0;
   }
   return tr;
+}
+
+// Refused because the id is not in --fleet, by what it was.
+nlohmann::json not_in_fleet_json(const Console& c) {
+  nlohmann::json j = {{"total", c.not_in_fleet_total()}};
+  for (int i = 0; i < static_cast<int>(NotInFleet::kCount); ++i) {
+    const auto k = static_cast<NotInFleet>(i);
+    j[to_string(k)] = c.not_in_fleet(k);
+  }
+  return j;
 }
 
 nlohmann::json limits_json(const LimitsMonitor& m) {
@@ -126,6 +137,9 @@ nlohmann::json fleet_summary(const Console& c, std::int64_t now) {
           {"lost_samples", gaps},
           {"telemetry_rejected", rejected},
           {"spacecraft_dropped", c.fleet().dropped()},
+          {"expected", c.fleet().expected()},  // --fleet ([]: any id)
+          {"not_heard", c.fleet().not_heard()},
+          {"not_in_fleet", c.not_in_fleet_total()},
           {"limit_violations", violations},
           {"rejoins", rejoins},
           {"commands", c.verification().records().size() + c.verification().completed_dropped()},
@@ -156,6 +170,7 @@ nlohmann::json summary(const Console& c, std::int64_t now) {
     ar[to_string(k)] = c.verification().rejected(k);
   }
   j["acks_rejected"] = ar;
+  j["not_in_fleet"] = not_in_fleet_json(c);
   j["limits"] = limits_json(c.limits());
   const auto& rec = c.recorder();
   if (rec.is_open()) {
@@ -189,8 +204,16 @@ std::vector<std::string> summary_lines(const Console& c, std::int64_t now) {
                 static_cast<unsigned long long>(c.verification().rejected_total()),
                 engineering(c.latency().percentile(50) * 1e-9, "s", p50, sizeof p50),
                 engineering(c.latency().percentile(99) * 1e-9, "s", p99, sizeof p99));
+  if (!c.fleet().expected().empty()) {
+    const std::size_t n = std::strlen(buf);
+    std::snprintf(buf + n, sizeof buf - n, ", %llu not in --fleet (%llu telemetry, %llu events, %llu acks)",
+                  static_cast<unsigned long long>(c.not_in_fleet_total()),
+                  static_cast<unsigned long long>(c.not_in_fleet(NotInFleet::kTelemetry)),
+                  static_cast<unsigned long long>(c.not_in_fleet(NotInFleet::kEvent)),
+                  static_cast<unsigned long long>(c.not_in_fleet(NotInFleet::kAck)));
+  }
   out.emplace_back(buf);
-  if (c.fleet().rows().size() < 2) return out;
+  if (c.fleet().rows().size() < 2 && c.fleet().expected().size() < 2) return out;
   for (const auto& r : c.fleet().rows()) {
     const nlohmann::json f = follower_summary(c, r, now);
     const auto& cm = f["commands"];
@@ -210,9 +233,10 @@ std::vector<std::string> summary_lines(const Console& c, std::int64_t now) {
   }
   const nlohmann::json fl = fleet_summary(c, now);
   std::snprintf(buf, sizeof buf,
-                "ground-console: fleet: %zu followers (%zu live, %zu stale, %zu lost), %llu samples, %llu lost, "
+                "ground-console: fleet: %zu followers (%zu live, %zu stale, %zu lost%s), %llu samples, %llu lost, "
                 "%llu limit violations, %llu rejoins",
                 c.fleet().rows().size(), fl["live"].size(), fl["stale"].size(), fl["lost"].size(),
+                c.fleet().expected().empty() ? "" : (", " + std::to_string(fl["not_heard"].size()) + " not heard").c_str(),
                 fl["samples"].get<unsigned long long>(), fl["lost_samples"].get<unsigned long long>(),
                 fl["limit_violations"].get<unsigned long long>(), fl["rejoins"].get<unsigned long long>());
   out.emplace_back(buf);

@@ -19,6 +19,7 @@ extern "C" std::size_t __sanitizer_get_current_allocated_bytes();  // libasan's 
 #include "interfaces/modes.hpp"
 #include "console/commands.hpp"
 #include "console/console.hpp"
+#include "console/fleet_ids.hpp"
 #include "console/format.hpp"
 #include "console/limits.hpp"
 #include "console/points.hpp"
@@ -1050,4 +1051,154 @@ TEST(ConsoleMemory, AFleetOf32WithBroadcastsUsesNoMoreMemoryInTheSecondRound) {
   std::printf("32 followers: heap in use %zu bytes after the first round, %zu after the second; %zu bytes per fleet row\n",
               after_one, after_two, sizeof(FleetRow));
   EXPECT_LT(after_two, after_one + 64 * 1024) << "heap grew from " << after_one << " to " << after_two << " bytes";
+}
+
+// ---- The expected fleet (--fleet): ids nobody flies take no row ------------------------------
+
+namespace {
+Console::Options fleet_options(const std::string& spec) {
+  Console::Options o = insecure_options();
+  std::string err;
+  EXPECT_TRUE(parse_fleet_ids(spec, &o.fleet, &err)) << err;
+  return o;
+}
+
+// From spacecraft `id`: one sample, one event and one (forged) EXECUTED ack for command 1.
+void forge_from(Console* c, std::uint32_t id, std::int64_t now) {
+  c->on_telemetry(follower_sample(id, 1, now - kMs), now);
+  Event e{};
+  e.spacecraft_id = id;
+  std::snprintf(e.text, sizeof e.text, "forged event");
+  c->on_event(e, now);
+  c->on_ack(ack_from(id, 1, fd::Stage::kExecuted, 0), now);
+}
+}  // namespace
+
+TEST(ForgedSpacecraftIds, WithoutAFleetAForgerFillsTheRowsAndPushesARealFollowerOut) {
+  Console c(insecure_options());
+  const std::int64_t now = 100 * kS;
+  hear(&c, 2, 1, now);
+  for (std::uint32_t id = 100; id < 130; ++id) forge_from(&c, id, now);  // 30 ids nobody flies
+  c.on_telemetry(follower_sample(3, 1, now - kMs), now);                 // the real third follower
+  EXPECT_EQ(c.fleet().rows().size(), kMaxFollowers);
+  EXPECT_EQ(c.fleet().row(3), nullptr);
+  EXPECT_EQ(c.fleet().dropped(), 1u);
+  EXPECT_EQ(c.not_in_fleet_total(), 0u);
+}
+
+TEST(ForgedSpacecraftIds, AnIdOutsideTheFleetIsRefusedCountedAndTakesNoRow) {
+  Console c(fleet_options("1-3"));
+  const std::int64_t now = 100 * kS;
+  hear(&c, 2, 1, now);
+  const std::uint64_t events_before = c.event_count();
+  for (std::uint32_t id = 100; id < 140; ++id) forge_from(&c, id, now);  // 40 ids nobody flies
+  c.on_telemetry(follower_sample(3, 1, now - kMs), now);
+  ASSERT_EQ(c.fleet().rows().size(), 3u);
+  EXPECT_NE(c.fleet().row(3), nullptr);
+  EXPECT_EQ(c.fleet().row(100), nullptr);
+  EXPECT_EQ(c.fleet().dropped(), 0u);
+  EXPECT_EQ(c.not_in_fleet(NotInFleet::kTelemetry), 40u);
+  EXPECT_EQ(c.not_in_fleet(NotInFleet::kEvent), 40u);
+  EXPECT_EQ(c.not_in_fleet(NotInFleet::kAck), 40u);
+  EXPECT_EQ(c.not_in_fleet_total(), 120u);
+  EXPECT_EQ(c.event_count(), events_before);           // the forged events are not kept
+  EXPECT_EQ(c.verification().rejected_total(), 0u);    // the acks never reach the tracker
+  EXPECT_TRUE(logged(c, "FLEET-REFUSED telemetry from sc 100: not in --fleet (1 so far)"));
+  EXPECT_TRUE(logged(c, "FLEET-REFUSED acks from sc 109: not in --fleet (10 so far)"));
+  EXPECT_FALSE(logged(c, "(11 so far)"));  // rate-limited: the counts are exact
+  const auto j = summary(c, now);
+  EXPECT_EQ(j["not_in_fleet"]["total"], 120u);
+  EXPECT_EQ(j["not_in_fleet"]["telemetry"], 40u);
+  EXPECT_EQ(j["not_in_fleet"]["events"], 40u);
+  EXPECT_EQ(j["not_in_fleet"]["acks"], 40u);
+  EXPECT_EQ(j["fleet"]["not_in_fleet"], 120u);
+  EXPECT_EQ(j["fleet"]["expected"], nlohmann::json({1, 2, 3}));
+  const auto lines = summary_lines(c, now);
+  EXPECT_NE(lines[0].find(", 120 not in --fleet (40 telemetry, 40 events, 40 acks)"), std::string::npos) << lines[0];
+}
+
+TEST(FleetIds, AllGoesOnlyToTheListedLiveIdsAndANeverHeardIdIsShownAsSuch) {
+  Console::Options o = fleet_options("1-3,5");
+  o.lost_s = 3.0;
+  Console c(o);
+  std::int64_t now = 100 * kS;
+  hear(&c, 3, 1, now);
+  for (std::uint64_t seq = 2; seq <= 41; ++seq) {  // 4 s: follower 3 falls silent, LOST
+    now += 100 * kMs;
+    hear(&c, 2, seq, now);
+    c.on_telemetry(follower_sample(9, seq, now - kMs), now);  // a forger writing as spacecraft 9
+  }
+  c.check_fleet(now);
+  EXPECT_EQ(c.fleet().not_heard(), std::vector<std::uint32_t>{5});
+  EXPECT_EQ(FleetView::not_heard_text(5), "sc 5   NOT HEARD (listed in --fleet, no telemetry yet)");
+  bool quit = false;
+  c.execute("@all noop", &quit, now);
+  const std::uint64_t id = sent_id(c, "@all noop");
+  ASSERT_NE(id, 0u);
+  std::vector<std::uint32_t> legs;
+  for (const auto& l : c.verification().records().at(id).legs) legs.push_back(l.spacecraft_id);
+  EXPECT_EQ(legs, (std::vector<std::uint32_t>{1, 2}));  // not 3 (LOST), 5 (never heard), 9 (not listed)
+  // The forger's acks to it are refused as outside the fleet, before the tracker.
+  c.on_ack(ack_from(9, id, fd::Stage::kReceived, 0), now);
+  EXPECT_EQ(c.verification().rejected(AckRejection::kNotAddressed), 0u);
+  EXPECT_EQ(c.not_in_fleet(NotInFleet::kAck), 1u);
+  EXPECT_EQ(c.not_in_fleet(NotInFleet::kTelemetry), 40u);
+  // An id outside the fleet cannot be addressed or selected.
+  EXPECT_EQ(c.execute("@9 noop", &quit, now), "CMD-ERROR address: @all or @K (K a spacecraft id of --fleet)");
+  EXPECT_EQ(c.execute("select 9", &quit, now), "CMD-ERROR select: a spacecraft id of --fleet");
+  EXPECT_EQ(c.execute("select 5", &quit, now), "SELECT sc 5");
+  const auto j = summary(c, now);
+  EXPECT_EQ(j["fleet"]["not_heard"], nlohmann::json({5}));
+  EXPECT_EQ(j["fleet"]["lost"], nlohmann::json({3}));
+  const auto lines = summary_lines(c, now);
+  EXPECT_NE(lines.back().find("3 followers (2 live, 0 stale, 1 lost, 1 not heard)"), std::string::npos) << lines.back();
+}
+
+TEST(FleetIds, ListsAndRangesParse) {
+  const std::vector<std::pair<std::string, std::vector<std::uint32_t>>> good = {
+      {"1-3", {1, 2, 3}}, {"1,2,5", {1, 2, 5}}, {"7,1-2", {1, 2, 7}}, {"999", {999}}, {"4-4", {4}},
+      {"990-999", {990, 991, 992, 993, 994, 995, 996, 997, 998, 999}}};
+  for (const auto& [spec, want] : good) {
+    std::vector<std::uint32_t> ids;
+    std::string err;
+    EXPECT_TRUE(parse_fleet_ids(spec, &ids, &err)) << spec << ": " << err;
+    EXPECT_EQ(ids, want) << spec;
+  }
+  std::vector<std::uint32_t> ids;
+  std::string err;
+  EXPECT_TRUE(parse_fleet_ids("1-32", &ids, &err)) << err;  // exactly kMaxFollowers
+  EXPECT_EQ(ids.size(), kMaxFollowers);
+}
+
+TEST(FleetIds, ParsingErrorsNameTheBadItem) {
+  const std::string want = " (want ids 1..999 and ranges A-B, comma-separated, e.g. 1-3 or 1,2,5)";
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"", "--fleet '': empty"},
+      {"0", "--fleet '0': '0' is not a spacecraft id 1..999"},
+      {"1000", "--fleet '1000': '1000' is not a spacecraft id 1..999"},
+      {"02", "--fleet '02': '02' is not a spacecraft id 1..999"},
+      {"x", "--fleet 'x': 'x' is not a spacecraft id 1..999"},
+      {"+3", "--fleet '+3': '+3' is not a spacecraft id 1..999"},
+      {"1, 2", "--fleet '1, 2': ' 2' is not a spacecraft id 1..999"},
+      {"1-1000", "--fleet '1-1000': '1-1000' is not a range A-B of spacecraft ids 1..999"},
+      {"0-3", "--fleet '0-3': '0-3' is not a range A-B of spacecraft ids 1..999"},
+      {"-3", "--fleet '-3': '-3' is not a range A-B of spacecraft ids 1..999"},
+      {"1-", "--fleet '1-': '1-' is not a range A-B of spacecraft ids 1..999"},
+      {"1-2-3", "--fleet '1-2-3': '1-2-3' is not a range A-B of spacecraft ids 1..999"},
+      {"3-1", "--fleet '3-1': range '3-1' runs backwards"},
+      {"1,,2", "--fleet '1,,2': an empty item"},
+      {"1,", "--fleet '1,': an empty item"},
+      {",1", "--fleet ',1': an empty item"},
+      {"1-3,2", "--fleet '1-3,2': id 2 listed twice"},
+      {"5,5", "--fleet '5,5': id 5 listed twice"},
+      {"1-33", "--fleet '1-33': more than 32 ids"},
+      {"1-999", "--fleet '1-999': more than 32 ids"},
+      {"1-30,40-42", "--fleet '1-30,40-42': more than 32 ids"}};
+  for (const auto& [spec, msg] : bad) {
+    std::vector<std::uint32_t> ids = {42};
+    std::string err;
+    EXPECT_FALSE(parse_fleet_ids(spec, &ids, &err)) << spec;
+    EXPECT_EQ(err, msg + want) << spec;
+    EXPECT_EQ(ids, std::vector<std::uint32_t>{42}) << spec << ": unchanged on error";
+  }
 }
