@@ -633,14 +633,22 @@ def scenario_fleet(e):
     to all while follower 2 is LOST waits only for follower 1; follower 2's own limits (a
     [follower.2] section) latch for it alone; follower 2's source stops (LOST) and restarts from
     seq 0 (its fsw restarted): it rejoins, with the event logged and recorded; the summary has a
-    block per follower and the fleet's."""
+    block per follower and the fleet's. The console runs --fleet 1-3 while a third source writes
+    as spacecraft 7 (a forged id): its telemetry, events and acks (it answers the broadcasts) are
+    refused and counted, it takes no row, is not recorded and @all never waits for it; spacecraft
+    3, listed but never heard, is reported as such. A malformed --fleet stops the console first."""
+    bad = subprocess.run([os.path.join(e.bin, "ground-console"), "--headless", "--fleet", "1-1000"],
+                         capture_output=True, text=True, timeout=30, stdin=subprocess.DEVNULL)
+    check(bad.returncode == 2 and "--fleet '1-1000': '1-1000' is not a range A-B of spacecraft ids 1..999" in bad.stderr
+          and "transport" not in bad.stderr,
+          f"a malformed --fleet stops the console before its DDS participant (rc {bad.returncode}): {bad.stderr.strip()}")
     lim = e.path("limits.toml")
     with open(lim, "w") as f:
         f.write("[limits.e1]\nyellow_high = 1500.0\nred_high = 2000.0\n"
                 "[follower.2.limits.e1]\nyellow_high = 50.0\nred_high = 100.0\n")
     rec = e.path("rec.csv")
     t0 = time.time()
-    con = e.console("--duration", "16", "--limits", lim, "--record", rec, "--stale", "0.5", "--lost", "1.5",
+    con = e.console("--duration", "16", "--fleet", "1-3", "--limits", lim, "--record", rec, "--stale", "0.5", "--lost", "1.5",
                     "--command-timeout", "3", "--at", "2 @all rho0 1500", "--at", "2.5 @2 !rho0 50000",
                     "--at", "7 @all noop")
     time.sleep(0.5)
@@ -649,14 +657,30 @@ def scenario_fleet(e):
                     summary="source1.json")
     src2 = e.source("--spacecraft", "2", "--duration", "4", *common, "--spike-at", "2", "--spike-value", "300",
                     summary="source2.json")
+    forged = e.source("--spacecraft", "7", "--duration", "8", *common, summary="source7.json")
     wait(src2, 30, "source 2")
     time.sleep(max(0.0, 10.0 - (time.time() - t0)))  # follower 2 silent past --lost, then its fsw restarts
     src2b = e.source("--spacecraft", "2", "--duration", "4", *common, summary="source2b.json")
     wait(src2b, 30, "source 2 (restarted)")
     wait(src1, 30, "source 1")
+    wait(forged, 30, "source 7 (forged id)")
     wait(con, 30, "console")
     s = e.load("console.json")
     out = e.text("console.out")
+    forged_sum = e.load("source7.json")
+    print(json.dumps({"not_in_fleet": s["not_in_fleet"], "expected": s["fleet"]["expected"],
+                      "not_heard": s["fleet"]["not_heard"]}))
+    nf = s["not_in_fleet"]
+    check(nf["telemetry"] >= 40 and nf["events"] >= 1 and nf["acks"] >= 1
+          and nf["total"] == nf["telemetry"] + nf["events"] + nf["acks"],
+          f"spacecraft 7's telemetry, events and acks refused as not in --fleet: {nf} (it wrote {forged_sum})")
+    check("FLEET-REFUSED telemetry from sc 7: not in --fleet" in out and
+          "FLEET-REFUSED acks from sc 7: not in --fleet" in out, "the refusals on the console log")
+    check(f"{nf['total']} not in --fleet ({nf['telemetry']} telemetry, {nf['events']} events, {nf['acks']} acks)" in out,
+          "the refusals in the exit line")
+    check(s["fleet"]["expected"] == [1, 2, 3] and s["fleet"]["not_heard"] == [3] and s["fleet"]["spacecraft_dropped"] == 0,
+          f"listed 1-3, spacecraft 3 never heard: {s['fleet']}")
+    check("1 not heard)" in out, "the never-heard follower in the fleet exit line")
     ids = [f["id"] for f in s["followers"]]
     check(ids == [1, 2], f"one summary block per follower: {ids}")
     f1, f2 = s["followers"]
@@ -687,6 +711,7 @@ def scenario_fleet(e):
           f"follower 2: rejoined once, LOST {f2['times_lost']} times for {f2['lost_s']:.2f} s")
     check(f2["health"] in ("LIVE", "STALE", "LOST") and f2["samples"] > 40, f"follower 2 took {f2['samples']} samples")
     rows = list(csv.DictReader(open(rec)))
+    check(not any(r["spacecraft_id"] == "7" for r in rows), "nothing of spacecraft 7 recorded")
     evt = [r for r in rows if r["kind"] == "EVT" and "FLEET sc 2 rejoined" in r["text"]]
     check(len(evt) == 1 and evt[0]["spacecraft_id"] == "2", "the rejoin is recorded as follower 2's event")
     at = rows.index(evt[0])

@@ -10,8 +10,9 @@
 #
 # --ground runs the fsw with its DDS ground link; --console also starts ground-console in the
 # same namespace (headless, log in DIR/console.log; --console-fg: the dashboard on this terminal)
-# with --console-arg ARGs, started before the fsw and stopped a few seconds after the run ends
-# (at once with --console-fg when the operator quits). DDS uses $CYCLONEDDS_URI if set, else the
+# with --console-arg ARGs and --fleet 1-N (the N followers it starts; a --console-arg --fleet
+# replaces it), started before the fsw and stopped a few seconds after the run ends (at once with
+# --console-fg when the operator quits). DDS uses $CYCLONEDDS_URI if set, else the
 # shipped loopback-only configuration (fsw/interfaces/dds/cyclonedds-loopback.xml).
 # The ground link needs --credentials DIR (ground/security/make-credentials: DDS Security as
 # fsw1 and operator, telecommands signed, anti-replay state in DIR/fsw1/auth.state) or an
@@ -115,6 +116,13 @@ if [ "$ground" = 1 ]; then
   else
     echo "sil_run: the ground link needs --credentials DIR or --insecure" >&2; exit 2
   fi
+fi
+if [ "$console" = 1 ]; then
+  # The console expects exactly the followers flown: samples of any other spacecraft id (a
+  # forger on the domain) are refused and never take a fleet row (docs/ground.md).
+  own_fleet=0
+  for a in "${console_args[@]}"; do [ "$a" = --fleet ] && own_fleet=1; done
+  [ "$own_fleet" = 1 ] || console_args+=(--fleet "1-$followers")
 fi
 console_pid=""
 console_cmd=("${in_ns[@]}" "${console_env[@]}" "$bin/ground-console" "${console_args[@]}")
