@@ -216,6 +216,10 @@ TEST(Fleet, KilledFollowerIsLostWithinTheStepTimeoutAndTheOthersFlyOnUnchanged) 
   const auto lost2 = console.rfind("FLEET sc 2 LOST");
   ASSERT_NE(lost2, std::string::npos) << console;
   EXPECT_LT(lost2, console.find("run ended")) << console;
+  // sil_run.sh started it with --fleet 1-3: the three flown, none unheard, nothing refused.
+  EXPECT_NE(console.find(", 0 not in --fleet (0 telemetry, 0 events, 0 acks)"), std::string::npos) << console;
+  EXPECT_NE(console.find("fleet: 3 followers ("), std::string::npos) << console;
+  EXPECT_NE(console.find(" lost, 0 not heard)"), std::string::npos) << console;
   const auto last_t = last_sample_times(rec);
   ASSERT_EQ(last_t.size(), 3u);
   const double end_t = s["sim_time_s"].get<double>();
