@@ -16,14 +16,18 @@ namespace fd = fsw::io::dds;
 
 namespace {
 
+constexpr const char* kPlaceholder = "placeholder, not a credential\n";
+
 class transport_security_config : public ::testing::Test {
  protected:
   void SetUp() override {
     char tmpl[] = "/tmp/fsw-transport-security-XXXXXX";
     ASSERT_NE(mkdtemp(tmpl), nullptr);
     dir_ = tmpl;
+    // The check asks only that each file exists, is readable and is not empty (the contents
+    // are Cyclone's to judge): placeholders, no key material.
     for (const char* f : {"ca.pem", "cert.pem", "key.pem", "pca.pem", "gov.p7s", "perm.p7s", "crl.pem"}) {
-      std::ofstream(dir_ + "/" + f) << "-----BEGIN something-----\n";
+      std::ofstream(dir_ + "/" + f) << kPlaceholder;
     }
   }
   void TearDown() override { (void)std::system(("rm -rf '" + dir_ + "'").c_str()); }
@@ -75,7 +79,7 @@ TEST_F(transport_security_config, MissingOrEmptyCredentialIsNamed) {
   std::ofstream(dir_ + "/key.pem", std::ios::trunc).close();  // empty private key
   EXPECT_FALSE(check(security(), &error));
   EXPECT_NE(error.find("PrivateKey " + dir_ + "/key.pem"), std::string::npos) << error;
-  std::ofstream(dir_ + "/key.pem") << "-----BEGIN PRIVATE KEY-----\n";
+  std::ofstream(dir_ + "/key.pem") << kPlaceholder;
   std::string no_gov = security();
   no_gov.erase(no_gov.find("<Governance>"), no_gov.find("</Governance>") + 13 - no_gov.find("<Governance>"));
   EXPECT_FALSE(check(no_gov, &error));
