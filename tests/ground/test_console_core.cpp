@@ -686,6 +686,23 @@ Console::Options insecure_options() {
 void hear(Console* c, std::uint32_t n, std::uint64_t seq, std::int64_t now) {
   for (std::uint32_t id = 1; id <= n; ++id) c->on_telemetry(follower_sample(id, seq, now - kMs), now);
 }
+
+// Followers 1..heard heard once at `now`, then only 1..talking for 4 s (seqs 2..41 at 10 Hz),
+// so that with lost_s = 3 followers talking+1..heard are LOST; `each(seq, t)` runs after each
+// round of samples. Returns the time of the last round.
+template <class Each>
+std::int64_t fall_silent(Console* c, std::uint32_t heard, std::uint32_t talking, std::int64_t now, Each each) {
+  hear(c, heard, 1, now);
+  for (std::uint64_t seq = 2; seq <= 41; ++seq) {
+    now += 100 * kMs;
+    hear(c, talking, seq, now);
+    each(seq, now);
+  }
+  return now;
+}
+std::int64_t fall_silent(Console* c, std::uint32_t heard, std::uint32_t talking, std::int64_t now) {
+  return fall_silent(c, heard, talking, now, [](std::uint64_t, std::int64_t) {});
+}
 }  // namespace
 
 TEST(FleetAcks, ACommandToAnotherFollowerIsVerifiedByThatFollowersAcks) {
@@ -720,12 +737,7 @@ TEST(FleetAcks, ACommandToAllIsOutstandingUntilEveryLiveFollowerAnsweredOrTimedO
   o.lost_s = 3.0;
   o.command_timeout_s = 5.0;
   Console c(o);
-  std::int64_t now = 100 * kS;
-  hear(&c, 4, 1, now);
-  for (std::uint64_t seq = 2; seq <= 41; ++seq) {  // 4 s: follower 4 falls silent, LOST
-    now += 100 * kMs;
-    hear(&c, 3, seq, now);
-  }
+  const std::int64_t now = fall_silent(&c, 4, 3, 100 * kS);  // follower 4 LOST
   c.check_fleet(now);
   EXPECT_TRUE(logged(c, "FLEET sc 4 LOST"));
   bool quit = false;
@@ -1121,13 +1133,9 @@ TEST(FleetIds, AllGoesOnlyToTheListedLiveIdsAndANeverHeardIdIsShownAsSuch) {
   Console::Options o = fleet_options("1-3,5");
   o.lost_s = 3.0;
   Console c(o);
-  std::int64_t now = 100 * kS;
-  hear(&c, 3, 1, now);
-  for (std::uint64_t seq = 2; seq <= 41; ++seq) {  // 4 s: follower 3 falls silent, LOST
-    now += 100 * kMs;
-    hear(&c, 2, seq, now);
-    c.on_telemetry(follower_sample(9, seq, now - kMs), now);  // a forger writing as spacecraft 9
-  }
+  const std::int64_t now = fall_silent(&c, 3, 2, 100 * kS, [&c](std::uint64_t seq, std::int64_t t) {
+    c.on_telemetry(follower_sample(9, seq, t - kMs), t);  // a forger writing as spacecraft 9
+  });  // follower 3 LOST
   c.check_fleet(now);
   EXPECT_EQ(c.fleet().not_heard(), std::vector<std::uint32_t>{5});
   EXPECT_EQ(FleetView::not_heard_text(5), "sc 5   NOT HEARD (listed in --fleet, no telemetry yet)");

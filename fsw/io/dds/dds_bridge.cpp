@@ -220,15 +220,16 @@ void DdsBridge::write_ack(const AckItem& a) {
   }
 }
 
-// An event of the bridge thread's own, written at once (the event queue's producer is the
-// control thread).
-void DdsBridge::write_event(Severity severity, const char* text) {
+// One event on the wire: the control thread's (drained from the queue) and the bridge
+// thread's own (a CRL reload) alike.
+void DdsBridge::write_event(const EventItem& e) {
   formation_ground_Event m{};
   m.spacecraft_id = config_.spacecraft_id;
   m.seq = event_seq_++;
-  m.stamp_ns = monotonic_now_ns();
-  m.severity = static_cast<std::uint8_t>(severity);
-  copy_text(m.text, sizeof m.text, text);
+  m.stamp_ns = e.stamp_ns;
+  m.t = e.t;
+  m.severity = static_cast<std::uint8_t>(e.severity);
+  copy_text(m.text, sizeof m.text, e.text);
   if (dds_write(evt_writer_, &m) < 0) {
     write_errors_.fetch_add(1);
   } else {
@@ -261,7 +262,9 @@ void DdsBridge::watch_crl(std::int64_t now_ns) {
   if (create_entities()) {
     crl_pending_ = false;
     crl_reloads_.fetch_add(1);
-    write_event(Severity::kWarning, "CRL changed: DDS participant recreated, every remote authenticates again");
+    EventItem e{monotonic_now_ns(), 0.0, Severity::kWarning, {}};  // the bridge knows no mission time
+    copy_text(e.text, sizeof e.text, "CRL changed: DDS participant recreated, every remote authenticates again");
+    write_event(e);  // at once: the event queue's producer is the control thread
   } else {
     crl_pending_ = true;
     crl_reload_failures_.fetch_add(1);
@@ -279,18 +282,7 @@ void DdsBridge::drain() {
   }
   EventItem e{};
   while (events_.pop(&e)) {
-    formation_ground_Event m{};
-    m.spacecraft_id = config_.spacecraft_id;
-    m.seq = event_seq_++;
-    m.stamp_ns = e.stamp_ns;
-    m.t = e.t;
-    m.severity = static_cast<std::uint8_t>(e.severity);
-    copy_text(m.text, sizeof m.text, e.text);
-    if (dds_write(evt_writer_, &m) < 0) {
-      write_errors_.fetch_add(1);
-    } else {
-      events_written_.fetch_add(1);
-    }
+    write_event(e);
   }
   AckItem a{};
   while (acks_.pop(&a)) {

@@ -134,7 +134,7 @@ class DdsBridge {
   bool create_entities();
   void delete_entities();
   void watch_crl(std::int64_t now_ns);
-  void write_event(Severity severity, const char* text);
+  void write_event(const EventItem& e);
   void update_reader_status();
   void run();
   void ring() noexcept;
