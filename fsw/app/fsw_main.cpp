@@ -168,7 +168,7 @@ void stop_ground(fsw::io::dds::DdsBridge& bridge, const fsw::executive::Executiv
                "fsw: ground: telemetry written=%llu dropped=%llu events written=%llu dropped=%llu "
                "commands received=%llu accepted=%u rejected=%u queue_full=%llu malformed=%llu "
                "unauthentic=%llu keys_retired=%llu retire_refused=%llu reader_full=%llu crl_reloads=%llu "
-               "crl_reload_failures=%llu link=%s\n",
+               "crl_reload_failures=%llu ack_lanes_recycled=%llu ack_lane_misses=%llu link=%s\n",
                static_cast<unsigned long long>(bc.telemetry_written),
                static_cast<unsigned long long>(bc.telemetry_dropped),
                static_cast<unsigned long long>(bc.events_written),
@@ -180,7 +180,8 @@ void stop_ground(fsw::io::dds::DdsBridge& bridge, const fsw::executive::Executiv
                static_cast<unsigned long long>(bc.commands_unauthentic), static_cast<unsigned long long>(bc.keys_retired),
                static_cast<unsigned long long>(bc.retire_refused), static_cast<unsigned long long>(bc.commands_reader_full),
                static_cast<unsigned long long>(bc.crl_reloads), static_cast<unsigned long long>(bc.crl_reload_failures),
-               bridge.insecure() ? "INSECURE" : "authenticated");
+               static_cast<unsigned long long>(bc.ack_lanes_recycled),
+               static_cast<unsigned long long>(bc.ack_lane_misses), bridge.insecure() ? "INSECURE" : "authenticated");
 }
 
 void print_up(const fsw::executive::Executive& exec, const Options& o, std::int64_t base_period_ns) {

@@ -161,6 +161,9 @@ nlohmann::json summary(const Console& c, std::int64_t now) {
   j["commands"] = commands_json(c);  // outstanding, and the last VerificationTracker::kKeepCompleted completed
   j["commands_dropped"] = c.verification().completed_dropped();
   j["read_only"] = c.link().read_only();
+  // Samples Cyclone refused at the readers' resource limits (docs/ground.md "Bounded DDS resources").
+  const ReaderRejections rr = c.link().rejections();
+  j["dds_samples_rejected"] = {{"telemetry", rr.telemetry}, {"events", rr.events}, {"acks", rr.acks}};
   // Samples and acks not taken as real (see docs/ground.md, "Forged samples and acks").
   j["telemetry_rejected"] = rejected_json(sel);
   j["telemetry_resyncs"] = c.telemetry_resyncs();

@@ -117,4 +117,12 @@ bool GroundLink::send(const formation_ground_Telecommand& cmd) {
   return cmd_writer_ > 0 && dds_write(cmd_writer_, &cmd) >= 0;
 }
 
+ReaderRejections GroundLink::rejections() const {
+  auto rejected = [](dds_entity_t r) -> std::uint64_t {
+    dds_sample_rejected_status_t st{};
+    return r > 0 && dds_get_sample_rejected_status(r, &st) == DDS_RETCODE_OK ? st.total_count : 0;
+  };
+  return {rejected(tlm_reader_), rejected(evt_reader_), rejected(ack_reader_)};
+}
+
 }  // namespace ground

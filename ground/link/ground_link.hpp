@@ -8,6 +8,7 @@
 #include <string>
 
 #include "io/dds/telecommand.hpp"
+#include "io/dds/topics.hpp"
 
 namespace ground {
 
@@ -17,7 +18,15 @@ using CommandAck = formation_ground_CommandAck;
 
 // Followers the console keeps state for (fleet rows, per-follower limits and command counts):
 // the fleet's maximum (sim [fleet], 1..32 followers). Samples of further spacecraft are dropped.
-inline constexpr std::size_t kMaxFollowers = 32;
+inline constexpr std::size_t kMaxFollowers = fsw::io::dds::kMaxFollowers;
+
+// Samples Cyclone refused at a reader's resource limits (fsw/io/dds/topics.hpp), per reader:
+// telemetry (best effort: dropped), events and acks (reliable: delivered again later).
+struct ReaderRejections {
+  std::uint64_t telemetry = 0;
+  std::uint64_t events = 0;
+  std::uint64_t acks = 0;
+};
 
 class GroundLink {
  public:
@@ -43,6 +52,7 @@ class GroundLink {
   // No command writer (DDS Security permissions of a viewer): send() always fails.
   bool read_only() const { return participant_ > 0 && cmd_writer_ <= 0; }
   bool send(const formation_ground_Telecommand& cmd);
+  ReaderRejections rejections() const;
 
  private:
   std::int32_t participant_ = 0;

@@ -4,6 +4,8 @@
 // writer is reliable and KEEP_ALL, so that every write that returned OK is a sample the
 // flight side must either answer or count (security_scenarios.py flood). Waits until every
 // sample is acknowledged by the flight reader (dds_wait_for_acks) before it reports.
+// --vary-spacecraft: the i-th command is addressed to spacecraft --spacecraft + 1 + i (none of
+// them the flight side's), so that each would be a new instance if the topic were keyed by it.
 // Prints one JSON line: {"sent": N, "failed": F, "acked": true|false, "seconds": S}.
 #include <CLI/CLI.hpp>
 #include <dds/dds.h>
@@ -23,12 +25,14 @@ int main(int argc, char** argv) {
   std::uint64_t cmd_base = 1000000;
   std::uint64_t seq_base = 1;
   double match_timeout = 20.0;
+  bool vary_spacecraft = false;
   app.add_option("--count", count, "commands to write")->check(CLI::Range(1, 100000));
   app.add_option("--spacecraft", spacecraft, "spacecraft id");
   app.add_option("--key-id", key_id, "key id the forgeries claim");
   app.add_option("--cmd-base", cmd_base, "first cmd_id");
   app.add_option("--seq-base", seq_base, "first sequence number");
   app.add_option("--match-timeout", match_timeout, "seconds to wait for the flight reader");
+  app.add_flag("--vary-spacecraft", vary_spacecraft, "address each command to another spacecraft id");
   CLI11_PARSE(app, argc, argv);
 
   const dds_entity_t pp = dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr);
@@ -73,6 +77,7 @@ int main(int argc, char** argv) {
   for (int i = 0; i < count; ++i) {
     c.cmd_id = cmd_base + static_cast<std::uint64_t>(i);
     c.seq = seq_base + static_cast<std::uint64_t>(i);
+    if (vary_spacecraft) c.spacecraft_id = spacecraft + 1 + static_cast<std::uint32_t>(i);
     if (dds_write(wr, &c) == DDS_RETCODE_OK) {
       ++sent;
     } else {

@@ -12,6 +12,9 @@ fresh network namespace with the loopback-only Cyclone configuration, run_in_net
              are each rejected with their reason; RETIRE_KEY retires a key.
   flood      a bounded flood of forged commands while an operator's signed command goes
              through and is executed; every rejection is counted.
+  flood_memory  bounded DDS resources: floods of forged commands with fresh command ids and
+             with fresh spacecraft ids leave the flight side's resident memory within a bound;
+             a valid command before the floods keeps its ack history, one after them executes.
   revocation a console commands; its certificate is revoked (make-credentials --revoke) while
              the flight side runs: the flight side sees the new CRL, recreates its participant
              (counted, an event), the revoked console's next command never reaches it, and
@@ -501,6 +504,88 @@ def scenario_flood(e):
     tl = viewer["last"]
     check(tl is not None and tl["auth_bad_mac"] == n + n_fast and tl["commands_reader_full"] == s["commands_reader_full"],
           f"and the fast flood's counts, refusals at the reader included: {tl}")
+
+
+def vm_rss_kib(pid):
+    with open(f"/proc/{pid}/status") as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1])
+    fail(f"no VmRSS for pid {pid}")
+
+
+def settled_rss_kib(pid, timeout=15.0):
+    """VmRSS once the flight side has answered what was sent (two equal readings 0.5 s apart)."""
+    prev, end = None, time.time() + timeout
+    while time.time() < end:
+        time.sleep(0.5)
+        cur = vm_rss_kib(pid)
+        if cur == prev:
+            return cur
+        prev = cur
+    return prev
+
+
+def scenario_flood_memory(e):
+    """Forged commands with fresh command ids (each one an instance of the ack writer) and with
+    fresh spacecraft ids (each one an instance of the command reader, were it keyed) must not
+    grow the flight side. Keyed by the command id, 5000 forged commands with fresh ids grew its
+    VmRSS by 6.9 MB, linearly (1.4 kB per command: the instance, its key, its two acks kept for
+    late joiners; 4 floods: 8.3 -> 15.3 -> 22.2 -> 29.0 -> 35.9 MB), and still by 1.7 MB with
+    each instance unregistered after its REJECTED (Cyclone 0.10 keeps an unregistered
+    instance's key map entry)."""
+    subprocess.run([MAKE_CREDENTIALS, e.creds], check=True, capture_output=True)
+    kid, key = read_key(os.path.join(e.creds, "operator", "command.key"))
+    src = e.source(None, "--rate", "20", "--duration", "120", "--initial-error", "0", "--command-keys",
+                   os.path.join(e.creds, "command_keys"), "--auth-state", e.path("auth.state"), "--auth-state-init")
+    seq = int(time.time() * 1e6)
+    before = result(e.participant(None, {"wait": 1.0, "linger": 1.5, "send": [{"cmd": cmd(kid, key, seq, 700, 1500.0)}]}),
+                    "operator before the floods")
+    check([s for s, _ in stages(before["acks"], 700)] == [0, 1, 3], f"the first command executed: {stages(before['acks'], 700)}")
+
+    def flood(n, base, *extra):
+        r = subprocess.run([os.path.join(e.bin, "ground-test-flood"), "--count", str(n), "--key-id", str(kid),
+                            "--cmd-base", str(base), "--seq-base", str(seq + base)] + list(extra),
+                           env=dict(os.environ, CYCLONEDDS_URI=e.uri(None)), capture_output=True, text=True, timeout=120)
+        check(r.returncode == 0, f"the flooder ran: {r.stderr[-300:]}")
+        fr = json.loads(r.stdout.strip().splitlines()[-1])
+        check(fr["sent"] == n and fr["acked"], f"{n} forged commands written and acknowledged by the flight reader: {fr}")
+        return settled_rss_kib(src.pid)
+
+    n = 5000
+    # A first flood brings Cyclone's buffers and pools and the allocator's arenas to their size
+    # under a flood; the bound is on what further floods add.
+    rss0 = flood(n, 10**7)
+    rss1 = flood(n, 2 * 10**7)
+    rss2 = flood(n, 3 * 10**7, "--vary-spacecraft")
+    print(f"VmRSS after the first flood {rss0} KiB, after 5000 more with fresh command ids {rss1} KiB, "
+          f"after 5000 with fresh spacecraft ids {rss2} KiB")
+    # Unbounded, the second flood alone adds 6.9 MB (1.4 kB x 5000; 1.7 MB unregistering each
+    # instance). The bound, 1 MiB for both floods together, is below either: 10 000 commands
+    # within 1 MiB is at most 105 bytes each, less than one key map entry, so a per-command cost
+    # fails it; what is left is the allocator's and Cyclone's noise.
+    check(rss1 - rss0 <= 1024, f"5000 forged commands with fresh ids grew VmRSS by {rss1 - rss0} KiB (bound 1024)")
+    check(rss2 - rss0 <= 1024, f"and 5000 with fresh spacecraft ids: {rss2 - rss0} KiB in all (bound 1024)")
+    # A valid command after the floods is executed; a late-joining reader gets the first one's
+    # stages from the ack history and nothing of the 10 000 forged ones.
+    after = result(e.participant(None, {"wait": 3.0, "linger": 1.5,
+                                        "send": [{"cmd": cmd(kid, key, seq + 10**9, 701, 1600.0)}]}),
+                   "operator after the floods")
+    stop(src, "flight side")
+    s = e.load("source.json")
+    print(json.dumps({k: s[k] for k in s if "command" in k or "auth" in k or "ack" in k}))
+    check([x for x, _ in stages(after["acks"], 701)] == [0, 1, 3], f"the command after the floods executed: {stages(after['acks'], 701)}")
+    check([x for x, _ in stages(after["acks"], 700)] == [0, 1, 3],
+          f"the first command's acks are still in the history for a late joiner: {stages(after['acks'], 700)}")
+    forged = [a for a in after["acks"] if a[0] >= 10**7]
+    check(len(forged) <= 16 * 8,
+          f"of the forged commands' acks a late joiner gets at most the 16 refused lanes' last 8 ({len(forged)})")
+    check(s["rho0"] == 1600.0, f"rho0 = 1600 m: both valid commands executed, no forged one ({s['rho0']})")
+    check(s["auth_bad_mac"] == 2 * n, f"the {2 * n} forged commands to this spacecraft refused bad MAC ({s['auth_bad_mac']})")
+    check(s["commands_received"] == 2 * n + 2,
+          f"the {n} addressed to other spacecraft ignored: received {s['commands_received']} = {2 * n} + 2")
+    check(s["ack_lanes_recycled"] == 0 and s["ack_lane_misses"] == 0,
+          f"the 2 verified commands kept their own lanes ({s['ack_lanes_recycled']} recycled, {s['ack_lane_misses']} misses)")
 
 
 def wait_text(path, text, timeout, what, count=1):

@@ -221,6 +221,8 @@ int main(int argc, char** argv) {
                       {"commands_reader_full", c.commands_reader_full},
                       {"crl_reloads", c.crl_reloads},
                       {"crl_reload_failures", c.crl_reload_failures},
+                      {"ack_lanes_recycled", c.ack_lanes_recycled},
+                      {"ack_lane_misses", c.ack_lane_misses},
                       {"auth_bad_mac", auth.counters().bad_mac},
                       {"auth_unknown_key", auth.counters().unknown_key},
                       {"auth_unauthenticated", auth.counters().unauthenticated},

@@ -20,6 +20,9 @@ std::int64_t monotonic_now_ns() noexcept {
 
 namespace {
 
+constexpr auto kVerifiedLanes = static_cast<std::uint32_t>(kAckLanesVerified);
+constexpr auto kRefusedLanes = static_cast<std::uint32_t>(kAckLanesRefused);
+
 void copy_text(char* dst, std::size_t cap, const char* src) noexcept {
   std::size_t i = 0;
   if (src != nullptr) {
@@ -201,12 +204,15 @@ BridgeCounters DdsBridge::counters() const noexcept {
   c.commands_reader_full = reader_full_.load();
   c.crl_reloads = crl_reloads_.load();
   c.crl_reload_failures = crl_reload_failures_.load();
+  c.ack_lanes_recycled = lanes_recycled_.load();
+  c.ack_lane_misses = lane_misses_.load();
   return c;
 }
 
 void DdsBridge::write_ack(const AckItem& a) {
   formation_ground_CommandAck m{};
   m.spacecraft_id = config_.spacecraft_id;
+  m.lane = a.lane;
   m.cmd_id = a.cmd_id;
   m.kind = static_cast<std::uint8_t>(a.kind);
   m.stage = static_cast<std::uint8_t>(a.stage);
@@ -218,6 +224,32 @@ void DdsBridge::write_ack(const AckItem& a) {
   } else {
     acks_written_.fetch_add(1);
   }
+}
+
+// A verified command's own lane: the next one, round-robin (the oldest command's history, 64
+// verified commands ago, is overwritten: counted).
+std::uint32_t DdsBridge::verified_lane(std::uint64_t cmd_id) {
+  const std::uint32_t lane = next_verified_lane_;
+  next_verified_lane_ = (next_verified_lane_ + 1) % kVerifiedLanes;
+  if (lane_used_[lane]) {
+    lanes_recycled_.fetch_add(1);
+  }
+  lane_used_[lane] = true;
+  lane_cmd_[lane] = cmd_id;
+  return lane;
+}
+
+// The lane of a command the control thread answers (it was verified, so it has one). Searched
+// newest first: of two commands with the same id (two consoles), the later one is answered.
+std::uint32_t DdsBridge::lane_of(std::uint64_t cmd_id) {
+  for (std::uint32_t i = 1; i <= kVerifiedLanes; ++i) {
+    const std::uint32_t lane = (next_verified_lane_ + kVerifiedLanes - i) % kVerifiedLanes;
+    if (lane_used_[lane] && lane_cmd_[lane] == cmd_id) {
+      return lane;
+    }
+  }
+  lane_misses_.fetch_add(1);  // 64 newer verified commands meanwhile: cannot happen at the queues' depths
+  return verified_lane(cmd_id);
 }
 
 // One event on the wire: the control thread's (drained from the queue) and the bridge
@@ -286,36 +318,29 @@ void DdsBridge::drain() {
   }
   AckItem a{};
   while (acks_.pop(&a)) {
+    a.lane = lane_of(a.cmd_id);
     write_ack(a);
   }
 }
 
-// Authenticates c (advancing its key's sequence number) and carries out RETIRE_KEY. Returns
-// true if c goes on to the control thread; otherwise the final stage is written here.
-bool DdsBridge::authenticate(const Telecommand& c, const formation_ground_Telecommand& sample, AckItem* a) {
+// Authenticates c (advancing its key's sequence number). kNone: c is verified (or the link
+// is --insecure, which has no key management: RETIRE_KEY is refused there).
+RejectReason DdsBridge::verify(const Telecommand& c, const formation_ground_Telecommand& sample) {
   security::CommandAuthenticator* auth = config_.auth;
-  if (auth == nullptr) {  // --insecure: today's behaviour, but no key management
-    if (c.kind != CommandKind::kRetireKey) {
-      return true;
-    }
-    a->stage = Stage::kRejected;
-    a->reason = RejectReason::kNotAvailable;
-    retire_refused_.fetch_add(1);
-    write_ack(*a);
-    return false;
-  }
-  const RejectReason r = auth->accept(c, sample.mac);
-  if (r != RejectReason::kNone) {
-    a->stage = Stage::kRejected;
-    a->reason = r;
-    write_ack(*a);
-    return false;
+  if (auth != nullptr) {
+    return auth->accept(c, sample.mac);
   }
   if (c.kind != CommandKind::kRetireKey) {
-    return true;
+    return RejectReason::kNone;
   }
+  retire_refused_.fetch_add(1);
+  return RejectReason::kNotAvailable;
+}
+
+// RETIRE_KEY, verified: carried out here, its final stage written here.
+void DdsBridge::retire_key(const Telecommand& c, AckItem* a) {
   const Verdict v = validate_telecommand(c, FlightState{});  // the key id argument only
-  const RejectReason retired = v.accepted ? auth->retire(static_cast<std::uint32_t>(c.args[0])) : v.reason;
+  const RejectReason retired = v.accepted ? config_.auth->retire(static_cast<std::uint32_t>(c.args[0])) : v.reason;
   a->stage = retired == RejectReason::kNone ? Stage::kAccepted : Stage::kRejected;
   a->reason = retired;
   write_ack(*a);
@@ -326,9 +351,11 @@ bool DdsBridge::authenticate(const Telecommand& c, const formation_ground_Teleco
   } else {
     retire_refused_.fetch_add(1);
   }
-  return false;
 }
 
+// Decodes and verifies a command, then answers RECEIVED on its lane (a verified command's own,
+// or a shared refused one) and, if refused, REJECTED with the reason; a verified one goes on to
+// the control thread (RETIRE_KEY is carried out here).
 void DdsBridge::take_one(const formation_ground_Telecommand& sample) {
   commands_received_.fetch_add(1);
   Telecommand c{};
@@ -336,18 +363,29 @@ void DdsBridge::take_one(const formation_ground_Telecommand& sample) {
   a.cmd_id = sample.cmd_id;
   a.stamp_ns = monotonic_now_ns();
   a.kind = static_cast<CommandKind>(sample.kind);
-  const RejectReason r = decode_telecommand(sample, &c);
+  RejectReason r = decode_telecommand(sample, &c);
+  if (r != RejectReason::kNone) {
+    commands_malformed_.fetch_add(1);
+  } else {
+    r = verify(c, sample);
+  }
+  if (r == RejectReason::kNone) {
+    a.lane = verified_lane(a.cmd_id);
+  } else {
+    a.lane = kVerifiedLanes + next_refused_lane_;
+    next_refused_lane_ = (next_refused_lane_ + 1) % kRefusedLanes;
+  }
   a.stage = Stage::kReceived;
   a.reason = RejectReason::kNone;
   write_ack(a);
   if (r != RejectReason::kNone) {
-    commands_malformed_.fetch_add(1);
     a.stage = Stage::kRejected;
     a.reason = r;
     write_ack(a);
     return;
   }
-  if (!authenticate(c, sample, &a)) {
+  if (c.kind == CommandKind::kRetireKey) {
+    retire_key(c, &a);
     return;
   }
   if (!commands_.push(c)) {

@@ -24,6 +24,13 @@
 // file's mtime once a second; when it changes, it deletes and recreates the participant, so
 // that every remote participant authenticates again against the new CRL (Cyclone's
 // authentication plugin reads the CRL only when a participant is created).
+//
+// Acks are keyed by a lane, not by the command id (topics.hpp): every instance a Cyclone 0.10
+// writer ever wrote stays in its key map, even unregistered, so keying by the command id let
+// forged commands with fresh ids grow the fsw without bound. The bridge thread gives a command
+// its lane when it has verified it (the RECEIVED ack follows the check): a verified command one
+// of its own among the last kAckLanesVerified, a refused one one of kAckLanesRefused shared
+// lanes (docs/ground.md "Bounded DDS resources").
 #pragma once
 
 #include <atomic>
@@ -34,6 +41,7 @@
 #include "interfaces/ground_port.hpp"
 #include "io/dds/spsc_queue.hpp"
 #include "io/dds/telecommand.hpp"
+#include "io/dds/topics.hpp"
 #include "security/command_auth.hpp"
 
 namespace fsw::io::dds {
@@ -80,6 +88,8 @@ struct BridgeCounters {
   std::uint64_t commands_reader_full = 0;  // samples Cyclone refused at the reader's limit (retried)
   std::uint64_t crl_reloads = 0;           // participant recreated after the CRL changed
   std::uint64_t crl_reload_failures = 0;   // recreation failed (retried each check)
+  std::uint64_t ack_lanes_recycled = 0;    // a verified lane given to a newer command (its history gone)
+  std::uint64_t ack_lane_misses = 0;       // a control-thread ack for a command no lane holds any more
 };
 
 class DdsBridge {
@@ -129,6 +139,7 @@ class DdsBridge {
     CommandKind kind;
     Stage stage;
     RejectReason reason;
+    std::uint32_t lane;  // set by the bridge thread
   };
 
   bool create_entities();
@@ -141,8 +152,11 @@ class DdsBridge {
   void drain();
   void take_commands();
   void take_one(const formation_ground_Telecommand& sample);
-  bool authenticate(const Telecommand& c, const formation_ground_Telecommand& sample, AckItem* a);
+  RejectReason verify(const Telecommand& c, const formation_ground_Telecommand& sample);
+  void retire_key(const Telecommand& c, AckItem* a);
   void write_ack(const AckItem& a);
+  std::uint32_t verified_lane(std::uint64_t cmd_id);
+  std::uint32_t lane_of(std::uint64_t cmd_id);
 
   BridgeConfig config_;
   SpscQueue<TelemetrySample, kTelemetryDepth> telemetry_{};
@@ -176,6 +190,13 @@ class DdsBridge {
   std::int64_t crl_mtime_ns_ = 0;   // bridge thread: the CRL's mtime when the participant was made
   std::int64_t crl_next_check_ns_ = 0;
   bool crl_pending_ = false;        // a changed CRL not yet in effect (recreation failed)
+  // Bridge thread: the command id each verified lane holds, the next lanes to give.
+  std::uint64_t lane_cmd_[kAckLanesVerified] = {};
+  bool lane_used_[kAckLanesVerified] = {};
+  std::uint32_t next_verified_lane_ = 0;
+  std::uint32_t next_refused_lane_ = 0;
+  std::atomic<std::uint64_t> lanes_recycled_{0};
+  std::atomic<std::uint64_t> lane_misses_{0};
 };
 
 std::int64_t monotonic_now_ns() noexcept;

@@ -2,47 +2,74 @@
 
 namespace fsw::io::dds {
 
+namespace {
+
+// Transient-local history for late joiners. Cyclone keeps a transient-local writer's history
+// at the depth of the durability-service history (default: keep-last 1), not of the history
+// QoS, so it is set explicitly, with the same bounds.
+void keep_for_late_joiners(dds_qos_t* q, int depth, int max_instances) {
+  dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, depth, depth * max_instances, max_instances, depth);
+}
+
+// Keep-last `depth` per instance, at most `max_instances` instances.
+void keep_last(dds_qos_t* q, int depth, int max_instances) {
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
+  dds_qset_resource_limits(q, depth * max_instances, max_instances, depth);
+}
+
+// KEEP_ALL, bounded: at the limit Cyclone refuses a sample (SAMPLE_REJECTED, counted by the
+// reader's owner) and, the topic being reliable, delivers it again later, where KEEP_LAST would
+// overwrite the oldest unseen one silently (Cyclone 0.10 raises no status for that). Keyless
+// topics: one instance, whatever ids a forger writes.
+void keep_all_bounded(dds_qos_t* q, int max_samples) {
+  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_resource_limits(q, max_samples, 1, max_samples);
+}
+
+}  // namespace
+
 dds_qos_t* make_qos(Endpoint e) {
+  constexpr int kFleet = static_cast<int>(kMaxFollowers);
   dds_qos_t* q = dds_create_qos();
   switch (e) {
     case Endpoint::kTelemetryWriter:
       dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
-      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+      keep_last(q, 1, 1);
       break;
-    case Endpoint::kTelemetryReader:
+    case Endpoint::kTelemetryReader:  // best effort: a refused sample is dropped (and counted)
       dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
-      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 64);
+      keep_last(q, 64, 1);
       break;
     case Endpoint::kEventWriter:
+      dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+      keep_last(q, kEventHistory, 1);
+      keep_for_late_joiners(q, kEventHistory, 1);
+      break;
     case Endpoint::kEventReader:
       dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
       dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
-      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kEventHistory);
-      // Cyclone keeps a transient-local writer's history for late joiners at the depth of the
-      // durability-service history (default: keep-last 1), not of the history QoS.
-      dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, kEventHistory, DDS_LENGTH_UNLIMITED,
-                                  DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+      keep_all_bounded(q, kEventReaderHistory);
       break;
     case Endpoint::kAckWriter:
+      dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+      keep_last(q, kAckHistory, kAckLanes);
+      keep_for_late_joiners(q, kAckHistory, kAckLanes);
+      break;
     case Endpoint::kAckReader:
+      // kFleet fsws with kAckLanes instances each; a forger's further instance is refused
+      // (counted) and delivered again later.
       dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
       dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
-      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kAckHistory);
-      dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, kAckHistory, DDS_LENGTH_UNLIMITED,
-                                  DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+      keep_last(q, kAckHistory, kFleet * kAckLanes);
       break;
     case Endpoint::kCommandWriter:
       dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
-      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kCommandHistory);
+      keep_last(q, kCommandHistory, 1);
       break;
     case Endpoint::kCommandReader:
-      // KEEP_ALL, bounded: at the limit Cyclone refuses a sample (SAMPLE_REJECTED, counted) and
-      // delivers it again later, where KEEP_LAST would overwrite the oldest unseen one silently
-      // (Cyclone 0.10 raises no status for that). Instances (spacecraft ids) are not limited:
-      // a refused new instance would be retried for ever.
       dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
-      dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
-      dds_qset_resource_limits(q, kCommandReaderHistory, DDS_LENGTH_UNLIMITED, kCommandReaderHistory);
+      keep_all_bounded(q, kCommandReaderHistory);
       break;
   }
   return q;

@@ -2,6 +2,8 @@
 // two sides always match). See docs/ground.md for the table.
 #pragma once
 
+#include <cstddef>
+
 #include <dds/dds.h>
 
 namespace fsw::io::dds {
@@ -11,20 +13,39 @@ inline constexpr const char* kEventTopic = "formation/events";
 inline constexpr const char* kCommandTopic = "formation/commands";
 inline constexpr const char* kAckTopic = "formation/acks";
 
+// Followers one ground participant reads (the fleet's maximum, sim [fleet]: 1..32).
+inline constexpr std::size_t kMaxFollowers = 32;
+
 inline constexpr int kEventHistory = 64;     // events a late joiner gets (per spacecraft)
-inline constexpr int kAckHistory = 8;        // stages kept per command instance
+inline constexpr int kAckHistory = 8;        // stages kept per ack lane
 inline constexpr int kCommandHistory = 16;
 // The flight reader keeps every sample up to this many (KEEP_ALL with resource limits): a
 // flood beyond it is refused at the reader, counted, and delivered again later, never
 // overwritten unseen (docs/ground.md "A command flood").
 inline constexpr int kCommandReaderHistory = 512;
+// Ack lanes (the key of CommandAck besides the spacecraft id): each verified command gets a
+// lane of its own, round-robin over kAckLanesVerified, so the last 64 verified commands keep
+// their stages for late joiners whatever a flood does; commands the bridge refuses itself
+// (malformed, not authentic) share kAckLanesRefused lanes, round-robin. One fsw thus writes at
+// most kAckLanes instances, however many command ids it sees (docs/ground.md "Bounded DDS
+// resources").
+inline constexpr int kAckLanesVerified = 64;
+inline constexpr int kAckLanesRefused = 16;
+inline constexpr int kAckLanes = kAckLanesVerified + kAckLanesRefused;
+// A ground reader's events: every follower's late-joiner history.
+inline constexpr int kEventReaderHistory = kEventHistory * static_cast<int>(kMaxFollowers);
 
 enum class Endpoint { kTelemetryWriter, kTelemetryReader, kEventWriter, kEventReader,
                       kCommandWriter, kCommandReader, kAckWriter, kAckReader };
 
-// Returns a new QoS object (caller deletes it with dds_delete_qos):
+// Returns a new QoS object (caller deletes it with dds_delete_qos). Every endpoint has bounded
+// resource limits (Cyclone 0.10 enforces them on readers; on writers they only declare the
+// bound that the writer's key space keeps):
 //   telemetry: best-effort, volatile, keep-last 1 (writer) / keep-last 64 (reader)
-//   events, acks: reliable, transient-local, keep-last kEventHistory / kAckHistory
+//   events: reliable, transient-local, keep-last kEventHistory (writer) / keep-all, at most
+//           kEventReaderHistory samples (reader)
+//   acks: reliable, transient-local, keep-last kAckHistory per lane; kAckLanes instances
+//         (writer) / kMaxFollowers x kAckLanes (reader)
 //   commands: reliable, volatile, keep-last kCommandHistory (writer) / keep-all, at most
 //             kCommandReaderHistory samples (the flight reader)
 dds_qos_t* make_qos(Endpoint e);
