@@ -248,7 +248,7 @@ std::uint32_t DdsBridge::lane_of(std::uint64_t cmd_id) {
       return lane;
     }
   }
-  lane_misses_.fetch_add(1);  // 64 newer verified commands meanwhile: cannot happen at the queues' depths
+  lane_misses_.fetch_add(1);  // 64 newer commands verified while this one waited (counted)
   return verified_lane(cmd_id);
 }
 
