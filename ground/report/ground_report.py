@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """ground-report: turns a ground-console recording (CSV, --record) into one self-contained HTML
 page with SVG plots: constraint errors e1..e4 (log scale), control force and torque, thruster
-commands and the mode timeline, plus the event and command logs.
+commands and the mode timeline, plus the event log and the command verification: per command,
+what each follower acknowledged (stages) and its outcome.
 
 usage: ground-report RECORDING.csv [-o report.html] [--title TEXT] [--track TRACK.csv]
 
@@ -336,6 +337,81 @@ def track_figures(path):
     ]
 
 
+# The stages after which a follower's verification of a command is over (fsw/interfaces/
+# telecommand.hpp, Stage); an ACK row's text is "<KIND> <STAGE>[: <reason>]" (console/recorder.cpp).
+FINAL_STAGES = ("REJECTED", "EXECUTED", "FAILED", "TIMED_OUT")
+NO_SPACECRAFT = "?"  # an ack row without a spacecraft id (recordings made before acks carried it)
+
+
+def _spacecraft(r):
+    """The row's spacecraft id as text, or NO_SPACECRAFT when the row has none (blank or absent)."""
+    sc = _finite(r.get("spacecraft_id"), 0.0, MAX_SPACECRAFT_ID)
+    return NO_SPACECRAFT if sc is None or sc != int(sc) else str(int(sc))
+
+
+def command_legs(ack):
+    """ACK rows -> [(command id, kind, [(spacecraft, [stages], reason, outcome)])], commands in the
+    order of their first ack, followers by id. outcome: the follower's final stage (the console
+    records one per follower), None if it sent none; under NO_SPACECRAFT, where several
+    followers' stages may be merged, every final stage as it arrived, comma-separated."""
+    cmds = {}
+    for r in ack:
+        kind, _, rest = r["text"].partition(" ")
+        stage, _, reason = rest.partition(": ")
+        cmd = cmds.setdefault(int(float(r["seq"])), {"kind": kind, "legs": {}})
+        leg = cmd["legs"].setdefault(_spacecraft(r), ([], []))
+        leg[0].append(stage)
+        if stage in FINAL_STAGES:
+            leg[1].append((stage, reason))
+
+    def entry(sc, stages, finals):
+        reasons = "; ".join(dict.fromkeys(why for _, why in finals if why))
+        return sc, stages, reasons, ", ".join(st for st, _ in finals) or None
+
+    order = lambda sc: (sc == NO_SPACECRAFT, int(sc) if sc != NO_SPACECRAFT else 0)
+    return [(cid, c["kind"], [entry(sc, *c["legs"][sc]) for sc in sorted(c["legs"], key=order)])
+            for cid, c in cmds.items()]
+
+
+def outcome_summary(legs):
+    """'EXECUTED by sc 1, 3; REJECTED by sc 2 (argument out of range)': each outcome once, with
+    the followers that reached it, outcomes in the order of their lowest follower id; followers
+    with no final stage recorded are 'no final stage by sc K'."""
+    groups = {}
+    for sc, _, reason, outcome in legs:
+        key = (outcome or "no final stage", reason)
+        groups.setdefault(key, []).append(sc)
+    parts = []
+    for (outcome, reason), scs in groups.items():  # legs come by follower id
+        who = "sc " + ", ".join(scs) if scs != [NO_SPACECRAFT] else "spacecraft not recorded"
+        parts.append(f"{outcome} by {who}" + (f" ({reason})" if reason else ""))
+    return "; ".join(parts)
+
+
+def commands_html(ack):
+    """The command-verification table: per command the outcome of each follower, then one row per
+    follower with the stages it acknowledged. A recording whose acks carry no spacecraft id says so."""
+    cmds = command_legs(ack)
+    parts = ["<h2>Command verification</h2>"]
+    if any(sc == NO_SPACECRAFT for _, _, legs in cmds for sc, *_ in legs):
+        parts.append("<p class='sev2'><b>Some acks in this recording carry no spacecraft id</b> (a recording made "
+                     "before the console recorded it): their stages are listed under spacecraft "
+                     f"'{NO_SPACECRAFT}', and for a command sent to several followers they cannot be told "
+                     "apart.</p>")
+    parts.append("<table><tr><th>command id</th><th>kind</th><th>spacecraft</th><th>stages</th><th>outcome</th>"
+                 "<th>reason</th></tr>")
+    for cid, kind, legs in cmds:
+        parts.append(f"<tr class='cmd'><td>{cid}</td><td>{html.escape(kind)}</td><td colspan='4'>"
+                     f"<b>{html.escape(outcome_summary(legs))}</b></td></tr>")
+        for sc, stages, reason, outcome in legs:
+            cls = "" if outcome in (None, "EXECUTED") else " class='sev3'"
+            parts.append(f"<tr{cls}><td>{cid}</td><td>{html.escape(kind)}</td><td>{html.escape(sc)}</td>"
+                         f"<td>{html.escape(' > '.join(stages))}</td><td>{html.escape(outcome or 'no final stage')}</td>"
+                         f"<td>{html.escape(reason)}</td></tr>")
+    parts.append("</table>")
+    return "".join(parts), sum(sc == NO_SPACECRAFT for _, _, legs in cmds for sc, *_ in legs)
+
+
 def skipped_html(skipped, mid_row):
     if not skipped and not mid_row:
         return ""
@@ -448,18 +524,19 @@ def main():
     parts.append("<h2>Events</h2><table><tr><th>t [s]</th><th>spacecraft</th><th>severity</th><th>text</th></tr>")
     for r in evt:
         sev = int(num(r, "severity"))
-        sc = _finite(r.get("spacecraft_id"), 0.0, MAX_SPACECRAFT_ID)  # blank in older recordings
-        sc = "" if sc is None or sc != int(sc) else str(int(sc))
+        sc = _spacecraft(r)  # blank in older recordings
+        sc = "" if sc == NO_SPACECRAFT else sc
         parts.append(f"<tr class='sev{sev}'><td>{num(r, 't') or 0:.1f}</td><td>{sc}</td><td>{sev}</td>"
                      f"<td>{html.escape(r['text'])}</td></tr>")
     link = [(k, num(last, k)) for k in ("commands_rejected", "commands_reader_full", "crl_reloads")]
     if any(v is not None for _, v in link):  # older recordings lack some of these columns
         parts.append("</table><h2>Ground link</h2><table><tr>" + "".join(f"<th>{k}</th>" for k, _ in link) + "</tr><tr>"
                      + "".join(f"<td>{'' if v is None else int(v)}</td>" for _, v in link) + "</tr>")
-    parts.append("</table><h2>Command verification</h2><table><tr><th>command id</th><th>stage</th></tr>")
-    for r in ack:
-        parts.append(f"<tr><td>{html.escape(r['seq'])}</td><td>{html.escape(r['text'])}</td></tr>")
-    parts.append("</table></body></html>\n")
+    cmd_table, unattributed = commands_html(ack)
+    if unattributed:
+        print(f"ground-report: {a.recording}: {unattributed} command leg(s) from acks without a spacecraft id "
+              "(an older recording): listed under spacecraft '?'", file=sys.stderr)
+    parts.append("</table>" + cmd_table + "</body></html>\n")
     with open(a.output, "w") as f:
         f.write("\n".join(parts))
     note = f", {len(skipped)} rows skipped" if skipped else ""

@@ -86,6 +86,12 @@ add_test(NAME ground.report_hostile_recordings
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_ground_report.py
                  ${CMAKE_BINARY_DIR}/bin/ground-report ${CMAKE_CURRENT_BINARY_DIR}/report_hostile)
 set_tests_properties(ground.report_hostile_recordings PROPERTIES LABELS ground TIMEOUT 300)
+# ground-report's command verification of a crafted fleet recording: each follower's stages and
+# outcome (2 rejects, 1 and 3 execute a command to all); older recordings without ack ids.
+add_test(NAME ground.report_fleet_acks
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_ground_report_fleet.py
+                 ${CMAKE_BINARY_DIR}/bin/ground-report ${CMAKE_CURRENT_BINARY_DIR}/report_fleet_acks)
+set_tests_properties(ground.report_fleet_acks PROPERTIES LABELS ground TIMEOUT 120)
 
 # Telecommand authentication (fsw/security): HMAC vectors, anti-replay state, key files, and
 # verification without allocation (ctest -R 'security|auth|replay').
