@@ -3,6 +3,8 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <array>
+#include <iterator>
 #include <sstream>
 #include <span>
 #include <string_view>
@@ -52,7 +54,41 @@ void LimitsMonitor::add(const LimitDef& def) {
 namespace {
 
 constexpr std::string_view kTables[] = {"limits", "follower"};  // the file's top-level tables
-constexpr std::string_view kThresholds[] = {"red_low", "yellow_low", "yellow_high", "red_high"};
+
+// The thresholds of a point, in ascending order (a point's thresholds must be in this order, any
+// may be absent): the file's key and the LimitDef member it sets. The one list of their names.
+struct Threshold {
+  std::string_view key;
+  std::optional<double> LimitDef::*member;
+};
+constexpr Threshold kThresholds[] = {{"red_low", &LimitDef::red_low},
+                                     {"yellow_low", &LimitDef::yellow_low},
+                                     {"yellow_high", &LimitDef::yellow_high},
+                                     {"red_high", &LimitDef::red_high}};
+constexpr auto kThresholdKeys = [] {
+  std::array<std::string_view, std::size(kThresholds)> keys{};
+  for (std::size_t i = 0; i < keys.size(); ++i) keys[i] = kThresholds[i].key;
+  return keys;
+}();
+
+const Threshold* find_threshold(std::string_view key) {
+  for (const Threshold& th : kThresholds) {
+    if (th.key == key) return &th;
+  }
+  return nullptr;
+}
+
+// Every threshold present is at most every later one present (kThresholds order).
+bool thresholds_in_order(const LimitDef& d) {
+  for (std::size_t i = 0; i < std::size(kThresholds); ++i) {
+    const auto& lo = d.*kThresholds[i].member;
+    for (std::size_t j = i + 1; j < std::size(kThresholds) && lo; ++j) {
+      const auto& hi = d.*kThresholds[j].member;
+      if (hi && *lo > *hi) return false;
+    }
+  }
+  return true;
+}
 
 std::string nearest(std::string_view name, std::span<const std::string_view> accepted) {
   return std::string(fsw::config::nearest_name(name, accepted));  // by edit distance
@@ -105,21 +141,16 @@ bool load_table(const toml::table& t, const std::string& origin, const std::stri
         *error = origin + ": " + where + "limits." + name + "." + kn + " is not a number";
         return false;
       }
-      if (kn == "red_low") d.red_low = *x;
-      else if (kn == "yellow_low") d.yellow_low = *x;
-      else if (kn == "yellow_high") d.yellow_high = *x;
-      else if (kn == "red_high") d.red_high = *x;
-      else {
+      const Threshold* th = find_threshold(kn);
+      if (th == nullptr) {
         const std::string table = "[" + where + "limits." + name + "]";
         *error = origin + ": " + table + "." + kn + ": unknown key (did you mean " + table + "." +
-                 nearest(kn, kThresholds) + "?)";
+                 nearest(kn, kThresholdKeys) + "?)";
         return false;
       }
+      d.*th->member = *x;
     }
-    if ((d.red_low && d.yellow_low && *d.red_low > *d.yellow_low) ||
-        (d.red_high && d.yellow_high && *d.red_high < *d.yellow_high) ||
-        (d.yellow_low && d.yellow_high && *d.yellow_low > *d.yellow_high) ||
-        (d.red_low && d.red_high && *d.red_low > *d.red_high)) {
+    if (!thresholds_in_order(d)) {
       *error = origin + ": " + where + "limits." + name + ": thresholds out of order";
       return false;
     }
@@ -199,38 +230,30 @@ std::vector<LimitDef> LimitsConfig::defs_for(std::uint32_t id) const {
   return out;
 }
 
-bool LimitsConfig::load_file(const std::string& path, std::string* error) {
+template <class Parse>
+bool LimitsConfig::load(const Parse& parse, const std::string& origin, std::string* error) {
   try {
-    const toml::table t = toml::parse_file(path);
+    const toml::table t = parse();
     std::vector<LimitDef> defaults;
     std::vector<std::pair<std::uint32_t, std::vector<LimitDef>>> followers;
-    if (!load_document(t, path, &defaults, &followers, error)) return false;
+    if (!load_document(t, origin, &defaults, &followers, error)) return false;
     defaults_ = std::move(defaults);
     overrides_ = std::move(followers);
     return true;
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
-    os << path << ": " << e.description() << " (line " << e.source().begin.line << ")";
+    os << origin << ": " << e.description() << " (line " << e.source().begin.line << ")";
     *error = os.str();
     return false;
   }
 }
 
+bool LimitsConfig::load_file(const std::string& path, std::string* error) {
+  return load([&] { return toml::parse_file(path); }, path, error);
+}
+
 bool LimitsConfig::load_string(const std::string& toml_text, std::string* error) {
-  try {
-    const toml::table t = toml::parse(toml_text);
-    std::vector<LimitDef> defaults;
-    std::vector<std::pair<std::uint32_t, std::vector<LimitDef>>> followers;
-    if (!load_document(t, "limits", &defaults, &followers, error)) return false;
-    defaults_ = std::move(defaults);
-    overrides_ = std::move(followers);
-    return true;
-  } catch (const toml::parse_error& e) {
-    std::ostringstream os;
-    os << "limits: " << e.description() << " (line " << e.source().begin.line << ")";
-    *error = os.str();
-    return false;
-  }
+  return load([&] { return toml::parse(toml_text); }, "limits", error);
 }
 
 std::vector<LimitTransition> LimitsMonitor::update(const Telemetry& t) {

@@ -55,6 +55,10 @@ class LimitsConfig {
   const std::vector<std::pair<std::uint32_t, std::vector<LimitDef>>>& overrides() const { return overrides_; }
 
  private:
+  // Parses with `parse` (the file or the string; `origin` names it in messages) and, if the
+  // document is valid, replaces the configuration with it (limits.cpp).
+  template <class Parse>
+  bool load(const Parse& parse, const std::string& origin, std::string* error);
   std::vector<LimitDef> defaults_;
   std::vector<std::pair<std::uint32_t, std::vector<LimitDef>>> overrides_;
 };

@@ -47,4 +47,26 @@ TEST(LimitsFile, AFileNamesItselfAndTheShippedFileLoads) {
   EXPECT_TRUE(m.load_file(std::string(GROUND_SOURCE_DIR) + "/config/limits.toml", &err)) << err;
 }
 
+// Each key sets its own threshold, and the thresholds present ascend red_low <= yellow_low <=
+// yellow_high <= red_high, every pair of them (red_low above yellow_high, or yellow_low above
+// red_high, were accepted before the threshold table was one list); equal ones are allowed.
+TEST(LimitsFile, EachKeySetsItsThresholdAndThePresentOnesAscend) {
+  ground::LimitsConfig m;
+  std::string err;
+  ASSERT_TRUE(m.load_string("[limits.e1]\nred_low = -4.0\nyellow_low = -3.0\nyellow_high = 3.0\nred_high = 4.0\n", &err))
+      << err;
+  const ground::LimitDef& d = m.defaults().at(0);
+  EXPECT_EQ(*d.red_low, -4.0);
+  EXPECT_EQ(*d.yellow_low, -3.0);
+  EXPECT_EQ(*d.yellow_high, 3.0);
+  EXPECT_EQ(*d.red_high, 4.0);
+  EXPECT_TRUE(m.load_string("[limits.e1]\nyellow_high = 2.0\nred_high = 2.0\n", &err)) << err;
+  EXPECT_TRUE(m.load_string("[limits.e1]\nred_low = 5.0\n", &err)) << err;
+  for (const char* bad : {"red_low = 5.0\nyellow_high = 3.0\n", "yellow_low = 5.0\nred_high = 3.0\n",
+                          "red_low = 2.0\nyellow_low = 1.0\n", "yellow_high = 5.0\nred_high = 4.0\n",
+                          "yellow_low = 1.0\nyellow_high = 0.5\n", "red_low = 1.0\nred_high = 0.0\n"}) {
+    EXPECT_EQ(error_of(std::string("[limits.e1]\n") + bad), "limits: limits.e1: thresholds out of order") << bad;
+  }
+}
+
 }  // namespace
