@@ -83,25 +83,69 @@ def run_session(a, scenario, fsw_args, console_cmds, sim_args):
     return json.load(open(summ)), rows, json.load(open(os.path.join(a.out, "summary.json")))
 
 
-def case_keep(a):
-    s, rows, plant_summary = run_session(
-        a, "cho2013_sil.toml", ["--telemetry-every", str(EVERY)],
-        ["300 !rho0 50000", "400 reconfig 1000 9000", f"{T_RHO:.0f} rho0 {RHO_NEW:.0f}",
-         f"{T_TARGET:.0f} target {TARGET[0]:.0f} {TARGET[1]:.0f} {TARGET[2]:.0f}"], [])
-    f = lambda r, k: float(r[k])
+T_FIRST_COMMAND = 300.0  # s, the keep case's first scripted command
+RESYNC_SAMPLES = 10  # FleetView::kResyncSamples: a LOST follower's samples agreeing before it is followed again
 
-    # Telemetry at the configured rate: one sample every EVERY steps. The topic is best-effort
-    # (keep-last 1, docs/ground.md): a console starved of CPU may miss samples, and that is
-    # allowed, but every miss must be counted. So: the received samples plus the counted gaps
-    # are exactly one sample per EVERY steps of the run, each hole in the steps is a whole number
-    # of samples, and the loss stays small (5 %: tens of samples are lost on a loaded 2-core
-    # machine, none on an idle one).
+
+def check_telemetry_accounted(a, s, rows):
+    """Every telemetry sample the fsw made is in the recording or counted as lost where it was lost.
+
+    The topic is best-effort (docs/ground.md) and this SIL runs the flight software some 400 times
+    faster than real time: a sample every ~2.5 ms of wall time instead of every second. A consumer
+    that falls more than its 64-sample buffer behind its producer loses the excess, and on a
+    loaded host the processes here do fall behind. Measured on this 2-core machine with four
+    busy loops at nice -5 beside a running Monte Carlo campaign (sim/campaign), of 12105 samples:
+    731, 1137 and 1078 lost (6.0, 9.4, 8.9 %; the old bound here was 5 %), each split exactly into
+    the three places below; with the campaign alone 35 (0.3 %); with a 1024-deep console reader
+    instead of 64 the console fell 6200 samples behind and was stopped before it had read them. So the loss is the best-effort design at this rate, and
+    how much depends on how long the host starves these processes: no fraction of it is a
+    property of the product, and none is asserted. What is asserted is that each loss is counted,
+    exactly, where it happened:
+      - in flight: the control thread finds the starved bridge thread's queue full
+        (DdsBridge::kTelemetryDepth = 64: 0.15 s here, 64 s at the flight rate); the fsw's exit
+        line and telemetry_dropped count it;
+      - at the console: a follower silent for longer than --lost is LOST and its first
+        RESYNC_SAMPLES - 1 samples after it are held ("unconfirmed"), exactly that many per rejoin;
+      - between them (the console's reader, KEEP_LAST 64 per follower, overwriting the oldest):
+        the seq gaps the console counts, the rest of its telemetry_gaps.
+    """
     steps = [int(r["step"]) for r in rows]
     holes = sum((b - a) // EVERY - 1 for a, b in zip(steps, steps[1:]))
     expected = (steps[-1] - steps[0]) // EVERY + 1 if steps else 0
-    check(len(rows) > 11500 and len(rows) + s["telemetry_gaps"] == expected and holes == s["telemetry_gaps"]
-          and s["telemetry_gaps"] <= 0.05 * expected,
+    line = re.search(r"telemetry written=(\d+) dropped=(\d+)", open(os.path.join(a.out, "fsw.log")).read())
+    check(line is not None, "the fsw's exit line counts the telemetry it wrote and dropped")
+    written, dropped = int(line.group(1)), int(line.group(2))
+    held, rejoins = s["telemetry_rejected"]["unconfirmed"], s["fleet"]["rejoins"]
+    # seq counts every sample the fsw made from 0 and telemetry_dropped the flight drops before
+    # it: `pre` samples came before the console's first one (a late match), `pre_dropped` of them
+    # dropped in flight.
+    count = lambda r, k: int(float(r[k]))
+    pre, pre_dropped = count(rows[0], "seq"), count(rows[0], "telemetry_dropped")
+    in_flight = count(rows[-1], "telemetry_dropped") - pre_dropped
+    reader = s["telemetry_gaps"] - in_flight - held
+    print(f"telemetry: {written + dropped} made ({pre} before the console's first); recorded {len(rows)}; lost "
+          f"{s['telemetry_gaps']} = {in_flight} in flight + {held} held after {rejoins} LOST + {reader} at the "
+          f"console's reader ({100.0 * s['telemetry_gaps'] / max(expected, 1):.2f} %)")
+    check(float(rows[0]["t"]) < T_FIRST_COMMAND,
+          f"the recording starts at t = {rows[0]['t']} s, before the first command (t = {T_FIRST_COMMAND:g} s)")
+    check(written + dropped == pre + expected and dropped == pre_dropped + in_flight,
+          f"the fsw made {written + dropped} samples, the recording spans {pre} + {expected}, "
+          f"its {dropped} drops all counted in telemetry")
+    check(len(rows) + s["telemetry_gaps"] == expected and holes == s["telemetry_gaps"],
           f"{len(rows)} samples + {s['telemetry_gaps']} counted gaps = {expected} (one per {EVERY} steps)")
+    check(held == (RESYNC_SAMPLES - 1) * rejoins and s["telemetry_rejected"]["total"] == held and reader >= 0,
+          f"held after LOST: {held} = {RESYNC_SAMPLES - 1} x {rejoins} rejoins, nothing else rejected")
+
+
+def case_keep(a):
+    s, rows, plant_summary = run_session(
+        a, "cho2013_sil.toml", ["--telemetry-every", str(EVERY)],
+        [f"{T_FIRST_COMMAND:.0f} !rho0 50000", "400 reconfig 1000 9000", f"{T_RHO:.0f} rho0 {RHO_NEW:.0f}",
+         f"{T_TARGET:.0f} target {TARGET[0]:.0f} {TARGET[1]:.0f} {TARGET[2]:.0f}"], [])
+    f = lambda r, k: float(r[k])
+
+    check_telemetry_accounted(a, s, rows)
+    steps = [int(r["step"]) for r in rows]
     check(all(b > a and (b - a) % EVERY == 0 for a, b in zip(steps, steps[1:])),
           f"a sample every {EVERY} steps = {RATE_HZ / EVERY:g} Hz of mission time (or a whole number of them)")
 
