@@ -364,6 +364,50 @@ TEST(Points, ShownAsTheOperatorReadsThem) {
   EXPECT_STREQ(show_unit(e1), "m");
 }
 
+// ground-report's per-follower command verification reads these columns of an ACK row: its
+// spacecraft_id, seq (= command id), severity (= stage code) and text "<KIND> <STAGE>[: reason]".
+TEST(Recorder, EveryFollowersAcksKeepTheirSpacecraftId) {
+  const std::string path = ::testing::TempDir() + "/ground_fleet_acks.csv";
+  {
+    Recorder r;
+    std::string err;
+    ASSERT_TRUE(r.open(path, &err)) << err;
+    for (const std::uint32_t sc : {1u, 2u, 3u}) {
+      CommandAck a{};
+      a.spacecraft_id = sc;
+      a.cmd_id = 77;
+      a.kind = static_cast<std::uint8_t>(fsw::interfaces::CommandKind::kSetRho0);
+      a.stage = static_cast<std::uint8_t>(sc == 2 ? fsw::interfaces::Stage::kRejected : fsw::interfaces::Stage::kExecuted);
+      if (sc == 2) std::snprintf(a.text, sizeof a.text, "%s", "argument out of range");
+      ASSERT_TRUE(r.ack(a, 100 * sc));
+    }
+  }
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    rows.push_back(f);
+  }
+  ASSERT_EQ(rows.size(), 4u);
+  auto col = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(rows[0].begin(), rows[0].end(), name) - rows[0].begin());
+  };
+  const std::vector<std::vector<std::string>> want = {{"1", "3", "SET_RHO0 EXECUTED"},
+                                                      {"2", "2", "SET_RHO0 REJECTED: argument out of range"},
+                                                      {"3", "3", "SET_RHO0 EXECUTED"}};
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    ASSERT_EQ(rows[i].size(), rows[0].size());
+    EXPECT_EQ(rows[i][0], "ACK");
+    EXPECT_EQ(rows[i][col("seq")], "77");
+    EXPECT_EQ(rows[i][col("spacecraft_id")], want[i - 1][0]);
+    EXPECT_EQ(rows[i][col("severity")], want[i - 1][1]);
+    EXPECT_EQ(rows[i][col("text")], want[i - 1][2]);
+  }
+  std::remove(path.c_str());
+}
+
 TEST(Recorder, KeepsFullPrecision) {
   const std::string path = ::testing::TempDir() + "/ground_recorder_precision.csv";
   {
