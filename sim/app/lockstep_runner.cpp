@@ -30,20 +30,51 @@ constexpr std::int32_t kLoggedSource = 1;  // the fsw's node on the follower's b
 
 }  // namespace
 
+// One step's log entries of one follower, written once the step's status is in (or given up
+// on), in canonical order whatever the arrival interleaving -- every SIL_SENSOR k, then per
+// follower its command frames of step k and its FSW_STATUS k -- so that a lockstep run's log is
+// reproducible bit for bit, and the same whether a step closes on its own status or the next.
+struct LockstepRunner::LogBlock {
+  std::int64_t step = 0;
+  double t = 0.0;           // the step's simulation time: the log's timestamps
+  bool open = false;        // not yet written to the log
+  bool has_sensor = false;
+  bool status_due = false;  // the step's command set came: its status is coming too
+  bool status_in = false;   // the step's own status has arrived
+  formation_sensor_t sensor{};
+  std::vector<LoggedFrame> frames;
+  std::vector<formation_fsw_status_t> statuses;
+
+  void start(std::int64_t k, double time) {
+    step = k;
+    t = time;
+    open = true;
+    has_sensor = status_due = status_in = false;
+    frames.clear();
+    statuses.clear();
+  }
+  // Closes the step as far as the status goes: not due, or in.
+  bool status_settled() const { return !open || !status_due || status_in; }
+};
+
 struct LockstepRunner::Follower {
   Follower(const FollowerLink& l, io::LcmBus* out, std::uint64_t seed, std::size_t expected)
       : link(l), sensor_out(out, link.names.sensor, &formation_sensor_t_encode), rng(seed) {
     rec.id = l.id;
     rec.latency_us.reserve(expected);
     rec.fsw_cycle_us.reserve(expected);
-    step_frames.reserve(64);
-    step_status.reserve(16);
+    for (LogBlock* b : {&cur, &prev}) {
+      b->frames.reserve(64);
+      b->statuses.reserve(16);
+    }
   }
   gnc::Vec3 gauss3(double sigma) {
     return gnc::Vec3(sigma * normal(rng), sigma * normal(rng), sigma * normal(rng));
   }
-  bool closed(std::int64_t step) const {
-    return rec.lost || (complete && rec.have_status && rec.last_status.step == step);
+  // The current step is closed: its command set is in, and the status it waits for (its own,
+  // or with status_lag 1 the previous step's) is in or not due.
+  bool closed(int status_lag) const {
+    return rec.lost || (complete && (status_lag == 0 ? cur : prev).status_settled());
   }
 
   FollowerLink link;  // before sensor_out: the outbox keeps a pointer to link.names
@@ -55,13 +86,10 @@ struct LockstepRunner::Follower {
   std::int64_t consecutive_missed = 0;
   FollowerRecord rec;
   bool complete = false;
-  bool heard = false;  // any frame or status from this follower during the current step
+  bool heard = false;  // any frame, or a status not the previous step's, during the current step
   Thrusts thrust{};
-  // Log order per step is canonical -- every SIL_SENSOR k, then per follower its command frames
-  // of step k and its FSW_STATUS k -- whatever the arrival interleaving, so that a lockstep
-  // run's log is reproducible bit for bit.
-  std::vector<LoggedFrame> step_frames;
-  std::vector<formation_fsw_status_t> step_status;
+  LogBlock cur;   // the step being waited for
+  LogBlock prev;  // the step before, open while its status may still come (status_lag 1)
 };
 
 LockstepRunner::LockstepRunner(const LockstepSettings& settings, const std::vector<FollowerLink>& followers,
@@ -84,6 +112,7 @@ LockstepRunner::~LockstepRunner() = default;
 
 bool LockstepRunner::subscribe_status() {
   for (auto& f : f_) {
+    if (f->link.id == s_.deaf_status_of) continue;  // fault injection: its status never arrives
     if (!f->status_in.subscribe(links_.in, f->link.names.status, &formation_fsw_status_t_decode,
                                 &formation_fsw_status_t_encoded_size)) {
       return false;
@@ -157,10 +186,13 @@ void LockstepRunner::publish_sensors(std::int64_t k, double* t) {
     f->link.plant->record_truth(k, s_.n_steps);  // of the state the command for step k will act on
     f->complete = false;
     f->heard = false;
+    std::swap(f->prev, f->cur);  // with status_lag 0 the previous block is already written
+    f->cur.start(k + s_.k0, *t);
     if (f->rec.lost) continue;
     const formation_sensor_t m = sensor_packet(*f, k);
     *t = m.t;
-    log_.write(f->link.names.sensor, m.t, m, &formation_sensor_t_encode, &formation_sensor_t_encoded_size);
+    f->cur.sensor = m;
+    f->cur.has_sensor = true;
     if (!f->sensor_out.publish(m)) {
       std::fprintf(stderr, "sim: LCM publish failed at step %lld (follower %d)\n", static_cast<long long>(k),
                    f->link.id);
@@ -181,16 +213,23 @@ void LockstepRunner::drain(Follower& f, std::int64_t step, Clock::time_point t_p
     take_frame(f, fr, step, t_pub);
   }
   formation_fsw_status_t st{};
-  while (f.status_in.pop(&st)) {
-    f.heard = true;
-    f.rec.last_status = st;
-    f.rec.have_status = true;
-    f.rec.fsw_cycle_us.push_back(static_cast<double>(st.compute_ns) / 1e3);
-    f.link.plant->record_status(st);
-    st.compute_ns = 0;  // wall-clock fields: zeroed in the log so that it is reproducible
-    st.overruns = 0;
-    f.step_status.push_back(st);
-  }
+  while (f.status_in.pop(&st)) take_status(f, st);
+}
+
+// Every status reaches the plant (in arrival order, as before) and the log block of its own step
+// while that block is open (the previous step's, status_lag 1), else the current step's.
+void LockstepRunner::take_status(Follower& f, formation_fsw_status_t st) {
+  f.rec.last_status = st;
+  f.rec.have_status = true;
+  f.rec.fsw_cycle_us.push_back(static_cast<double>(st.compute_ns) / 1e3);
+  f.link.plant->record_status(st);
+  st.compute_ns = 0;  // wall-clock fields: zeroed in the log so that it is reproducible
+  st.overruns = 0;
+  const bool previous = f.prev.open && st.step == f.prev.step;
+  LogBlock& b = previous ? f.prev : f.cur;
+  if (!previous) f.heard = true;  // the previous step's status is no sign of life in this step
+  if (st.step == b.step) b.status_in = true;
+  b.statuses.push_back(st);
 }
 
 void LockstepRunner::take_frame(Follower& f, const io::CanFrame& fr, std::int64_t step, Clock::time_point t_pub) {
@@ -202,11 +241,12 @@ void LockstepRunner::take_frame(Follower& f, const io::CanFrame& fr, std::int64_
   // refuses and counts it (can_frames_rejected), and the log, whose bursts carry classic frames
   // only, leaves it out.
   if (io::burst_frame_is_sendable(fr)) {
-    f.step_frames.push_back({fr, std::llround(static_cast<double>(step) * s_.dt * 1e6)});
+    f.cur.frames.push_back({fr, std::llround(static_cast<double>(step) * s_.dt * 1e6)});
   }
   if (f.assembler.accept(fr) != io::ThrusterCommandAssembler::Result::kComplete) return;
   if (f.assembler.command().seq == static_cast<std::uint8_t>(step % bus::kSeqModulo)) {
     f.complete = true;
+    f.cur.status_due = true;
     f.thrust = f.assembler.command().thrust_n;
     f.rec.latency_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t_pub).count());
   } else {
@@ -214,18 +254,20 @@ void LockstepRunner::take_frame(Follower& f, const io::CanFrame& fr, std::int64_
   }
 }
 
-bool LockstepRunner::step_closed(std::int64_t step) const {
-  return std::all_of(f_.begin(), f_.end(), [step](const auto& f) { return f->closed(step); });
+bool LockstepRunner::step_closed() const {
+  const int lag = s_.status_lag;
+  return std::all_of(f_.begin(), f_.end(), [lag](const auto& f) { return f->closed(lag); });
 }
 
-// Bounded wait, until the deadline: for every live follower's command set and status of `step`.
+// Bounded wait, until the deadline: for every live follower's command set of `step` and the
+// status the step waits for.
 void LockstepRunner::wait_for_commands(std::int64_t step, Clock::time_point t_pub, Clock::time_point deadline,
                                        const volatile std::sig_atomic_t& stop) {
   while (Clock::now() < deadline && stop == 0) {
     for (auto& f : f_) {
       if (!f->rec.lost) drain(*f, step, t_pub);
     }
-    if (step_closed(step)) return;
+    if (step_closed()) return;
     const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now()).count();
     (void)links_.in->poll(std::max<std::int64_t>(0, std::min<std::int64_t>(left, links_.socketcan ? 200 : 2000)));
   }
@@ -235,34 +277,71 @@ void LockstepRunner::wait_for_commands(std::int64_t step, Clock::time_point t_pu
   }
 }
 
+// After the last step (status_lag 1): bounded, until the last step's deadline, for every live
+// follower's last status whose command set came. Statuses only: whatever frames follow (the
+// heartbeat of the fsw's last tick) were not read under the former rule either.
+void LockstepRunner::wait_for_last_status(Clock::time_point deadline, const volatile std::sig_atomic_t& stop) {
+  auto settled = [this]() {
+    return std::all_of(f_.begin(), f_.end(), [](const auto& f) { return f->rec.lost || f->cur.status_settled(); });
+  };
+  auto take = [this]() {
+    formation_fsw_status_t st{};
+    for (auto& f : f_) {
+      while (!f->rec.lost && f->status_in.pop(&st)) take_status(*f, st);
+    }
+  };
+  take();
+  while (!settled() && Clock::now() < deadline && stop == 0) {
+    const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now()).count();
+    (void)links_.in->poll(std::max<std::int64_t>(0, std::min<std::int64_t>(left, 2000)));
+    take();
+  }
+}
+
 // The step's frames in arrival order, as bursts of consecutive frames of one step (at most
 // kMaxBurstFrames each; a step's set is six THR_CMD frames, so one burst per step and follower).
-void LockstepRunner::log_step_bursts(const Follower& f, double t) {
+void LockstepRunner::log_step_bursts(const Follower& f, const LogBlock& blk) {
   std::array<io::CanFrame, io::kMaxBurstFrames> chunk{};
   std::size_t i = 0;
-  while (i < f.step_frames.size()) {  // bounded: every pass consumes at least one frame
-    const std::int64_t utime = f.step_frames[i].utime;
+  while (i < blk.frames.size()) {  // bounded: every pass consumes at least one frame
+    const std::int64_t utime = blk.frames[i].utime;
     std::size_t n = 0;
-    while (i < f.step_frames.size() && n < chunk.size() && f.step_frames[i].utime == utime) {
-      chunk[n++] = f.step_frames[i++].frame;
+    while (i < blk.frames.size() && n < chunk.size() && blk.frames[i].utime == utime) {
+      chunk[n++] = blk.frames[i++].frame;
     }
     formation_can_burst_t b{};
     if (io::pack_burst(std::span<const io::CanFrame>(chunk.data(), n), utime, kLoggedSource, &b)) {
-      log_.write(f.link.names.can, t, b, &formation_can_burst_t_encode, &formation_can_burst_t_encoded_size);
+      log_.write(f.link.names.can, blk.t, b, &formation_can_burst_t_encode, &formation_can_burst_t_encoded_size);
     }
   }
 }
 
-void LockstepRunner::flush_step_log(double t) {
+// Writes one step's blocks (every follower's `which` block, all of one step): the sensor
+// packets, then per follower its frames and statuses. Into the log's buffer: the run flushes it
+// once a step, after the next packets are out.
+void LockstepRunner::flush_block(LogBlock Follower::*which) {
   for (auto& f : f_) {
-    log_step_bursts(*f, t);
-    for (const auto& st : f->step_status) {
-      log_.write(f->link.names.status, t, st, &formation_fsw_status_t_encode, &formation_fsw_status_t_encoded_size);
+    const LogBlock& b = (*f).*which;
+    if (b.open && b.has_sensor) {
+      log_.write(f->link.names.sensor, b.t, b.sensor, &formation_sensor_t_encode, &formation_sensor_t_encoded_size);
     }
-    f->step_frames.clear();
-    f->step_status.clear();
   }
-  log_.flush();
+  for (auto& f : f_) {
+    LogBlock& b = (*f).*which;
+    if (!b.open) continue;
+    log_step_bursts(*f, b);
+    for (const auto& st : b.statuses) {
+      log_.write(f->link.names.status, b.t, st, &formation_fsw_status_t_encode, &formation_fsw_status_t_encoded_size);
+    }
+    b.open = false;
+  }
+}
+
+// A status that was due (its command set came) but not in when its wait ended.
+void LockstepRunner::count_missing_status(LogBlock Follower::*which) {
+  for (auto& f : f_) {
+    if (!f->rec.lost && !((*f).*which).status_settled()) ++f->rec.status_missing;
+  }
 }
 
 std::size_t LockstepRunner::live() const {
@@ -334,26 +413,35 @@ void LockstepRunner::progress(std::int64_t k, double t, Clock::time_point wall0,
 
 RunRecord LockstepRunner::run(const volatile std::sig_atomic_t& stop) {
   const auto wall0 = Clock::now();
+  // The block a step's wait settles: its own (status_lag 0) or the previous step's.
+  LogBlock Follower::*const settled_block = s_.status_lag == 0 ? &Follower::cur : &Follower::prev;
   std::int64_t k = 0;
   int last_pct = -1;
+  Clock::time_point t_prev_pub{}, deadline{};
+  bool closed = false;  // the previous step closed: its period is a lockstep period
   for (; k <= s_.n_steps; ++k) {
     if (stop != 0) {
       r_.interrupted = true;
       break;
     }
     double t = static_cast<double>(k + s_.k0) * s_.dt;
-    record_fleet(k, t);
     const auto t_pub = Clock::now();
+    // The step period (what the loop's pace is): packet k-1 published -> packet k published.
+    if (closed) r_.step_us.push_back(std::chrono::duration<double, std::micro>(t_pub - t_prev_pub).count());
+    t_prev_pub = t_pub;
     publish_sensors(k, &t);
-    const auto deadline = s_.realtime > 0.0
-                              ? wall0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-                                            (static_cast<double>(k) + 1.0) * s_.dt / s_.realtime))
-                              : t_pub + std::chrono::milliseconds(s_.step_timeout_ms);
+    // While the fsw computes: the work packet k does not depend on. The log, written up to the
+    // previous step, stays readable if we are killed.
+    log_.flush();
+    record_fleet(k, t);
+    deadline = s_.realtime > 0.0 ? wall0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                                               (static_cast<double>(k) + 1.0) * s_.dt / s_.realtime))
+                                 : t_pub + std::chrono::milliseconds(s_.step_timeout_ms);
     wait_for_commands(k + s_.k0, t_pub, deadline, stop);
-    if (step_closed(k + s_.k0)) {
-      r_.step_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t_pub).count());
-    }
-    flush_step_log(t);
+    closed = step_closed();
+    if (closed) r_.close_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t_pub).count());
+    count_missing_status(settled_block);
+    flush_block(settled_block);
     if (k == s_.n_steps) break;  // last packet (flagged): its command is not applied
     count_misses(k, t, t_pub);
     if (r_.fsw_lost) break;
@@ -369,6 +457,15 @@ RunRecord LockstepRunner::run(const volatile std::sig_atomic_t& stop) {
     }
     progress(k, t, wall0, &last_pct);
   }
+  if (s_.status_lag != 0) {
+    // The last step's status (off the step's critical path, not off the record).
+    if (k == s_.n_steps && !r_.fsw_lost && !r_.interrupted) {
+      wait_for_last_status(deadline, stop);
+      count_missing_status(&Follower::cur);
+    }
+    flush_block(&Follower::cur);
+  }
+  log_.flush();
   r_.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
   r_.steps_done = k;
   r_.safety = safety_.json();

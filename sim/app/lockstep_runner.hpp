@@ -1,8 +1,14 @@
 // The lockstep loop of the sim over N followers (1..32), each a SilPlant with its own LCM
 // channels, CAN bus, command assembler and sensor-noise stream: per step k, publish every live
 // follower's sensor packet (truth plus optional noise), wait (bounded) until every live
-// follower's command set of step k and the fsw status that closes it have arrived, log them in
+// follower's command set of step k and the fsw status it waits for have arrived, log them in
 // canonical order, then advance every plant holding its command (zero thrust after a miss).
+// The status a step waits for is, by default, the previous step's (status_lag 1: the fsw sends
+// status k-1 before it even receives packet k, so it is in by the time command set k is, and
+// the status datagram is off the step's critical path); after the last step the runner waits
+// (bounded by that step's timeout) for the last status. status_lag 0 is the former rule (step k
+// closes on status k). Either way every status reaches the plant and the log, and the log's
+// order is canonical, so the two rules give the same log and summary.
 // A single follower is declared lost after max_missed misses in a row and the run stops (as
 // before fleets existed); in a fleet (N > 1) a follower silent for a whole step timeout is marked
 // LOST at once -- its thrusters off, it coasts -- and the others fly on;
@@ -50,12 +56,15 @@ struct LockstepSettings {
   SensorNoise noise{};
   double keep_out_m = 0.0;    // inter-follower keep-out radius (0: no events)
   std::int64_t track_every = 0;  // >0: record the fleet track every this many steps
+  int status_lag = 1;          // step k closes on status k - status_lag (0 or 1, see above)
+  int deaf_status_of = 0;      // fault injection (tests): never listen to this follower's status
 };
 
 // What one follower's run did.
 struct FollowerRecord {
   int id = 1;
   std::int64_t missed = 0, late_sets = 0, heartbeats = 0, limited_steps = 0;
+  std::int64_t status_missing = 0;  // statuses due (their command set came) never in by the deadline
   double delta_v = 0.0, energy = 0.0, impulse = 0.0;
   bool lost = false;
   std::int64_t lost_step = -1;  // step (packet numbering) at which it was marked LOST
@@ -82,7 +91,8 @@ struct RunRecord {
   bool interrupted = false;
   double wall_s = 0.0;
   std::vector<FollowerRecord> followers;
-  std::vector<double> step_us;  // first packet published -> every live set complete (fleet step)
+  std::vector<double> step_us;   // step period: first packet of step k published -> that of step k+1
+  std::vector<double> close_us;  // first packet published -> every live follower's step closed
   nlohmann::json safety;        // FleetSafety::json()
   std::vector<TrackRow> track;
 };
@@ -117,15 +127,19 @@ class LockstepRunner {
  private:
   using Clock = std::chrono::steady_clock;
   struct Follower;
+  struct LogBlock;
   formation_sensor_t sensor_packet(Follower& f, std::int64_t k);
   void publish_sensors(std::int64_t k, double* t);
   void drain(Follower& f, std::int64_t step, Clock::time_point t_pub);
-  bool step_closed(std::int64_t step) const;
+  void take_status(Follower& f, formation_fsw_status_t st);
+  bool step_closed() const;
+  void wait_for_last_status(Clock::time_point deadline, const volatile std::sig_atomic_t& stop);
   void wait_for_commands(std::int64_t step, Clock::time_point t_pub, Clock::time_point deadline,
                          const volatile std::sig_atomic_t& stop);
   void take_frame(Follower& f, const io::CanFrame& fr, std::int64_t step, Clock::time_point t_pub);
-  void log_step_bursts(const Follower& f, double t);
-  void flush_step_log(double t);
+  void log_step_bursts(const Follower& f, const LogBlock& b);
+  void flush_block(LogBlock Follower::*which);
+  void count_missing_status(LogBlock Follower::*which);
   void count_misses(std::int64_t k, double t, Clock::time_point t_pub);
   void record_fleet(std::int64_t k, double t);
   void progress(std::int64_t k, double t, Clock::time_point wall0, int* last_pct) const;

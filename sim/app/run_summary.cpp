@@ -46,6 +46,7 @@ void add_follower(nlohmann::json& j, const SilPlant& plant, const FollowerRecord
   plant.add_summary(j);
   j["missed_steps"] = f.missed;
   j["late_command_sets"] = f.late_sets;
+  j["fsw_status_missing"] = f.status_missing;
   j["can_frames_rejected"] = f.frames_rejected;
   if (f.have_status) j["fsw_last_status"] = last_status(f.last_status);
 }
@@ -119,10 +120,14 @@ nlohmann::json run_timing(const std::vector<const SilPlant*>& plants, const RunR
     blocks.push_back(b);
   }
   timing["followers"] = blocks;
-  timing["fleet"] = {{"followers", r.followers.size()},
-                     {"step_us", distribution("first sensor packet published -> every live follower's command set and "
-                                              "status received (plant side)",
-                                              r.step_us)}};
+  timing["fleet"] = {
+      {"followers", r.followers.size()},
+      {"step_us", distribution("step period: first sensor packet of step k published -> first sensor packet of step "
+                               "k+1 published, the whole lockstep loop (plant side; steps that closed)",
+                               r.step_us)},
+      {"close_us", distribution("first sensor packet published -> every live follower's command set and the status "
+                                "the step waits for (status_lag 1: the previous step's) received (plant side)",
+                                r.close_us)}};
   return timing;
 }
 

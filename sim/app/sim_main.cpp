@@ -48,6 +48,8 @@ struct Options {
   int followers = 0;
   std::string track_path;
   int track_every = 10;
+  int status_lag = 1;
+  int deaf_status_of = 0;
 };
 
 void add_options(CLI::App& app, Options& o) {
@@ -87,6 +89,13 @@ void add_options(CLI::App& app, Options& o) {
                  "write the fleet track CSV here: t, minimum inter-follower distance, each follower's Hill position");
   app.add_option("--track-every", o.track_every, "with --track: one row every this many steps")
       ->check(CLI::Range(1, 1000000));
+  app.add_option("--status-lag", o.status_lag,
+                 "lockstep: step k closes on command set k and fsw status k - LAG (1: the previous step's, "
+                 "off the critical path; 0: its own)")
+      ->check(CLI::IsMember({0, 1}));
+  app.add_option("--deaf-status-of", o.deaf_status_of,
+                 "fault injection (tests): never listen to follower K's fsw status (0: none)")
+      ->check(CLI::Range(0, 32));
   app.add_flag("-q,--quiet", o.quiet, "no progress lines");
   app.add_flag("--print-followers", o.print_followers, "print the scenario's number of followers and exit (launchers)");
 }
@@ -127,6 +136,8 @@ fsw::sim::LockstepSettings lockstep_settings(const Options& o, const fsw::sim::S
   l.quiet = o.quiet;
   l.keep_out_m = s.fleet.keep_out_m;
   l.track_every = o.track_path.empty() ? 0 : o.track_every;
+  l.status_lag = o.status_lag;
+  l.deaf_status_of = o.deaf_status_of;
   l.noise = {sensors.noise, s.file.sil.seed, sensors.position_sigma, sensors.velocity_sigma, sensors.attitude_sigma,
              sensors.rate_sigma};
   return l;

@@ -1,8 +1,9 @@
-# Lockstep SIL tests (fsw + sim processes in a private network namespace). One short run (2000
-# steps) is the sanitizers' SIL test; the others are long and run in Release only.
+# Lockstep SIL tests (fsw + sim processes in a private network namespace). Two short ones (a
+# 2000-step run; a few 20-step runs whose status never comes) are the sanitizers' SIL tests; the
+# others are long and run in Release only.
 set(_sil_out ${CMAKE_CURRENT_BINARY_DIR}/out)
 fsw_add_gtest(test_sil SOURCES test_sil.cpp LIBS fsw_lcm_types nlohmann_json::nlohmann_json LABELS sil TIMEOUT 1500
-              SHORT_TESTS Sil.ControlThreadIsNamedGnc)
+              SHORT_TESTS Sil.ControlThreadIsNamedGnc Sil.AStatusThatNeverComesIsWaitedForUntilTheTimeoutAndCounted)
 target_compile_definitions(test_sil PRIVATE
   FSW_SIL_RUN="${CMAKE_CURRENT_SOURCE_DIR}/sil_run.sh"
   FSW_BIN_DIR="$<TARGET_FILE_DIR:fsw>"

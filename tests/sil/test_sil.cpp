@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -101,6 +102,81 @@ TEST(Sil, SameSeedAndConfigGiveBitIdenticalLogAndSummary) {
   const std::string la = slurp(a.dir / "sil.lcmlog");
   EXPECT_GT(la.size(), 1000u);
   EXPECT_TRUE(la == slurp(b.dir / "sil.lcmlog")) << "LCM logs differ";
+}
+
+// Events per channel in an LCM log.
+std::map<std::string, long> log_channels(const fs::path& p) {
+  std::map<std::string, long> n;
+  lcm_eventlog_t* log = lcm_eventlog_create(p.c_str(), "r");
+  if (log == nullptr) return n;
+  while (lcm_eventlog_event_t* ev = lcm_eventlog_read_next_event(log)) {
+    ++n[std::string(ev->channel, static_cast<std::size_t>(ev->channellen))];
+    lcm_eventlog_free_event(ev);
+  }
+  lcm_eventlog_destroy(log);
+  return n;
+}
+
+// By default step k closes on command set k and the fsw status of step k-1 (--status-lag 1:
+// the fsw sends status k-1 before it receives packet k, so the status datagram is off the
+// step's critical path); after the last step the runner waits for the last status. Every status
+// still reaches the plant and the log block of its own step, so the former rule (--status-lag 0:
+// step k closes on status k) gives the same log and summary, byte for byte. RECONFIG with
+// sensor noise: its plant uses every step's status (the minimum raw Eq. 35 thrust, the count
+// of RECONFIG statuses) and the log holds noisy packets.
+TEST(Sil, PipelinedStatusGivesTheSameLogAndSummaryAsTheSameStepRule) {
+  const std::string scenario = std::string("--scenario ") + FSW_SCENARIO_DIR + "/yoshimura2018_case1_sil.toml";
+  const char* args = "--noise 1 --max-steps 2000 --step-timeout-ms 20000 --status-lag ";
+  const SilRun same = run_sil("status_lag_0", std::string(args) + "0", scenario);
+  SKIP_IF_NO_NETNS(same);
+  const SilRun lagged = run_sil("status_lag_1", std::string(args) + "1", scenario);
+  ASSERT_EQ(same.rc, 0) << same.sim_log;
+  ASSERT_EQ(lagged.rc, 0) << lagged.sim_log;
+  EXPECT_EQ(slurp(same.dir / "summary.json"), slurp(lagged.dir / "summary.json"));
+  const std::string log = slurp(lagged.dir / "sil.lcmlog");
+  EXPECT_GT(log.size(), 1000u);
+  EXPECT_TRUE(log == slurp(same.dir / "sil.lcmlog")) << "LCM logs differ";
+  // Every step's status is on the record, the last one included (packets 0..2000).
+  const json& s = lagged.summary;
+  EXPECT_EQ(s["steps_done"], 2000);
+  EXPECT_EQ(s["fsw_status_missing"], 0);
+  EXPECT_EQ(log_channels(lagged.dir / "sil.lcmlog")["FSW_STATUS"], 2001);
+  // Periods: packet k -> packet k+1 for k < 2000; closings: every step.
+  EXPECT_EQ(lagged.timing["fleet"]["step_us"]["samples"], 2000);
+  EXPECT_EQ(lagged.timing["fleet"]["close_us"]["samples"], 2001);
+  std::printf("step period p50: status k %.1f us, status k-1 %.1f us (close %.1f us, %.1f us)\n",
+              same.timing["fleet"]["step_us"]["p50"].get<double>(), lagged.timing["fleet"]["step_us"]["p50"].get<double>(),
+              same.timing["fleet"]["close_us"]["p50"].get<double>(), lagged.timing["fleet"]["close_us"]["p50"].get<double>());
+}
+
+// A follower whose command sets come but whose status never does (--deaf-status-of: the sim does
+// not listen to it): under either rule each step waits out the step timeout for the status it
+// waits for (status k, or status k-1 and after the last step status n), counted per follower as
+// fsw_status_missing; the thrust is applied (not a missed step), and a fleet follower heard from
+// (its frames) is not LOST. 8 steps, 500 ms timeout (a live follower is never silent that long,
+// even on a loaded machine): 9 statuses missing, at least 8 timeouts waited out.
+TEST(Sil, AStatusThatNeverComesIsWaitedForUntilTheTimeoutAndCounted) {
+  for (const char* lag : {"0", "1"}) {
+    const SilRun r = run_sil(std::string("status_deaf_") + lag,
+                             std::string("--noise 0 --max-steps 8 --step-timeout-ms 500 --deaf-status-of 1 --status-lag ") + lag);
+    SKIP_IF_NO_NETNS(r);
+    ASSERT_EQ(r.rc, 0) << r.sim_log;
+    const json& s = r.summary;
+    EXPECT_EQ(s["steps_done"], 8) << "lag " << lag;
+    EXPECT_EQ(s["missed_steps"], 0) << "lag " << lag;
+    EXPECT_EQ(s["fsw_status_missing"], 9) << "lag " << lag;
+    EXPECT_FALSE(s.contains("fsw_last_status")) << "lag " << lag;
+    EXPECT_GE(r.timing["wall_time_s"].get<double>(), 8 * 0.500) << "lag " << lag;
+  }
+  const SilRun fleet = run_sil("status_deaf_fleet", "--noise 0 --max-steps 8 --step-timeout-ms 500 --deaf-status-of 2",
+                               "--followers 2");
+  ASSERT_EQ(fleet.rc, 0) << fleet.sim_log;
+  const json& f = fleet.summary["followers"];
+  EXPECT_EQ(f[0]["fsw_status_missing"], 0);
+  EXPECT_EQ(f[1]["fsw_status_missing"], 9);
+  EXPECT_FALSE(f[1]["lost"].get<bool>());
+  EXPECT_EQ(f[1]["missed_steps"], 0);
+  EXPECT_TRUE(fleet.summary["fleet"]["lost"].empty());
 }
 
 TEST(Sil, SensorNoiseOnErrorsStayBoundedAndAreReported) {
