@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <thread>
 
 #include "gnc/attitude/quaternion.hpp"
@@ -63,9 +64,9 @@ struct LockstepRunner::Follower {
     rec.id = l.id;
     rec.latency_us.reserve(expected);
     rec.fsw_cycle_us.reserve(expected);
-    for (LogBlock* b : {&cur, &prev}) {
-      b->frames.reserve(64);
-      b->statuses.reserve(16);
+    for (LogBlock& b : ring) {
+      b.frames.reserve(64);
+      b.statuses.reserve(16);
     }
   }
   gnc::Vec3 gauss3(double sigma) {
@@ -74,8 +75,12 @@ struct LockstepRunner::Follower {
   // The current step is closed: its command set is in, and the status it waits for (its own,
   // or with status_lag 1 the previous step's) is in or not due.
   bool closed(int status_lag) const {
-    return rec.lost || (complete && (status_lag == 0 ? cur : prev).status_settled());
+    return rec.lost || (complete && block(step - status_lag).status_settled());
   }
+  // Step s's block; blocks of steps s - 3 and older are written out (or never opened).
+  LogBlock& block(std::int64_t s) { return ring[static_cast<std::size_t>(((s % 3) + 3) % 3)]; }
+  const LogBlock& block(std::int64_t s) const { return ring[static_cast<std::size_t>(((s % 3) + 3) % 3)]; }
+  LogBlock& cur() { return block(step); }
 
   FollowerLink link;  // before sensor_out: the outbox keeps a pointer to link.names
   io::LcmInbox<formation_fsw_status_t, 16> status_in;
@@ -88,8 +93,10 @@ struct LockstepRunner::Follower {
   bool complete = false;
   bool heard = false;  // any frame, or a status not the previous step's, during the current step
   Thrusts thrust{};
-  LogBlock cur;   // the step being waited for
-  LogBlock prev;  // the step before, open while its status may still come (status_lag 1)
+  std::int64_t step = 0;  // the step being waited for (packet numbering)
+  // Steps step, step - 1 (open while its status may come, status_lag 1) and step - 2 (settled,
+  // written once the next packets are out).
+  std::array<LogBlock, 3> ring;
 };
 
 LockstepRunner::LockstepRunner(const LockstepSettings& settings, const std::vector<FollowerLink>& followers,
@@ -186,13 +193,13 @@ void LockstepRunner::publish_sensors(std::int64_t k, double* t) {
     f->link.plant->record_truth(k, s_.n_steps);  // of the state the command for step k will act on
     f->complete = false;
     f->heard = false;
-    std::swap(f->prev, f->cur);  // with status_lag 0 the previous block is already written
-    f->cur.start(k + s_.k0, *t);
+    f->step = k + s_.k0;
+    f->cur().start(f->step, *t);  // its slot's former step, three back, is written
     if (f->rec.lost) continue;
     const formation_sensor_t m = sensor_packet(*f, k);
     *t = m.t;
-    f->cur.sensor = m;
-    f->cur.has_sensor = true;
+    f->cur().sensor = m;
+    f->cur().has_sensor = true;
     if (!f->sensor_out.publish(m)) {
       std::fprintf(stderr, "sim: LCM publish failed at step %lld (follower %d)\n", static_cast<long long>(k),
                    f->link.id);
@@ -225,8 +232,9 @@ void LockstepRunner::take_status(Follower& f, formation_fsw_status_t st) {
   f.link.plant->record_status(st);
   st.compute_ns = 0;  // wall-clock fields: zeroed in the log so that it is reproducible
   st.overruns = 0;
-  const bool previous = f.prev.open && st.step == f.prev.step;
-  LogBlock& b = previous ? f.prev : f.cur;
+  LogBlock& last = f.block(f.step - 1);
+  const bool previous = last.open && last.step == f.step - 1 && st.step == f.step - 1;
+  LogBlock& b = previous ? last : f.cur();
   if (!previous) f.heard = true;  // the previous step's status is no sign of life in this step
   if (st.step == b.step) b.status_in = true;
   b.statuses.push_back(st);
@@ -241,12 +249,12 @@ void LockstepRunner::take_frame(Follower& f, const io::CanFrame& fr, std::int64_
   // refuses and counts it (can_frames_rejected), and the log, whose bursts carry classic frames
   // only, leaves it out.
   if (io::burst_frame_is_sendable(fr)) {
-    f.cur.frames.push_back({fr, std::llround(static_cast<double>(step) * s_.dt * 1e6)});
+    f.cur().frames.push_back({fr, std::llround(static_cast<double>(step) * s_.dt * 1e6)});
   }
   if (f.assembler.accept(fr) != io::ThrusterCommandAssembler::Result::kComplete) return;
   if (f.assembler.command().seq == static_cast<std::uint8_t>(step % bus::kSeqModulo)) {
     f.complete = true;
-    f.cur.status_due = true;
+    f.cur().status_due = true;
     f.thrust = f.assembler.command().thrust_n;
     f.rec.latency_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t_pub).count());
   } else {
@@ -282,7 +290,7 @@ void LockstepRunner::wait_for_commands(std::int64_t step, Clock::time_point t_pu
 // heartbeat of the fsw's last tick) were not read under the former rule either.
 void LockstepRunner::wait_for_last_status(Clock::time_point deadline, const volatile std::sig_atomic_t& stop) {
   auto settled = [this]() {
-    return std::all_of(f_.begin(), f_.end(), [](const auto& f) { return f->rec.lost || f->cur.status_settled(); });
+    return std::all_of(f_.begin(), f_.end(), [](const auto& f) { return f->rec.lost || f->cur().status_settled(); });
   };
   auto take = [this]() {
     formation_fsw_status_t st{};
@@ -316,19 +324,18 @@ void LockstepRunner::log_step_bursts(const Follower& f, const LogBlock& blk) {
   }
 }
 
-// Writes one step's blocks (every follower's `which` block, all of one step): the sensor
-// packets, then per follower its frames and statuses. Into the log's buffer: the run flushes it
-// once a step, after the next packets are out.
-void LockstepRunner::flush_block(LogBlock Follower::*which) {
+// Writes step s's blocks, if not yet written: the sensor packets, then per follower its frames
+// and statuses.
+void LockstepRunner::write_block(std::int64_t s) {
   for (auto& f : f_) {
-    const LogBlock& b = (*f).*which;
-    if (b.open && b.has_sensor) {
+    const LogBlock& b = f->block(s);
+    if (b.open && b.step == s && b.has_sensor) {
       log_.write(f->link.names.sensor, b.t, b.sensor, &formation_sensor_t_encode, &formation_sensor_t_encoded_size);
     }
   }
   for (auto& f : f_) {
-    LogBlock& b = (*f).*which;
-    if (!b.open) continue;
+    LogBlock& b = f->block(s);
+    if (!b.open || b.step != s) continue;
     log_step_bursts(*f, b);
     for (const auto& st : b.statuses) {
       log_.write(f->link.names.status, b.t, st, &formation_fsw_status_t_encode, &formation_fsw_status_t_encoded_size);
@@ -337,10 +344,11 @@ void LockstepRunner::flush_block(LogBlock Follower::*which) {
   }
 }
 
-// A status that was due (its command set came) but not in when its wait ended.
-void LockstepRunner::count_missing_status(LogBlock Follower::*which) {
+// Step s's status, due (its command set came) but not in when its wait ended.
+void LockstepRunner::count_missing_status(std::int64_t s) {
   for (auto& f : f_) {
-    if (!f->rec.lost && !((*f).*which).status_settled()) ++f->rec.status_missing;
+    const LogBlock& b = f->block(s);
+    if (!f->rec.lost && b.step == s && !b.status_settled()) ++f->rec.status_missing;
   }
 }
 
@@ -413,9 +421,9 @@ void LockstepRunner::progress(std::int64_t k, double t, Clock::time_point wall0,
 
 RunRecord LockstepRunner::run(const volatile std::sig_atomic_t& stop) {
   const auto wall0 = Clock::now();
-  // The block a step's wait settles: its own (status_lag 0) or the previous step's.
-  LogBlock Follower::*const settled_block = s_.status_lag == 0 ? &Follower::cur : &Follower::prev;
+  constexpr std::int64_t kNone = std::numeric_limits<std::int64_t>::min();
   std::int64_t k = 0;
+  std::int64_t settled = kNone;  // the step whose log block is complete but not yet written
   int last_pct = -1;
   Clock::time_point t_prev_pub{}, deadline{};
   bool closed = false;  // the previous step closed: its period is a lockstep period
@@ -431,7 +439,8 @@ RunRecord LockstepRunner::run(const volatile std::sig_atomic_t& stop) {
     t_prev_pub = t_pub;
     publish_sensors(k, &t);
     // While the fsw computes: the work packet k does not depend on. The log, written up to the
-    // previous step, stays readable if we are killed.
+    // step last settled, stays readable if we are killed.
+    write_block(settled);
     log_.flush();
     record_fleet(k, t);
     deadline = s_.realtime > 0.0 ? wall0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
@@ -440,8 +449,9 @@ RunRecord LockstepRunner::run(const volatile std::sig_atomic_t& stop) {
     wait_for_commands(k + s_.k0, t_pub, deadline, stop);
     closed = step_closed();
     if (closed) r_.close_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t_pub).count());
-    count_missing_status(settled_block);
-    flush_block(settled_block);
+    // The step whose status this wait was for: this one (status_lag 0) or the one before.
+    settled = k + s_.k0 - s_.status_lag;
+    count_missing_status(settled);
     if (k == s_.n_steps) break;  // last packet (flagged): its command is not applied
     count_misses(k, t, t_pub);
     if (r_.fsw_lost) break;
@@ -457,13 +467,15 @@ RunRecord LockstepRunner::run(const volatile std::sig_atomic_t& stop) {
     }
     progress(k, t, wall0, &last_pct);
   }
+  write_block(settled);
+  const std::int64_t last = r_.interrupted ? k - 1 + s_.k0 : k + s_.k0;  // the step last published
   if (s_.status_lag != 0) {
     // The last step's status (off the step's critical path, not off the record).
     if (k == s_.n_steps && !r_.fsw_lost && !r_.interrupted) {
       wait_for_last_status(deadline, stop);
-      count_missing_status(&Follower::cur);
+      count_missing_status(last);
     }
-    flush_block(&Follower::cur);
+    write_block(last);
   }
   log_.flush();
   r_.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();

@@ -138,8 +138,8 @@ class LockstepRunner {
                          const volatile std::sig_atomic_t& stop);
   void take_frame(Follower& f, const io::CanFrame& fr, std::int64_t step, Clock::time_point t_pub);
   void log_step_bursts(const Follower& f, const LogBlock& b);
-  void flush_block(LogBlock Follower::*which);
-  void count_missing_status(LogBlock Follower::*which);
+  void write_block(std::int64_t s);
+  void count_missing_status(std::int64_t s);
   void count_misses(std::int64_t k, double t, Clock::time_point t_pub);
   void record_fleet(std::int64_t k, double t);
   void progress(std::int64_t k, double t, Clock::time_point wall0, int* last_pct) const;
