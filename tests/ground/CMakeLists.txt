@@ -94,6 +94,8 @@ fsw_add_gtest(test_ground_auth_allocation SOURCES test_auth_allocation.cpp LIBS 
 fsw_count_allocations(test_ground_auth_allocation)
 # The fail-closed check of the DDS Security configuration, on configurations written by the test.
 fsw_add_gtest(test_ground_transport_security SOURCES test_transport_security.cpp LIBS fsw_dds_bridge LABELS ground TIMEOUT 60)
+# The CRL watch of fsw and console (a change seen at a bounded rate).
+fsw_add_gtest(test_ground_crl_watch SOURCES test_crl_watch.cpp LIBS fsw_dds_bridge LABELS ground TIMEOUT 60)
 
 # Ground-link security end to end: DDS Security (make-credentials) and authenticated
 # telecommands (replay, rotation, flood). Real participants in a network namespace; no skip.

@@ -2,7 +2,6 @@
 
 #include <poll.h>
 #include <sys/eventfd.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstring>
@@ -33,13 +32,6 @@ void copy_text(char* dst, std::size_t cap, const char* src) noexcept {
   dst[i] = '\0';
 }
 
-// The file's modification time (ns), -1 if it cannot be read.
-std::int64_t file_mtime_ns(const std::string& path) noexcept {
-  struct stat st{};
-  if (path.empty() || ::stat(path.c_str(), &st) != 0) return -1;
-  return static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
-}
-
 }  // namespace
 
 DdsBridge::~DdsBridge() { stop(); }
@@ -47,7 +39,7 @@ DdsBridge::~DdsBridge() { stop(); }
 // The participant, its topics and endpoints. Called by start() and, after a CRL change, by
 // the bridge thread (the only thread that uses the entities once started).
 bool DdsBridge::create_entities() {
-  crl_mtime_ns_ = file_mtime_ns(config_.crl_path);  // before: a change while creating is seen next time
+  crl_.loaded(monotonic_now_ns());  // before: a change while creating is seen at the next check
   participant_ = dds_create_participant(config_.domain_id, nullptr, nullptr);
   if (participant_ < 0) {
     participant_ = 0;
@@ -104,7 +96,6 @@ bool DdsBridge::start() {
     stop();
     return false;
   }
-  crl_next_check_ns_ = monotonic_now_ns() + config_.crl_check_ns;
   stop_.store(false);
   running_.store(true, std::memory_order_release);
   thread_ = std::thread([this] { run(); });
@@ -282,23 +273,17 @@ void DdsBridge::update_reader_status() {
 // failed recreation (e.g. a CRL caught mid-write, or one that revokes this participant itself)
 // leaves the link down and is retried at each check.
 void DdsBridge::watch_crl(std::int64_t now_ns) {
-  if (config_.crl_path.empty() || now_ns < crl_next_check_ns_) {
-    return;
-  }
-  crl_next_check_ns_ = now_ns + config_.crl_check_ns;
-  const std::int64_t mtime = file_mtime_ns(config_.crl_path);
-  if (!crl_pending_ && mtime == crl_mtime_ns_) {
+  if (!crl_.changed(now_ns)) {
     return;
   }
   delete_entities();
   if (create_entities()) {
-    crl_pending_ = false;
     crl_reloads_.fetch_add(1);
     EventItem e{monotonic_now_ns(), 0.0, Severity::kWarning, {}};  // the bridge knows no mission time
     copy_text(e.text, sizeof e.text, "CRL changed: DDS participant recreated, every remote authenticates again");
     write_event(e);  // at once: the event queue's producer is the control thread
   } else {
-    crl_pending_ = true;
+    crl_.reload_failed();
     crl_reload_failures_.fetch_add(1);
   }
 }

@@ -21,7 +21,7 @@
 // faster than the bridge thread takes is refused by Cyclone at that limit and delivered again
 // later (reliable), so no command is overwritten unseen; each refusal is counted
 // (commands_reader_full). With a CRL (BridgeConfig::crl_path) the bridge thread checks the
-// file's mtime once a second; when it changes, it deletes and recreates the participant, so
+// file's mtime once a second (crl_watch.hpp); when it changes, it deletes and recreates the participant, so
 // that every remote participant authenticates again against the new CRL (Cyclone's
 // authentication plugin reads the CRL only when a participant is created).
 //
@@ -39,6 +39,7 @@
 #include <thread>
 
 #include "interfaces/ground_port.hpp"
+#include "io/dds/crl_watch.hpp"
 #include "io/dds/spsc_queue.hpp"
 #include "io/dds/telecommand.hpp"
 #include "io/dds/topics.hpp"
@@ -99,7 +100,7 @@ class DdsBridge {
   static constexpr std::size_t kCommandDepth = 16;
   static constexpr std::size_t kAckDepth = 64;
 
-  explicit DdsBridge(const BridgeConfig& config) : config_(config) {}
+  explicit DdsBridge(const BridgeConfig& config) : config_(config), crl_(config.crl_path, config.crl_check_ns) {}
   DdsBridge(const DdsBridge&) = delete;
   DdsBridge& operator=(const DdsBridge&) = delete;
   ~DdsBridge();
@@ -187,9 +188,7 @@ class DdsBridge {
   std::uint64_t reader_full_base_ = 0;               // counts of the readers deleted before (bridge thread)
   std::atomic<std::uint64_t> crl_reloads_{0};
   std::atomic<std::uint64_t> crl_reload_failures_{0};
-  std::int64_t crl_mtime_ns_ = 0;   // bridge thread: the CRL's mtime when the participant was made
-  std::int64_t crl_next_check_ns_ = 0;
-  bool crl_pending_ = false;        // a changed CRL not yet in effect (recreation failed)
+  CrlWatch crl_;                    // bridge thread (and start()): the CRL since the participant was made
   // Bridge thread: the command id each verified lane holds, the next lanes to give.
   std::uint64_t lane_cmd_[kAckLanesVerified] = {};
   bool lane_used_[kAckLanesVerified] = {};
