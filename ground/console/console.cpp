@@ -220,7 +220,20 @@ void Console::pump() {
   link_.poll([this](const Telemetry& t) { on_telemetry(t, now_ns()); },
              [this](const Event& e) { on_event(e, now_ns()); },
              [this](const CommandAck& a) { on_ack(a, now_ns()); });
+  log_crl_reloads();
   check_fleet(now_ns());
+}
+
+void Console::log_crl_reloads() {
+  if (link_.crl_reloads() != crl_reloads_logged_) {
+    crl_reloads_logged_ = link_.crl_reloads();
+    add_log(2, "LINK CRL file updated: DDS participant reopened, every fsw authenticates again (reload " +
+                   std::to_string(crl_reloads_logged_) + ")");
+  }
+  if (link_.crl_reload_failures() != crl_failures_logged_) {
+    crl_failures_logged_ = link_.crl_reload_failures();
+    add_log(3, "LINK CRL file updated but the link cannot reopen (retried each second): " + link_.crl_reload_error());
+  }
 }
 
 bool Console::take_address(std::string* line, std::uint32_t* target, bool* handled, std::string* message) {

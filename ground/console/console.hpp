@@ -124,6 +124,8 @@ class Console {
   // False (counted and logged) for an id outside Options::fleet.
   bool in_fleet(NotInFleet kind, std::uint32_t spacecraft_id);
   void log_take(const Telemetry& t, const FleetTake& k, std::int64_t now);
+  // A log line for each reopen of the link after a CRL change (and each failed one).
+  void log_crl_reloads();
 
   // "@all CMD" (every spacecraft: the broadcast id), "@K CMD" (spacecraft K), "select K";
   // false after the error line. `line` is left with the command itself.
@@ -142,6 +144,8 @@ class Console {
   std::uint64_t evt_count_ = 0;
   std::array<std::uint64_t, static_cast<std::size_t>(NotInFleet::kCount)> not_in_fleet_{};
   std::uint64_t next_cmd_ = 1;
+  std::uint64_t crl_reloads_logged_ = 0;
+  std::uint64_t crl_failures_logged_ = 0;
   CommandSigner signer_;
   std::deque<LogLine> log_;
   std::deque<std::string> event_texts_;

@@ -80,9 +80,10 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  std::string crl;  // the DDS Security configuration's CRL: the link reopens when it changes
   {  // Secure mode fails closed: no DDS participant without a usable DDS Security configuration.
     bool secured = false;
-    std::string crl, why;
+    std::string why;
     if (!fsw::io::dds::transport_allowed(opt.insecure || insecure_transport, &secured, &crl, &why)) {
       std::fprintf(stderr, "ground-console: %s\n", why.c_str());
       return 2;
@@ -131,6 +132,7 @@ int main(int argc, char** argv) {
   if (opt.insecure) {
     std::fprintf(stderr, "ground-console: WARNING: --insecure: telecommands go out unauthenticated\n");
   }
+  console.link().watch_crl(crl);
   if (!console.link().open(domain, &err)) {
     std::fprintf(stderr, "ground-console: %s\n", err.c_str());
     return 3;

@@ -161,6 +161,8 @@ nlohmann::json summary(const Console& c, std::int64_t now) {
   j["commands"] = commands_json(c);  // outstanding, and the last VerificationTracker::kKeepCompleted completed
   j["commands_dropped"] = c.verification().completed_dropped();
   j["read_only"] = c.link().read_only();
+  j["crl_reloads"] = c.link().crl_reloads();  // link reopened after a CRL change (GroundLink)
+  j["crl_reload_failures"] = c.link().crl_reload_failures();
   // Samples Cyclone refused at the readers' resource limits (docs/ground.md "Bounded DDS resources").
   const ReaderRejections rr = c.link().rejections();
   j["dds_samples_rejected"] = {{"telemetry", rr.telemetry}, {"events", rr.events}, {"acks", rr.acks}};

@@ -2,6 +2,9 @@
 
 #include <dds/dds.h>
 
+#include <thread>
+
+#include "io/dds/dds_bridge.hpp"
 #include "io/dds/topics.hpp"
 
 namespace ground {
@@ -10,7 +13,13 @@ namespace fd = fsw::io::dds;
 
 GroundLink::~GroundLink() { close(); }
 
+void GroundLink::watch_crl(const std::string& path, std::int64_t period_ns) {
+  crl_ = fd::CrlWatch(path, period_ns);
+}
+
 bool GroundLink::open(std::uint32_t domain_id, std::string* error) {
+  domain_id_ = domain_id;
+  crl_.loaded(fd::monotonic_now_ns());  // before: a change while opening is seen at the next check
   participant_ = dds_create_participant(domain_id, nullptr, nullptr);
   if (participant_ < 0) {
     *error = std::string("cannot create DDS participant: ") + dds_strretcode(participant_);
@@ -90,9 +99,24 @@ int take_all(dds_entity_t reader, const F& handler) {
 }
 }  // namespace
 
+// Cyclone's authentication plugin reads the CRL only when a participant is created.
+void GroundLink::check_crl() {
+  if (!crl_.changed(fd::monotonic_now_ns())) return;
+  close();
+  std::string error;
+  if (open(domain_id_, &error)) {
+    ++crl_reloads_;
+  } else {
+    crl_.reload_failed();
+    ++crl_reload_failures_;
+    crl_reload_error_ = error;
+  }
+}
+
 int GroundLink::poll(const std::function<void(const Telemetry&)>& on_tlm,
                      const std::function<void(const Event&)>& on_evt,
                      const std::function<void(const CommandAck&)>& on_ack) {
+  check_crl();
   if (participant_ <= 0) return 0;
   int n = take_all<Telemetry>(tlm_reader_, on_tlm);
   n += take_all<Event>(evt_reader_, on_evt);
@@ -101,7 +125,10 @@ int GroundLink::poll(const std::function<void(const Telemetry&)>& on_tlm,
 }
 
 void GroundLink::wait(int timeout_ms) {
-  if (waitset_ <= 0) return;
+  if (waitset_ <= 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(timeout_ms));  // closed: no busy loop
+    return;
+  }
   dds_attach_t triggered[4];
   dds_waitset_wait(waitset_, triggered, 4, DDS_MSECS(timeout_ms));
 }

@@ -1,5 +1,10 @@
 // The ground end of the DDS link: one participant with readers for telemetry, events and
 // acknowledgements and a writer for telecommands (topics and QoS from fsw/io/dds/topics.hpp).
+// With a CRL to watch (watch_crl(), the CRL of the DDS Security configuration), poll() looks at
+// its mtime once a second (fsw/io/dds/crl_watch.hpp) and, when it changed, closes and reopens
+// the participant with its endpoints, so that every fsw authenticates again against the new
+// CRL: a revoked one is refused from then on. Whatever the console keeps (fleet, commands) is
+// not here and survives; samples not yet taken from the old readers are lost.
 #pragma once
 
 #include <cstddef>
@@ -7,6 +12,7 @@
 #include <functional>
 #include <string>
 
+#include "io/dds/crl_watch.hpp"
 #include "io/dds/telecommand.hpp"
 #include "io/dds/topics.hpp"
 
@@ -35,16 +41,19 @@ class GroundLink {
   GroundLink& operator=(const GroundLink&) = delete;
   ~GroundLink();
 
+  // Before open(): the CRL file to watch (empty: none) and how often to look at it.
+  void watch_crl(const std::string& path, std::int64_t period_ns = 1000000000);
   // Creates the participant and endpoints. Returns false (with a message) on failure.
   bool open(std::uint32_t domain_id, std::string* error);
   void close();
 
-  // Takes everything that arrived; calls the handlers once per valid sample, in arrival order
-  // per topic. Returns the number of samples handled.
+  // Reopens the link first if the CRL changed (a failed reopen leaves it closed, retried at the
+  // next check). Then takes everything that arrived; calls the handlers once per valid sample,
+  // in arrival order per topic. Returns the number of samples handled.
   int poll(const std::function<void(const Telemetry&)>& on_tlm,
            const std::function<void(const Event&)>& on_evt,
            const std::function<void(const CommandAck&)>& on_ack);
-  // Blocks up to timeout_ms for data on any reader.
+  // Blocks up to timeout_ms for data on any reader (sleeps that long while closed).
   void wait(int timeout_ms);
 
   // Number of flight command readers matched (0: a command sent now would be lost).
@@ -53,8 +62,19 @@ class GroundLink {
   bool read_only() const { return participant_ > 0 && cmd_writer_ <= 0; }
   bool send(const formation_ground_Telecommand& cmd);
   ReaderRejections rejections() const;
+  // Reopens after a CRL change, and those that failed (the last one's message).
+  std::uint64_t crl_reloads() const { return crl_reloads_; }
+  std::uint64_t crl_reload_failures() const { return crl_reload_failures_; }
+  const std::string& crl_reload_error() const { return crl_reload_error_; }
 
  private:
+  void check_crl();
+
+  fsw::io::dds::CrlWatch crl_{"", 0};
+  std::uint32_t domain_id_ = 0;
+  std::uint64_t crl_reloads_ = 0;
+  std::uint64_t crl_reload_failures_ = 0;
+  std::string crl_reload_error_;
   std::int32_t participant_ = 0;
   std::int32_t tlm_reader_ = 0;
   std::int32_t evt_reader_ = 0;

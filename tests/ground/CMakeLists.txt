@@ -100,8 +100,8 @@ fsw_add_gtest(test_ground_crl_watch SOURCES test_crl_watch.cpp LIBS fsw_dds_brid
 # Ground-link security end to end: DDS Security (make-credentials) and authenticated
 # telecommands (replay, rotation, flood). Real participants in a network namespace; no skip.
 # Label scenario: Release only (the unit tests and fuzz runs of the same code also run under ASan).
-foreach(s IN ITEMS security_transport security_fail_closed security_revocation auth_replay auth_rotation auth_flood
-                  auth_flood_memory)
+foreach(s IN ITEMS security_transport security_fail_closed security_revocation security_console_revocation
+                  auth_replay auth_rotation auth_flood auth_flood_memory)
   string(REGEX REPLACE "^(security|auth)_" "" _scenario ${s})
   add_test(NAME ground.${s}
     COMMAND ${GROUND_NETNS} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/security_scenarios.py

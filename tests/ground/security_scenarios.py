@@ -19,6 +19,10 @@ fresh network namespace with the loopback-only Cyclone configuration, run_in_net
              the flight side runs: the flight side sees the new CRL, recreates its participant
              (counted, an event), the revoked console's next command never reaches it, and
              another operator's still does.
+  console_revocation  a console watches its CRL: fsw1 is revoked in the console's CRL only
+             (each fsw keeps its own copy of the old one); the console reopens its link
+             (counted, a log line), fsw1's telemetry stops within a bound and never comes back,
+             fsw2's goes on.
   fail_closed  secure mode without a usable DDS Security configuration (no <Security>, one only
              in a comment, a missing CRL or key, a plugin that does not load): fsw and console
              refuse to start, naming what is missing, before any thread or participant exists;
@@ -640,6 +644,59 @@ def scenario_revocation(e):
     check(s["commands_received"] == 3, f"the flight side received alice's two and bob's ({s['commands_received']})")
     check(s["rho0"] == 1700.0, f"rho0 = bob's 1700 m, never alice's late 1600 m ({s['rho0']})")
     check(sum("CRL changed" in t for t in b["events"]) == 2, "each recreation is an event on the ground")
+
+
+def scenario_console_revocation(e):
+    mc = lambda *a: subprocess.run([MAKE_CREDENTIALS, e.creds] + list(a), check=True, capture_output=True, text=True)
+    mc("--spacecraft", "1 2", "--operators", "alice")
+    # Each fsw keeps its own copy of today's CRL: revoking fsw1 below changes only the console's
+    # CRL, so what cuts fsw1 off is the console's refusal, not fsw1 taking its own link down.
+    crl = os.path.join(e.creds, "crl.pem")
+    shutil.copy(crl, os.path.join(e.creds, "crl-fsw.pem"))
+    for fsw in ("fsw1", "fsw2"):
+        xml_path = os.path.join(e.creds, fsw, "cyclonedds.xml")
+        with open(xml_path) as f:
+            xml = f.read()
+        check(f"file:{crl}<" in xml, f"{fsw}'s configuration names the CRL")
+        with open(xml_path, "w") as f:
+            f.write(xml.replace(f"file:{crl}<", f"file:{crl[:-4]}-fsw.pem<"))
+    src = {n: e.source(f"fsw{n}", "--spacecraft", str(n), "--rate", "20", "--duration", "60", "--initial-error", "0",
+                       "--command-keys", os.path.join(e.creds, "command_keys"),
+                       "--auth-state", e.path(f"auth{n}.state"), "--auth-state-init", summary=f"source{n}.json")
+           for n in (1, 2)}
+    con = e.console("alice", "--duration", "24", "--fleet", "1,2", "--lost", "2", "--command-key",
+                    os.path.join(e.creds, "alice", "command.key"), name="alice")
+    time.sleep(10.0)  # both followers heard (the first handshakes take ~1-2 s)
+    out = open(e.path("alice.out")).read()
+    check("LOST" not in out and "CRL file updated" not in out, "before the revocation: no follower LOST, no reload")
+    t_revoke = time.time()
+    mc("--revoke", "fsw1")
+    wait_text(e.path("alice.out"), "CRL file updated", 5, "the console's reload line")
+    print(f"revoked fsw1; the console reopened its link after {time.time() - t_revoke:.1f} s")
+    wait_text(e.path("alice.out"), "FLEET sc 1 LOST", 10, "fsw1 LOST at the console after the reload")
+    wait(con, 60, "the console")
+    t_exit = time.time()
+    for n in (1, 2):
+        stop(src[n], f"fsw{n}")
+    a = e.load("alice.json")
+    f = {x["id"]: x for x in a["followers"]}
+    print(json.dumps({"crl_reloads": a["crl_reloads"], "crl_reload_failures": a["crl_reload_failures"],
+                      "followers": {i: {k: f[i][k] for k in ("health", "samples", "last_sample_age_s", "rejoins")}
+                                    for i in f}}))
+    check(a["crl_reloads"] == 1 and a["crl_reload_failures"] == 0,
+          f"the console reopened its link once ({a['crl_reloads']}, {a['crl_reload_failures']} failures)")
+    check(set(f) == {1, 2}, f"both followers were heard ({sorted(f)})")
+    # 10 s at 20 Hz before the revocation: well over 100 samples of fsw1 (allow a slow start).
+    check(f[1]["samples"] >= 100, f"before the revocation the console received fsw1 ({f[1]['samples']} samples)")
+    # fsw1's last sample arrived at most t_exit - age after the epoch (t_exit is after the console's end).
+    last1 = t_exit - f[1]["last_sample_age_s"] - t_revoke
+    check(last1 <= 4.0, f"fsw1's telemetry stopped within 4 s of its revocation (last sample {last1:.1f} s after)")
+    check(f[1]["health"] == "LOST" and f[1]["rejoins"] == 0, f"and never came back ({f[1]['health']})")
+    check(f[2]["health"] == "LIVE" and f[2]["last_sample_age_s"] < 1.0,
+          f"fsw2 re-authenticated after the reload and is live ({f[2]['health']}, {f[2]['last_sample_age_s']} s)")
+    for n in (1, 2):
+        s = e.load(f"source{n}.json")
+        check(s["crl_reloads"] == 0, f"fsw{n} kept its own CRL (no recreation of its own: {s['crl_reloads']})")
 
 
 def run_refused(e, name, argv, uri, expect):
