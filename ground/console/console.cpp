@@ -227,12 +227,16 @@ void Console::pump() {
 void Console::log_crl_reloads() {
   if (link_.crl_reloads() != crl_reloads_logged_) {
     crl_reloads_logged_ = link_.crl_reloads();
+    crl_down_logged_ = false;
     add_log(2, "LINK CRL file updated: DDS participant reopened, every fsw authenticates again (reload " +
                    std::to_string(crl_reloads_logged_) + ")");
   }
   if (link_.crl_reload_failures() != crl_failures_logged_) {
     crl_failures_logged_ = link_.crl_reload_failures();
-    add_log(3, "LINK CRL file updated but the link cannot reopen (retried each second): " + link_.crl_reload_error());
+    if (!crl_down_logged_) {  // once per outage: the retries each second are counted in the summary
+      crl_down_logged_ = true;
+      add_log(3, "LINK CRL file updated but the link cannot reopen (retried each second): " + link_.crl_reload_error());
+    }
   }
 }
 

@@ -146,6 +146,7 @@ class Console {
   std::uint64_t next_cmd_ = 1;
   std::uint64_t crl_reloads_logged_ = 0;
   std::uint64_t crl_failures_logged_ = 0;
+  bool crl_down_logged_ = false;  // the link is down after a failed reopen, and it was said
   CommandSigner signer_;
   std::deque<LogLine> log_;
   std::deque<std::string> event_texts_;
