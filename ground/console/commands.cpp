@@ -345,7 +345,7 @@ std::vector<TimedOut> VerificationTracker::check_timeouts(std::int64_t now_ns, s
     for (auto& l : r.legs) {
       if (l.final) continue;
       apply(&r, &l, fd::Stage::kTimedOut, "");
-      out.push_back(TimedOut{id, l.spacecraft_id});
+      out.push_back(TimedOut{id, l.spacecraft_id, r.kind});
     }
     if (r.final) done.push_back(id);
   }

@@ -96,6 +96,7 @@ struct FollowerCommandStats {
 struct TimedOut {
   std::uint64_t cmd_id = 0;
   std::uint32_t spacecraft_id = 0;
+  int kind = -1;  // the CommandKind sent (-1: not known)
 };
 
 class VerificationTracker {

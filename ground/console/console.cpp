@@ -12,6 +12,23 @@
 
 namespace ground {
 
+namespace {
+
+// The row the recording keeps for a follower's leg the ground declared TIMED_OUT: an ACK of that
+// follower with the ground's own stage (fsw::interfaces::Stage::kTimedOut), so that the report
+// shows the leg's outcome instead of a leg without a final stage.
+CommandAck timed_out_ack(const TimedOut& to) {
+  CommandAck a{};
+  a.spacecraft_id = to.spacecraft_id;
+  a.cmd_id = to.cmd_id;
+  a.kind = static_cast<std::uint8_t>(to.kind >= 0 ? to.kind : static_cast<int>(fd::CommandKind::kCount));
+  a.stage = static_cast<std::uint8_t>(fd::Stage::kTimedOut);
+  std::snprintf(a.text, sizeof a.text, "%s", "no final stage in time");
+  return a;
+}
+
+}  // namespace
+
 std::int64_t now_ns() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -213,6 +230,7 @@ void Console::check_fleet(std::int64_t now) {
   }
   for (const auto& to : verification_.check_timeouts(now, static_cast<std::int64_t>(opt_.command_timeout_s * 1e9))) {
     add_log(3, "ACK " + who(to.spacecraft_id) + "id=" + std::to_string(to.cmd_id) + " TIMED_OUT (no final stage in time)");
+    record(recorder_.ack(timed_out_ack(to), now));  // the ground's verdict, recorded like a stage
   }
 }
 

@@ -780,7 +780,10 @@ TEST(FleetAcks, ACommandToAllIsOutstandingUntilEveryLiveFollowerAnsweredOrTimedO
   Console::Options o = insecure_options();
   o.lost_s = 3.0;
   o.command_timeout_s = 5.0;
+  const std::string path = ::testing::TempDir() + "/ground_fleet_timeout.csv";
   Console c(o);
+  std::string err;
+  ASSERT_TRUE(c.recorder().open(path, &err)) << err;
   const std::int64_t now = fall_silent(&c, 4, 3, 100 * kS);  // follower 4 LOST
   c.check_fleet(now);
   EXPECT_TRUE(logged(c, "FLEET sc 4 LOST"));
@@ -829,6 +832,28 @@ TEST(FleetAcks, ACommandToAllIsOutstandingUntilEveryLiveFollowerAnsweredOrTimedO
   EXPECT_EQ(c.verification().stats_of(3)->timed_out, 1u);
   EXPECT_EQ(c.verification().stats_of(4), nullptr);
   EXPECT_EQ(c.verification().outstanding(), 0u);
+  // The recording holds each follower's accepted stages and follower 3's TIMED_OUT (the ground's
+  // verdict, stage code 5) as its last ACK row, so that the report shows that leg's outcome.
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    rows.push_back(f);
+  }
+  ASSERT_FALSE(rows.empty());
+  auto col = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(rows[0].begin(), rows[0].end(), name) - rows[0].begin());
+  };
+  std::vector<std::string> sc3;
+  for (const auto& row : rows) {
+    if (row[0] == "ACK" && row[col("spacecraft_id")] == "3" && row[col("seq")] == std::to_string(id)) {
+      sc3.push_back(row[col("severity")] + " " + row[col("text")]);
+    }
+  }
+  EXPECT_EQ(sc3, (std::vector<std::string>{"0 NOOP RECEIVED", "5 NOOP TIMED_OUT: no final stage in time"}));
+  std::remove(path.c_str());
 }
 
 TEST(FleetAcks, ABroadcastWithNoLiveFollowerIsRefused) {

@@ -86,14 +86,25 @@ assert legs == [("7", "1", "RECEIVED > ACCEPTED > EXECUTED", "EXECUTED", ""),
 assert "carry no spacecraft id" not in page and "without a spacecraft id" not in p.stderr, p.stderr
 print("ok: fleet recording: command 7 EXECUTED by sc 1, 3; REJECTED by sc 2, each follower's stages on its own row")
 
-# A follower that never sent a final stage (the console's TIMED_OUT is not recorded) is shown
-# as such, not as an outcome it did not report.
+# A follower that never sent a final stage (a recording cut before the console's time-out) is
+# shown as such, not as an outcome it did not report.
 p, page = report("fleet_no_final", POINTS, fleet + [ack(POINTS, sc, 7, code, text) for sc, code, text in FLEET_ACKS
                                                     if not (sc == 3 and code == EXECUTED)])
 _, summary, legs = command_table(page)
 assert summary == {"7": f"EXECUTED by sc 1; REJECTED by sc 2 ({REASON}); no final stage by sc 3"}, summary
 assert legs[2] == ("7", "3", "RECEIVED > ACCEPTED", "no final stage", ""), legs
 print("ok: a follower without a final stage is 'no final stage', not an outcome")
+
+# The console's time-out is recorded as that follower's ACK row with the ground's stage
+# TIMED_OUT (code 5, console.cpp timed_out_ack): the report gives it as the leg's outcome.
+TIMED_OUT = 5
+p, page = report("fleet_timed_out", POINTS, fleet + [ack(POINTS, sc, 7, code, text) for sc, code, text in FLEET_ACKS
+                                                     if not (sc == 3 and code == EXECUTED)]
+                 + [ack(POINTS, 3, 7, TIMED_OUT, "SET_RHO0 TIMED_OUT: no final stage in time")])
+_, summary, legs = command_table(page)
+assert summary == {"7": f"EXECUTED by sc 1; REJECTED by sc 2 ({REASON}); TIMED_OUT by sc 3 (no final stage in time)"}, summary
+assert legs[2] == ("7", "3", "RECEIVED > ACCEPTED > TIMED_OUT", "TIMED_OUT", "no final stage in time"), legs
+print("ok: a follower the console timed out is 'TIMED_OUT by sc 3' with its reason")
 
 # Older recordings: no spacecraft_id column at all, or the column with blank ack ids. Still
 # read; the acks are under '?' and the report and stderr say why.
