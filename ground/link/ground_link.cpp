@@ -102,6 +102,7 @@ int take_all(dds_entity_t reader, const F& handler) {
 // Cyclone's authentication plugin reads the CRL only when a participant is created.
 void GroundLink::check_crl() {
   if (!crl_.changed(fd::monotonic_now_ns())) return;
+  rejected_before_ = rejections();  // the new readers count from zero
   close();
   std::string error;
   if (open(domain_id_, &error)) {
@@ -149,7 +150,8 @@ ReaderRejections GroundLink::rejections() const {
     dds_sample_rejected_status_t st{};
     return r > 0 && dds_get_sample_rejected_status(r, &st) == DDS_RETCODE_OK ? st.total_count : 0;
   };
-  return {rejected(tlm_reader_), rejected(evt_reader_), rejected(ack_reader_)};
+  return {rejected_before_.telemetry + rejected(tlm_reader_), rejected_before_.events + rejected(evt_reader_),
+          rejected_before_.acks + rejected(ack_reader_)};
 }
 
 }  // namespace ground

@@ -42,7 +42,7 @@ class GroundLink {
   ~GroundLink();
 
   // Before open(): the CRL file to watch (empty: none) and how often to look at it.
-  void watch_crl(const std::string& path, std::int64_t period_ns = 1000000000);
+  void watch_crl(const std::string& path, std::int64_t period_ns = fsw::io::dds::kCrlCheckPeriodNs);
   // Creates the participant and endpoints. Returns false (with a message) on failure.
   bool open(std::uint32_t domain_id, std::string* error);
   void close();
@@ -61,7 +61,7 @@ class GroundLink {
   // No command writer (DDS Security permissions of a viewer): send() always fails.
   bool read_only() const { return participant_ > 0 && cmd_writer_ <= 0; }
   bool send(const formation_ground_Telecommand& cmd);
-  ReaderRejections rejections() const;
+  ReaderRejections rejections() const;  // since the first open(), reopens included
   // Reopens after a CRL change, and those that failed (the last one's message).
   std::uint64_t crl_reloads() const { return crl_reloads_; }
   std::uint64_t crl_reload_failures() const { return crl_reload_failures_; }
@@ -75,6 +75,7 @@ class GroundLink {
   std::uint64_t crl_reloads_ = 0;
   std::uint64_t crl_reload_failures_ = 0;
   std::string crl_reload_error_;
+  ReaderRejections rejected_before_;  // counted by the readers of earlier opens (a reopen makes new ones)
   std::int32_t participant_ = 0;
   std::int32_t tlm_reader_ = 0;
   std::int32_t evt_reader_ = 0;

@@ -366,6 +366,19 @@ TEST(Points, ShownAsTheOperatorReadsThem) {
 
 // ground-report's per-follower command verification reads these columns of an ACK row: its
 // spacecraft_id, seq (= command id), severity (= stage code) and text "<KIND> <STAGE>[: reason]".
+// A recording's rows split at commas (the fields these tests read hold no quoted comma).
+std::vector<std::vector<std::string>> csv_rows(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    rows.push_back(f);
+  }
+  return rows;
+}
+
 TEST(Recorder, EveryFollowersAcksKeepTheirSpacecraftId) {
   const std::string path = ::testing::TempDir() + "/ground_fleet_acks.csv";
   {
@@ -382,14 +395,7 @@ TEST(Recorder, EveryFollowersAcksKeepTheirSpacecraftId) {
       ASSERT_TRUE(r.ack(a, 100 * sc));
     }
   }
-  std::ifstream in(path);
-  std::vector<std::vector<std::string>> rows;
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-    rows.push_back(f);
-  }
+  const std::vector<std::vector<std::string>> rows = csv_rows(path);
   ASSERT_EQ(rows.size(), 4u);
   auto col = [&](const char* name) {
     return static_cast<std::size_t>(std::find(rows[0].begin(), rows[0].end(), name) - rows[0].begin());
@@ -834,14 +840,7 @@ TEST(FleetAcks, ACommandToAllIsOutstandingUntilEveryLiveFollowerAnsweredOrTimedO
   EXPECT_EQ(c.verification().outstanding(), 0u);
   // The recording holds each follower's accepted stages and follower 3's TIMED_OUT (the ground's
   // verdict, stage code 5) as its last ACK row, so that the report shows that leg's outcome.
-  std::ifstream in(path);
-  std::vector<std::vector<std::string>> rows;
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-    rows.push_back(f);
-  }
+  const std::vector<std::vector<std::string>> rows = csv_rows(path);
   ASSERT_FALSE(rows.empty());
   auto col = [&](const char* name) {
     return static_cast<std::size_t>(std::find(rows[0].begin(), rows[0].end(), name) - rows[0].begin());

@@ -92,16 +92,22 @@ TEST(Sil, FreeRunningRealTimeModeKeepsPace) {
   std::printf("free-running at 5x: %.2f s wall, %d missed deadlines\n", wall, r.summary["missed_steps"].get<int>());
 }
 
-TEST(Sil, SameSeedAndConfigGiveBitIdenticalLogAndSummary) {
-  const SilRun a = run_sil("determinism_a", "--noise 1 --max-steps 3000 --step-timeout-ms 20000");
-  SKIP_IF_NO_NETNS(a);
-  const SilRun b = run_sil("determinism_b", "--noise 1 --max-steps 3000 --step-timeout-ms 20000");
+// Two runs that both ended cleanly with byte-identical summaries and LCM logs (a log of more
+// than a few events).
+void expect_identical_runs(const SilRun& a, const SilRun& b) {
   ASSERT_EQ(a.rc, 0) << a.sim_log;
   ASSERT_EQ(b.rc, 0) << b.sim_log;
   EXPECT_EQ(slurp(a.dir / "summary.json"), slurp(b.dir / "summary.json"));
   const std::string la = slurp(a.dir / "sil.lcmlog");
   EXPECT_GT(la.size(), 1000u);
   EXPECT_TRUE(la == slurp(b.dir / "sil.lcmlog")) << "LCM logs differ";
+}
+
+TEST(Sil, SameSeedAndConfigGiveBitIdenticalLogAndSummary) {
+  const SilRun a = run_sil("determinism_a", "--noise 1 --max-steps 3000 --step-timeout-ms 20000");
+  SKIP_IF_NO_NETNS(a);
+  const SilRun b = run_sil("determinism_b", "--noise 1 --max-steps 3000 --step-timeout-ms 20000");
+  expect_identical_runs(a, b);
 }
 
 // Events per channel in an LCM log.
@@ -130,12 +136,7 @@ TEST(Sil, PipelinedStatusGivesTheSameLogAndSummaryAsTheSameStepRule) {
   const SilRun same = run_sil("status_lag_0", std::string(args) + "0", scenario);
   SKIP_IF_NO_NETNS(same);
   const SilRun lagged = run_sil("status_lag_1", std::string(args) + "1", scenario);
-  ASSERT_EQ(same.rc, 0) << same.sim_log;
-  ASSERT_EQ(lagged.rc, 0) << lagged.sim_log;
-  EXPECT_EQ(slurp(same.dir / "summary.json"), slurp(lagged.dir / "summary.json"));
-  const std::string log = slurp(lagged.dir / "sil.lcmlog");
-  EXPECT_GT(log.size(), 1000u);
-  EXPECT_TRUE(log == slurp(same.dir / "sil.lcmlog")) << "LCM logs differ";
+  expect_identical_runs(same, lagged);
   // Every step's status is on the record, the last one included (packets 0..2000).
   const json& s = lagged.summary;
   EXPECT_EQ(s["steps_done"], 2000);

@@ -11,6 +11,9 @@
 
 namespace fsw::io::dds {
 
+// How often an owner looks at the CRL's mtime: a revocation takes effect within about this.
+inline constexpr std::int64_t kCrlCheckPeriodNs = 1'000'000'000;
+
 class CrlWatch {
  public:
   // path empty: nothing to watch (changed() is always false).

@@ -69,7 +69,7 @@ struct BridgeConfig {
   bool transport_secured = false;
   // The CRL file of that configuration; empty: none to watch.
   std::string crl_path;
-  std::int64_t crl_check_ns = 1000000000;  // how often the bridge thread looks at its mtime
+  std::int64_t crl_check_ns = kCrlCheckPeriodNs;  // how often the bridge thread looks at its mtime
 };
 
 struct BridgeCounters {
