@@ -102,6 +102,8 @@ fsw_count_allocations(test_ground_auth_allocation)
 fsw_add_gtest(test_ground_transport_security SOURCES test_transport_security.cpp LIBS fsw_dds_bridge LABELS ground TIMEOUT 60)
 # The CRL watch of fsw and console (a change seen at a bounded rate).
 fsw_add_gtest(test_ground_crl_watch SOURCES test_crl_watch.cpp LIBS fsw_dds_bridge LABELS ground TIMEOUT 60)
+fsw_add_gtest(test_ground_crl_watch_allocation SOURCES test_crl_watch_allocation.cpp LIBS fsw_dds_bridge LABELS ground TIMEOUT 60)
+fsw_count_allocations(test_ground_crl_watch_allocation)
 
 # Ground-link security end to end: DDS Security (make-credentials) and authenticated
 # telecommands (replay, rotation, flood). Real participants in a network namespace; no skip.
