@@ -3,6 +3,7 @@
 // the same frames carried over LCM where the kernel has no CAN). With --ground it also publishes
 // telemetry and events over Cyclone DDS and takes telecommands (fsw/io/dds, docs/ground.md).
 #include <pthread.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -168,7 +169,7 @@ void stop_ground(fsw::io::dds::DdsBridge& bridge, const fsw::executive::Executiv
                "fsw: ground: telemetry written=%llu dropped=%llu events written=%llu dropped=%llu "
                "commands received=%llu accepted=%u rejected=%u queue_full=%llu malformed=%llu "
                "unauthentic=%llu keys_retired=%llu retire_refused=%llu reader_full=%llu crl_reloads=%llu "
-               "crl_reload_failures=%llu ack_lanes_recycled=%llu ack_lane_misses=%llu link=%s\n",
+               "crl_reload_failures=%llu ack_lanes_recycled=%llu ack_lane_misses=%llu link=%s first_matches=%llu\n",
                static_cast<unsigned long long>(bc.telemetry_written),
                static_cast<unsigned long long>(bc.telemetry_dropped),
                static_cast<unsigned long long>(bc.events_written),
@@ -181,7 +182,8 @@ void stop_ground(fsw::io::dds::DdsBridge& bridge, const fsw::executive::Executiv
                static_cast<unsigned long long>(bc.retire_refused), static_cast<unsigned long long>(bc.commands_reader_full),
                static_cast<unsigned long long>(bc.crl_reloads), static_cast<unsigned long long>(bc.crl_reload_failures),
                static_cast<unsigned long long>(bc.ack_lanes_recycled),
-               static_cast<unsigned long long>(bc.ack_lane_misses), bridge.insecure() ? "INSECURE" : "authenticated");
+               static_cast<unsigned long long>(bc.ack_lane_misses), bridge.insecure() ? "INSECURE" : "authenticated",
+               static_cast<unsigned long long>(bc.telemetry_first_matches));
 }
 
 void print_up(const fsw::executive::Executive& exec, const Options& o, std::int64_t base_period_ns) {
@@ -252,6 +254,7 @@ int main(int argc, char** argv) {
   // The bridge's participant and thread are created here, before the control loop starts.
   fsw::io::dds::BridgeConfig bridge_cfg{};
   bridge_cfg.spacecraft_id = opt.spacecraft_id;
+  bridge_cfg.match_announce_fd = STDERR_FILENO;  // tests/sil/sil_run.sh waits for this line
   static fsw::security::CommandAuthenticator auth;  // static: keys and state off the stack
   std::string sec_error, sec_warning;
   if (opt.ground && !fsw::io::dds::setup_link_security(opt.security, &auth, &bridge_cfg, &sec_error, &sec_warning)) {

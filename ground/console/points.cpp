@@ -59,6 +59,7 @@ std::vector<Point> make_points() {
       // The ground link's flood and revocation counters (docs/ground.md "Security").
       {"commands_reader_full", "", count<&Telemetry::commands_reader_full>, Show::kCount},
       {"crl_reloads", "", count<&Telemetry::crl_reloads>, Show::kCount},
+      {"telemetry_readers", "", count<&Telemetry::telemetry_readers>, Show::kCount},
   };
   return p;
 }

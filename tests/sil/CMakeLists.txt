@@ -23,6 +23,20 @@ foreach(_case keep reconfig)
                        SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endforeach()
 
+# The console records a short SIL run from the fsw's first sample, secure and --insecure:
+# sil_run.sh waits for each fsw's telemetry writer to match the console (tests/sil/sil_console_start.py).
+foreach(_sec security insecure)
+  set(_args "")
+  if(_sec STREQUAL "insecure")
+    set(_args --insecure)
+  endif()
+  add_test(NAME sil.ground_console_from_first_sample_${_sec}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sil_console_start.py
+                   --bin $<TARGET_FILE_DIR:fsw> --out ${_sil_out}/console_start_${_sec} ${_args})
+  set_tests_properties(sil.ground_console_from_first_sample_${_sec} PROPERTIES LABELS "sil;ground" TIMEOUT 300
+                       SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endforeach()
+
 # Benchmark (reported, not asserted): the fsw cycle time without / with the ground link and the
 # console, and the telemetry latency flight -> console (tests/sil/bench_ground.py).
 # Under the sanitizers the numbers mean nothing: one short round, only to keep the script working.

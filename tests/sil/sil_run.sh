@@ -23,7 +23,8 @@
 # DIR/fsw_K.log; --kill-fsw-after kills follower K's fsw (--kill-follower, default 1);
 # --kill-fsw-at-pct P kills it once the plant's progress line reaches P % (P a multiple of 5),
 # whatever the machine's speed.
-# Writes DIR/{fsw.log,sim.log,summary.json,timing.json,sil.lcmlog}. Exit status: sim's status
+# Writes DIR/{fsw.log,sim.log,summary.json,timing.json,sil.lcmlog} and, with --console, DIR/sil_run.log
+# (how long the fsws took to match the console, or a warning). Exit status: sim's status
 # (0 ok, 4 fsw lost, ...); 77 if a network namespace cannot be created here (needs root and
 # iproute2). The namespace is uniquely named and always deleted.
 set -uo pipefail
@@ -129,8 +130,36 @@ console_cmd=("${in_ns[@]}" "${console_env[@]}" "$bin/ground-console" "${console_
 if [ "$console" = 1 ] && [ "$console_fg" = 0 ]; then
   "${console_cmd[@]}" --headless > "$out/console.log" 2>&1 &
   console_pid=$!
-  sleep 1  # the console's reader is matched before the first sample is written
 fi
+
+# Before the plant starts the run, every fsw's telemetry writer must have matched the console's
+# reader, so that the console sees the run from its first sample. Under DDS Security that is
+# the end of the authentication handshake (~0.5 s on an idle host, longer on a loaded one):
+# each fsw prints one line at its writer's first match (fsw/io/dds/match_watch.hpp). Bounded:
+# after match_timeout seconds the run goes on with a warning (in DIR/sil_run.log and on stderr).
+match_timeout=${FSW_SIL_MATCH_TIMEOUT_S:-15}
+wait_for_console_match() {
+  local t0=${EPOCHREALTIME/./} k log pid now
+  for k in $(seq "$followers"); do
+    log="$out/fsw.log"; [ "$k" = 1 ] || log="$out/fsw_$k.log"
+    pid=${fsw_pids[$((k - 1))]}
+    until grep -q "telemetry writer matched a reader" "$log" 2>/dev/null; do
+      if ! kill -0 "$pid" 2>/dev/null; then
+        echo "sil_run: fsw $k ended before its telemetry writer matched the console" | tee -a "$out/sil_run.log" >&2
+        break
+      fi
+      now=${EPOCHREALTIME/./}
+      if [ $((now - t0)) -ge $((match_timeout * 1000000)) ]; then
+        echo "sil_run: WARNING: fsw $k's telemetry writer matched no console reader within ${match_timeout} s;" \
+             "starting the run anyway: the console will miss its start" | tee -a "$out/sil_run.log" >&2
+        return
+      fi
+      sleep 0.02
+    done
+  done
+  now=${EPOCHREALTIME/./}
+  printf 'sil_run: console matched by %d fsw(s) after %d ms\n' "$followers" $(((now - t0) / 1000)) >> "$out/sil_run.log"
+}
 
 # The session: fsw, then the plant (which ends the run). With --console-fg it runs in the
 # background while the dashboard has the terminal.
@@ -150,10 +179,8 @@ run_session() {
     fsw_pids+=($!)
   done
   fsw_pid=${fsw_pids[0]}
-  # Under DDS Security the console's authentication handshake with the fsw takes a moment
-  # (~0.5 s measured): let it finish before the plant starts the run (the fsw counts nothing
-  # stale before its first sensor packet), so that the console sees the whole run.
-  if [ -n "$creds" ] && [ "$console" = 1 ]; then sleep 2; fi
+  # (the fsw counts nothing stale before its first sensor packet: waiting here costs nothing)
+  if [ "$console" = 1 ]; then wait_for_console_match; fi
   # Record the fsw's thread names once it is up (the control thread must be called "gnc").
   # Polled for as long as the fsw lives.
   ( while kill -0 "$fsw_pid" 2>/dev/null; do
@@ -206,9 +233,9 @@ stop_console() {  # let it take the last samples, then SIGINT (it flushes and wr
   wait "$pid" 2>/dev/null
 }
 
-rm -f "$out/sim.rc" "$out/sim.log"
+rm -f "$out/sim.rc" "$out/sim.log" "$out/sil_run.log"
 if [ "$console_fg" = 1 ]; then
-  ( sleep 1; run_session "$@" ) &
+  ( run_session "$@" ) &
   session_pid=$!
   # Started in the background to know its pid, its input taken explicitly from the terminal
   # (a background job of a script otherwise reads /dev/null).

@@ -7,7 +7,7 @@ target_include_directories(fsw_telecommand PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..
 target_link_libraries(fsw_telecommand PUBLIC fsw_interfaces fsw_dds_types PRIVATE project_warnings)
 target_compile_options(fsw_telecommand PRIVATE -fno-exceptions)
 
-add_library(fsw_dds_bridge STATIC dds_bridge.cpp crl_watch.cpp topics.cpp link_security.cpp transport_security.cpp)
+add_library(fsw_dds_bridge STATIC dds_bridge.cpp crl_watch.cpp match_watch.cpp topics.cpp link_security.cpp transport_security.cpp)
 target_link_libraries(fsw_dds_bridge PUBLIC fsw_telecommand fsw_dds_types fsw_security Threads::Threads PRIVATE project_warnings)
 target_compile_options(fsw_dds_bridge PRIVATE -fno-exceptions)
 

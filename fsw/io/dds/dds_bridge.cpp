@@ -40,6 +40,7 @@ DdsBridge::~DdsBridge() { stop(); }
 // the bridge thread (the only thread that uses the entities once started).
 bool DdsBridge::create_entities() {
   crl_.loaded(monotonic_now_ns());  // before: a change while creating is seen at the next check
+  tlm_match_.reset();
   participant_ = dds_create_participant(config_.domain_id, nullptr, nullptr);
   if (participant_ < 0) {
     participant_ = 0;
@@ -147,6 +148,7 @@ bool DdsBridge::push_telemetry(const TelemetrySample& sample) noexcept {
   s.commands_queue_full = static_cast<std::uint32_t>(commands_.overflows());
   s.commands_reader_full = static_cast<std::uint32_t>(reader_full_.load(std::memory_order_relaxed));
   s.crl_reloads = static_cast<std::uint32_t>(crl_reloads_.load(std::memory_order_relaxed));
+  s.telemetry_readers = tlm_match_.current();
   const bool ok = telemetry_.push(s);
   ring();
   return ok;
@@ -197,6 +199,8 @@ BridgeCounters DdsBridge::counters() const noexcept {
   c.crl_reload_failures = crl_reload_failures_.load();
   c.ack_lanes_recycled = lanes_recycled_.load();
   c.ack_lane_misses = lane_misses_.load();
+  c.telemetry_readers = tlm_match_.current();
+  c.telemetry_first_matches = tlm_match_.announced();
   return c;
 }
 
@@ -419,6 +423,7 @@ void DdsBridge::run() {
     drain();
     take_commands();
     update_reader_status();
+    tlm_match_.poll(tlm_writer_);
     watch_crl(monotonic_now_ns());
   }
   drain();

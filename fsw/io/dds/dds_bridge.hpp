@@ -40,6 +40,7 @@
 
 #include "interfaces/ground_port.hpp"
 #include "io/dds/crl_watch.hpp"
+#include "io/dds/match_watch.hpp"
 #include "io/dds/spsc_queue.hpp"
 #include "io/dds/telecommand.hpp"
 #include "io/dds/topics.hpp"
@@ -70,6 +71,9 @@ struct BridgeConfig {
   // The CRL file of that configuration; empty: none to watch.
   std::string crl_path;
   std::int64_t crl_check_ns = kCrlCheckPeriodNs;  // how often the bridge thread looks at its mtime
+  // The telemetry writer's first match with a reader (per participant) is announced on this
+  // descriptor (match_watch.hpp; the fsw: stderr); -1: not announced.
+  int match_announce_fd = -1;
 };
 
 struct BridgeCounters {
@@ -91,6 +95,8 @@ struct BridgeCounters {
   std::uint64_t crl_reload_failures = 0;   // recreation failed (retried each check)
   std::uint64_t ack_lanes_recycled = 0;    // a verified lane given to a newer command (its history gone)
   std::uint64_t ack_lane_misses = 0;       // a control-thread ack for a command no lane holds any more
+  std::uint64_t telemetry_readers = 0;     // readers the telemetry writer matches now
+  std::uint64_t telemetry_first_matches = 0;  // first matches announced (one per participant)
 };
 
 class DdsBridge {
@@ -100,7 +106,8 @@ class DdsBridge {
   static constexpr std::size_t kCommandDepth = 16;
   static constexpr std::size_t kAckDepth = 64;
 
-  explicit DdsBridge(const BridgeConfig& config) : config_(config), crl_(config.crl_path, config.crl_check_ns) {}
+  explicit DdsBridge(const BridgeConfig& config)
+      : config_(config), crl_(config.crl_path, config.crl_check_ns), tlm_match_(config.match_announce_fd, config.spacecraft_id) {}
   DdsBridge(const DdsBridge&) = delete;
   DdsBridge& operator=(const DdsBridge&) = delete;
   ~DdsBridge();
@@ -189,6 +196,7 @@ class DdsBridge {
   std::atomic<std::uint64_t> crl_reloads_{0};
   std::atomic<std::uint64_t> crl_reload_failures_{0};
   CrlWatch crl_;                    // bridge thread (and start()): the CRL since the participant was made
+  MatchWatch tlm_match_;            // bridge thread: the telemetry writer's readers
   // Bridge thread: the command id each verified lane holds, the next lanes to give.
   std::uint64_t lane_cmd_[kAckLanesVerified] = {};
   bool lane_used_[kAckLanesVerified] = {};
