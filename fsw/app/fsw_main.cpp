@@ -169,7 +169,8 @@ void stop_ground(fsw::io::dds::DdsBridge& bridge, const fsw::executive::Executiv
                "fsw: ground: telemetry written=%llu dropped=%llu events written=%llu dropped=%llu "
                "commands received=%llu accepted=%u rejected=%u queue_full=%llu malformed=%llu "
                "unauthentic=%llu keys_retired=%llu retire_refused=%llu reader_full=%llu crl_reloads=%llu "
-               "crl_reload_failures=%llu ack_lanes_recycled=%llu ack_lane_misses=%llu link=%s first_matches=%llu\n",
+               "crl_reload_failures=%llu ack_lanes_recycled=%llu ack_lane_misses=%llu link=%s first_matches=%llu "
+               "drain_interval_max_us=%.0f\n",
                static_cast<unsigned long long>(bc.telemetry_written),
                static_cast<unsigned long long>(bc.telemetry_dropped),
                static_cast<unsigned long long>(bc.events_written),
@@ -183,7 +184,8 @@ void stop_ground(fsw::io::dds::DdsBridge& bridge, const fsw::executive::Executiv
                static_cast<unsigned long long>(bc.crl_reloads), static_cast<unsigned long long>(bc.crl_reload_failures),
                static_cast<unsigned long long>(bc.ack_lanes_recycled),
                static_cast<unsigned long long>(bc.ack_lane_misses), bridge.insecure() ? "INSECURE" : "authenticated",
-               static_cast<unsigned long long>(bc.telemetry_first_matches));
+               static_cast<unsigned long long>(bc.telemetry_first_matches),
+               static_cast<double>(bc.drain_interval_max_ns) / 1e3);
 }
 
 void print_up(const fsw::executive::Executive& exec, const Options& o, std::int64_t base_period_ns) {

@@ -262,8 +262,9 @@ TEST(NoAllocation, ExecutiveTickWithRejectedPacketsStaleSafeAndZeroHolds) {
 TEST(NoAllocation, ExecutiveTickWithTheDdsGroundPort) {
   // The executive's calls into the DDS ground port -- telecommand servicing, a telemetry sample
   // every cycle, mode events -- on a bridge whose queues are not drained (not started): the
-  // control-thread side only, including the telemetry-queue overflow after 64 samples.
-  constexpr int kN = 200;
+  // control-thread side only, including the telemetry-queue overflow after its depth.
+  constexpr int kDepth = static_cast<int>(fsw::io::dds::DdsBridge::kTelemetryDepth);
+  constexpr int kN = kDepth / 2;
   fsw::io::dds::DdsBridge bridge(fsw::io::dds::BridgeConfig{});
   fsw::io::dds::DdsGroundPort port(&bridge);
   ExecutiveLoop loop;
@@ -274,7 +275,7 @@ TEST(NoAllocation, ExecutiveTickWithTheDdsGroundPort) {
   (void)loop.cycles(1);  // the first tick is still initialisation
   EXPECT_EQ(loop.cycles(kN), 0);
   EXPECT_EQ(loop.cycles(2 * kN), 0);
-  EXPECT_EQ(bridge.counters().telemetry_dropped, static_cast<std::uint64_t>(3 * kN + 1 - 64));
+  EXPECT_EQ(bridge.counters().telemetry_dropped, static_cast<std::uint64_t>(3 * kN + 1 - kDepth));
 }
 
 namespace {

@@ -15,6 +15,7 @@ fsw_add_gtest(test_ground_queue SOURCES test_spsc_queue.cpp LIBS fsw_dds_bridge 
 fsw_add_gtest(test_ground_telecommand SOURCES test_telecommand.cpp LIBS fsw_telecommand LABELS ground TIMEOUT 60)
 fsw_add_gtest(test_ground_bridge_allocation SOURCES test_bridge_allocation.cpp LIBS fsw_dds_bridge LABELS ground TIMEOUT 60)
 fsw_count_allocations(test_ground_bridge_allocation)
+fsw_add_gtest(test_ground_bridge_queue_depth SOURCES test_bridge_queue_depth.cpp LIBS fsw_dds_bridge LABELS ground TIMEOUT 60)
 fsw_add_gtest(test_ground_console SOURCES test_console_core.cpp LIBS ground_core LABELS ground TIMEOUT 60)
 target_compile_definitions(test_ground_console PRIVATE GROUND_SOURCE_DIR="${CMAKE_SOURCE_DIR}/ground")
 fsw_add_gtest(test_ground_can_monitor SOURCES test_can_monitor.cpp LIBS ground_can_monitor fsw_io LABELS ground TIMEOUT 60)

@@ -23,12 +23,13 @@ TEST(BridgeAllocation, ControlThreadCallsAreAllocationFree) {
   cmd.kind = fd::CommandKind::kSetRho0;
   fd::Telecommand out{};
   std::size_t ok = 0;
+  constexpr std::size_t kPushes = 2 * fd::DdsBridge::kTelemetryDepth;  // past every queue's depth
   {
     fsw::test::AllocationScope scope;
     const std::size_t mallocs0 = fsw::test::malloc_call_count();
-    for (int i = 0; i < 1000; ++i) {
+    for (std::size_t i = 0; i < kPushes; ++i) {
       ok += bridge.push_telemetry(s) ? 1u : 0u;
-      ok += bridge.push_event(fd::Severity::kWarning, 1.0 * i, "a fairly long event text that is truncated if needed") ? 1u : 0u;
+      ok += bridge.push_event(fd::Severity::kWarning, static_cast<double>(i), "a fairly long event text that is truncated if needed") ? 1u : 0u;
       ok += bridge.acknowledge(cmd, fd::Stage::kAccepted, fd::RejectReason::kNone) ? 1u : 0u;
       ok += bridge.poll_telecommand(&out) ? 1u : 0u;
       const fd::Verdict v = fd::validate_telecommand(cmd, fd::FlightState{fd::Mode::kKeep, false});
@@ -37,11 +38,11 @@ TEST(BridgeAllocation, ControlThreadCallsAreAllocationFree) {
     EXPECT_EQ(scope.allocations(), 0u);
     EXPECT_EQ(fsw::test::malloc_call_count() - mallocs0, 0u);
   }
-  // Queues are full after 64 items: the rest was dropped and counted, not blocked on.
+  // Queues are full after their depth: the rest was dropped and counted, not blocked on.
   const fd::BridgeCounters c = bridge.counters();
-  EXPECT_EQ(c.telemetry_dropped, 1000u - fd::DdsBridge::kTelemetryDepth);
-  EXPECT_EQ(c.events_dropped, 1000u - fd::DdsBridge::kEventDepth);
-  EXPECT_EQ(c.acks_dropped, 1000u - fd::DdsBridge::kAckDepth);
+  EXPECT_EQ(c.telemetry_dropped, kPushes - fd::DdsBridge::kTelemetryDepth);
+  EXPECT_EQ(c.events_dropped, kPushes - fd::DdsBridge::kEventDepth);
+  EXPECT_EQ(c.acks_dropped, kPushes - fd::DdsBridge::kAckDepth);
   EXPECT_GT(ok, 0u);
 }
 

@@ -84,3 +84,26 @@ TEST(SpscQueue, ConcurrentProducerConsumer) {
   EXPECT_EQ(received, accepted);
   EXPECT_EQ(accepted + q.overflows(), kItems);
 }
+
+// drain() takes at most the capacity per call, however fast the producer refills the queue: here
+// the sink pushes a new item for every one it is handed (a producer keeping pace with the
+// consumer), so a loop "pop until empty" would never return. Items come out in order.
+TEST(SpscQueue, DrainIsBoundedByTheCapacityWhateverTheProducerDoes) {
+  static SpscQueue<std::uint64_t, 64> q;
+  std::uint64_t next = 0;
+  while (q.push(next)) ++next;  // full: 0..63
+  std::uint64_t expected = 0;
+  bool ordered = true;
+  const std::size_t taken = q.drain([&](const std::uint64_t& v) {
+    ordered = ordered && v == expected++;
+    EXPECT_TRUE(q.push(next++));  // refilled at once
+  });
+  EXPECT_EQ(taken, 64u);
+  EXPECT_TRUE(ordered);
+  EXPECT_EQ(q.size(), 64u);  // the refills wait for the next pass
+  EXPECT_EQ(q.overflows(), 1u);  // the push that found it full at the start
+  // A smaller bound, and an empty queue.
+  EXPECT_EQ(q.drain([](const std::uint64_t&) {}, 10), 10u);
+  EXPECT_EQ(q.drain([](const std::uint64_t&) {}), 54u);
+  EXPECT_EQ(q.drain([](const std::uint64_t&) {}), 0u);
+}

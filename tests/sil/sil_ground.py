@@ -102,7 +102,7 @@ def check_telemetry_accounted(a, s, rows):
     property of the product, and none is asserted. What is asserted is that each loss is counted,
     exactly, where it happened:
       - in flight: the control thread finds the starved bridge thread's queue full
-        (DdsBridge::kTelemetryDepth = 64: 0.15 s here, 64 s at the flight rate); the fsw's exit
+        (DdsBridge::kTelemetryDepth = 1024: 2.5 s here, 1024 s at the flight rate); the fsw's exit
         line and telemetry_dropped count it;
       - at the console: a follower silent for longer than --lost is LOST and its first
         RESYNC_SAMPLES - 1 samples after it are held ("unconfirmed"), exactly that many per rejoin;

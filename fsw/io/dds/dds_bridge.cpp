@@ -201,6 +201,7 @@ BridgeCounters DdsBridge::counters() const noexcept {
   c.ack_lane_misses = lane_misses_.load();
   c.telemetry_readers = tlm_match_.current();
   c.telemetry_first_matches = tlm_match_.announced();
+  c.drain_interval_max_ns = drain_interval_max_ns_.load();
   return c;
 }
 
@@ -292,24 +293,25 @@ void DdsBridge::watch_crl(std::int64_t now_ns) {
   }
 }
 
-void DdsBridge::drain() {
-  TelemetrySample s{};
-  while (telemetry_.pop(&s)) {
-    if (dds_write(tlm_writer_, &s) < 0) {
-      write_errors_.fetch_add(1);
-    } else {
-      telemetry_written_.fetch_add(1);
-    }
+void DdsBridge::write_telemetry(const TelemetrySample& s) {
+  if (dds_write(tlm_writer_, &s) < 0) {
+    write_errors_.fetch_add(1);
+  } else {
+    telemetry_written_.fetch_add(1);
   }
-  EventItem e{};
-  while (events_.pop(&e)) {
-    write_event(e);
-  }
-  AckItem a{};
-  while (acks_.pop(&a)) {
+}
+
+// One pass over the control thread's queues, at most one queue depth of each: bounded whatever
+// the control thread pushes meanwhile, so that it cannot keep this thread away from the
+// commands and the CRL. True if an item is left (the next pass then starts without waiting).
+bool DdsBridge::drain() {
+  telemetry_.drain([this](const TelemetrySample& s) { write_telemetry(s); });
+  events_.drain([this](const EventItem& e) { write_event(e); });
+  acks_.drain([this](AckItem a) {
     a.lane = lane_of(a.cmd_id);
     write_ack(a);
-  }
+  });
+  return telemetry_.size() + events_.size() + acks_.size() > 0;
 }
 
 // Authenticates c (advancing its key's sequence number). kNone: c is verified (or the link
@@ -415,12 +417,21 @@ void DdsBridge::run() {
   timespec wait{};
   wait.tv_sec = static_cast<time_t>(wait_ns / 1000000000);
   wait.tv_nsec = static_cast<long>(wait_ns % 1000000000);
+  const timespec no_wait{};
+  bool backlog = false;
+  std::int64_t last_pass_ns = monotonic_now_ns();
   while (!stop_.load()) {
-    if (::ppoll(&p, 1, &wait, nullptr) > 0) {
+    if (::ppoll(&p, 1, backlog ? &no_wait : &wait, nullptr) > 0) {
       std::uint64_t v = 0;
       [[maybe_unused]] const ssize_t n = ::read(doorbell_, &v, sizeof v);
     }
-    drain();
+    // The queue holds what the control thread makes between two passes: this is how long.
+    const std::int64_t now_ns = monotonic_now_ns();
+    if (now_ns - last_pass_ns > drain_interval_max_ns_.load(std::memory_order_relaxed)) {
+      drain_interval_max_ns_.store(now_ns - last_pass_ns, std::memory_order_relaxed);
+    }
+    last_pass_ns = now_ns;
+    backlog = drain();
     take_commands();
     update_reader_status();
     tlm_match_.poll(tlm_writer_);

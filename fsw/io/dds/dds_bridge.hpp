@@ -97,11 +97,20 @@ struct BridgeCounters {
   std::uint64_t ack_lane_misses = 0;       // a control-thread ack for a command no lane holds any more
   std::uint64_t telemetry_readers = 0;     // readers the telemetry writer matches now
   std::uint64_t telemetry_first_matches = 0;  // first matches announced (one per participant)
+  std::int64_t drain_interval_max_ns = 0;  // longest time between two passes over the queues
 };
 
 class DdsBridge {
  public:
-  static constexpr std::size_t kTelemetryDepth = 64;
+  // The telemetry queue holds what the control thread makes between two passes of the bridge
+  // thread, so its depth is the highest sample rate times the longest interval between passes
+  // to be ridden out. Rates: 10 Hz in flight (a sample every step at most); the lockstep SIL
+  // runs as fast as the host allows, up to ~25 kHz measured here with a sample every step.
+  // Interval: 1 ms when the thread gets the CPU, up to 25 ms measured (drain_interval_max) on
+  // this 2-core host with two CPU-bound processes beside the SIL, the scheduler's slices. 64
+  // covered 2.6 ms at 25 kHz and dropped 0.5-5 % there; 1024 covers 40 ms at 25 kHz (100 s in
+  // flight), 400 kB. Longer starvation still drops, counted (telemetry_dropped).
+  static constexpr std::size_t kTelemetryDepth = 1024;
   static constexpr std::size_t kEventDepth = 64;
   static constexpr std::size_t kCommandDepth = 16;
   static constexpr std::size_t kAckDepth = 64;
@@ -157,7 +166,8 @@ class DdsBridge {
   void update_reader_status();
   void run();
   void ring() noexcept;
-  void drain();
+  bool drain();
+  void write_telemetry(const TelemetrySample& s);
   void take_commands();
   void take_one(const formation_ground_Telecommand& sample);
   RejectReason verify(const Telecommand& c, const formation_ground_Telecommand& sample);
@@ -204,6 +214,7 @@ class DdsBridge {
   std::uint32_t next_refused_lane_ = 0;
   std::atomic<std::uint64_t> lanes_recycled_{0};
   std::atomic<std::uint64_t> lane_misses_{0};
+  std::atomic<std::int64_t> drain_interval_max_ns_{0};
 };
 
 std::int64_t monotonic_now_ns() noexcept;

@@ -45,6 +45,20 @@ class SpscQueue {
     return true;
   }
 
+  // Consumer side: pops items and hands each to sink(const T&) until the queue is empty or max
+  // items were taken (default: the capacity). Bounded whatever the producer does meanwhile.
+  // Returns how many were taken.
+  template <typename Sink>
+  std::size_t drain(Sink&& sink, std::size_t max = N) noexcept {
+    std::size_t n = 0;
+    T item{};
+    while (n < max && pop(&item)) {
+      sink(item);
+      ++n;
+    }
+    return n;
+  }
+
   std::size_t size() const noexcept {
     const std::uint64_t head = head_.load(std::memory_order_acquire);
     const std::uint64_t tail = tail_.load(std::memory_order_acquire);
