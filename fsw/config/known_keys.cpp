@@ -115,7 +115,10 @@ void collect(const std::string& file, std::span<const TableSchema> schema, const
     if (self != nullptr && self->accepts(key)) continue;
     if (const TableSchema* sub = find_table(schema, joined(name, key))) {
       if (const toml::table* st = node.as_table()) collect(file, schema, *st, sub->name, out);
-      continue;  // a schema table that is not a table: the reader reports the type
+      if (const toml::array* a = node.as_array(); a != nullptr && a->is_array_of_tables()) {
+        for (const toml::node& e : *a) collect(file, schema, *e.as_table(), sub->name, out);  // [[faults]]
+      }
+      continue;  // a schema table that is neither: the reader reports the type
     }
     out->push_back(describe(file, schema, name, key, node));
   }

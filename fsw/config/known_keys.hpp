@@ -13,7 +13,8 @@
 
 namespace fsw::config {
 
-// One table of a file: its name ("fsw", or "fsw.pd" for a table inside [fsw]) and its keys.
+// One table of a file: its name ("fsw", or "fsw.pd" for a table inside [fsw]) and its keys; an
+// array of tables ([[faults]]) has one schema for every entry.
 struct TableSchema {
   std::string_view name;
   std::span<const std::string_view> keys;

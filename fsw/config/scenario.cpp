@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "config/fault_parse.hpp"
 #include "config/known_keys.hpp"
 #include "config/table_reader.hpp"
 #include "interfaces/can_bus.hpp"
@@ -34,6 +35,7 @@ constexpr TableSchema kSilFile[] = {
     {"scenario", kScenarioKeys}, {"sil", kSilKeys},       {"sensors", kSensorsKeys},
     {"thrusters", kThrustersKeys}, {"fsw", kFswKeys},     {"fsw.pd", kFswPdKeys},
     {"reconfiguration", kReconfigurationKeys}, {"vehicle", kVehicleKeys}, {"fleet", kFleetKeys},
+    {"faults", kFaultKeys},  // [[faults]], an array of tables (fsw/config/fault_table.hpp)
 };
 
 // The paper file (cho2013.toml): every key required.
@@ -176,6 +178,19 @@ VehicleTable parse_vehicle(const TableReader& r) {
                       r.number("beta2", negative())};
 }
 
+// The two-thruster vehicle's plant (sim/plant/reconfig_plant.hpp) has no thruster fault model.
+void refuse_thruster_faults_of_reconfiguration(const SilScenario& s) {
+  if (!s.scenario.is_reconfiguration()) return;
+  for (std::size_t i = 0; i < s.faults.size(); ++i) {
+    if (s.faults[i].is_thruster()) {
+      throw ConfigError(s.path + ": [faults[" + std::to_string(i) + "]].kind = \"" +
+                        std::string(fault_kind_name(s.faults[i].kind)) +
+                        "\": thruster faults are not modelled for [scenario].kind = \"reconfiguration\" "
+                        "(accepted there: \"sensor_dropout\", \"sensor_bias\")");
+    }
+  }
+}
+
 }  // namespace
 
 std::string SilScenario::paper_path() const {
@@ -185,7 +200,9 @@ std::string SilScenario::paper_path() const {
 SilScenario load_sil_scenario(const std::string& path) {
   const toml::table root = parse_toml_file(path);
   for (const TableSchema& t : kSilFile) {
-    if (t.name.find('.') == std::string_view::npos) require_table_type(path, root, std::string(t.name).c_str());
+    if (t.name.find('.') == std::string_view::npos && t.name != "faults") {
+      require_table_type(path, root, std::string(t.name).c_str());
+    }
   }
   reject_unknown(path, root, kSilFile);
   const auto table = [&](const char* name) { return reader(path, root, kSilFile, name); };
@@ -204,6 +221,8 @@ SilScenario load_sil_scenario(const std::string& path) {
                       "[scenario].kind = \"reconfiguration\")");
   }
   s.fleet = parse_fleet(table("fleet"));
+  s.faults = parse_faults(path, root, s.fleet.followers, find_table(kSilFile, "faults"));
+  refuse_thruster_faults_of_reconfiguration(s);
   return s;
 }
 

@@ -8,7 +8,7 @@
 // Two kinds of file:
 //   a SIL scenario (*_sil.toml): [scenario], [sil], [sensors], [thrusters], [fsw], [fsw.pd],
 //     [fleet] and, for the two-thruster reconfiguration (Yoshimura 2018), [reconfiguration] and
-//     [vehicle] (the two together);
+//     [vehicle] (the two together); [[faults]] (fsw/config/fault_table.hpp);
 //   the formation-keeping paper file (cho2013.toml, Cho & Udwadia 2013, Section V): [earth],
 //     [leader], [follower], [formation], [attitude], [control], [pd], [run].
 #pragma once
@@ -19,7 +19,9 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "config/fault_table.hpp"
 #include "config/fleet_table.hpp"
 #include "interfaces/thruster_layout.hpp"
 
@@ -146,6 +148,7 @@ struct SilScenario {
   std::optional<ReconfigurationTable> reconfiguration;  // with [vehicle]
   std::optional<VehicleTable> vehicle;
   FleetTable fleet;  // [fleet] (absent: one follower)
+  std::vector<FaultEntry> faults;  // [[faults]] (absent: none), plant only
   std::string paper_path() const;  // [scenario].paper next to this file
 };
 

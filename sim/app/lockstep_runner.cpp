@@ -59,8 +59,8 @@ struct LockstepRunner::LogBlock {
 };
 
 struct LockstepRunner::Follower {
-  Follower(const FollowerLink& l, io::LcmBus* out, std::uint64_t seed, std::size_t expected)
-      : link(l), sensor_out(out, link.names.sensor, &formation_sensor_t_encode), rng(seed) {
+  Follower(const FollowerLink& l, io::LcmBus* out, std::uint64_t seed, std::size_t expected, FollowerFaults fl)
+      : link(l), sensor_out(out, link.names.sensor, &formation_sensor_t_encode), rng(seed), faults(std::move(fl)) {
     rec.id = l.id;
     rec.latency_us.reserve(expected);
     rec.fsw_cycle_us.reserve(expected);
@@ -72,10 +72,10 @@ struct LockstepRunner::Follower {
   gnc::Vec3 gauss3(double sigma) {
     return gnc::Vec3(sigma * normal(rng), sigma * normal(rng), sigma * normal(rng));
   }
-  // The current step is closed: its command set is in, and the status it waits for (its own,
-  // or with status_lag 1 the previous step's) is in or not due.
+  // The current step is closed: its command set is in (or none is due: its packet was dropped),
+  // and the status it waits for (its own, or with status_lag 1 the previous step's) is in or not due.
   bool closed(int status_lag) const {
-    return rec.lost || (complete && block(step - status_lag).status_settled());
+    return rec.lost || ((complete || dropped) && block(step - status_lag).status_settled());
   }
   // Step s's block; blocks of steps s - 3 and older are written out (or never opened).
   LogBlock& block(std::int64_t s) { return ring[static_cast<std::size_t>(((s % 3) + 3) % 3)]; }
@@ -88,6 +88,8 @@ struct LockstepRunner::Follower {
   io::ThrusterCommandAssembler assembler;
   std::mt19937_64 rng;
   std::normal_distribution<double> normal{0.0, 1.0};
+  FollowerFaults faults;
+  bool dropped = false;  // the current step's packet was not sent (sensor_dropout)
   std::int64_t consecutive_missed = 0;
   FollowerRecord rec;
   bool complete = false;
@@ -109,7 +111,8 @@ LockstepRunner::LockstepRunner(const LockstepSettings& settings, const std::vect
   const auto expected = static_cast<std::size_t>(std::min<std::int64_t>(s_.n_steps + 1, std::int64_t{1} << 22));
   for (const auto& l : followers) {
     f_.push_back(std::make_unique<Follower>(l, l.sensor_bus != nullptr ? l.sensor_bus : links.out,
-                                            follower_seed(s_.noise.seed, l.id), expected));
+                                            follower_seed(s_.noise.seed, l.id), expected,
+                                            FollowerFaults(l.id, s_.faults, s_.max_thrust)));
   }
   positions_.resize(f_.size());
   r_.step_us.reserve(expected);
@@ -174,6 +177,7 @@ formation_sensor_t LockstepRunner::sensor_packet(Follower& f, std::int64_t k) {
     u = (u + 0.5 * gnc::quat_E1(u).transpose() * f.gauss3(s_.noise.attitude)).normalized();
     w += f.gauss3(s_.noise.rate);
   }
+  f.faults.bias(x.leader_r, x.leader_v, &X, &Xd);  // sensor_bias, if active
   const gnc::Vec4 ud = 0.5 * gnc::quat_E1(u).transpose() * w;  // Eq. (20) inverted
   for (int i = 0; i < 3; ++i) {
     m.leader_r[i] = x.leader_r(i);
@@ -195,9 +199,16 @@ void LockstepRunner::publish_sensors(std::int64_t k, double* t) {
     f->heard = false;
     f->step = k + s_.k0;
     f->cur().start(f->step, *t);  // its slot's former step, three back, is written
+    f->faults.begin_step(static_cast<double>(f->step) * s_.dt, stderr);
+    f->dropped = false;
     if (f->rec.lost) continue;
-    const formation_sensor_t m = sensor_packet(*f, k);
+    const formation_sensor_t m = sensor_packet(*f, k);  // drawn even if dropped: the noise stream goes on
     *t = m.t;
+    if (f->faults.packet_dropped()) {  // sensor_dropout: not sent, not logged
+      f->dropped = true;
+      f->faults.count_dropped();
+      continue;
+    }
     f->cur().sensor = m;
     f->cur().has_sensor = true;
     if (!f->sensor_out.publish(m)) {
@@ -260,6 +271,10 @@ void LockstepRunner::take_frame(Follower& f, const io::CanFrame& fr, std::int64_
   } else {
     ++f.rec.late_sets;
   }
+}
+
+bool LockstepRunner::any_dropped() const {
+  return std::any_of(f_.begin(), f_.end(), [](const auto& f) { return f->dropped && !f->rec.lost; });
 }
 
 bool LockstepRunner::step_closed() const {
@@ -364,7 +379,7 @@ void LockstepRunner::count_misses(std::int64_t k, double t, Clock::time_point t_
   const bool fleet_rule = f_.size() > 1 && s_.realtime <= 0.0;
   for (auto& f : f_) {
     if (f->rec.lost) continue;
-    if (f->complete) {
+    if (f->complete || f->dropped) {  // a dropped packet asks for no command
       f->consecutive_missed = 0;
       continue;
     }
@@ -456,10 +471,16 @@ RunRecord LockstepRunner::run(const volatile std::sig_atomic_t& stop) {
     count_misses(k, t, t_pub);
     if (r_.fsw_lost) break;
     if (s_.realtime > 0.0) std::this_thread::sleep_until(deadline);
+    // A dropped packet's step lasts at least dt of wall time: the fsw counts its stale-data limit
+    // in its own wall-clock ticks, and a gap that passed in no time would be no gap to it.
+    if (s_.realtime <= 0.0 && any_dropped()) {
+      std::this_thread::sleep_until(t_pub + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s_.dt)));
+    }
     for (auto& f : f_) {
       const bool commanded = f->complete && !f->rec.lost;
       if (!commanded) f->thrust.fill(0.0);
-      const StepUse use = f->link.plant->advance(s_.dt, f->thrust, commanded);
+      const StepUse use = f->link.plant->advance(s_.dt, f->thrust, commanded, f->faults.stuck());
+      f->faults.account(use);
       f->rec.delta_v += use.delta_v;
       f->rec.energy += use.energy;
       f->rec.impulse += use.impulse;
@@ -482,6 +503,8 @@ RunRecord LockstepRunner::run(const volatile std::sig_atomic_t& stop) {
   r_.steps_done = k;
   r_.safety = safety_.json();
   for (auto& f : f_) {
+    f->faults.finish(static_cast<double>(last) * s_.dt, stderr);
+    f->rec.faults = f->faults.json();
     f->rec.frames_rejected = f->assembler.counters().frames_rejected;
     r_.followers.push_back(f->rec);
   }

@@ -22,6 +22,7 @@
 #include <random>
 #include <vector>
 
+#include "app/fault_injector.hpp"
 #include "app/fleet_safety.hpp"
 #include "app/fleet_setup.hpp"
 #include "app/lcm_log_writer.hpp"
@@ -58,6 +59,8 @@ struct LockstepSettings {
   std::int64_t track_every = 0;  // >0: record the fleet track every this many steps
   int status_lag = 1;          // step k closes on status k - status_lag (0 or 1, see above)
   int deaf_status_of = 0;      // fault injection (tests): never listen to this follower's status
+  std::vector<config::FaultEntry> faults;  // [[faults]] of the scenario (app/fault_injector.hpp)
+  double max_thrust = 0.0;     // N, [thrusters].max_thrust (a stuck-on thruster's level is of it)
 };
 
 // What one follower's run did.
@@ -75,6 +78,7 @@ struct FollowerRecord {
   formation_fsw_status_t last_status{};
   std::vector<double> latency_us;    // packet published -> command set complete
   std::vector<double> fsw_cycle_us;  // the fsw's own tick time, from its status (compute_ns)
+  nlohmann::json faults = nlohmann::json::array();  // FollowerFaults::json()
 };
 
 // One row of the fleet track (for the report: paths in the leader's Hill frame, min distance).
@@ -133,6 +137,7 @@ class LockstepRunner {
   void drain(Follower& f, std::int64_t step, Clock::time_point t_pub);
   void take_status(Follower& f, formation_fsw_status_t st);
   bool step_closed() const;
+  bool any_dropped() const;
   void wait_for_last_status(Clock::time_point deadline, const volatile std::sig_atomic_t& stop);
   void wait_for_commands(std::int64_t step, Clock::time_point t_pub, Clock::time_point deadline,
                          const volatile std::sig_atomic_t& stop);

@@ -48,6 +48,7 @@ void add_follower(nlohmann::json& j, const SilPlant& plant, const FollowerRecord
   j["late_command_sets"] = f.late_sets;
   j["fsw_status_missing"] = f.status_missing;
   j["can_frames_rejected"] = f.frames_rejected;
+  j["faults"] = f.faults;  // [[faults]] of this follower (app/fault_injector.hpp)
   if (f.have_status) j["fsw_last_status"] = last_status(f.last_status);
 }
 

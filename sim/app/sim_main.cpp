@@ -120,6 +120,12 @@ bool load_scenario(const Options& o, fsw::sim::SimScenario* s) {
     }
     s->fleet.followers = o.followers;
   }
+  try {
+    fsw::config::check_fault_followers(o.scenario_path, s->file.faults, s->fleet.followers);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sim: %s\n", e.what());
+    return false;
+  }
   return true;
 }
 
@@ -138,6 +144,8 @@ fsw::sim::LockstepSettings lockstep_settings(const Options& o, const fsw::sim::S
   l.track_every = o.track_path.empty() ? 0 : o.track_every;
   l.status_lag = o.status_lag;
   l.deaf_status_of = o.deaf_status_of;
+  l.faults = s.file.faults;
+  l.max_thrust = s.file.thrusters.max_thrust;
   l.noise = {sensors.noise, s.file.sil.seed, sensors.position_sigma, sensors.velocity_sigma, sensors.attitude_sigma,
              sensors.rate_sigma};
   return l;

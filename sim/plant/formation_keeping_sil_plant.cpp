@@ -29,8 +29,9 @@ void FormationKeepingSilPlant::record_truth(std::int64_t k, std::int64_t n_steps
   e4_.add(last_.e4, in_last5);
 }
 
-StepUse FormationKeepingSilPlant::advance(double dt, const Thrusts& thrust, bool /*commanded*/) {
-  return plant_.advance(dt, thrust);
+StepUse FormationKeepingSilPlant::advance(double dt, const Thrusts& thrust, bool /*commanded*/,
+                                          const ThrusterOverrides& stuck) {
+  return plant_.advance(dt, thrust, stuck);
 }
 
 void FormationKeepingSilPlant::print_progress(std::FILE* out, int pct, double t, std::int64_t missed,

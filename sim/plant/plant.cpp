@@ -49,7 +49,8 @@ interfaces::Wrench Plant::delivered_wrench(const std::array<double, interfaces::
 
 gnc::Vec4 Plant::quaternion_rate() const { return 0.5 * gnc::quat_E1(s_.u).transpose() * s_.w; }
 
-StepUse Plant::advance(double dt, const std::array<double, interfaces::kNumThrusters>& thrust_in) {
+StepUse Plant::advance(double dt, const std::array<double, interfaces::kNumThrusters>& thrust_in,
+                       const ThrusterOverrides& overrides) {
   StepUse use{};
   std::array<double, interfaces::kNumThrusters> thrust{};
   for (std::size_t i = 0; i < thrust.size(); ++i) {
@@ -57,7 +58,10 @@ StepUse Plant::advance(double dt, const std::array<double, interfaces::kNumThrus
     thrust[i] = std::clamp(t, 0.0, c_.max_thrust);
     use.limited = use.limited || thrust[i] != thrust_in[i];
     thrust[i] *= 1.0 + c_.thrust_scale_error[i];  // what the thruster delivers
-    use.impulse += thrust[i] * dt;
+    use.slot_as_commanded[i] = thrust[i] * dt;
+    if (overrides.forced[i]) thrust[i] = overrides.thrust[i];  // stuck, whatever is commanded
+    use.slot_impulse[i] = thrust[i] * dt;
+    use.impulse += use.slot_impulse[i];
   }
   const interfaces::Wrench w = delivered_wrench(thrust);
   const gnc::Vec3 f_body(w.force[0], w.force[1], w.force[2]);

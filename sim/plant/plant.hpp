@@ -4,7 +4,8 @@
 //             u' = 1/2 E1(u)^T omega (Eq. 20 inverted), J omega' = tau - omega x J omega
 //   actuators: the 12 thrusters of fsw/interfaces/thruster_layout.hpp, thrust limited to
 //             [0, max_thrust], scaled by (1 + thrust_scale_error), along directions tilted by
-//             the misalignment angles, held constant (body frame) over the control step
+//             the misalignment angles, held constant (body frame) over the control step; a
+//             stuck thruster (ThrusterOverrides) delivers its forced thrust instead
 //   integrator: classical RK4 with a fixed number of sub-steps per control step (quaternion
 //             renormalised after each sub-step).
 // Not flight code: it may allocate, but it does not need to.
@@ -46,18 +47,31 @@ struct PlantState {
   gnc::Vec3 w = gnc::Vec3::Zero();   // body rate, rad/s
 };
 
+using ThrusterArray = std::array<double, interfaces::kNumThrusters>;
+
+// Thrusters whose delivered thrust is forced whatever their command (a stuck-off thruster: 0; a
+// stuck-on one: level x max_thrust; sim/app/fault_injector.hpp): thrust[i] replaces, for
+// thruster i with forced[i], what the limited and scaled command would have delivered.
+struct ThrusterOverrides {
+  std::array<bool, interfaces::kNumThrusters> forced{};
+  ThrusterArray thrust{};  // N
+};
+
 struct StepUse {          // what one step's thrust cost
   double delta_v = 0.0;   // |F_net| / m * dt, m/s
   double energy = 0.0;    // |F_net / m|^2 * dt, m^2/s^3 (the papers' integral of u^T u)
   double impulse = 0.0;   // sum of thrusts * dt, N s
   bool limited = false;   // a thrust was clipped to [0, max_thrust]
+  ThrusterArray slot_impulse{};      // delivered by each thruster, N s
+  ThrusterArray slot_as_commanded{}; // what each would have delivered without an override, N s
 };
 
 class Plant {
  public:
   Plant(const PlantConfig& config, const PlantState& initial);
-  // Advances by dt holding the thrusts (N, one per thruster).
-  StepUse advance(double dt, const std::array<double, interfaces::kNumThrusters>& thrust);
+  // Advances by dt holding the thrusts (N, one per thruster), with the overridden thrusters forced.
+  StepUse advance(double dt, const std::array<double, interfaces::kNumThrusters>& thrust,
+                  const ThrusterOverrides& overrides = {});
   const PlantState& state() const { return s_; }
   gnc::Vec4 quaternion_rate() const;  // u' = 1/2 E1^T omega
   const PlantConfig& config() const { return c_; }

@@ -35,7 +35,8 @@ void ReconfigSilPlant::record_status(const formation_fsw_status_t& st) {
   if (reconfig) ++reconfig_status_steps_;
 }
 
-StepUse ReconfigSilPlant::advance(double dt, const Thrusts& thrust, bool commanded) {
+StepUse ReconfigSilPlant::advance(double dt, const Thrusts& thrust, bool commanded,
+                                  const ThrusterOverrides& /*stuck*/) {  // refused by the scenario
   double other = 0.0;
   const ReconfigStepUse ru = plant_.advance(dt, thrust, &other);
   if (commanded) {

@@ -27,7 +27,7 @@ class ReconfigSilPlant final : public SilPlant {
   PlantState eci_state() const override { return plant_.eci_state(); }
   void record_truth(std::int64_t k, std::int64_t n_steps) override;
   void record_status(const formation_fsw_status_t& status) override;
-  StepUse advance(double dt, const Thrusts& thrust, bool commanded) override;
+  StepUse advance(double dt, const Thrusts& thrust, bool commanded, const ThrusterOverrides& stuck) override;
   double elapsed() const override { return plant_.state().t - start_t_; }
   double period() const override;
   void print_progress(std::FILE* out, int pct, double t, std::int64_t missed, double wall_s) const override;

@@ -40,8 +40,9 @@ class SilPlant {
   // A status of the fsw, as received (before the log zeroes its wall-clock fields).
   virtual void record_status(const formation_fsw_status_t& status) = 0;
   // Advances by dt holding the bus thrusts; `commanded`: they are this step's command set
-  // (false: zero thrust after a missed step).
-  virtual StepUse advance(double dt, const Thrusts& thrust, bool commanded) = 0;
+  // (false: zero thrust after a missed step); `stuck`: the thrusters a fault forces (none is
+  // forced on a plant without a thruster fault model: the scenario refuses such faults there).
+  virtual StepUse advance(double dt, const Thrusts& thrust, bool commanded, const ThrusterOverrides& stuck) = 0;
 
   // Simulated time since the run started, s.
   virtual double elapsed() const = 0;

@@ -21,3 +21,6 @@ add_test(NAME config.cli_rejects_unknown_keys
                  bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_rejects_unknown_keys.sh $<TARGET_FILE_DIR:sim>
                  ${CMAKE_SOURCE_DIR}/sim/scenarios ${CMAKE_CURRENT_BINARY_DIR}/cli_unknown_keys)
 set_tests_properties(config.cli_rejects_unknown_keys PROPERTIES LABELS unit TIMEOUT 60 SKIP_RETURN_CODE 77)
+# [[faults]]: every bad entry refused naming file, entry, key, value and range; overlaps refused.
+fsw_add_gtest(test_fault_table SOURCES test_fault_table.cpp LIBS fsw_config LABELS unit TIMEOUT 60)
+target_compile_definitions(test_fault_table PRIVATE FSW_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/sim/scenarios")

@@ -122,6 +122,15 @@ TEST(ScenarioKeys, KeyInTheWrongTablePointsToItsTable) {
   EXPECT_EQ(paper_error(paper).find(paper + ": [sil]: unknown table (did you mean ["), 0u) << paper_error(paper);
 }
 
+TEST(ScenarioKeys, MisspelledKeyOfAFaultEntryNamesTheNearest) {
+  const std::string path = write_file("fault_key.toml", "[[faults]]\nkind = \"sensor_dropout\"\nfollower = 1\n"
+                                                        "start = 0.0\n\n[[faults]]\nkind = \"sensor_dropout\"\n"
+                                                        "follower = 1\nstart = 5.0\nedn = 6.0\n");
+  EXPECT_EQ(sil_error(path), path + ": [faults].edn: unknown key (did you mean [faults].end?) (line 10)");
+  const std::string table = write_file("fault_table.toml", "[[fault]]\nkind = \"sensor_dropout\"\n");
+  EXPECT_EQ(sil_error(table), table + ": [fault]: unknown table (did you mean [faults]?) (line 1)");
+}
+
 TEST(ScenarioKeys, TheFirstUnknownNameInTheFileIsReportedWithTheCountOfTheOthers) {
   // toml++ keeps keys sorted (alpha < zeta); the report follows the file's lines.
   const std::string path = write_file("two_unknown.toml", "[fsw]\nzeta = 1\nalpha = 0.002\nalpah = 2\n[sill]\n");

@@ -3,3 +3,6 @@ fsw_add_gtest(test_plant SOURCES test_plant.cpp LIBS sim_plant sim_reference fsw
 # The fleet's placement (PCO phases, nested radii, explicit states, pointing at the leader),
 # per-follower noise seeds and the inter-follower safety record.
 fsw_add_gtest(test_fleet_plant SOURCES test_fleet_plant.cpp LIBS sim_fleet fsw_executive LABELS plant TIMEOUT 120)
+# The stuck thrusters of [[faults]], open loop: the impulse a fault removes or adds and the
+# follower's delta-v against the commands (sim/app/fault_injector.hpp).
+fsw_add_gtest(test_thruster_faults SOURCES test_thruster_faults.cpp LIBS sim_fleet LABELS plant TIMEOUT 60)

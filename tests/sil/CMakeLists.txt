@@ -11,6 +11,17 @@ target_compile_definitions(test_sil PRIVATE
   FSW_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/sim/scenarios")
 add_dependencies(test_sil fsw sim)
 
+# [[faults]] in the loop: stuck thrusters, a sensor dropout sending one follower of two SAFE, a
+# sensor bias shifting the formation (tests/sil/test_faults.cpp; the bias case flies 2 P_L twice).
+fsw_add_gtest(test_sil_faults SOURCES test_faults.cpp LIBS nlohmann_json::nlohmann_json LABELS sil TIMEOUT 900
+              LONG_TESTS SilFaults.SensorBiasShiftsTheFormationByTheBias)
+target_compile_definitions(test_sil_faults PRIVATE
+  FSW_SIL_RUN="${CMAKE_CURRENT_SOURCE_DIR}/sil_run.sh"
+  FSW_BIN_DIR="$<TARGET_FILE_DIR:fsw>"
+  FSW_SIL_OUT_DIR="${_sil_out}"
+  FSW_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/sim/scenarios")
+add_dependencies(test_sil_faults fsw sim)
+
 # The ground link closed loop (tests/sil/sil_ground.py): telecommands from ground-console change
 # rho0 (2 km -> 1.5 km) and the pointing target of the running fsw, and start a two-thruster
 # reconfiguration planned from the measured state; the formation follows.
