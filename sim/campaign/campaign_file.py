@@ -22,6 +22,11 @@
     dist = "uniform"                                   # uniform: mean + U(-half_width, half_width)
     half_width = 0.02
 
+    [faults.thruster_stuck_off]                        # optional: per fault kind, its probability per run
+    probability = 0.2                                  # and the dispersion of its parameters (FAULT_KEYS)
+    start_s = [10.0, 200.0]                            # window start, uniform in [lo, hi] (mission time)
+    duration_s = [5.0, 60.0]                           # window length, uniform in [lo, hi]
+
     [criteria]                                         # a run passes when every figure <= its limit
     e1_last5_m = 0.1
     end_mode = "KEEP"
@@ -65,6 +70,19 @@ MAX_THRUST_MISALIGNMENT_RAD = 0.1
 # Dispersions the plant does not have: refused with this reason instead of being ignored.
 UNSUPPORTED = {}
 
+# [faults.KIND]: the plant's fault kinds (fsw/config/fault_table.hpp), each drawn at most once per
+# run with `probability`, its window [start, start + duration) with start uniform in start_s and
+# duration uniform in duration_s, a thruster kind's slot uniform over the 12 thrusters
+# (thruster_stuck_on: over the 11 others when thruster_stuck_off is drawn too, as one thruster
+# cannot be both), thruster_stuck_on's level uniform in `level`, sensor_bias's position_m normal
+# with sigma_m per Hill axis, truncated at bound sigmas.
+FAULT_KINDS = ["sensor_bias", "sensor_dropout", "thruster_stuck_off", "thruster_stuck_on"]
+FAULT_COMMON = ["probability", "start_s", "duration_s"]
+FAULT_KEYS = {"thruster_stuck_off": FAULT_COMMON, "thruster_stuck_on": FAULT_COMMON + ["level"],
+              "sensor_dropout": FAULT_COMMON, "sensor_bias": FAULT_COMMON + ["sigma_m", "bound"]}
+NUM_THRUSTERS = 12                 # fsw/interfaces/thruster_layout.hpp, kNumThrusters
+MAX_SENSOR_BIAS_M = 100.0          # fsw/config/fault_table.hpp, kMaxSensorBiasM
+
 SENSOR_KEYS = {"noise": bool, "position_sigma": float, "velocity_sigma": float,
                "attitude_sigma": float, "rate_sigma": float}
 
@@ -79,7 +97,7 @@ CRITERIA_KEYS = ["end_mode"] + FIGURES
 DISPERSION_KEYS = {"normal": ["dist", "mean", "sigma", "bound"], "uniform": ["dist", "mean", "half_width"]}
 # The tables of the file and their keys ([dispersions.NAME] has the keys of its dist).
 TABLES = {"campaign": CAMPAIGN_KEYS, "sensors": list(SENSOR_KEYS), "dispersions": list(DISPERSIONS),
-          "criteria": CRITERIA_KEYS}
+          "faults": FAULT_KINDS, "criteria": CRITERIA_KEYS}
 
 MAX_RUNS = 1_000_000
 MAX_BOUND_SIGMAS = 10.0
@@ -118,11 +136,11 @@ def _unknown(path, table, name, is_table=False):
     table has is pointed there."""
     shown = (f"[{table}.{name}]" if table else f"[{name}]") if is_table else \
         (f"[{table}].{name}" if table else name)
-    others = [t for t, keys in TABLES.items() if t != table and t != "dispersions" and name in keys]
+    others = [t for t, keys in TABLES.items() if t != table and t not in ("dispersions", "faults") and name in keys]
     if not is_table and others:
         hint = " or ".join(f"[{t}].{name}" for t in others)
-    elif table == "dispersions":
-        hint = f"[dispersions.{_nearest(name, list(DISPERSIONS))}]"
+    elif table in ("dispersions", "faults"):
+        hint = f"[{table}.{_nearest(name, TABLES[table])}]"
     elif not table:
         hint = f"[{_nearest(name, list(TABLES))}]"
     else:
@@ -192,6 +210,44 @@ def _dispersion(path, name, t):
     return d
 
 
+def _bounds(path, key, v, lo, hi=None, lo_open=False):
+    """[lo_value, hi_value] with lo <= lo_value <= hi_value (<= hi)."""
+    if not isinstance(v, list) or len(v) != 2:
+        _fail(path, key, v, "[low, high], two numbers")
+    a = _number(path, f"{key}[0]", v[0], lo=lo, hi=hi, lo_open=lo_open)
+    b = _number(path, f"{key}[1]", v[1], lo=lo, hi=hi, lo_open=lo_open)
+    if b < a:
+        _fail(path, key, v, "low <= high")
+    return [a, b]
+
+
+def _fault(path, kind, t):
+    key = f"[faults.{kind}]"
+    if kind not in FAULT_KEYS:
+        _unknown(path, "faults", kind, is_table=True)
+    if not isinstance(t, dict):
+        _fail(path, key, t, "a table")
+    for k in t:
+        if k not in FAULT_KEYS[kind]:
+            raise CampaignError(f"{path}: {key}.{k}: unknown key (did you mean {key}."
+                                f"{_nearest(k, FAULT_KEYS[kind])}?)")
+    for k in FAULT_KEYS[kind]:
+        if k not in t and k != "bound":
+            _fail(path, f"{key}.{k}", None, "required")
+    f = {"probability": _number(path, f"{key}.probability", t["probability"], lo=0.0, hi=1.0),
+         "start_s": _bounds(path, f"{key}.start_s", t["start_s"], 0.0),
+         "duration_s": _bounds(path, f"{key}.duration_s", t["duration_s"], 0.0, lo_open=True)}
+    if kind == "thruster_stuck_on":  # the scenario's (0, 1]
+        f["level"] = _bounds(path, f"{key}.level", t["level"], 0.0, hi=1.0, lo_open=True)
+    if kind == "sensor_bias":
+        f["sigma_m"] = _vector(path, f"{key}.sigma_m", t["sigma_m"], 3, lo=0.0)
+        f["bound"] = _number(path, f"{key}.bound", t.get("bound", 3.0), lo=0.5, hi=MAX_BOUND_SIGMAS)
+        if max(f["sigma_m"]) * f["bound"] > MAX_SENSOR_BIAS_M:
+            _fail(path, key, t, f"sigma_m x bound <= {MAX_SENSOR_BIAS_M} (the scenario's range of "
+                  "[[faults]].position_m)")
+    return f
+
+
 def _criteria(path, t):
     if not isinstance(t, dict):
         _fail(path, "[criteria]", t, "a table")
@@ -216,8 +272,6 @@ def load(path):
             raw = tomllib.load(f)
     except (OSError, tomllib.TOMLDecodeError) as e:
         raise CampaignError(f"{path}: {e}") from None
-    if "faults" in raw:
-        raise CampaignError(f"{path}: [faults]: not supported: the fsw and plant have no fault injection yet")
     for k, v in raw.items():  # in file order (tomllib keeps it)
         if k not in TABLES:
             _unknown(path, "", k, is_table=isinstance(v, dict))
@@ -273,5 +327,10 @@ def load(path):
         _fail(path, "[dispersions]", disp, "tables [dispersions.NAME]")
     # Sorted: the order of the draws (and so every run's values) does not depend on the file's order.
     out["dispersions"] = {name: _dispersion(path, name, disp[name]) for name in sorted(disp)}
+    faults = raw.get("faults", {})
+    if not isinstance(faults, dict):
+        _fail(path, "[faults]", faults, "tables [faults.KIND]")
+    # Sorted: the order of the draws does not depend on the file's order.
+    out["faults"] = {kind: _fault(path, kind, faults[kind]) for kind in sorted(faults)}
     out["criteria"] = _criteria(path, raw.get("criteria", {}))
     return out

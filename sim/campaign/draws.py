@@ -4,6 +4,8 @@ numpy's SeedSequence(master, spawn_key=(index, stream)) gives every run independ
 do not depend on how many runs there are, which worker flies them or in which order:
   stream 0: the plant's sensor-noise seed ([sil].seed of the run's scenario)
   stream 1: the dispersions, drawn in the sorted order of their names
+  stream 2: the faults ([faults.KIND]), drawn in the sorted order of their kinds, every kind's
+            numbers drawn whether it hits or not (so one kind's outcome never moves another's)
 So run k of a campaign can be re-flown alone and gets the same scenario files, byte for byte.
 """
 import json
@@ -46,11 +48,63 @@ def draw_one(rng, d):
     return out
 
 
+def _truncated_normal(rng, bound):
+    for _ in range(MAX_REJECTIONS):
+        z = float(rng.standard_normal())
+        if abs(z) <= bound:
+            return z
+    raise RuntimeError("truncated normal: no draw inside the bound")
+
+
+def draw_faults(campaign, index):
+    """The run's [[faults]] entries (follower 1: a campaign flies one fsw/sim pair), each a dict
+    as the scenario file spells it, in the sorted order of their kinds."""
+    rng = rng_for(campaign["seed"], index, 2)
+    out, off_slot = [], None
+    for kind, f in campaign.get("faults", {}).items():
+        hit = float(rng.uniform()) < f["probability"]
+        start = float(rng.uniform(*f["start_s"]))
+        duration = float(rng.uniform(*f["duration_s"]))
+        e = {"kind": kind, "follower": 1, "start": start, "end": start + duration}
+        if kind.startswith("thruster_"):
+            if kind == "thruster_stuck_on" and off_slot is not None:
+                s = int(rng.integers(0, campaign_file.NUM_THRUSTERS - 1))
+                e["slot"] = s + (s >= off_slot)  # one of the 11 other thrusters
+            else:
+                e["slot"] = int(rng.integers(0, campaign_file.NUM_THRUSTERS))
+        if kind == "thruster_stuck_on":
+            e["level"] = float(rng.uniform(*f["level"]))
+        if kind == "sensor_bias":
+            e["position_m"] = [s * _truncated_normal(rng, f["bound"]) for s in f["sigma_m"]]
+        if hit:
+            out.append(e)
+            if kind == "thruster_stuck_off":
+                off_slot = e["slot"]
+    return out
+
+
 def draw(campaign, index):
-    """{'seed': noise seed, 'values': {name: [offsets]}} of run `index`."""
+    """{'seed': noise seed, 'values': {name: [offsets]}, 'faults': [entries]} of run `index`."""
     rng = rng_for(campaign["seed"], index, 1)
     values = {name: draw_one(rng, d) for name, d in campaign["dispersions"].items()}
-    return {"seed": noise_seed(campaign["seed"], index), "values": values}
+    return {"seed": noise_seed(campaign["seed"], index), "values": values, "faults": draw_faults(campaign, index)}
+
+
+def faults_text(faults):
+    """A run's faults in one cell: 'thruster_stuck_off slot 3 [12.5, 40.1) s; sensor_bias ...'."""
+    parts = []
+    for f in faults:  # as drawn (start, end) or as the summary reports them (start_s, end_s)
+        start, end = f.get("start", f.get("start_s")), f.get("end", f.get("end_s"))
+        s = f["kind"] + (f" slot {f['slot']}" if "slot" in f else "")
+        s += f" [{start:.6g}, " + (f"{end:.6g}) s" if end is not None else "end) s")
+        if "level" in f:
+            s += f" level {f['level']:.3g}"
+        if "position_m" in f:
+            s += " b = (" + ", ".join(f"{x:.3g}" for x in f["position_m"]) + ") m"
+        if "impulse_change_N_s" in f:
+            s += f" {f['impulse_change_N_s']:+.4g} N s"
+        parts.append(s)
+    return "; ".join(parts)
 
 
 def flat_values(values):
@@ -105,10 +159,14 @@ def _toml_value(v):
 
 
 def dump_toml(d, prefix=""):
-    """The tables of a parsed scenario file back as TOML (scalars and arrays, nested tables)."""
-    lines, subs = [], []
+    """The tables of a parsed scenario file back as TOML (scalars and arrays, nested tables, and
+    arrays of tables: [[faults]])."""
+    lines, subs, arrays = [], [], []
     for k, v in d.items():
-        (subs if isinstance(v, dict) else lines).append((k, v))
+        if isinstance(v, list) and v and all(isinstance(x, dict) for x in v):
+            arrays.append((k, v))
+        else:
+            (subs if isinstance(v, dict) else lines).append((k, v))
     text = ""
     if prefix and lines:
         text += f"[{prefix}]\n"
@@ -116,6 +174,10 @@ def dump_toml(d, prefix=""):
     for k, v in subs:
         name = f"{prefix}.{k}" if prefix else k
         text += ("\n" if text else "") + dump_toml(v, name)
+    for k, v in arrays:
+        name = f"{prefix}.{k}" if prefix else k
+        for entry in v:
+            text += ("\n" if text else "") + f"[[{name}]]\n" + "".join(f"{a} = {_toml_value(b)}\n" for a, b in entry.items())
     return text
 
 
@@ -171,4 +233,6 @@ def scenario_files(campaign, drawn):
     if "thrust_misalignment" in v:  # the plant's; the fsw allocates with the nominal directions
         m = list(v["thrust_misalignment"])
         sil.setdefault("thrusters", {}).update(misalignment_a_rad=m[:12], misalignment_b_rad=m[12:])
+    if drawn.get("faults"):  # the base scenario's own [[faults]] and the run's drawn ones
+        sil["faults"] = list(sil.get("faults", [])) + drawn["faults"]
     return {"scenario.toml": dump_toml(sil), "paper.toml": dump_toml(paper)}

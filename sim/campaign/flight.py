@@ -158,7 +158,7 @@ def columns(campaign):
     import draws
     disp = list(draws.flat_values({n: [0.0] * d["n"] for n, d in campaign["dispersions"].items()}))
     return (["run", "seed", "status", "reason", "passed", "why_not"] + disp + campaign_file.FIGURES
-            + ["steps_done", "end_mode", "fsw_lost", "exit_code"])
+            + ["steps_done", "end_mode", "fsw_lost", "exit_code", "faults"])
 
 
 def row(campaign, modes, index, drawn, result):
@@ -184,6 +184,10 @@ def row(campaign, modes, index, drawn, result):
         r.update({k: float("nan") for k in campaign_file.FIGURES})
         r.update({"end_mode": "none", "steps_done": 0, "fsw_lost": False})
     r["exit_code"] = result["rc"]
+    # The run's faults: as the plant reports them (with the impulse a thruster fault removed or
+    # added), else as drawn (a run without a summary).
+    flown = summary.get("faults") if summary is not None else None
+    r["faults"] = draws.faults_text(flown if flown is not None else drawn.get("faults", []))
     r["why_not"] = judge(campaign["criteria"], r)
     r["passed"] = r["why_not"] == ""
     return {k: r.get(k) for k in columns(campaign)}

@@ -191,11 +191,12 @@ def write(campaign, rows, path, refly_cmd):
             out.append(f"<div class='fig'><b>{f} vs {d}</b> (rho {rho:+.3f})<br>"
                        f"{scatter_svg(_col(rows, d), _col(rows, f), d, f)}</div>")
     out.append("<h2>Worst runs</h2><table><tr><th>run</th><th>status</th><th>passed</th><th>worst value/limit</th>"
-               + "".join(f"<th>{c}</th>" for c in crit if c != "end_mode") + "<th>re-fly</th></tr>")
+               + "".join(f"<th>{c}</th>" for c in crit if c != "end_mode") + "<th>faults</th><th>re-fly</th></tr>")
     for r in sorted(rows, key=lambda r: -severity(crit, r))[:N_WORST]:
         out.append(f"<tr><td>{r['run']}</td><td>{html.escape(r['status'])}</td><td>{r['passed']}</td>"
                    f"<td>{_fmt(severity(crit, r))}</td>"
                    + "".join(f"<td>{_fmt(r.get(c))}</td>" for c in crit if c != "end_mode")
+                   + f"<td class='l'>{html.escape(r.get('faults') or 'none')}</td>"
                    + f"<td class='l'>{html.escape(refly_cmd(r['run']))}</td></tr>")
     out.append("</table></body></html>\n")
     with open(path, "w") as fh:
@@ -222,9 +223,10 @@ def write_markdown(campaign, rows, path, refly_cmd):
         out.append(f"| `{f}` | " + " | ".join(_fmt(p[q]) for q in (50, 95, 99))
                    + f" | {_fmt(max(v) if v else float('nan'))} | {_fmt(crit.get(f, '')) if f in crit else ''} |")
     out += ["", "Worst runs (largest value/limit over the criteria):", "",
-            "| run | passed | value/limit | re-fly |", "|---|---|---|---|"]
+            "| run | passed | value/limit | faults | re-fly |", "|---|---|---|---|---|"]
     for r in sorted(rows, key=lambda r: -severity(crit, r))[:5]:
-        out.append(f"| {r['run']} | {r['passed']} | {_fmt(severity(crit, r))} | `{refly_cmd(r['run'])}` |")
+        out.append(f"| {r['run']} | {r['passed']} | {_fmt(severity(crit, r))} | {r.get('faults') or 'none'} "
+                   f"| `{refly_cmd(r['run'])}` |")
     with open(path, "w") as fh:
         fh.write("\n".join(out) + "\n")
     return path

@@ -15,7 +15,7 @@ add_test(NAME campaign.scenarios_load
                  --bin ${CMAKE_BINARY_DIR}/bin --work ${CMAKE_CURRENT_BINARY_DIR}/scenarios_load)
 set_tests_properties(campaign.scenarios_load PROPERTIES LABELS campaign TIMEOUT 180 SKIP_RETURN_CODE 77)
 
-foreach(s ci worker_killed failed_runs resume)
+foreach(s ci worker_killed failed_runs resume faults)
   add_test(NAME campaign.${s}
            COMMAND ${CMAKE_SOURCE_DIR}/tests/ground/run_in_netns.sh ${FSW_DDS_CONFIG_FILE}
                    ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_campaign_runs.py

@@ -14,6 +14,10 @@
     resume         the campaign interrupted (SIGTERM) part-way, then the same command again: all
                    runs end with one row, the runs finished before are not flown again; another
                    campaign file is refused in the same directory
+    faults         the 6-run campaign sim/campaign/examples/ci_faults.toml: each run's table row
+                   and scenario file hold the faults its seed draws; a stuck-on thruster delivered
+                   level x max_thrust x window; the report's worst runs show the faults; a run with
+                   faults re-flown alone gives its row exactly
 Prints 'N passed, N failed'; exit 0 when none failed, 77 when the scenario cannot run here.
 """
 import argparse
@@ -32,6 +36,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 CAMPAIGN_PY = os.path.join(ROOT, "sim", "campaign", "campaign.py")
 SMOKE = os.path.join(ROOT, "sim", "campaign", "examples", "ci_smoke.toml")
+FAULTS = os.path.join(ROOT, "sim", "campaign", "examples", "ci_faults.toml")
 SKIP = 77
 RESULTS = {"passed": 0, "failed": 0}
 
@@ -154,6 +159,52 @@ def scenario_ci(args):
     with open(row_path, "w") as f:
         f.write(saved)
     check(p.returncode == 1 and "differs: delta_v_m_s" in p.stderr, "a row one ulp off is reported as different")
+
+
+# --- faults --------------------------------------------------------------------------------------
+
+def scenario_faults(args):
+    sys.path.insert(0, os.path.join(ROOT, "sim", "campaign"))
+    import campaign_file
+    import draws
+    campaign = campaign_file.load(FAULTS)
+    out = os.path.join(args.work, "faults")
+    p = subprocess.run(campaign_cmd(args, "run", FAULTS, "--out", out, "--workers", "2"),
+                       capture_output=True, text=True, timeout=600)
+    print(p.stderr[-3000:])
+    check(p.returncode == 0, f"campaign ran (exit {p.returncode})")
+    rows = read_rows(os.path.join(out, "results.csv"))
+    check_one_row_per_run(rows, 6, "faults")
+    check(all(r["status"] == "ok" and r["end_mode"] == "KEEP" for r in rows), "every run completed, in KEEP")
+    faulted = []
+    for r in rows:
+        i = int(r["run"])
+        drawn = draws.draw_faults(campaign, i)
+        summary = json.load(open(os.path.join(out, "runs", f"{i:05d}", "summary.json")))
+        flown = summary["faults"]
+        check([(f["kind"], f.get("slot"), f["start"], f["end"]) for f in drawn] ==
+              [(f["kind"], f.get("slot"), f["start_s"], f["end_s"]) for f in flown],
+              f"run {i}: the plant flew the {len(drawn)} faults its seed draws")
+        check(r["faults"] == draws.faults_text(flown), f"run {i}: the table's faults cell: {r['faults'] or 'none'}")
+        for f in flown:
+            if f["kind"] == "thruster_stuck_on" and f["end_s"] < 12.0:
+                want = f["level"] * 0.01 * (f["end_s"] - f["start_s"])
+                check(abs(f["delivered_impulse_N_s"] - want) <= f["level"] * 0.01 * 0.1,
+                      f"run {i}: stuck-on slot {f['slot']} delivered {f['delivered_impulse_N_s']:.6f} N s = level x "
+                      f"max_thrust x window {want:.6f} (+- one step)")
+            if f["kind"] == "thruster_stuck_off":
+                check(f["delivered_impulse_N_s"] == 0.0, f"run {i}: stuck-off slot {f['slot']} delivered nothing")
+        if flown:
+            faulted.append(i)
+    check(len(faulted) >= 3, f"runs with faults: {faulted}")
+    html = open(os.path.join(out, "report.html")).read()
+    check("<th>faults</th>" in html and any(draws.faults_text(draws.draw_faults(campaign, i)).split(" [")[0] in html
+                                            for i in faulted), "the report's worst runs show their faults")
+    run = str(faulted[0])
+    p = subprocess.run(campaign_cmd(args, "refly", FAULTS, "--run", run, "--compare", out),
+                       capture_output=True, text=True, timeout=300)
+    print(p.stderr[-2000:])
+    check(p.returncode == 0 and "bit for bit" in p.stderr, f"run {run} (with faults) re-flown alone reproduces its row")
 
 
 # --- worker killed -------------------------------------------------------------------------------
@@ -349,7 +400,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--bin", required=True)
     ap.add_argument("--work", required=True)
-    ap.add_argument("scenario", choices=["ci", "worker_killed", "failed_runs", "resume"])
+    ap.add_argument("scenario", choices=["ci", "worker_killed", "failed_runs", "resume", "faults"])
     args = ap.parse_args()
     try:
         import dask  # noqa: F401
@@ -360,7 +411,7 @@ def main():
     shutil.rmtree(args.work, ignore_errors=True)
     os.makedirs(args.work)
     {"ci": scenario_ci, "worker_killed": scenario_worker_killed, "failed_runs": scenario_failed_runs,
-     "resume": scenario_resume}[args.scenario](args)
+     "resume": scenario_resume, "faults": scenario_faults}[args.scenario](args)
     print(f"{RESULTS['passed']} passed, {RESULTS['failed']} failed")
     return 1 if RESULTS["failed"] else 0
 

@@ -137,6 +137,68 @@ def test_draws():
     check(abs(sd / (0.004 / math.sqrt(3)) - 1) < 0.05, f"uniform sd {sd:.5f} vs half_width/sqrt(3)")
 
 
+FAULTS = """
+[faults.thruster_stuck_off]
+probability = 0.3
+start_s = [2.0, 10.0]
+duration_s = [1.0, 4.0]
+[faults.thruster_stuck_on]
+probability = 0.5
+start_s = [0.0, 5.0]
+duration_s = [1.0, 4.0]
+level = [0.2, 0.8]
+[faults.sensor_dropout]
+probability = 0.1
+start_s = [5.0, 6.0]
+duration_s = [0.5, 1.0]
+[faults.sensor_bias]
+probability = 0.2
+start_s = [0.0, 0.0]
+duration_s = [100.0, 200.0]
+sigma_m = [0.5, 0.5, 0.5]
+bound = 2.0
+"""
+
+
+def test_fault_draws():
+    c = load_text(campaign_text(DISPERSED + FAULTS))
+    plain = load_text(campaign_text(DISPERSED))
+    big = load_text(campaign_text(DISPERSED + FAULTS, runs=5000))
+    check(draws.draw(c, 7) == draws.draw(c, 7) and draws.draw(c, 7) == draws.draw(big, 7),
+          "run 7 draws the same faults twice, whatever the number of runs")
+    check(all(draws.draw(c, i)["values"] == draws.draw(plain, i)["values"] and
+              draws.draw(c, i)["seed"] == draws.draw(plain, i)["seed"] for i in range(20)),
+          "adding [faults] changes no run's dispersions or noise seed (a stream of its own)")
+    n = 4000
+    runs = [draws.draw_faults(big, i) for i in range(n)]
+    for kind, p in (("thruster_stuck_off", 0.3), ("thruster_stuck_on", 0.5), ("sensor_dropout", 0.1),
+                    ("sensor_bias", 0.2)):
+        hits = sum(any(f["kind"] == kind for f in r) for r in runs)
+        sd = math.sqrt(n * p * (1 - p))
+        check(abs(hits - n * p) < 4 * sd, f"{kind}: {hits} of {n} runs, binomial mean {n * p:.0f} +- 4 sd ({4 * sd:.0f})")
+    flat = [f for r in runs for f in r]
+    check(all(2.0 <= f["start"] <= 10.0 and 1.0 <= f["end"] - f["start"] <= 4.0 for f in flat
+              if f["kind"] == "thruster_stuck_off"), "stuck off: start and length inside their bounds")
+    check(all(0.2 <= f["level"] <= 0.8 for f in flat if f["kind"] == "thruster_stuck_on"), "stuck on: level in bounds")
+    check(all(max(abs(x) for x in f["position_m"]) <= 2.0 * 0.5 for f in flat if f["kind"] == "sensor_bias"),
+          "bias: every axis within bound x sigma")
+    slots = [f["slot"] for f in flat if f["kind"] == "thruster_stuck_off"]
+    expected = len(slots) / 12
+    chi2 = sum((slots.count(k) - expected) ** 2 / expected for k in range(12))
+    check(set(slots) == set(range(12)) and chi2 < 31.3, f"stuck-off slots uniform over 0..11 (chi2 {chi2:.1f} < "
+          "31.3, the 0.999 quantile at 11 dof)")
+    both = [r for r in runs if len({f["kind"] for f in r} & {"thruster_stuck_off", "thruster_stuck_on"}) == 2]
+    check(both and all(len({f["slot"] for f in r if f["kind"].startswith("thruster_")}) == 2 for r in both),
+          f"stuck on never takes the stuck-off slot ({len(both)} runs with both)")
+    # The scenario file of a run with faults holds them as [[faults]], read back equal.
+    i = next(i for i, r in enumerate(runs) if len(r) >= 2)
+    sil = tomllib.loads(draws.scenario_files(big, draws.draw(big, i))["scenario.toml"])
+    check(sil.get("faults") == runs[i], f"run {i}'s scenario.toml has its {len(runs[i])} faults as [[faults]]")
+    text = draws.faults_text(runs[i])
+    check(all(f["kind"] in text for f in runs[i]), f"the table's faults cell names each: {text}")
+    check(draws.faults_text([]) == "", "no fault: an empty cell")
+
+
 def test_attitude_rotation():
     u = [0.07073720, 0.9915440, 0.1024636, 0.0365786]
     theta = [3e-3, -4e-3, 1.2e-2]
@@ -181,8 +243,21 @@ def test_scenario_files():
 
 
 def test_refusals():
-    check(refused(campaign_text("[faults]\nthruster_stuck = 0.01\n"), ["[faults]", "no fault injection"]),
-          "faults refused: no fault injection yet")
+    check(refused(campaign_text("[faults.thruster_stuck]\nprobability = 0.01\n"),
+                  ["[faults.thruster_stuck]: unknown table (did you mean [faults.thruster_stuck_on]?)"]),
+          "an unknown fault kind refused with the nearest")
+    check(refused(campaign_text(FAULTS.replace("probability = 0.3", "probability = 1.5")),
+                  ["[faults.thruster_stuck_off].probability = 1.5", "<= 1.0"]), "a probability above 1 refused")
+    check(refused(campaign_text(FAULTS.replace("level = [0.2, 0.8]", "level = [0.0, 0.8]")),
+                  ["[faults.thruster_stuck_on].level[0]", "> 0.0"]), "a stuck-on level of 0 refused (scenario: (0, 1])")
+    check(refused(campaign_text(FAULTS.replace("duration_s = [1.0, 4.0]", "duration_s = [4.0, 1.0]", 1)),
+                  ["duration_s", "low <= high"]), "bounds low > high refused")
+    check(refused(campaign_text(FAULTS.replace("sigma_m = [0.5, 0.5, 0.5]", "sigma_m = 60.0")),
+                  ["[faults.sensor_bias]", "sigma_m x bound <= 100.0"]), "a bias beyond the scenario's 100 m refused")
+    check(refused(campaign_text(FAULTS.replace("level = [0.2, 0.8]", "level = [0.2, 0.8]\nslot = 3")),
+                  ["[faults.thruster_stuck_on].slot: unknown key"]), "a slot is drawn, never given")
+    check(refused(campaign_text("[faults.sensor_dropout]\nprobability = 0.5\nstart_s = [0.0, 1.0]\n"),
+                  ["[faults.sensor_dropout].duration_s", "required"]), "a fault kind without its window refused")
     check(refused(campaign_text("[dispersions.thrust_misalignment]\ndist = \"normal\"\nsigma = 0.02\nbound = 6\n"),
                   ["thrust_misalignment", "<= 0.1"]), "a misalignment beyond the plant's +-0.1 rad refused")
     check(refused(campaign_text("[dispersions.thrust_scale_error]\ndist = \"normal\"\nsigma = 0.1\nbound = 6\n"),

@@ -124,9 +124,11 @@ TEST(SilFaults, SensorDropoutSendsThatFollowerSafeAndLeavesTheOtherBitForBit) {
 
 // b = (2, 0, 0) m from t = 0 over 2 P_L, paper gains alpha = beta = 0.002 (Eq. 88): the law's
 // response to the bias decays as exp(-alpha t / 2) (about 2e-5 m left of 4 m at 2 P_L). The law
-// also evaluates gravity at the biased position: a radial gradient 2 n^2 b_x the truth does not
-// have, which leaves e2 off by at most |2 x 2 n^2 b_x| / beta = 4.3 mm (n^2 = GM / r_L^3 =
-// 1.078e-6 s^-2); e1 (along y, z) sees no radial gradient. Tolerance 1e-2 m on both.
+// also evaluates gravity at the biased position, a radial gradient 2 n^2 b_x the truth does not
+// have: a steady e2'' error 2 x 2 n^2 b_x, so e2 off by about 4 n^2 b_x / beta = 4.3 mm
+// (n^2 = GM / r_L^3 = 1.078e-6 s^-2; the J2 gradient and the law's mid-step evaluation add to it:
+// 6.5 mm measured); e1 (along y, z) sees no radial gradient (6e-7 m measured). Tolerance 1e-2 m
+// on both: 0.25 % of the 4 m the bias moves e2.
 TEST(SilFaults, SensorBiasShiftsTheFormationByTheBias) {
   const std::string args = "--noise 0 --step-timeout-ms 20000";
   const SilSession clean = run("faults_bias_ref", scenario("bias_ref.toml", ""), args);
