@@ -13,7 +13,8 @@
 // before fleets existed); in a fleet (N > 1) a follower silent for a whole step timeout is marked
 // LOST at once -- its thrusters off, it coasts -- and the others fly on;
 // the run stops when every follower is lost. With realtime > 0 the loop is free-running at that
-// multiple of real time instead.
+// multiple of real time instead. The scenario's [[faults]] act on their follower through
+// app/fault_injector.hpp: stuck thrusters in its plant's step, a dropped or biased packet.
 #pragma once
 
 #include <csignal>
