@@ -12,10 +12,12 @@ target_compile_definitions(test_sil PRIVATE
 add_dependencies(test_sil fsw sim)
 
 # [[faults]] in the loop: stuck thrusters, a sensor dropout sending one follower of two SAFE, a
-# sensor bias shifting the formation (tests/sil/test_faults.cpp). The dropout case holds 50 steps
-# at real time (~15 s, mostly waiting); the bias case flies 2 P_L twice (~8 s in Release): long.
+# sensor bias shifting the formation (tests/sil/test_faults.cpp). The stuck-thruster case (100
+# steps) runs under the sanitizers too; the others are long, Release only, like the other
+# two-run comparisons of Sil.*: the dropout case holds 50 steps at real time and waits out 4
+# step timeouts while the fsw re-synchronises (~15 s), the bias case flies 2 P_L twice (~8 s).
 fsw_add_gtest(test_sil_faults SOURCES test_faults.cpp LIBS nlohmann_json::nlohmann_json LABELS sil TIMEOUT 300
-              LONG_TESTS SilFaults.SensorBiasShiftsTheFormationByTheBias)
+              SHORT_TESTS SilFaults.StuckThrustersDeliverTheirForcedThrustWhateverTheFswCommands)
 target_compile_definitions(test_sil_faults PRIVATE
   FSW_SIL_RUN="${CMAKE_CURRENT_SOURCE_DIR}/sil_run.sh"
   FSW_BIN_DIR="$<TARGET_FILE_DIR:fsw>"

@@ -87,17 +87,21 @@ TEST(SilFaults, StuckThrustersDeliverTheirForcedThrustWhateverTheFswCommands) {
   EXPECT_NE(r.sim_log.find("sim: follower 1: fault thruster_stuck_off slot 11 ended at t = 7.000 s"), std::string::npos);
 }
 
-// A dropout of 5 s against a stale limit of 20 ticks (2 s of the fsw's wall clock; the plant
+// A dropout of 5 s against a stale limit of 30 ticks (3 s of the fsw's wall clock; the plant
 // holds each dropped step for at least dt of wall time). After the gap the fsw re-synchronises
-// on the jumped step numbers (fsw/io/message_validation.hpp, resync_packets) and flies on in SAFE.
+// on the jumped step numbers (fsw/io/message_validation.hpp: 50 > max_step_gap, the 5th packet
+// is accepted, the 4 before it are 4 missed steps) and flies on in SAFE.
 TEST(SilFaults, SensorDropoutSendsThatFollowerSafeAndLeavesTheOtherBitForBit) {
+  // The 4 packets the fsw refuses while it re-synchronises each cost a step timeout, during which
+  // follower 1 gets no packet either: 1.5 s, below the 3 s stale limit (and far above a step's
+  // latency, so that neither run misses a step of follower 1's).
   const std::string args = "--noise 1 --max-steps 120 --step-timeout-ms 1500";
   const std::string fleet = "[fleet]\nfollowers = 2\n\n";
-  const SilSession clean = run("faults_dropout_ref", scenario("dropout_ref.toml", fleet, 20), args);
+  const SilSession clean = run("faults_dropout_ref", scenario("dropout_ref.toml", fleet, 30), args);
   FSW_SKIP_IF_NO_NETNS(clean);
   const SilSession r = run(
       "faults_dropout",
-      scenario("dropout.toml", fleet + "[[faults]]\nkind = \"sensor_dropout\"\nfollower = 2\nstart = 3.0\nend = 8.0\n", 20),
+      scenario("dropout.toml", fleet + "[[faults]]\nkind = \"sensor_dropout\"\nfollower = 2\nstart = 3.0\nend = 8.0\n", 30),
       args);
   ASSERT_EQ(clean.rc, 0) << clean.sim_log;
   ASSERT_EQ(r.rc, 0) << r.sim_log;
@@ -114,6 +118,8 @@ TEST(SilFaults, SensorDropoutSendsThatFollowerSafeAndLeavesTheOtherBitForBit) {
   EXPECT_EQ(clean.summary["followers"][1]["fsw_last_status"]["mode"], kModeKeep);
   EXPECT_EQ(f2["fsw_last_status"]["mode"], kModeSafe) << f2.dump();
   EXPECT_EQ(f2["lost"], false);
+  EXPECT_EQ(f2["missed_steps"], 4);  // the re-synchronisation, and nothing else
+  EXPECT_EQ(f1["missed_steps"], 0);
   ASSERT_EQ(f2["faults"].size(), 1u);
   EXPECT_EQ(f2["faults"][0]["kind"], "sensor_dropout");
   EXPECT_EQ(f2["faults"][0]["packets_dropped"], 50);
