@@ -47,7 +47,7 @@ fsw_fuzz_smoke(sensor_stream 20000)
 fsw_fuzz_smoke(can_decode 20000)
 fsw_fuzz_smoke(lcm_decode 200000)
 fsw_fuzz_smoke(telecommand_wire 200000)
-fsw_fuzz_smoke(scenario 1000 ${CMAKE_SOURCE_DIR}/sim/scenarios)
+fsw_fuzz_smoke(scenario 1000 ${CMAKE_SOURCE_DIR}/sim/scenarios ${CMAKE_CURRENT_SOURCE_DIR}/seeds/scenario_faults_sil.toml)
 # The recording parser: a real recording, the regression inputs, then 300 mutated ones.
 add_test(NAME fuzz_smoke_recording
          COMMAND sh -c "mkdir -p \"$1\" && \"$2\" \"$1/keep_run.csv\" 20 && python3 \"$3\" --smoke 300 \"$1\" \"$4\""

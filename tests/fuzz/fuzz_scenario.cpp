@@ -7,7 +7,8 @@
 // The custom mutator works on lines: a `key = value` line gets a value on or across a range
 // bound (0, -0, +-1, nan, inf, huge, tiny, 1000, integers past 64 bits, strings, booleans, arrays
 // of every length), a line is dropped, duplicated or moved to another table, a table header is
-// renamed (to another table, or a misspelt one), nested or repeated; otherwise libFuzzer's byte
+// renamed (to another table, or a misspelt one, or an array of tables: [[faults]]), nested or
+// repeated; otherwise libFuzzer's byte
 // mutation (with the keys' dictionary) runs.
 #include <unistd.h>
 
@@ -57,6 +58,7 @@ std::string value(fuzz::Rng& r) {
       "\"cho2013\"", "\"../../../etc/passwd\"", "true", "false", "[]", "[1]", "[1, 2]",
       "[1, 2, 3]", "[1, 2, 3, 4]", "[1, 2, 3, 4, 5]", "[nan, 1, 1]", "[\"a\", 1, 2]", "[[1], 2, 3]",
       "{}", "{ a = 1 }", "1979-05-27T07:32:00Z", "0x7FFFFFFFFFFFFFFF", "1_000", "6.5e0",
+      "\"thruster_stuck_off\"", "\"thruster_stuck_on\"", "\"sensor_dropout\"", "\"sensor_bias\"", "11", "12", "33",
   };
   return kValues[r.below(sizeof kValues / sizeof kValues[0])];
 }
@@ -112,7 +114,8 @@ extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t* data, std::size_t s
                                               "[fsw.pd]", "[reconfiguration]", "[vehicle]", "[earth]",
                                               "[leader]", "[follower]", "[formation]", "[attitude]",
                                               "[control]", "[pd]", "[run]", "[[sil]]", "[fsw.pd.x]",
-                                              "[fleet]", "[recofiguration]", "[fsw.pdd]"};
+                                              "[fleet]", "[recofiguration]", "[fsw.pdd]", "[[faults]]",
+                                              "[faults]", "[[fleet]]"};
         lines[j] = kTables[r.below(sizeof kTables / sizeof kTables[0])];
       }
       break;
@@ -143,6 +146,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           fail("accepted [fsw].rate_hz", "");
         }
         if (s.fsw.mass && !(*s.fsw.mass > 0.0)) fail("accepted [fsw].mass", "");
+        if (s.faults.size() > static_cast<std::size_t>(fsw::config::kMaxFaults)) fail("accepted > 32 faults", "");
+        for (const fsw::config::FaultEntry& e : s.faults) {
+          const bool slot_ok = e.is_thruster() ? e.slot >= 0 && e.slot < static_cast<int>(fsw::interfaces::kNumThrusters) : e.slot == -1;
+          if (!slot_ok || e.follower < 1 || e.follower > s.fleet.followers || !(e.start >= 0.0) ||
+              (e.end && !(*e.end > e.start))) {
+            fail("accepted a bad [[faults]] entry", "");
+          }
+          if (e.kind == fsw::config::FaultKind::kThrusterStuckOn && !(e.level > 0.0 && e.level <= 1.0)) {
+            fail("accepted a stuck-on level outside (0, 1]", "");
+          }
+        }
       } else {
         const fsw::config::PaperScenario p = fsw::config::load_paper_scenario(g_path);
         if (!(p.follower.mass > 0.0) || !(p.run.duration_periods > 0.0)) fail("accepted a paper file", "");

@@ -30,6 +30,7 @@ fuzz_seeds() {
   if [ "$t" = fuzz_scenario ]; then
     mkdir -p "$work/seeds_scenario"
     cp "$root"/sim/scenarios/*.toml "$work/seeds_scenario/"
+    cp "$root"/tests/fuzz/seeds/scenario_*.toml "$work/seeds_scenario/"  # [[faults]]
     echo "$work/seeds_scenario"
   fi
 }
@@ -39,7 +40,7 @@ fuzz_sources() {  # path suffixes, as llvm-cov names the files
     fuzz_sensor_stream) echo "fsw/io/message_validation.cpp fsw/executive/gnc_cycle.cpp lcmgen/formation_sensor_t.c" ;;
     fuzz_can_decode) echo "fsw/io/can_codec.cpp" ;;
     fuzz_telecommand_wire) echo "fsw/io/dds/telecommand.cpp" ;;
-    fuzz_scenario) echo "fsw/config/scenario.cpp fsw/config/table_reader.cpp" ;;
+    fuzz_scenario) echo "fsw/config/scenario.cpp fsw/config/table_reader.cpp fsw/config/fault_table.cpp" ;;
     fuzz_lcm_decode) echo "lcmgen/formation_sensor_t.c lcmgen/formation_can_frame_t.c lcmgen/formation_can_burst_t.c fsw/io/can_burst.cpp" ;;
   esac
 }
