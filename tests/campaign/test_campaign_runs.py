@@ -102,14 +102,20 @@ def recomputed_pass(r):
             and float(r["missed_steps"]) <= 0 and r["end_mode"] == "KEEP")
 
 
-def scenario_ci(args):
-    out = os.path.join(args.work, "ci")
-    p = subprocess.run(campaign_cmd(args, "run", SMOKE, "--out", out, "--workers", "2"),
+def fly_campaign(args, path, name, runs):
+    """Runs the campaign file on a LocalCluster of 2 into WORK/name: (out dir, table rows)."""
+    out = os.path.join(args.work, name)
+    p = subprocess.run(campaign_cmd(args, "run", path, "--out", out, "--workers", "2"),
                        capture_output=True, text=True, timeout=600)
     print(p.stderr[-3000:])
     check(p.returncode == 0, f"campaign ran (exit {p.returncode})")
     rows = read_rows(os.path.join(out, "results.csv"))
-    check_one_row_per_run(rows, 20, "ci")
+    check_one_row_per_run(rows, runs, name)
+    return out, rows
+
+
+def scenario_ci(args):
+    out, rows = fly_campaign(args, SMOKE, "ci", 20)
     check(all(r["status"] == "ok" for r in rows), "every run completed (status ok)")
     check(all(int(r["steps_done"]) == 1210 for r in rows),
           "every run flew 0.02 P_L at 10 Hz = round(0.02 * 6052.41 * 10) = 1210 steps")
@@ -168,13 +174,7 @@ def scenario_faults(args):
     import campaign_file
     import draws
     campaign = campaign_file.load(FAULTS)
-    out = os.path.join(args.work, "faults")
-    p = subprocess.run(campaign_cmd(args, "run", FAULTS, "--out", out, "--workers", "2"),
-                       capture_output=True, text=True, timeout=600)
-    print(p.stderr[-3000:])
-    check(p.returncode == 0, f"campaign ran (exit {p.returncode})")
-    rows = read_rows(os.path.join(out, "results.csv"))
-    check_one_row_per_run(rows, 6, "faults")
+    out, rows = fly_campaign(args, FAULTS, "faults", 6)
     check(all(r["status"] == "ok" and r["end_mode"] == "KEEP" for r in rows), "every run completed, in KEEP")
     faulted = []
     for r in rows:

@@ -148,7 +148,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (s.fsw.mass && !(*s.fsw.mass > 0.0)) fail("accepted [fsw].mass", "");
         if (s.faults.size() > static_cast<std::size_t>(fsw::config::kMaxFaults)) fail("accepted > 32 faults", "");
         for (const fsw::config::FaultEntry& e : s.faults) {
-          const bool slot_ok = e.is_thruster() ? e.slot >= 0 && e.slot < static_cast<int>(fsw::interfaces::kNumThrusters) : e.slot == -1;
+          const int slots = static_cast<int>(fsw::interfaces::kNumThrusters);
+          const bool slot_ok = e.is_thruster() ? e.slot >= 0 && e.slot < slots : e.slot == -1;
           if (!slot_ok || e.follower < 1 || e.follower > s.fleet.followers || !(e.start >= 0.0) ||
               (e.end && !(*e.end > e.start))) {
             fail("accepted a bad [[faults]] entry", "");
