@@ -53,14 +53,20 @@ bool DdsBridge::create_entities() {
     delete_entities();
     return false;
   }
+  // This spacecraft's partition: the only one its DDS Security permissions let it publish in.
+  const dds_entity_t pub = create_spacecraft_publisher(participant_, config_.spacecraft_id);
+  if (pub < 0) {
+    delete_entities();
+    return false;
+  }
   dds_qos_t* q = make_qos(Endpoint::kTelemetryWriter);
-  tlm_writer_ = dds_create_writer(participant_, tlm, q, nullptr);
+  tlm_writer_ = dds_create_writer(pub, tlm, q, nullptr);
   dds_delete_qos(q);
   q = make_qos(Endpoint::kEventWriter);
-  evt_writer_ = dds_create_writer(participant_, evt, q, nullptr);
+  evt_writer_ = dds_create_writer(pub, evt, q, nullptr);
   dds_delete_qos(q);
   q = make_qos(Endpoint::kAckWriter);
-  ack_writer_ = dds_create_writer(participant_, ack, q, nullptr);
+  ack_writer_ = dds_create_writer(pub, ack, q, nullptr);
   dds_delete_qos(q);
   q = make_qos(Endpoint::kCommandReader);
   cmd_reader_ = dds_create_reader(participant_, cmd, q, nullptr);

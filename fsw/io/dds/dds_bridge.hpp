@@ -8,6 +8,10 @@
 //   acknowledge()    --> [acks]      --> dds_write  ---------------------> formation/acks
 //   poll_telecommand() <-- [commands] <-- decode, RECEIVED ack <---------- formation/commands
 //
+// Telemetry, events and acks are written in the partition "spacecraft-K" of this spacecraft's
+// id (topics.hpp), the only one the fsw<K> DDS Security permissions publish in; the command
+// reader is in the default partition (each command names its target inside its MAC).
+//
 // A full queue drops the item and counts it. The bridge thread itself rejects telecommands that
 // cannot be decoded and, with an authenticator (the default; none only with --insecure), every
 // one whose key, MAC or sequence number does not verify (fsw/security/command_auth.hpp): it

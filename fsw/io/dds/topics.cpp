@@ -1,5 +1,7 @@
 #include "io/dds/topics.hpp"
 
+#include <cstdio>
+
 namespace fsw::io::dds {
 
 namespace {
@@ -27,10 +29,32 @@ void keep_all_bounded(dds_qos_t* q, int max_samples) {
   dds_qset_resource_limits(q, max_samples, 1, max_samples);
 }
 
+// A publisher or subscriber whose QoS has the one partition of spacecraft_id.
+dds_entity_t partitioned(dds_entity_t participant, std::uint32_t spacecraft_id, bool publisher) {
+  char name[kPartitionNameSize];
+  spacecraft_partition(spacecraft_id, name);
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_partition1(q, name);
+  const dds_entity_t e = publisher ? dds_create_publisher(participant, q, nullptr) : dds_create_subscriber(participant, q, nullptr);
+  dds_delete_qos(q);
+  return e;
+}
+
 }  // namespace
 
+void spacecraft_partition(std::uint32_t spacecraft_id, char (&out)[kPartitionNameSize]) noexcept {
+  std::snprintf(out, sizeof out, "%s%u", kSpacecraftPartitionPrefix, static_cast<unsigned>(spacecraft_id));
+}
+
+dds_entity_t create_spacecraft_publisher(dds_entity_t participant, std::uint32_t spacecraft_id) {
+  return partitioned(participant, spacecraft_id, true);
+}
+
+dds_entity_t create_spacecraft_subscriber(dds_entity_t participant, std::uint32_t spacecraft_id) {
+  return partitioned(participant, spacecraft_id, false);
+}
+
 dds_qos_t* make_qos(Endpoint e) {
-  constexpr int kFleet = static_cast<int>(kMaxFollowers);
   dds_qos_t* q = dds_create_qos();
   switch (e) {
     case Endpoint::kTelemetryWriter:
@@ -57,11 +81,11 @@ dds_qos_t* make_qos(Endpoint e) {
       keep_for_late_joiners(q, kAckHistory, kAckLanes);
       break;
     case Endpoint::kAckReader:
-      // kFleet fsws with kAckLanes instances each; a forger's further instance is refused
-      // (counted) and delivered again later.
+      // One spacecraft partition: its fsw's kAckLanes instances; a further instance (a forger:
+      // only without DDS Security) is refused (counted) and delivered again later.
       dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
       dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
-      keep_last(q, kAckHistory, kFleet * kAckLanes);
+      keep_last(q, kAckHistory, kAckLanes);
       break;
     case Endpoint::kCommandWriter:
       dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));

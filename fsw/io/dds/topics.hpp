@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 
 #include <dds/dds.h>
 
@@ -12,6 +13,21 @@ inline constexpr const char* kTelemetryTopic = "formation/telemetry";
 inline constexpr const char* kEventTopic = "formation/events";
 inline constexpr const char* kCommandTopic = "formation/commands";
 inline constexpr const char* kAckTopic = "formation/acks";
+
+// Spacecraft K's telemetry, events and acks are written in the DDS partition "spacecraft-K"
+// (kSpacecraftPartitionPrefix + the decimal id) and read there; the signed DDS Security
+// permissions of fsw<K> (ground/security/make-credentials) grant publishing in that partition
+// only, so no other fsw's participant can write samples a console takes as spacecraft K's
+// (docs/ground.md "What binds a spacecraft to its id"). Commands stay in the default partition.
+inline constexpr const char* kSpacecraftPartitionPrefix = "spacecraft-";
+inline constexpr std::size_t kPartitionNameSize = 24;  // "spacecraft-" + up to 10 digits + NUL
+// Writes "spacecraft-K" into out (NUL-terminated, never longer than kPartitionNameSize).
+void spacecraft_partition(std::uint32_t spacecraft_id, char (&out)[kPartitionNameSize]) noexcept;
+// A publisher (fsw) or subscriber (ground) of participant in spacecraft K's partition; < 0 is
+// the DDS error (under DDS Security: DDS_RETCODE_NOT_ALLOWED_BY_SECURITY comes when a writer or
+// reader is created in it without permission).
+dds_entity_t create_spacecraft_publisher(dds_entity_t participant, std::uint32_t spacecraft_id);
+dds_entity_t create_spacecraft_subscriber(dds_entity_t participant, std::uint32_t spacecraft_id);
 
 // Followers one ground participant reads (the fleet's maximum, sim [fleet]: 1..32).
 inline constexpr std::size_t kMaxFollowers = 32;
@@ -32,8 +48,9 @@ inline constexpr int kCommandReaderHistory = 512;
 inline constexpr int kAckLanesVerified = 64;
 inline constexpr int kAckLanesRefused = 16;
 inline constexpr int kAckLanes = kAckLanesVerified + kAckLanesRefused;
-// A ground reader's events: every follower's late-joiner history.
-inline constexpr int kEventReaderHistory = kEventHistory * static_cast<int>(kMaxFollowers);
+// A ground reader's events: one follower's late-joiner history (the ground has a reader per
+// spacecraft partition).
+inline constexpr int kEventReaderHistory = kEventHistory;
 
 enum class Endpoint { kTelemetryWriter, kTelemetryReader, kEventWriter, kEventReader,
                       kCommandWriter, kCommandReader, kAckWriter, kAckReader };
@@ -45,7 +62,7 @@ enum class Endpoint { kTelemetryWriter, kTelemetryReader, kEventWriter, kEventRe
 //   events: reliable, transient-local, keep-last kEventHistory (writer) / keep-all, at most
 //           kEventReaderHistory samples (reader)
 //   acks: reliable, transient-local, keep-last kAckHistory per lane; kAckLanes instances
-//         (writer) / kMaxFollowers x kAckLanes (reader)
+//         (writer; and the reader of one spacecraft partition)
 //   commands: reliable, volatile, keep-last kCommandHistory (writer) / keep-all, at most
 //             kCommandReaderHistory samples (the flight reader)
 dds_qos_t* make_qos(Endpoint e);
