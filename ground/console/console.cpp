@@ -63,6 +63,10 @@ void Console::set_limits(const LimitsConfig& c) {
   unseen_limits_ = LimitsMonitor(c.defs_for(opt_.spacecraft_id));
 }
 
+std::vector<std::uint32_t> Console::link_fleet() const {
+  return opt_.fleet.empty() ? std::vector<std::uint32_t>{opt_.spacecraft_id} : opt_.fleet;
+}
+
 const FleetRow* Console::selected_row() const { return fleet_.row(opt_.spacecraft_id); }
 
 const LimitsMonitor& Console::limits() const { return selected_row() != nullptr ? selected_row()->limits : unseen_limits_; }
@@ -239,7 +243,22 @@ void Console::pump() {
              [this](const Event& e) { on_event(e, now_ns()); },
              [this](const CommandAck& a) { on_ack(a, now_ns()); });
   log_crl_reloads();
+  log_partition_mismatches();
   check_fleet(now_ns());
+}
+
+void Console::log_partition_mismatches() {
+  const PartitionMismatches& pm = link_.partition_mismatches();
+  const std::uint64_t n = pm.telemetry + pm.events + pm.acks;
+  if (n == mismatches_logged_) return;
+  const bool first = mismatches_logged_ == 0;
+  mismatches_logged_ = n;
+  // Once at the first, then each thousand (the counts are exact in the summary).
+  if (first || n / 1000 != (n - 1) / 1000) {
+    add_log(3, "PARTITION-REFUSED " + std::to_string(n) + " samples claiming another spacecraft than their DDS partition's (" +
+                   std::to_string(pm.telemetry) + " telemetry, " + std::to_string(pm.events) + " events, " +
+                   std::to_string(pm.acks) + " acks)");
+  }
 }
 
 void Console::log_crl_reloads() {

@@ -54,6 +54,9 @@ class Console {
   static constexpr std::uint64_t kResyncSamples = FleetView::kResyncSamples;
 
   explicit Console(const Options& o);
+  // The spacecraft whose partitions the link reads: --fleet, or without it the one followed
+  // (--spacecraft). A sample read in K's partition claiming another id never gets here.
+  std::vector<std::uint32_t> link_fleet() const;
   GroundLink& link() { return link_; }
   const GroundLink& link() const { return link_; }
   // The limits file's sets; set_limits() gives every follower its own (latches cleared).
@@ -126,6 +129,8 @@ class Console {
   void log_take(const Telemetry& t, const FleetTake& k, std::int64_t now);
   // A log line for each reopen of the link after a CRL change (and each failed one).
   void log_crl_reloads();
+  // A log line for samples the link refused as claiming another spacecraft than their partition's.
+  void log_partition_mismatches();
 
   // "@all CMD" (every spacecraft: the broadcast id), "@K CMD" (spacecraft K), "select K";
   // false after the error line. `line` is left with the command itself.
@@ -146,6 +151,7 @@ class Console {
   std::uint64_t next_cmd_ = 1;
   std::uint64_t crl_reloads_logged_ = 0;
   std::uint64_t crl_failures_logged_ = 0;
+  std::uint64_t mismatches_logged_ = 0;
   bool crl_down_logged_ = false;  // the link is down after a failed reopen, and it was said
   CommandSigner signer_;
   std::deque<LogLine> log_;

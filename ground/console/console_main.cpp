@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "ground-console: WARNING: --insecure: telecommands go out unauthenticated\n");
   }
   console.link().watch_crl(crl);
-  if (!console.link().open(domain, &err)) {
+  if (!console.link().open(domain, console.link_fleet(), &err)) {
     std::fprintf(stderr, "ground-console: %s\n", err.c_str());
     return 3;
   }

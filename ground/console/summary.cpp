@@ -166,6 +166,9 @@ nlohmann::json summary(const Console& c, std::int64_t now) {
   // Samples Cyclone refused at the readers' resource limits (docs/ground.md "Bounded DDS resources").
   const ReaderRejections rr = c.link().rejections();
   j["dds_samples_rejected"] = {{"telemetry", rr.telemetry}, {"events", rr.events}, {"acks", rr.acks}};
+  // Samples read in spacecraft K's partition that claim another id: refused (GroundLink).
+  const PartitionMismatches& pm = c.link().partition_mismatches();
+  j["dds_partition_mismatch"] = {{"telemetry", pm.telemetry}, {"events", pm.events}, {"acks", pm.acks}};
   // Samples and acks not taken as real (see docs/ground.md, "Forged samples and acks").
   j["telemetry_rejected"] = rejected_json(sel);
   j["telemetry_resyncs"] = c.telemetry_resyncs();
@@ -216,6 +219,14 @@ std::vector<std::string> summary_lines(const Console& c, std::int64_t now) {
                   static_cast<unsigned long long>(c.not_in_fleet(NotInFleet::kTelemetry)),
                   static_cast<unsigned long long>(c.not_in_fleet(NotInFleet::kEvent)),
                   static_cast<unsigned long long>(c.not_in_fleet(NotInFleet::kAck)));
+  }
+  const PartitionMismatches& pm = c.link().partition_mismatches();
+  if (pm.telemetry + pm.events + pm.acks > 0) {
+    const std::size_t n = std::strlen(buf);
+    std::snprintf(buf + n, sizeof buf - n, ", %llu refused as not their partition's spacecraft (%llu telemetry, %llu events, %llu acks)",
+                  static_cast<unsigned long long>(pm.telemetry + pm.events + pm.acks),
+                  static_cast<unsigned long long>(pm.telemetry), static_cast<unsigned long long>(pm.events),
+                  static_cast<unsigned long long>(pm.acks));
   }
   out.emplace_back(buf);
   if (c.fleet().rows().size() < 2 && c.fleet().expected().size() < 2) return out;

@@ -17,8 +17,33 @@ void GroundLink::watch_crl(const std::string& path, std::int64_t period_ns) {
   crl_ = fd::CrlWatch(path, period_ns);
 }
 
-bool GroundLink::open(std::uint32_t domain_id, std::string* error) {
+// Spacecraft id's subscriber (its partition) and readers of the three topics.
+bool GroundLink::open_spacecraft(std::uint32_t id, dds_entity_t tlm, dds_entity_t evt, dds_entity_t ack) {
+  const dds_entity_t sub = fd::create_spacecraft_subscriber(participant_, id);
+  if (sub < 0) return false;
+  auto reader = [sub](dds_entity_t topic, fd::Endpoint e) {
+    dds_qos_t* q = fd::make_qos(e);
+    const dds_entity_t r = dds_create_reader(sub, topic, q, nullptr);
+    dds_delete_qos(q);
+    return r;
+  };
+  Partition p;
+  p.id = id;
+  p.tlm_reader = reader(tlm, fd::Endpoint::kTelemetryReader);
+  p.evt_reader = reader(evt, fd::Endpoint::kEventReader);
+  p.ack_reader = reader(ack, fd::Endpoint::kAckReader);
+  if (p.tlm_reader < 0 || p.evt_reader < 0 || p.ack_reader < 0) return false;
+  partitions_.push_back(p);
+  return true;
+}
+
+bool GroundLink::open(std::uint32_t domain_id, const std::vector<std::uint32_t>& fleet, std::string* error) {
   domain_id_ = domain_id;
+  fleet_ = fleet;
+  if (fleet.empty() || fleet.size() > kMaxFollowers) {
+    *error = "the link reads 1 to " + std::to_string(kMaxFollowers) + " spacecraft partitions";
+    return false;
+  }
   crl_.loaded(fd::monotonic_now_ns());  // before: a change while opening is seen at the next check
   participant_ = dds_create_participant(domain_id, nullptr, nullptr);
   if (participant_ < 0) {
@@ -36,19 +61,13 @@ bool GroundLink::open(std::uint32_t domain_id, std::string* error) {
     close();
     return false;
   }
-  auto reader = [this](dds_entity_t topic, fd::Endpoint e) {
-    dds_qos_t* q = fd::make_qos(e);
-    const dds_entity_t r = dds_create_reader(participant_, topic, q, nullptr);
-    dds_delete_qos(q);
-    return r;
-  };
-  tlm_reader_ = reader(tlm, fd::Endpoint::kTelemetryReader);
-  evt_reader_ = reader(evt, fd::Endpoint::kEventReader);
-  ack_reader_ = reader(ack, fd::Endpoint::kAckReader);
-  if (tlm_reader_ < 0 || evt_reader_ < 0 || ack_reader_ < 0) {
-    *error = "cannot create DDS readers (with DDS Security: do this participant's permissions allow subscribing?)";
-    close();
-    return false;
+  for (const std::uint32_t id : fleet) {
+    if (!open_spacecraft(id, tlm, evt, ack)) {
+      *error = "cannot create DDS readers in partition spacecraft-" + std::to_string(id) +
+               " (with DDS Security: do this participant's permissions allow subscribing there?)";
+      close();
+      return false;
+    }
   }
   // Under DDS Security a viewer's permissions do not allow publishing commands: the writer is
   // refused and the console runs read-only.
@@ -61,9 +80,11 @@ bool GroundLink::open(std::uint32_t domain_id, std::string* error) {
     dds_set_status_mask(cmd_writer_, DDS_PUBLICATION_MATCHED_STATUS);
   }
   waitset_ = dds_create_waitset(participant_);
-  for (dds_entity_t r : {tlm_reader_, evt_reader_, ack_reader_}) {
-    const dds_entity_t rc = dds_create_readcondition(r, DDS_ANY_STATE);
-    dds_waitset_attach(waitset_, rc, r);
+  for (const Partition& p : partitions_) {
+    for (dds_entity_t r : {p.tlm_reader, p.evt_reader, p.ack_reader}) {
+      const dds_entity_t rc = dds_create_readcondition(r, DDS_ANY_STATE);
+      dds_waitset_attach(waitset_, rc, r);
+    }
   }
   return true;
 }
@@ -72,7 +93,8 @@ void GroundLink::close() {
   if (participant_ > 0) {
     dds_delete(participant_);
   }
-  participant_ = tlm_reader_ = evt_reader_ = ack_reader_ = cmd_writer_ = waitset_ = 0;
+  participant_ = cmd_writer_ = waitset_ = 0;
+  partitions_.clear();
 }
 
 namespace {
@@ -105,7 +127,7 @@ void GroundLink::check_crl() {
   rejected_before_ = rejections();  // the new readers count from zero
   close();
   std::string error;
-  if (open(domain_id_, &error)) {
+  if (open(domain_id_, fleet_, &error)) {
     ++crl_reloads_;
   } else {
     crl_.reload_failed();
@@ -119,9 +141,22 @@ int GroundLink::poll(const std::function<void(const Telemetry&)>& on_tlm,
                      const std::function<void(const CommandAck&)>& on_ack) {
   check_crl();
   if (participant_ <= 0) return 0;
-  int n = take_all<Telemetry>(tlm_reader_, on_tlm);
-  n += take_all<Event>(evt_reader_, on_evt);
-  n += take_all<CommandAck>(ack_reader_, on_ack);
+  int n = 0;
+  for (const Partition& p : partitions_) {
+    // Read in K's partition, so it must be K's: anything else is refused and counted.
+    auto own = [&p](std::uint64_t* mismatched, const auto& handler) {
+      return [&p, mismatched, &handler](const auto& sample) {
+        if (sample.spacecraft_id == p.id) {
+          handler(sample);
+        } else {
+          ++*mismatched;
+        }
+      };
+    };
+    n += take_all<Telemetry>(p.tlm_reader, own(&mismatched_.telemetry, on_tlm));
+    n += take_all<Event>(p.evt_reader, own(&mismatched_.events, on_evt));
+    n += take_all<CommandAck>(p.ack_reader, own(&mismatched_.acks, on_ack));
+  }
   return n;
 }
 
@@ -150,8 +185,13 @@ ReaderRejections GroundLink::rejections() const {
     dds_sample_rejected_status_t st{};
     return r > 0 && dds_get_sample_rejected_status(r, &st) == DDS_RETCODE_OK ? st.total_count : 0;
   };
-  return {rejected_before_.telemetry + rejected(tlm_reader_), rejected_before_.events + rejected(evt_reader_),
-          rejected_before_.acks + rejected(ack_reader_)};
+  ReaderRejections sum = rejected_before_;
+  for (const Partition& p : partitions_) {
+    sum.telemetry += rejected(p.tlm_reader);
+    sum.events += rejected(p.evt_reader);
+    sum.acks += rejected(p.ack_reader);
+  }
+  return sum;
 }
 
 }  // namespace ground

@@ -1,5 +1,8 @@
-// The ground end of the DDS link: one participant with readers for telemetry, events and
-// acknowledgements and a writer for telecommands (topics and QoS from fsw/io/dds/topics.hpp).
+// The ground end of the DDS link: one participant with, per expected spacecraft K, a subscriber
+// in K's partition "spacecraft-K" with readers for its telemetry, events and acknowledgements,
+// and a writer for telecommands (topics, partitions and QoS from fsw/io/dds/topics.hpp). Under
+// DDS Security only fsw<K> may publish in partition K; a sample read there that claims another
+// spacecraft id is refused and counted (partition_mismatches()), never handed on.
 // With a CRL to watch (watch_crl(), the CRL of the DDS Security configuration), poll() looks at
 // its mtime once a second (fsw/io/dds/crl_watch.hpp) and, when it changed, closes and reopens
 // the participant with its endpoints, so that every fsw authenticates again against the new
@@ -11,6 +14,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "io/dds/crl_watch.hpp"
 #include "io/dds/telecommand.hpp"
@@ -33,6 +37,8 @@ struct ReaderRejections {
   std::uint64_t events = 0;
   std::uint64_t acks = 0;
 };
+// The same per-topic shape: samples read in spacecraft K's partition whose spacecraft id is not K.
+using PartitionMismatches = ReaderRejections;
 
 class GroundLink {
  public:
@@ -43,8 +49,9 @@ class GroundLink {
 
   // Before open(): the CRL file to watch (empty: none) and how often to look at it.
   void watch_crl(const std::string& path, std::int64_t period_ns = fsw::io::dds::kCrlCheckPeriodNs);
-  // Creates the participant and endpoints. Returns false (with a message) on failure.
-  bool open(std::uint32_t domain_id, std::string* error);
+  // Creates the participant and endpoints: readers in the partition of each id of fleet (1 to
+  // kMaxFollowers ids). Returns false (with a message) on failure.
+  bool open(std::uint32_t domain_id, const std::vector<std::uint32_t>& fleet, std::string* error);
   void close();
 
   // Reopens the link first if the CRL changed (a failed reopen leaves it closed, retried at the
@@ -62,6 +69,7 @@ class GroundLink {
   bool read_only() const { return participant_ > 0 && cmd_writer_ <= 0; }
   bool send(const formation_ground_Telecommand& cmd);
   ReaderRejections rejections() const;  // since the first open(), reopens included
+  const PartitionMismatches& partition_mismatches() const { return mismatched_; }  // likewise
   // Reopens after a CRL change, and those that failed (the last one's message).
   std::uint64_t crl_reloads() const { return crl_reloads_; }
   std::uint64_t crl_reload_failures() const { return crl_reload_failures_; }
@@ -69,6 +77,15 @@ class GroundLink {
 
  private:
   void check_crl();
+  bool open_spacecraft(std::uint32_t id, std::int32_t tlm, std::int32_t evt, std::int32_t ack);
+
+  // One expected spacecraft: its partition's subscriber and readers.
+  struct Partition {
+    std::uint32_t id = 0;
+    std::int32_t tlm_reader = 0;
+    std::int32_t evt_reader = 0;
+    std::int32_t ack_reader = 0;
+  };
 
   fsw::io::dds::CrlWatch crl_{"", 0};
   std::uint32_t domain_id_ = 0;
@@ -76,10 +93,10 @@ class GroundLink {
   std::uint64_t crl_reload_failures_ = 0;
   std::string crl_reload_error_;
   ReaderRejections rejected_before_;  // counted by the readers of earlier opens (a reopen makes new ones)
+  PartitionMismatches mismatched_;
+  std::vector<std::uint32_t> fleet_;
   std::int32_t participant_ = 0;
-  std::int32_t tlm_reader_ = 0;
-  std::int32_t evt_reader_ = 0;
-  std::int32_t ack_reader_ = 0;
+  std::vector<Partition> partitions_;  // one per id of fleet_ while open
   std::int32_t cmd_writer_ = 0;
   std::int32_t waitset_ = 0;
 };
