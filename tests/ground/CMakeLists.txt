@@ -107,6 +107,7 @@ fsw_add_gtest(test_ground_crl_watch SOURCES test_crl_watch.cpp LIBS fsw_dds_brid
 # telecommands (replay, rotation, flood). Real participants in a network namespace; no skip.
 # Label scenario: Release only (the unit tests and fuzz runs of the same code also run under ASan).
 foreach(s IN ITEMS security_transport security_fail_closed security_revocation security_console_revocation
+                  security_partition_refused security_partition_impersonation security_partition_insecure
                   auth_replay auth_rotation auth_flood auth_flood_memory)
   string(REGEX REPLACE "^(security|auth)_" "" _scenario ${s})
   add_test(NAME ground.${s}

@@ -11,6 +11,7 @@ import csv
 import json
 import select
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -18,6 +19,17 @@ import sys
 import time
 
 SKIP = 77
+TOPICS_HPP = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "fsw", "io", "dds", "topics.hpp")
+
+
+def partition(spacecraft_id):
+    """Spacecraft K's DDS partition for telemetry, events and acks, as the flight and ground
+    code name it (kSpacecraftPartitionPrefix in fsw/io/dds/topics.hpp, read from there)."""
+    with open(TOPICS_HPP) as f:
+        m = re.search(r'kSpacecraftPartitionPrefix = "([^"]*)"', f.read())
+    if m is None:
+        fail(f"{TOPICS_HPP}: no kSpacecraftPartitionPrefix")
+    return f"{m.group(1)}{spacecraft_id}"
 
 
 def fail(msg):
@@ -553,13 +565,14 @@ FORGER = """
 import sys, time
 sys.path.insert(0, sys.argv[1])
 from cyclonedds.domain import DomainParticipant
-from cyclonedds.pub import DataWriter
+from cyclonedds.pub import DataWriter, Publisher
 from cyclonedds.qos import Policy, Qos
 from cyclonedds.topic import Topic
 from formation.ground import Telemetry, CommandAck
 dp = DomainParticipant()
-tw = DataWriter(dp, Topic(dp, "formation/telemetry", Telemetry), qos=Qos(Policy.Reliability.BestEffort))
-aw = DataWriter(dp, Topic(dp, "formation/acks", CommandAck),
+pub = Publisher(dp, qos=Qos(Policy.Partition([sys.argv[3]])))  # spacecraft 1's partition (no DDS Security here)
+tw = DataWriter(pub, Topic(dp, "formation/telemetry", Telemetry), qos=Qos(Policy.Reliability.BestEffort))
+aw = DataWriter(pub, Topic(dp, "formation/acks", CommandAck),
                 qos=Qos(Policy.Reliability.Reliable(0), Policy.Durability.TransientLocal, Policy.History.KeepLast(8)))
 time.sleep(float(sys.argv[2]))
 arrays = {"force_eci": 3, "torque_body": 3, "separation": 3, "thrust_n": 12}
@@ -605,7 +618,7 @@ def scenario_forged(e):
     con = e.console("--duration", "8", "--limits", lim, "--at", "1.5 rho0 1500")
     time.sleep(0.5)
     src = e.source("--rate", "20", "--duration", "7", "--initial-error", "0")
-    forger = subprocess.Popen([sys.executable, "-c", FORGER, gen, "3"], stdout=open(e.path("forger.out"), "w"),
+    forger = subprocess.Popen([sys.executable, "-c", FORGER, gen, "3", partition(1)], stdout=open(e.path("forger.out"), "w"),
                               stderr=subprocess.STDOUT)
     wait(src, 30, "source")
     wait(con, 30, "console")
@@ -634,8 +647,9 @@ def scenario_fleet(e):
     [follower.2] section) latch for it alone; follower 2's source stops (LOST) and restarts from
     seq 0 (its fsw restarted): it rejoins, with the event logged and recorded; the summary has a
     block per follower and the fleet's. The console runs --fleet 1-3 while a third source writes
-    as spacecraft 7 (a forged id): its telemetry, events and acks (it answers the broadcasts) are
-    refused and counted, it takes no row, is not recorded and @all never waits for it; spacecraft
+    as spacecraft 7 (an id nobody expects): in partition spacecraft-7, which the console does not
+    read, so none of its telemetry, events and acks (it answers the broadcasts) arrive, it takes
+    no row, is not recorded and @all never waits for it; spacecraft
     3, listed but never heard, is reported as such. A malformed --fleet stops the console first."""
     bad = subprocess.run([os.path.join(e.bin, "ground-console"), "--headless", "--fleet", "1-1000"],
                          capture_output=True, text=True, timeout=30, stdin=subprocess.DEVNULL)
@@ -670,14 +684,15 @@ def scenario_fleet(e):
     forged_sum = e.load("source7.json")
     print(json.dumps({"not_in_fleet": s["not_in_fleet"], "expected": s["fleet"]["expected"],
                       "not_heard": s["fleet"]["not_heard"]}))
+    # Spacecraft 7 writes in its own partition, which a console expecting 1-3 does not read:
+    # nothing of it arrives (neither a fleet refusal nor a partition mismatch).
     nf = s["not_in_fleet"]
-    check(nf["telemetry"] >= 40 and nf["events"] >= 1 and nf["acks"] >= 1
-          and nf["total"] == nf["telemetry"] + nf["events"] + nf["acks"],
-          f"spacecraft 7's telemetry, events and acks refused as not in --fleet: {nf} (it wrote {forged_sum})")
-    check("FLEET-REFUSED telemetry from sc 7: not in --fleet" in out and
-          "FLEET-REFUSED acks from sc 7: not in --fleet" in out, "the refusals on the console log")
-    check(f"{nf['total']} not in --fleet ({nf['telemetry']} telemetry, {nf['events']} events, {nf['acks']} acks)" in out,
-          "the refusals in the exit line")
+    check(forged_sum["telemetry_written"] >= 40 and forged_sum["events_written"] >= 1 and forged_sum["acks_written"] >= 1,
+          f"spacecraft 7 wrote telemetry, events and acks (it answers the broadcasts): {forged_sum}")
+    check(nf["total"] == 0 and s["dds_partition_mismatch"] == {"telemetry": 0, "events": 0, "acks": 0},
+          f"none of it reached the console (partition spacecraft-7 not read): {nf}, {s['dds_partition_mismatch']}")
+    check("sc 7" not in out, "spacecraft 7 is nowhere on the console log")
+    check("0 not in --fleet (0 telemetry, 0 events, 0 acks)" in out, "nothing refused in the exit line")
     check(s["fleet"]["expected"] == [1, 2, 3] and s["fleet"]["not_heard"] == [3] and s["fleet"]["spacecraft_dropped"] == 0,
           f"listed 1-3, spacecraft 3 never heard: {s['fleet']}")
     check("1 not heard)" in out, "the never-heard follower in the fleet exit line")

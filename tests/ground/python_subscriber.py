@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """A telemetry subscriber written with the Python `cyclonedds` package, using only the IDL:
 the Python types are generated from fsw/interfaces/dds/formation_ground.idl by idlc's Python
-back end, then formation/telemetry is read with best-effort QoS.
+back end, then formation/telemetry is read with best-effort QoS in spacecraft 1's partition.
 
 usage: python_subscriber.py --idl IDL --work DIR [--samples N] [--timeout S]
 Exit 0 when N valid samples were read, 1 on failure, 77 when the Python package (or an idlc
@@ -16,6 +16,8 @@ import sys
 import time
 
 SKIP = 77
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from ground_scenarios import partition  # noqa: E402  (spacecraft K's DDS partition)
 
 
 def keep_code(dbc):
@@ -41,7 +43,7 @@ def main():
         import cyclonedds  # noqa: F401
         from cyclonedds.domain import DomainParticipant
         from cyclonedds.qos import Policy, Qos
-        from cyclonedds.sub import DataReader
+        from cyclonedds.sub import DataReader, Subscriber
         from cyclonedds.topic import Topic
     except ImportError as e:
         print(f"SKIP: Python cyclonedds package not importable ({e})")
@@ -65,7 +67,8 @@ def main():
 
     dp = DomainParticipant()
     topic = Topic(dp, "formation/telemetry", Telemetry)
-    reader = DataReader(dp, topic, qos=Qos(Policy.Reliability.BestEffort, Policy.History.KeepLast(64)))
+    sub = Subscriber(dp, qos=Qos(Policy.Partition([partition(1)])))  # spacecraft 1's telemetry
+    reader = DataReader(sub, topic, qos=Qos(Policy.Reliability.BestEffort, Policy.History.KeepLast(64)))
     got = []
     end = time.time() + a.timeout
     while len(got) < a.samples and time.time() < end:

@@ -23,6 +23,14 @@ fresh network namespace with the loopback-only Cyclone configuration, run_in_net
              (each fsw keeps its own copy of the old one); the console reopens its link
              (counted, a log line), fsw1's telemetry stops within a bound and never comes back,
              fsw2's goes on.
+  partition_refused  fsw1's credentials may create telemetry, events and acks writers in
+             DDS partition spacecraft-1 only: in spacecraft-2 (or the default partition, or
+             spacecraft-*) DDS Security refuses them (NOT_ALLOWED_BY_SECURITY).
+  partition_impersonation  a participant with fsw1's credentials writes, in its own
+             partition, samples claiming spacecraft 2: the console (fleet 1-2) refuses and counts
+             each one, and has no data for spacecraft 2.
+  partition_insecure  the same without DDS Security (anyone may write anywhere): the console's
+             partition/id check still refuses and counts them.
   fail_closed  secure mode without a usable DDS Security configuration (no <Security>, one only
              in a comment, a missing CRL or key, a plugin that does not load): fsw and console
              refuse to start, naming what is missing, before any thread or participant exists;
@@ -33,6 +41,7 @@ and the same options as fsw --ground) driven by a stand-in executive.
 usage: security_scenarios.py --bin BUILD/bin --idl IDL --work DIR SCENARIO
 """
 import argparse
+import csv
 import json
 import os
 import shutil
@@ -49,7 +58,7 @@ MAKE_CREDENTIALS = os.path.join(ROOT, "ground", "security", "make-credentials")
 
 
 sys.path.insert(0, HERE)
-from ground_scenarios import check, fail, wait  # noqa: E402  (the ground scenarios' own helpers)
+from ground_scenarios import check, fail, partition, wait  # noqa: E402  (the ground scenarios' own helpers)
 
 
 # A Python DDS participant (cyclonedds, types generated from the IDL). argv: pygen dir, JSON
@@ -90,9 +99,11 @@ def wire(c, mac=None):
 
 readers = {}
 try:
-    readers["tlm"] = DataReader(dp, Topic(dp, "formation/telemetry", Telemetry),
+    from cyclonedds.sub import Subscriber
+    sub = Subscriber(dp, qos=Qos(Policy.Partition([job["partition"]])))  # the flight side's telemetry and acks
+    readers["tlm"] = DataReader(sub, Topic(dp, "formation/telemetry", Telemetry),
                                 qos=Qos(Policy.Reliability.BestEffort, Policy.History.KeepLast(64)))
-    readers["ack"] = DataReader(dp, Topic(dp, "formation/acks", CommandAck),
+    readers["ack"] = DataReader(sub, Topic(dp, "formation/acks", CommandAck),
                                 qos=Qos(Policy.Reliability.Reliable(0), Policy.Durability.TransientLocal,
                                         Policy.History.KeepLast(8)))
     if job.get("capture"):
@@ -181,6 +192,75 @@ done()
 '''
 
 
+# A participant with some fsw's credentials (or none) that tries writers of telemetry, events
+# and acks in given partitions (job["attempts"]: each one's DDS return code, 0 if created), then,
+# in job["partition"], waits for the console's readers and writes job["write"] telemetry samples,
+# events and acks that claim spacecraft job["claim"]. argv: pygen dir, JSON job; prints one JSON line.
+IMPOSTOR = r"""
+import json, sys, time
+sys.path.insert(0, sys.argv[1])
+job = json.loads(sys.argv[2])
+from cyclonedds.core import DDSException, Listener
+from cyclonedds.domain import DomainParticipant
+from cyclonedds.pub import DataWriter, Publisher
+from cyclonedds.qos import Policy, Qos
+from cyclonedds.topic import Topic
+from formation.ground import Telemetry, Event, CommandAck
+dp = DomainParticipant()
+types = {"telemetry": Telemetry, "events": Event, "acks": CommandAck}
+topics = {k: Topic(dp, "formation/" + k, t) for k, t in types.items()}
+qos = {"telemetry": Qos(Policy.Reliability.BestEffort),
+       "events": Qos(Policy.Reliability.Reliable(0), Policy.Durability.TransientLocal, Policy.History.KeepLast(64)),
+       "acks": Qos(Policy.Reliability.Reliable(0), Policy.Durability.TransientLocal, Policy.History.KeepLast(8))}
+out = {"attempts": [], "not_allowed_code": DDSException.DDS_RETCODE_NOT_ALLOWED_BY_SECURITY, "matched": {}, "written": 0}
+
+def writer(partitions, name, listener=None):
+    # partitions None: no partition QoS at all (the default partition)
+    pub = dp if partitions is None else Publisher(dp, qos=Qos(Policy.Partition(partitions)))
+    return DataWriter(pub, topics[name], qos=qos[name], listener=listener)
+
+for a in job.get("attempts", []):
+    try:
+        writer(a["partitions"], a["topic"])
+        code = 0
+    except DDSException as e:
+        code = e.code
+    out["attempts"].append({"partitions": a["partitions"], "topic": a["topic"], "code": code})
+
+def counting(name):
+    class Matched(Listener):
+        def on_publication_matched(self, w, status):
+            out["matched"][name] = status.current_count
+    return Matched()
+
+def blank(t):
+    arrays = {"force_eci": 3, "torque_body": 3, "separation": 3, "thrust_n": 12}
+    return t(**{k: ("" if k == "text" else [0.0] * arrays[k] if k in arrays else 0) for k in t.__annotations__})
+
+n = job.get("write", 0)
+if n:
+    ws = {k: writer([job["partition"]], k, counting(k)) for k in types}
+    end = time.time() + 20
+    while time.time() < end and not all(out["matched"].get(k, 0) > 0 for k in ws):
+        time.sleep(0.05)
+    time.sleep(0.5)
+    for i in range(n):
+        t = blank(Telemetry)
+        t.spacecraft_id, t.seq, t.e1, t.mode = job["claim"], 1000 + i, 4242.0, 2
+        ws["telemetry"].write(t)
+        ev = blank(Event)
+        ev.spacecraft_id, ev.seq, ev.severity, ev.text = job["claim"], i, 4, "impostor event"
+        ws["events"].write(ev)
+        a = blank(CommandAck)
+        a.spacecraft_id, a.lane, a.cmd_id, a.stage, a.text = job["claim"], i, 5000 + i, 3, "impostor ack"
+        ws["acks"].write(a)
+        out["written"] += 1
+        time.sleep(0.02)
+    time.sleep(job.get("linger", 2.0))
+print(json.dumps(out), flush=True)
+"""
+
+
 class Env:
     def __init__(self, a):
         self.bin, self.idl, self.work = a.bin, a.idl, a.work
@@ -226,6 +306,7 @@ class Env:
                                 stdin=subprocess.DEVNULL)
 
     def participant(self, who, job):
+        job = dict(job, partition=job.get("partition", partition(1)))  # spacecraft 1 (ground-test-source)
         env = dict(os.environ, CYCLONEDDS_URI=self.uri(who))
         return subprocess.Popen([sys.executable, "-c", PARTICIPANT, self.pygen, json.dumps(job)], env=env,
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -233,6 +314,11 @@ class Env:
     def load(self, name):
         with open(self.path(name)) as f:
             return json.load(f)
+
+    def impostor(self, who, job):
+        env = dict(os.environ, CYCLONEDDS_URI=self.uri(who))
+        return subprocess.Popen([sys.executable, "-c", IMPOSTOR, self.pygen, json.dumps(job)], env=env,
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
 def result(p, what, timeout=60):
@@ -697,6 +783,98 @@ def scenario_console_revocation(e):
     for n in (1, 2):
         s = e.load(f"source{n}.json")
         check(s["crl_reloads"] == 0, f"fsw{n} kept its own CRL (no recreation of its own: {s['crl_reloads']})")
+
+
+def impostor_result(p, what, timeout=90):
+    try:
+        so, se = p.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        fail(f"{what} did not finish")
+    lines = [x for x in so.splitlines() if x.startswith("{")]
+    if not lines:
+        fail(f"{what} printed nothing: {se[-800:]}")
+    r = json.loads(lines[-1])
+    print(f"{what}: {json.dumps(r)}")
+    return r
+
+
+def scenario_partition_refused(e):
+    """DDS Security binds fsw<K> to partition spacecraft-K: with fsw1's credentials a writer of
+    telemetry, events or acks in spacecraft 2's partition is refused at creation
+    (DDS_RETCODE_NOT_ALLOWED_BY_SECURITY), as are one in the default partition, in the pattern
+    spacecraft-* and in spacecraft-1 and -2 together; in spacecraft-1 it is created. fsw2 is
+    the mirror image, and a viewer may write in neither."""
+    subprocess.run([MAKE_CREDENTIALS, e.creds, "--spacecraft", "1 2"], check=True, capture_output=True)
+    p1, p2 = partition(1), partition(2)
+    tries = {"fsw1": [([p2], "telemetry"), ([p2], "events"), ([p2], "acks"), (None, "telemetry"),
+                      ([partition("*")], "telemetry"), ([p1, p2], "telemetry"),
+                      ([p1], "telemetry"), ([p1], "events"), ([p1], "acks")],
+             "fsw2": [([p1], "telemetry"), ([p2], "telemetry")],
+             "viewer": [([p1], "telemetry"), ([p2], "acks")]}
+    runs = {who: e.impostor(who, {"attempts": [{"partitions": p, "topic": t} for p, t in a]}) for who, a in tries.items()}
+    res = {who: impostor_result(p, who) for who, p in runs.items()}
+    refused = res["fsw1"]["not_allowed_code"]
+    check(refused == -13, f"DDS_RETCODE_NOT_ALLOWED_BY_SECURITY is {refused} (Cyclone's retcode.h: -13)")
+    granted = {"fsw1": {(p1,)}, "fsw2": {(p2,)}, "viewer": set()}
+    for who, r in res.items():
+        check(len(r["attempts"]) == len(tries[who]), f"{who}: every writer attempted")
+        for a in r["attempts"]:
+            parts = tuple(a["partitions"]) if a["partitions"] is not None else None
+            want = 0 if parts in granted[who] else refused
+            check(a["code"] == want, f"{who}: {a['topic']} writer in partition(s) {a['partitions'] or 'default'}: "
+                                     f"{'created' if want == 0 else 'refused by DDS Security'} (code {a['code']})")
+
+
+def impersonation(e, secure):
+    """fsw1 (the real flight side, spacecraft 1) runs; a second participant (with fsw1's
+    credentials, or none without DDS Security) writes, in spacecraft 1's partition, telemetry,
+    events and acks claiming spacecraft 2. The console expecting 1-2 refuses and counts every
+    one of them (dds_partition_mismatch), logs it, records none, and has no row for spacecraft
+    2, while spacecraft 1's own telemetry is taken."""
+    subprocess.run([MAKE_CREDENTIALS, e.creds, "--spacecraft", "1 2", "--operators", "alice"], check=True,
+                   capture_output=True)
+    who_fsw, who_console = ("fsw1", "alice") if secure else (None, None)
+    src = e.source(who_fsw, "--spacecraft", "1", "--rate", "20", "--duration", "60", "--initial-error", "0",
+                   "--command-keys", os.path.join(e.creds, "command_keys"), "--auth-state", e.path("auth.state"),
+                   "--auth-state-init")
+    rec = e.path("rec.csv")
+    con = e.console(who_console, "--duration", "14", "--fleet", "1,2", "--record", rec)
+    time.sleep(0.5)
+    n = 20
+    imp = impostor_result(e.impostor(who_fsw, {"partition": partition(1), "claim": 2, "write": n}), "impostor")
+    wait(con, 60, "the console")
+    stop(src, "fsw1")
+    check(imp["written"] == n and all(imp["matched"].get(k, 0) >= 1 for k in ("telemetry", "events", "acks")),
+          f"the impostor's writers matched the console's readers in {partition(1)} and wrote {n} of each: {imp['matched']}")
+    s = e.load("console.json")
+    out = open(e.path("console.out")).read()
+    mism = s["dds_partition_mismatch"]
+    print(json.dumps({"dds_partition_mismatch": mism, "fleet": s["fleet"],
+                      "followers": [{k: f[k] for k in ("id", "samples", "health")} for f in s["followers"]]}))
+    # Loopback, one reader, writers matched first: none of the 20 of each is lost (events and
+    # acks are reliable; 20 telemetry samples at 50 Hz into a keep-last 64 reader).
+    check(mism == {"telemetry": n, "events": n, "acks": n},
+          f"every sample claiming spacecraft 2 from spacecraft 1's partition refused and counted: {mism}")
+    check("PARTITION-REFUSED" in out and f"{3 * n} refused as not their partition's spacecraft" in out,
+          "the refusals on the console log and in its exit line")
+    ids = [f["id"] for f in s["followers"]]
+    check(ids == [1] and s["fleet"]["not_heard"] == [2],
+          f"spacecraft 2 has no row, never heard (the console shows nothing claiming it): {ids}, {s['fleet']}")
+    f1 = s["followers"][0]
+    check(f1["samples"] >= 100 and f1["health"] == "LIVE", f"spacecraft 1's own telemetry taken: {f1['samples']} samples")
+    check(s["not_in_fleet"]["total"] == 0, f"nothing reached the fleet check: {s['not_in_fleet']}")
+    check(not any("impostor" in t for t in s["events"]), "no impostor event in the console's events")
+    rows = list(csv.DictReader(open(rec)))
+    check(rows and not any(r["spacecraft_id"] == "2" for r in rows), f"nothing of spacecraft 2 in the {len(rows)} recorded rows")
+
+
+def scenario_partition_impersonation(e):
+    impersonation(e, secure=True)
+
+
+def scenario_partition_insecure(e):
+    impersonation(e, secure=False)
 
 
 def run_refused(e, name, argv, uri, expect):

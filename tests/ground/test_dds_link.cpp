@@ -53,7 +53,7 @@ TEST(DdsLink, TelemetryArrives) {
   ASSERT_TRUE(bridge.start());
   ground::GroundLink link;
   std::string err;
-  ASSERT_TRUE(link.open(0xFFFFFFFFu, &err)) << err;
+  ASSERT_TRUE(link.open(0xFFFFFFFFu, {1}, &err)) << err;
   std::vector<ground::Telemetry> got;
   // Best-effort: keep publishing until discovery has matched and samples flow.
   ASSERT_TRUE(wait_for([&] {
@@ -71,6 +71,55 @@ TEST(DdsLink, TelemetryArrives) {
   EXPECT_EQ(bridge.counters().write_errors, 0u);
 }
 
+TEST(DdsLink, PartitionNameIsTheSpacecraftId) {
+  char name[fd::kPartitionNameSize];
+  fd::spacecraft_partition(7, name);
+  EXPECT_STREQ(name, "spacecraft-7");
+  fd::spacecraft_partition(0xFFFFFFFFu, name);  // the widest id fits
+  EXPECT_STREQ(name, "spacecraft-4294967295");
+}
+
+// Each spacecraft's samples are read in its own partition: the bridge of spacecraft 2 reaches a
+// link expecting 1 and 2 as spacecraft 2; a writer in spacecraft 1's partition that claims
+// spacecraft 2 is refused and counted, never handed on. A link expecting only 1 never sees 2.
+TEST(DdsLink, SamplesClaimingAnotherPartitionsSpacecraftAreRefused) {
+  REQUIRE_SANDBOX();
+  fd::BridgeConfig bc{};
+  bc.spacecraft_id = 2;
+  fd::DdsBridge bridge(bc);
+  ASSERT_TRUE(bridge.start());
+  const dds_entity_t pp = dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr);
+  ASSERT_GT(pp, 0);
+  const dds_entity_t topic = dds_create_topic(pp, &formation_ground_Telemetry_desc, fd::kTelemetryTopic, nullptr, nullptr);
+  dds_qos_t* q = fd::make_qos(fd::Endpoint::kTelemetryWriter);
+  const dds_entity_t forger = dds_create_writer(fd::create_spacecraft_publisher(pp, 1), topic, q, nullptr);
+  dds_delete_qos(q);
+  ASSERT_GT(forger, 0);
+  ground::GroundLink link, only_one;
+  std::string err;
+  ASSERT_TRUE(link.open(0xFFFFFFFFu, {1, 2}, &err)) << err;
+  ASSERT_TRUE(only_one.open(0xFFFFFFFFu, {1}, &err)) << err;
+  std::map<std::uint32_t, int> got, got_one;
+  int forged = 0;
+  ASSERT_TRUE(wait_for([&] {
+    bridge.push_telemetry(fd::TelemetrySample{});
+    formation_ground_Telemetry f{};
+    f.spacecraft_id = 2;  // in spacecraft 1's partition
+    if (dds_write(forger, &f) == DDS_RETCODE_OK) ++forged;
+    link.poll([&](const ground::Telemetry& t) { ++got[t.spacecraft_id]; }, [](const ground::Event&) {},
+              [](const ground::CommandAck&) {});
+    only_one.poll([&](const ground::Telemetry& t) { ++got_one[t.spacecraft_id]; }, [](const ground::Event&) {},
+                  [](const ground::CommandAck&) {});
+    return got[2] >= 10 && link.partition_mismatches().telemetry >= 10;
+  }, 10s));
+  EXPECT_EQ(got.count(1), 0u);  // nothing from spacecraft 1's partition was taken as its own
+  EXPECT_LE(link.partition_mismatches().telemetry, static_cast<std::uint64_t>(forged));
+  EXPECT_EQ(link.partition_mismatches().events + link.partition_mismatches().acks, 0u);
+  EXPECT_TRUE(got_one.empty());  // spacecraft 2's partition is not read; the forger's refused
+  EXPECT_GE(only_one.partition_mismatches().telemetry, 1u);
+  dds_delete(pp);
+}
+
 TEST(DdsLink, LateJoinerGetsRecentEvents) {
   REQUIRE_SANDBOX();
   fd::DdsBridge bridge(fd::BridgeConfig{});
@@ -83,7 +132,7 @@ TEST(DdsLink, LateJoinerGetsRecentEvents) {
   // The ground link starts only now.
   ground::GroundLink link;
   std::string err;
-  ASSERT_TRUE(link.open(0xFFFFFFFFu, &err)) << err;
+  ASSERT_TRUE(link.open(0xFFFFFFFFu, {1}, &err)) << err;
   std::vector<std::string> texts;
   wait_for([&] {
     link.poll([](const ground::Telemetry&) {}, [&](const ground::Event& e) { texts.emplace_back(e.text); },
@@ -101,7 +150,7 @@ TEST(DdsLink, TelecommandRoundTripWithStages) {
   ASSERT_TRUE(bridge.start());
   ground::GroundLink link;
   std::string err;
-  ASSERT_TRUE(link.open(0xFFFFFFFFu, &err)) << err;
+  ASSERT_TRUE(link.open(0xFFFFFFFFu, {1}, &err)) << err;
   ASSERT_TRUE(wait_for([&] { return link.command_readers() > 0; }, 10s));
   formation_ground_Telecommand w{};
   w.spacecraft_id = 1;
@@ -150,7 +199,7 @@ TEST(ExecutiveLink, CommandsOverDdsWithStages) {
   ASSERT_TRUE(bridge.start());
   ground::GroundLink link;
   std::string err;
-  ASSERT_TRUE(link.open(0xFFFFFFFFu, &err)) << err;
+  ASSERT_TRUE(link.open(0xFFFFFFFFu, {1}, &err)) << err;
   ASSERT_TRUE(wait_for([&] { return link.command_readers() > 0; }, 10s));
   fsw::executive::GncCycle gnc;
   gnc.init(fsw::executive::GncConfig{});  // STANDBY after init
