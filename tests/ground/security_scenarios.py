@@ -321,7 +321,8 @@ class Env:
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
-def result(p, what, timeout=60):
+def last_json(p, what, timeout):
+    """The last JSON line a participant process printed (it must finish within timeout)."""
     try:
         so, se = p.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
@@ -330,7 +331,11 @@ def result(p, what, timeout=60):
     lines = [x for x in so.splitlines() if x.startswith("{")]
     if not lines:
         fail(f"{what} printed nothing: {se[-800:]}")
-    r = json.loads(lines[-1])
+    return json.loads(lines[-1])
+
+
+def result(p, what, timeout=60):
+    r = last_json(p, what, timeout)
     print(f"{what}: created={r['created']} telemetry={r['telemetry']} writer={r['writer']} sent={r['sent']} "
           f"acks={len(r['acks'])} {r.get('error', '')}{r.get('writer_error', '')}")
     return r
@@ -786,15 +791,7 @@ def scenario_console_revocation(e):
 
 
 def impostor_result(p, what, timeout=90):
-    try:
-        so, se = p.communicate(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        p.kill()
-        fail(f"{what} did not finish")
-    lines = [x for x in so.splitlines() if x.startswith("{")]
-    if not lines:
-        fail(f"{what} printed nothing: {se[-800:]}")
-    r = json.loads(lines[-1])
+    r = last_json(p, what, timeout)
     print(f"{what}: {json.dumps(r)}")
     return r
 
