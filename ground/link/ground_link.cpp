@@ -63,7 +63,9 @@ bool GroundLink::open(std::uint32_t domain_id, const std::vector<std::uint32_t>&
   }
   for (const std::uint32_t id : fleet) {
     if (!open_spacecraft(id, tlm, evt, ack)) {
-      *error = "cannot create DDS readers in partition spacecraft-" + std::to_string(id) +
+      char name[fd::kPartitionNameSize];
+      fd::spacecraft_partition(id, name);
+      *error = std::string("cannot create DDS readers in partition ") + name +
                " (with DDS Security: do this participant's permissions allow subscribing there?)";
       close();
       return false;
