@@ -81,8 +81,9 @@ dds_qos_t* make_qos(Endpoint e) {
       keep_for_late_joiners(q, kAckHistory, kAckLanes);
       break;
     case Endpoint::kAckReader:
-      // One spacecraft partition: its fsw's kAckLanes instances; a further instance (a forger:
-      // only without DDS Security) is refused (counted) and delivered again later.
+      // One spacecraft partition: its fsw's kAckLanes instances; a further instance (a forger
+      // in that partition: without DDS Security, or holding that fsw's credentials) is refused
+      // (counted) and delivered again later.
       dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
       dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
       keep_last(q, kAckHistory, kAckLanes);
