@@ -42,7 +42,9 @@ class Console {
     // insecure: then they go out unauthenticated (only an fsw started --insecure takes them).
     bool insecure = false;
     // The spacecraft ids expected (--fleet, parse_fleet_ids: sorted, at most kMaxFollowers).
-    // Empty: any id's first sample opens a row (a forger can fill the rows with ids nobody flies).
+    // Empty: any id's first sample opens a row (a forger could fill the rows with ids nobody
+    // flies); the link then reads spacecraft_id's partition only (link_fleet()), so only that id
+    // arrives.
     std::vector<std::uint32_t> fleet;
   };
   // Event texts kept for the summary (the newest; the count of older ones is events_dropped()).

@@ -64,8 +64,9 @@ int main(int argc, char** argv) {
   app.add_flag("--insecure-transport", insecure_transport, "run without DDS Security (commands still signed)");
   std::string fleet_spec;
   app.add_option("--fleet", fleet_spec,
-                 "the spacecraft ids expected, e.g. 1-3 or 1,2,5 (1..999, at most 32): any other id's telemetry, "
-                 "events and acks are refused and counted (default: any id takes a row)");
+                 "the spacecraft ids expected, e.g. 1-3 or 1,2,5 (1..999, at most 32): the console reads their DDS "
+                 "partitions only, and refuses and counts any other id's telemetry, events and acks "
+                 "(default: the partition of --spacecraft only)");
   CLI11_PARSE(app, argc, argv);
   // Checked before any DDS participant exists.
   if (app.count("--fleet") > 0) {
