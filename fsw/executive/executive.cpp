@@ -48,7 +48,7 @@ bool Executive::take_sensors() {
   bool valid = false;
   // Bounded by the inbox depth.
   while (sensors_.pop(&m)) {
-    if (gnc_.offer_sensor(m) == io::SensorCheck::kOk) {
+    if (gnc_.offer_sensor(m, monotonic_ns()) == io::SensorCheck::kOk) {
       last_tick_flag_ = (m.flags & 1) != 0;
       valid = true;
     }

@@ -19,6 +19,7 @@ bool GncCycle::init(const GncConfig& config) {
   have_pending_ = false;
   last_step_ = -1;
   last_valid_ns_ = 0;
+  last_accept_ns_ = 0;
   resync_step_ = -1;
   resync_run_ = 0;
   failure_run_ = 0;
@@ -29,28 +30,51 @@ bool GncCycle::init(const GncConfig& config) {
   return plan_ok || !config_.reconfig.enabled;
 }
 
-io::SensorCheck GncCycle::offer_sensor(const formation_sensor_t& m) {
+io::SensorCheck GncCycle::offer_sensor(const formation_sensor_t& m, std::int64_t now_ns) {
   io::SensorCheck c = io::validate_sensor(m, config_.limits, last_step_);
-  if (c == io::SensorCheck::kStepJump && resync(m)) {
-    ++counters_.sensor_resyncs;
-    c = io::SensorCheck::kOk;
+  if (c == io::SensorCheck::kOk || c == io::SensorCheck::kStepJump) {
+    c = judge_sequence(m, now_ns, c);
   }
   if (c != io::SensorCheck::kOk) {
     ++counters_.sensor_rejected[static_cast<std::size_t>(c)];
     return c;
   }
-  resync_run_ = 0;  // a packet in the window ends any run of jumps: a forger must outrun the plant
+  resync_run_ = 0;  // an accepted packet ends any run of jumps
   ++counters_.sensor_accepted;
   last_step_ = m.step;
+  last_accept_ns_ = now_ns;
   pending_ = to_measurement(m);
   have_pending_ = true;
   return c;
 }
 
-// A step beyond the window is accepted only as the resync_packets-th of consecutive jump
-// packets, each otherwise valid and each within max_step_gap after the previous one: one forged
-// packet (or a few) cannot move the window, and a plant that really jumped (restarted, or a
-// long outage) is followed again after a few of its packets.
+// The step is the sender's claim, so it alone never decides (docs/sil.md, "Validation"). The
+// next step (last + 1) is taken at once. Any step past it is judged by the fsw's own clock: while
+// the stream is live (a packet accepted less than kJumpSilencePeriods base periods ago) the
+// plant's next packet is still to come and a jump is refused, so a forger interleaved with a live
+// plant can neither move the window nor lock the plant out. After that silence a step within
+// max_step_gap is a lost datagram or two and is taken; a step beyond it (a plant restarted far
+// ahead, a long outage) only as the resync_packets-th of consecutive agreeing jump packets.
+io::SensorCheck GncCycle::judge_sequence(const formation_sensor_t& m, std::int64_t now_ns, io::SensorCheck c) {
+  if (last_step_ < 0 || m.step == last_step_ + 1) {
+    return c;  // the first packet, or the next one (c is kOk: within the window)
+  }
+  const std::int64_t silence_ns = kJumpSilencePeriods * config_.base_period_ns;
+  if (now_ns - last_accept_ns_ < silence_ns) {
+    return io::SensorCheck::kJumpWhileLive;
+  }
+  if (c == io::SensorCheck::kOk) {
+    return c;
+  }
+  if (!resync(m)) {
+    return c;
+  }
+  ++counters_.sensor_resyncs;
+  return io::SensorCheck::kOk;
+}
+
+// One more packet of a run of jump packets, each otherwise valid and each within max_step_gap
+// after the previous one; true once the run is resync_packets long.
 bool GncCycle::resync(const formation_sensor_t& m) {
   if (io::validate_sensor(m, config_.limits, -1) != io::SensorCheck::kOk) {
     return false;  // the rest of the packet is bad too: counted as the jump

@@ -29,8 +29,10 @@ class GncCycle {
   // Returns false if a configured reconfiguration plan cannot be computed.
   bool init(const GncConfig& config);
 
-  // Validates and stores a packet for the next step(). Returns the verdict (counted).
-  io::SensorCheck offer_sensor(const formation_sensor_t& m);
+  // Validates and stores a packet for the next step(), offered at now_ns (CLOCK_MONOTONIC, the
+  // executive's clock: a step past the next one is judged by how long the stream has been
+  // silent). Returns the verdict (counted).
+  io::SensorCheck offer_sensor(const formation_sensor_t& m, std::int64_t now_ns);
   // One control rate-group run for this tick at now_ns (CLOCK_MONOTONIC, the executive's clock).
   // Uses the packet offered since the last run, if any; otherwise (once packets have started)
   // counts a stale tick, and goes SAFE once stale_limit base periods of time have passed since
@@ -73,7 +75,12 @@ class GncCycle {
  private:
   void respond(LawOutcome outcome, std::int64_t step);  // the fault responses
   bool stale_tick(std::uint64_t tick, std::int64_t now_ns);  // false: no packet to run on
+  io::SensorCheck judge_sequence(const formation_sensor_t& m, std::int64_t now_ns, io::SensorCheck c);
   bool resync(const formation_sensor_t& m);                  // true: a re-synchronising packet
+
+  // A step past the next one is believed only after this many base periods without an accepted
+  // packet: one period is the longest a live plant at the control rate leaves between packets.
+  static constexpr std::int64_t kJumpSilencePeriods = 1;
 
   GncConfig config_{};
   ModeManager modes_{};
@@ -82,6 +89,7 @@ class GncCycle {
   bool have_pending_ = false;
   std::int64_t last_step_ = -1;
   std::int64_t last_valid_ns_ = 0;  // when the last valid packet was taken by a cycle
+  std::int64_t last_accept_ns_ = 0;  // when the last packet was accepted (offer_sensor's clock)
   std::int64_t resync_step_ = -1;   // last packet of the current run of step jumps
   std::uint32_t resync_run_ = 0;    // consecutive step-jump packets that agree with each other
   std::uint32_t failure_run_ = 0;

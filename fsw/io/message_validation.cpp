@@ -37,6 +37,7 @@ const char* to_string(SensorCheck c) {
     case SensorCheck::kOutOfRange: return "out of range";
     case SensorCheck::kSeparation: return "separation";
     case SensorCheck::kStepJump: return "step jump";
+    case SensorCheck::kJumpWhileLive: return "jump while live";
     case SensorCheck::kCount: break;
   }
   return "unknown";

@@ -20,6 +20,7 @@ enum class SensorCheck : std::uint8_t {
   kOutOfRange,       // radius below the Earth's surface or beyond limits, speed too high
   kSeparation,       // leader-follower distance above the limit
   kStepJump,         // step more than max_step_gap after the last accepted one
+  kJumpWhileLive,    // a step past the next one while the plant's stream is live (GncCycle)
   kCount,            // number of reasons (array size)
 };
 const char* to_string(SensorCheck c);
@@ -34,10 +35,10 @@ struct SensorLimits {
   double max_speed = 2.0e4;             // m/s
   double max_separation = 1.0e5;        // m
   double max_quaternion_rate = 1.0;     // 1/s
-  // The lockstep plant sends one packet per step: the next step is in
-  // [last + 1, last + max_step_gap] (a few datagrams may be lost). A step beyond that is a
-  // kStepJump; the GNC cycle re-synchronises only when resync_packets consecutive such packets
-  // follow each other within the gap (docs/sil.md, "Validation").
+  // The lockstep plant sends one packet per step: the next step is last + 1. A step in
+  // [last + 2, last + max_step_gap] is a lost datagram or two only once the stream has been
+  // silent (GncCycle); a step beyond that is a kStepJump, followed only after the same silence
+  // and resync_packets consecutive such packets within the gap (docs/sil.md, "Validation").
   std::int64_t max_step_gap = 20;
   std::uint32_t resync_packets = 5;
 };

@@ -20,7 +20,7 @@ void BM_GncCycle(benchmark::State& st) {
   std::int64_t k = 0;
   for (auto _ : st) {
     auto m = fsw::test::sensor_from(state, k, 0.1);
-    (void)gnc.offer_sensor(m);
+    (void)gnc.offer_sensor(m, k * gnc.config().base_period_ns);
     gnc.step(static_cast<std::uint64_t>(k), &out);
     benchmark::DoNotOptimize(out.frames);
     ++k;

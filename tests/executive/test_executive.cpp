@@ -184,6 +184,10 @@ class GncCycleTest : public ::testing::Test {
     state_ = fsw::test::initial_plant_state(sc_);
     gnc_.init(fsw::test::gnc_config(sc_));
   }
+  // A packet offered at the start of base tick `tick` (the clock of step(tick, out)).
+  fsw::io::SensorCheck offer(const formation_sensor_t& m, std::uint64_t tick = 0) {
+    return gnc_.offer_sensor(m, static_cast<std::int64_t>(tick) * gnc_.config().base_period_ns);
+  }
   fsw::sim::Cho2013Scenario sc_;
   fsw::sim::PlantState state_;
   fsw::executive::GncCycle gnc_;
@@ -192,7 +196,7 @@ class GncCycleTest : public ::testing::Test {
 
 TEST_F(GncCycleTest, KeepProducesAValidCommandSet) {
   ASSERT_EQ(gnc_.modes().mode(), Mode::kKeep);
-  ASSERT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 0, 0.1)), fsw::io::SensorCheck::kOk);
+  ASSERT_EQ(offer(fsw::test::sensor_from(state_, 0, 0.1)), fsw::io::SensorCheck::kOk);
   gnc_.step(0, &out_);
   ASSERT_TRUE(out_.command_ready);
   EXPECT_EQ(out_.law.status, fsw::gnc::Status::kOk);
@@ -208,61 +212,84 @@ TEST_F(GncCycleTest, KeepProducesAValidCommandSet) {
 
 TEST_F(GncCycleTest, RejectsAndCountsBadPackets) {
   auto m = fsw::test::sensor_from(state_, 5, 0.1);
-  ASSERT_EQ(gnc_.offer_sensor(m), fsw::io::SensorCheck::kOk);
-  EXPECT_EQ(gnc_.offer_sensor(m), fsw::io::SensorCheck::kStaleStep);  // time not moving forward
+  ASSERT_EQ(offer(m), fsw::io::SensorCheck::kOk);
+  EXPECT_EQ(offer(m), fsw::io::SensorCheck::kStaleStep);  // time not moving forward
   m.step = 4;
   m.t = 0.4;
-  EXPECT_EQ(gnc_.offer_sensor(m), fsw::io::SensorCheck::kStaleStep);  // time going backwards
+  EXPECT_EQ(offer(m), fsw::io::SensorCheck::kStaleStep);  // time going backwards
   m = fsw::test::sensor_from(state_, 6, 0.1);
   m.X[0] = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(gnc_.offer_sensor(m), fsw::io::SensorCheck::kNotFinite);
+  EXPECT_EQ(offer(m), fsw::io::SensorCheck::kNotFinite);
   m = fsw::test::sensor_from(state_, 6, 0.1);
   m.u[0] += 0.1;
-  EXPECT_EQ(gnc_.offer_sensor(m), fsw::io::SensorCheck::kQuaternionNorm);
+  EXPECT_EQ(offer(m), fsw::io::SensorCheck::kQuaternionNorm);
   EXPECT_EQ(gnc_.counters().sensor_rejected_total(), 4u);
   EXPECT_EQ(gnc_.counters().sensor_accepted, 1u);
 }
 
-// One forged packet far ahead (t = step * dt, otherwise valid) is rejected as a step jump and
-// does not move the window the next packets are judged by.
-TEST_F(GncCycleTest, AForgedStepJumpIsRejectedAndDoesNotPoisonTheWindow) {
-  ASSERT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 5, 0.1)), fsw::io::SensorCheck::kOk);
-  EXPECT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 5 + 1000000000LL, 0.1)),
-            fsw::io::SensorCheck::kStepJump);
-  EXPECT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, std::numeric_limits<std::int64_t>::max(), 0.1)),
-            fsw::io::SensorCheck::kStepJump);
-  for (std::int64_t k = 6; k < 30; ++k) {
-    ASSERT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, k, 0.1)), fsw::io::SensorCheck::kOk) << k;
-    gnc_.step(static_cast<std::uint64_t>(k), &out_);
-    ASSERT_TRUE(out_.command_ready);
+// The plant is live (its packet accepted this tick): a forged packet inside the window (step +
+// 20, t = step * dt, otherwise valid) and a burst of agreeing packets far ahead are refused as
+// jumps while live, and neither moves the window the plant's next packets are judged by.
+TEST_F(GncCycleTest, ForgedJumpsWhileThePlantIsLiveAreRefusedAndDoNotMoveTheWindow) {
+  const std::uint32_t n = gnc_.config().limits.resync_packets;
+  ASSERT_EQ(offer(fsw::test::sensor_from(state_, 100, 0.1), 100), fsw::io::SensorCheck::kOk);
+  gnc_.step(100, &out_);
+  EXPECT_EQ(offer(fsw::test::sensor_from(state_, 120, 0.1), 100), fsw::io::SensorCheck::kJumpWhileLive);
+  for (std::uint32_t i = 0; i < 2 * n; ++i) {
+    EXPECT_EQ(offer(fsw::test::sensor_from(state_, 1000101 + i, 0.1), 100), fsw::io::SensorCheck::kJumpWhileLive);
   }
-  EXPECT_EQ(gnc_.counters().sensor_rejected[static_cast<std::size_t>(fsw::io::SensorCheck::kStepJump)], 2u);
-  EXPECT_EQ(gnc_.counters().sensor_resyncs, 0u);
+  EXPECT_EQ(offer(fsw::test::sensor_from(state_, std::numeric_limits<std::int64_t>::max(), 0.1), 100),
+            fsw::io::SensorCheck::kJumpWhileLive);
+  for (std::int64_t k = 101; k < 130; ++k) {
+    const auto tick = static_cast<std::uint64_t>(k);
+    ASSERT_EQ(offer(fsw::test::sensor_from(state_, k, 0.1), tick), fsw::io::SensorCheck::kOk) << k;
+    gnc_.step(tick, &out_);
+    ASSERT_TRUE(out_.command_ready);
+    EXPECT_EQ(offer(fsw::test::sensor_from(state_, k + 2, 0.1), tick), fsw::io::SensorCheck::kJumpWhileLive);
+  }
+  const auto& c = gnc_.counters();
+  EXPECT_EQ(c.sensor_rejected[static_cast<std::size_t>(fsw::io::SensorCheck::kJumpWhileLive)], 2 * n + 2 + 29);
+  EXPECT_EQ(c.sensor_accepted, 30u);
+  EXPECT_EQ(c.sensor_resyncs, 0u);
+  EXPECT_EQ(c.stale_ticks, 0u);
   EXPECT_EQ(gnc_.modes().mode(), Mode::kKeep);
 }
 
-// A plant that really jumped (restarted, or a long outage) is followed again once resync_packets
-// consecutive packets agree with each other; a forger interleaved with the real plant never
-// gets there (each real packet ends its run).
-TEST_F(GncCycleTest, AJumpIsFollowedOnlyWhenConsecutivePacketsAgree) {
-  ASSERT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 0, 0.1)), fsw::io::SensorCheck::kOk);
+// A lost datagram: the step after the missing one is taken once the stream has been silent for
+// one base period by the fsw's own clock, and not a nanosecond earlier.
+TEST_F(GncCycleTest, AStepPastTheNextIsTakenOnlyAfterABasePeriodOfSilence) {
+  const std::int64_t p = gnc_.config().base_period_ns;
+  ASSERT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 5, 0.1), 5 * p), fsw::io::SensorCheck::kOk);
+  EXPECT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 7, 0.1), 6 * p - 1), fsw::io::SensorCheck::kJumpWhileLive);
+  EXPECT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 7, 0.1), 6 * p), fsw::io::SensorCheck::kOk);
+  const std::int64_t gap = gnc_.config().limits.max_step_gap;
+  EXPECT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 7 + gap, 0.1), 9 * p), fsw::io::SensorCheck::kOk);
+  EXPECT_EQ(gnc_.counters().sensor_resyncs, 0u);
+}
+
+// A plant that really jumped beyond the window (restarted far ahead, a long outage) is followed
+// again once the stream has been silent and resync_packets consecutive packets agree; a forger
+// interleaved with the live plant never gets there.
+TEST_F(GncCycleTest, AJumpBeyondTheWindowIsFollowedOnlyAfterSilenceAndAgreement) {
+  ASSERT_EQ(offer(fsw::test::sensor_from(state_, 0, 0.1), 0), fsw::io::SensorCheck::kOk);
   const std::uint32_t n = gnc_.config().limits.resync_packets;
-  for (std::uint32_t i = 0; i < 3 * n; ++i) {
-    EXPECT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 100000 + i, 0.1)), fsw::io::SensorCheck::kStepJump);
-    ASSERT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 1 + i, 0.1)), fsw::io::SensorCheck::kOk);
+  for (std::uint32_t i = 1; i <= 3 * n; ++i) {
+    ASSERT_EQ(offer(fsw::test::sensor_from(state_, i, 0.1), i), fsw::io::SensorCheck::kOk);
+    EXPECT_EQ(offer(fsw::test::sensor_from(state_, 100000 + i, 0.1), i), fsw::io::SensorCheck::kJumpWhileLive);
   }
   EXPECT_EQ(gnc_.counters().sensor_resyncs, 0u);
   const std::int64_t k0 = 5000000;
+  const std::uint64_t quiet = 3 * n + 2;  // two base periods after the last accepted packet
   for (std::uint32_t i = 0; i + 1 < n; ++i) {
-    EXPECT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, k0 + i, 0.1)), fsw::io::SensorCheck::kStepJump);
+    EXPECT_EQ(offer(fsw::test::sensor_from(state_, k0 + i, 0.1), quiet), fsw::io::SensorCheck::kStepJump);
   }
-  EXPECT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, k0 + n - 1, 0.1)), fsw::io::SensorCheck::kOk);
+  EXPECT_EQ(offer(fsw::test::sensor_from(state_, k0 + n - 1, 0.1), quiet), fsw::io::SensorCheck::kOk);
   EXPECT_EQ(gnc_.counters().sensor_resyncs, 1u);
-  EXPECT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, k0 + n, 0.1)), fsw::io::SensorCheck::kOk);
+  EXPECT_EQ(offer(fsw::test::sensor_from(state_, k0 + n, 0.1), quiet), fsw::io::SensorCheck::kOk);
 }
 
 TEST_F(GncCycleTest, StaleDataGoesSafeWithZeroThrust) {
-  ASSERT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 0, 0.1)), fsw::io::SensorCheck::kOk);
+  ASSERT_EQ(offer(fsw::test::sensor_from(state_, 0, 0.1)), fsw::io::SensorCheck::kOk);
   gnc_.step(0, &out_);
   const std::uint32_t limit = gnc_.config().stale_limit;
   for (std::uint32_t i = 1; i <= limit; ++i) {
@@ -272,7 +299,7 @@ TEST_F(GncCycleTest, StaleDataGoesSafeWithZeroThrust) {
   EXPECT_EQ(gnc_.modes().mode(), Mode::kSafe);
   EXPECT_EQ(gnc_.counters().stale_ticks, limit);
   // Data comes back: SAFE stays SAFE (exit needs a command) and commands zero thrust.
-  ASSERT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 10, 0.1)), fsw::io::SensorCheck::kOk);
+  ASSERT_EQ(offer(fsw::test::sensor_from(state_, 10, 0.1), limit + 1), fsw::io::SensorCheck::kOk);
   gnc_.step(limit + 1, &out_);
   ASSERT_TRUE(out_.command_ready);
   EXPECT_EQ(out_.command.mode, Mode::kSafe);
@@ -293,7 +320,7 @@ TEST_F(GncCycleTest, RepeatedLawFailuresGoSafe) {
   for (std::int64_t k = 0; k < 3; ++k) {
     auto m = fsw::test::sensor_from(state_, k, 0.1);
     for (int i = 0; i < 4; ++i) m.u[i] *= 1.01;
-    ASSERT_EQ(gnc_.offer_sensor(m), fsw::io::SensorCheck::kOk);
+    ASSERT_EQ(offer(m), fsw::io::SensorCheck::kOk);
     gnc_.step(static_cast<std::uint64_t>(k), &out_);
     ASSERT_TRUE(out_.command_ready);
     EXPECT_NE(out_.law.status, fsw::gnc::Status::kOk);
@@ -305,7 +332,7 @@ TEST_F(GncCycleTest, RepeatedLawFailuresGoSafe) {
 
 TEST_F(GncCycleTest, StandbyCommandsZeroThrust) {
   ASSERT_TRUE(gnc_.modes().request(Mode::kStandby, ModeReason::kCommand, 0));
-  ASSERT_EQ(gnc_.offer_sensor(fsw::test::sensor_from(state_, 0, 0.1)), fsw::io::SensorCheck::kOk);
+  ASSERT_EQ(offer(fsw::test::sensor_from(state_, 0, 0.1)), fsw::io::SensorCheck::kOk);
   gnc_.step(0, &out_);
   ASSERT_TRUE(out_.command_ready);
   EXPECT_EQ(out_.command.mode, Mode::kStandby);
@@ -318,13 +345,16 @@ TEST_F(GncCycleTest, StandbyCommandsZeroThrust) {
 class ReconfigCycleTest : public ::testing::Test {
  protected:
   void SetUp() override { ASSERT_TRUE(gnc_.init(fsw::test::reconfig_gnc_config())); }
+  fsw::io::SensorCheck offer(const formation_sensor_t& m) {
+    return gnc_.offer_sensor(m, step_ * gnc_.config().base_period_ns);
+  }
   formation_sensor_t packet(std::int64_t step) const {
     return fsw::test::sensor_from(plant_.eci_state(), step, kDt);
   }
   // One closed-loop step: packet, cycle, frames decoded, plant advanced with the decoded set.
   void cycle() {
     psi_before_ = plant_.state().psi;
-    ASSERT_EQ(gnc_.offer_sensor(packet(step_)), fsw::io::SensorCheck::kOk);
+    ASSERT_EQ(offer(packet(step_)), fsw::io::SensorCheck::kOk);
     gnc_.step(static_cast<std::uint64_t>(step_), &out_);
     ASSERT_TRUE(out_.command_ready);
     fsw::io::ThrusterCommandAssembler a;
@@ -380,7 +410,7 @@ TEST_F(ReconfigCycleTest, StaleDataGoesSafeWithZeroThrust) {
   }
   EXPECT_EQ(gnc_.modes().mode(), Mode::kSafe);
   step_ += limit;
-  ASSERT_EQ(gnc_.offer_sensor(packet(step_)), fsw::io::SensorCheck::kOk);
+  ASSERT_EQ(offer(packet(step_)), fsw::io::SensorCheck::kOk);
   gnc_.step(static_cast<std::uint64_t>(step_), &out_);
   ASSERT_TRUE(out_.command_ready);
   EXPECT_EQ(out_.command.mode, Mode::kSafe);
@@ -407,7 +437,7 @@ TEST_F(ReconfigCycleTest, NonPlanarAttitudeIsALawFailureAndRepeatedGoesSafe) {
     const fsw::gnc::Vec4 u(m.u[0], m.u[1], m.u[2], m.u[3]);
     const fsw::gnc::Vec4 q(c * u(0) - s * u(1), c * u(1) + s * u(0), c * u(2) + s * u(3), c * u(3) - s * u(2));
     for (int i = 0; i < 4; ++i) m.u[i] = q(i);
-    ASSERT_EQ(gnc_.offer_sensor(m), fsw::io::SensorCheck::kOk);
+    ASSERT_EQ(offer(m), fsw::io::SensorCheck::kOk);
     gnc_.step(static_cast<std::uint64_t>(step_), &out_);
     ++step_;
     ASSERT_TRUE(out_.command_ready);
@@ -420,7 +450,7 @@ TEST_F(ReconfigCycleTest, NonPlanarAttitudeIsALawFailureAndRepeatedGoesSafe) {
 
 TEST_F(ReconfigCycleTest, EndTimeReachedGoesStandby) {
   step_ = static_cast<std::int64_t>(std::llround(gnc_.reconfig_plan().tf / kDt));
-  ASSERT_EQ(gnc_.offer_sensor(packet(step_)), fsw::io::SensorCheck::kOk);
+  ASSERT_EQ(offer(packet(step_)), fsw::io::SensorCheck::kOk);
   gnc_.step(static_cast<std::uint64_t>(step_), &out_);
   ASSERT_TRUE(out_.command_ready);
   EXPECT_EQ(gnc_.modes().mode(), Mode::kStandby);

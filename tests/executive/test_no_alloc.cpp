@@ -42,7 +42,7 @@ struct Loop {
   void run(int cycles, std::vector<formation_sensor_t>* packets) {
     Eigen::internal::set_is_malloc_allowed(false);
     for (int i = 0; i < cycles; ++i, ++step) {
-      (void)gnc.offer_sensor((*packets)[static_cast<std::size_t>(i)]);
+      (void)gnc.offer_sensor((*packets)[static_cast<std::size_t>(i)], step * gnc.config().base_period_ns);
       gnc.step(static_cast<std::uint64_t>(step), &out);
       for (const auto& f : out.frames) (void)bus.endpoint(0).send(f);
       fsw::io::CanFrame f{};
@@ -352,7 +352,7 @@ struct ReconfigLoop {
       const formation_sensor_t m = fsw::test::sensor_from(plant.eci_state(), step, kDt);
       const long a0 = heap_events();
       Eigen::internal::set_is_malloc_allowed(false);
-      (void)gnc.offer_sensor(m);
+      (void)gnc.offer_sensor(m, step * gnc.config().base_period_ns);
       gnc.step(static_cast<std::uint64_t>(step), &out);
       for (const auto& f : out.frames) (void)bus.endpoint(0).send(f);
       fsw::io::CanFrame f{};

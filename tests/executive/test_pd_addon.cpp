@@ -56,7 +56,7 @@ PdRun run(bool pd, std::int64_t steps) {
       r.e1_max = std::max(r.e1_max, std::fabs(te.e1));
       r.e2_max = std::max(r.e2_max, std::fabs(te.e2));
     }
-    (void)gnc.offer_sensor(fsw::test::sensor_from(x, k, kDt));
+    (void)gnc.offer_sensor(fsw::test::sensor_from(x, k, kDt), k * gnc.config().base_period_ns);
     gnc.step(static_cast<std::uint64_t>(k), &out);
     if (out.pd.active) {
       const double e = out.pd.error.norm();

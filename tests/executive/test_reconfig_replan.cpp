@@ -120,7 +120,7 @@ TEST(ReconfigReplan, TheTelecommandPathEntersReconfigWithoutAllocating) {
   cfg.initial_mode = fsw::executive::Mode::kStandby;
   ASSERT_TRUE(gnc.init(cfg));
   const auto m = p.packet_at(5000.0);
-  ASSERT_EQ(gnc.offer_sensor(m), fsw::io::SensorCheck::kOk);
+  ASSERT_EQ(gnc.offer_sensor(m, 0), fsw::io::SensorCheck::kOk);
   static fsw::executive::CycleOutput out;
   gnc.step(0, &out);
   const std::size_t news0 = fsw::test::allocation_count();

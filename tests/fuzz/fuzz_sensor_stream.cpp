@@ -1,17 +1,19 @@
 // libFuzzer target: a stream of LCM sensor packets (formation_sensor_t, 196 bytes each) through
 // lcm-gen decoding, the flight software's validation (io::validate_sensor) and the GNC cycle's
 // stateful step window (GncCycle::offer_sensor: stale steps, step jumps, re-synchronisation,
-// stale ticks), the way the executive feeds it.
+// stale ticks), the way the executive feeds it, on the tick clock (tick * base period).
 //
 // Input: records of 1 control byte + one encoded packet (kRecord bytes). Control byte bits 0-1:
-// control ticks run after the packet (0..3). The custom mutator decodes the records, changes
+// control ticks run after the packet (0..3), which is also how time passes between packets. The custom mutator decodes the records, changes
 // fields (step, t, dt, NaN/Inf/huge values, quaternion norm, radius, speed, separation, flags),
 // inserts plausible next packets or runs of step-jump packets, and re-encodes; an input that
 // does not decode becomes a fresh valid sequence, so the campaign needs no committed seeds.
 //
 // Oracle: what is accepted is finite, passes validation on its own, has a step after the last
-// accepted one, and is either inside the window (last, last + max_step_gap] or the
-// resync_packets-th of consecutive agreeing jump packets; every packet is counted exactly once.
+// accepted one, and is the next step (last + 1), or, only after a base period without an
+// accepted packet, a step inside the window (last, last + max_step_gap] or the
+// resync_packets-th of consecutive agreeing jump packets; a jump while live is refused as such;
+// every packet is counted exactly once.
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -198,6 +200,7 @@ extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t* data, std::size_t s
     case 5: {  // append a run of agreeing step-jump packets (a restarted plant, or a forger)
       if (!decode(data + (n - 1) * kRecord + 1, &m)) break;
       m.step = plus(m.step, lim.max_step_gap + 1 + static_cast<std::int64_t>(r.below(1000)));
+      if (r.chance(2)) data[(n - 1) * kRecord] |= 1u;  // a tick of silence before the run, or none
       for (std::size_t k = lim.resync_packets - 1 + r.below(3); k > 0 && n < max_n; --k, ++n) {
         set_consistent_time(&m);
         data[n * kRecord] = 0;
@@ -232,14 +235,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::uint32_t since_accept = 0;   // packets offered since the last accepted one
   std::uint32_t offered = 0;
   std::uint64_t tick = 0;
+  std::int64_t last_accept_ns = 0;  // model clock of the last accepted packet
   ex::CycleOutput out{};
   for (std::size_t off = 0; off + kRecord <= size && off < kMaxRecords * kRecord; off += kRecord) {
     formation_sensor_t m{};
     if (formation_sensor_t_decode(data + off + 1, 0, static_cast<int>(kPacket), &m) < 0) continue;
     ++offered;
     const std::uint32_t resyncs = cycle.counters().sensor_resyncs;
-    const io::SensorCheck c = cycle.offer_sensor(m);
+    const std::int64_t now_ns = static_cast<std::int64_t>(tick) * config.base_period_ns;
+    const bool live = now_ns - last_accept_ns < config.base_period_ns;
+    const io::SensorCheck c = cycle.offer_sensor(m, now_ns);
+    const bool next = last < 0 || m.step == plus(last, 1);
+    if (c == io::SensorCheck::kJumpWhileLive && (next || !live)) fail("jump while live misjudged");
     if (c == io::SensorCheck::kOk) {
+      if (!next && live) fail("a step past the next one accepted while the stream was live");
       if (io::validate_sensor(m, lim, -1) != io::SensorCheck::kOk) fail("accepted an invalid packet");
       const double q = m.u[0] * m.u[0] + m.u[1] * m.u[1] + m.u[2] * m.u[2] + m.u[3] * m.u[3];
       if (!std::isfinite(q) || std::fabs(q - 1.0) > lim.quaternion_norm_tolerance) fail("quaternion");
@@ -249,6 +258,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (since_accept + 1 < lim.resync_packets) fail("re-sync after fewer than resync_packets packets");
       }
       last = m.step;
+      last_accept_ns = now_ns;
       since_accept = 0;
     } else {
       ++since_accept;

@@ -50,3 +50,13 @@ target_compile_definitions(test_fleet PRIVATE
   FSW_BIN_DIR="$<TARGET_FILE_DIR:fsw>"
   FSW_SIL_OUT_DIR="${_sil_out}")
 add_dependencies(test_fleet fsw sim)
+
+# A forger on the LCM bus: sensor packets whose step it chose (inside the window and far ahead)
+# are refused while the plant is live; the run ends complete (docs/sil.md, "Validation").
+add_executable(sil-sensor-forger sensor_forger.cpp)
+target_link_libraries(sil-sensor-forger PRIVATE fsw_lcm_types)
+add_test(NAME sil.forged_sensor_jumps_refused
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/forged_sensor.sh $<TARGET_FILE_DIR:fsw> ${CMAKE_SOURCE_DIR}/sim/scenarios
+                 ${_sil_out}/forged_sensor)
+set_tests_properties(sil.forged_sensor_jumps_refused PROPERTIES LABELS "sil;security" TIMEOUT 180 SKIP_RETURN_CODE 77)
+add_dependencies(sil-sensor-forger fsw sim)
