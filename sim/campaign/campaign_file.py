@@ -36,6 +36,10 @@ import math
 import os
 import tomllib
 
+import flight  # the mode names (flight.mode_names)
+
+_ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+
 # name -> (components, unit, what the offset does to the base scenario)
 DISPERSIONS = {
     "position_error_hill": (3, "m", "added to the paper file's [formation].position_error_hill "
@@ -198,8 +202,11 @@ def _criteria(path, t):
     out = {}
     for k, v in t.items():
         if k == "end_mode":
-            if not isinstance(v, str) or not v:
-                _fail(path, "[criteria].end_mode", v, "a mode name, e.g. \"KEEP\"")
+            # The names a run's end mode is reported with (flight.row): the fsw's mode table, in
+            # its case, so that a misspelt or lower-case name is refused here, not by every run.
+            names = list(flight.mode_names(_ROOT).values())
+            if v not in names:
+                _fail(path, "[criteria].end_mode", v, "one of " + ", ".join(f'"{n}"' for n in names))
             out[k] = v
         elif k in FIGURES:
             out[k] = _number(path, f"[criteria].{k}", v, lo=0.0)

@@ -205,6 +205,19 @@ def test_refusals():
           "[sensors].noise must be a boolean")
 
 
+def test_end_mode_is_a_mode_name():
+    # [criteria].end_mode against the fsw's mode table (fsw/interfaces/modes.hpp): the names a
+    # run's end mode is reported with, in their case. Before, "keep" was accepted and every run
+    # then failed "end_mode KEEP != keep".
+    for bad in ("keep", "KEPP", "", 3):
+        _, err = error_of(campaign_text(f"[criteria]\nend_mode = {bad!r}\n".replace("'", '"')))
+        check("[criteria].end_mode" in err and '"KEEP"' in err and '"SAFE"' in err,
+              f"end_mode = {bad!r} refused, listing the mode names: {err}")
+    for good in ("KEEP", "SAFE", "STANDBY"):
+        _, err = error_of(campaign_text(f'[criteria]\nend_mode = "{good}"\n'))
+        check(err == "", f"end_mode = {good!r} accepted: {err}")
+
+
 def error_of(text):
     """(the file's path, the CampaignError text of loading `text`; "" if it loads)."""
     with tempfile.NamedTemporaryFile("w", suffix=".toml", delete=False) as f:
