@@ -301,26 +301,36 @@ def read_recording(path):
 
 def read_track(path):
     """The fleet track CSV: (times, min distances, {follower id: (xs, ys, zs)}). Rows that are not
-    all finite numbers are skipped; at most 32 followers."""
-    with open(path, newline="") as f:
+    all finite numbers are skipped; at most 32 followers. Raises ValueError for a file the csv
+    module cannot read (a field beyond MAX_FIELD, an unterminated quote, a NUL): a track is the
+    plant's own output, so such a file is not a track and is skipped whole."""
+    csv.field_size_limit(MAX_FIELD)
+    with open(path, newline="", encoding="utf-8", errors="replace") as f:
         rows = csv.reader(f)
-        header = next(rows, None)
-        if not header or header[:2] != ["t", "min_distance_m"] or (len(header) - 2) % 3 != 0:
-            raise ValueError("not a fleet track (header t,min_distance_m,x1,y1,z1,...)")
-        n = min((len(header) - 2) // 3, 32)
-        ts, dmin, paths = [], [], {k: ([], [], []) for k in range(1, n + 1)}
-        for row in rows:
-            try:
-                v = [float(c) for c in row[:2 + 3 * n]]
-            except ValueError:
-                continue
-            if len(v) != 2 + 3 * n or not all(math.isfinite(x) and abs(x) < MAX_ABS for x in v):
-                continue
-            ts.append(v[0])
-            dmin.append(v[1] if v[1] >= 0 else None)  # -1: a single follower has no pair
-            for k in range(1, n + 1):
-                for axis in range(3):
-                    paths[k][axis].append(v[2 + 3 * (k - 1) + axis])
+        try:
+            return _track_rows(rows)
+        except csv.Error as e:
+            raise ValueError(f"unreadable at line {rows.line_num}: {e}") from None
+
+
+def _track_rows(rows):
+    header = next(rows, None)
+    if not header or header[:2] != ["t", "min_distance_m"] or (len(header) - 2) % 3 != 0:
+        raise ValueError("not a fleet track (header t,min_distance_m,x1,y1,z1,...)")
+    n = min((len(header) - 2) // 3, 32)
+    ts, dmin, paths = [], [], {k: ([], [], []) for k in range(1, n + 1)}
+    for row in rows:
+        try:
+            v = [float(c) for c in row[:2 + 3 * n]]
+        except ValueError:
+            continue
+        if len(v) != 2 + 3 * n or not all(math.isfinite(x) and abs(x) < MAX_ABS for x in v):
+            continue
+        ts.append(v[0])
+        dmin.append(v[1] if v[1] >= 0 else None)  # -1: a single follower has no pair
+        for k in range(1, n + 1):
+            for axis in range(3):
+                paths[k][axis].append(v[2 + 3 * (k - 1) + axis])
     return ts, dmin, paths
 
 
@@ -499,8 +509,10 @@ def main():
     if a.track and os.path.exists(a.track):
         try:
             figs += track_figures(a.track)
-        except (OSError, ValueError) as e:
-            print(f"ground-report: {a.track}: {e}", file=sys.stderr)
+        except (OSError, ValueError) as e:  # read_track turns a csv.Error into a ValueError
+            print(f"ground-report: {a.track}: track skipped: {e}", file=sys.stderr)
+            figs.append(("Fleet track", f"<p>The track {html.escape(a.track)} was skipped: "
+                                        f"{html.escape(str(e)[:300])}</p>"))
     modes = [int(num(r, "mode")) for r in tlm]
     title = a.title or f"Formation run report: {os.path.basename(a.recording)}"
     seqs = [num(r, "seq") for r in tlm]

@@ -94,4 +94,27 @@ for name, text in (("not_csv", "hello\x00world\n"), ("empty", "")):
         f.write(text)
     p = subprocess.run([sys.executable, REPORT, path, "-o", path + ".html"], capture_output=True, text=True, timeout=60)
     assert p.returncode == 2 and "not a ground-console recording" in p.stderr and "Traceback" not in p.stderr, (name, p.stderr)
+# A crafted fleet track (--track): a field beyond the csv module's limit, or a quoted field never
+# closed before 4096 more characters, raised _csv.Error out of read_track (a traceback, exit 1, no report). The track is
+# skipped and said so, on stderr and in the page; the report is made from the recording.
+rec = os.path.join(WORK, "with_track.csv")
+with open(rec, "w") as f:
+    f.write("\n".join([HEADER] + good) + "\n")
+for name, body in (("long", "1,1," + "9" * 5000 + ",3,4\n"), ("unterminated", '1,1,"2,3,4\n' + "2,1,2,3,4\n" * 500)):
+    track = os.path.join(WORK, f"track_{name}.csv")
+    with open(track, "w") as f:
+        f.write("t,min_distance_m,x1,y1,z1\n" + body)
+    out = os.path.join(WORK, f"track_{name}.html")
+    p = subprocess.run([sys.executable, REPORT, rec, "-o", out, "--track", track], capture_output=True, text=True,
+                       timeout=60)
+    assert p.returncode == 0 and "Traceback" not in p.stderr, (name, p.returncode, p.stderr)
+    assert f"{track}: track skipped: unreadable at line" in p.stderr, (name, p.stderr)
+    page = open(out).read()
+    assert "5 samples" in p.stdout and "was skipped: unreadable at line" in page, (name, p.stdout)
+# The same in a recording (the quote left open over 4096 characters of rows): that stretch is
+# skipped as unreadable, the rows before it are kept and the report is made.
+p, html = run("unterminated_quote", good + ['EVT,5' + ',' * (len(POINTS) + 1) + '1,"never closed']
+              + [tlm(k, float(k)) for k in range(6, 60)])
+kept = int(p.stdout.split("ground-report: ")[1].split(" samples")[0]) if " samples" in p.stdout else 0
+assert p.returncode == 0 and "row skipped: unreadable" in p.stderr and 5 <= kept < 59, (p.stdout, p.stderr)
 print(f"OK: {len(crafted)} crafted rows skipped with their line numbers; cut recording reported")
