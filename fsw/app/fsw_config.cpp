@@ -1,6 +1,11 @@
 #include "app/fsw_config.hpp"
 
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <string>
+
+#include "config/ranges.hpp"
 
 namespace fsw::app {
 namespace {
@@ -24,7 +29,22 @@ struct Fallback {
 };
 constexpr Fallback kFallback{};
 
-std::int64_t period_ns(double rate_hz) { return static_cast<std::int64_t>(1e9 / rate_hz); }
+// rate_hz is in config::rate_range() (checked by the scenario library, or the fallback), so the
+// period is in [1 ms, 10 s] (rounded to the nanosecond).
+std::int64_t period_ns(double rate_hz) { return std::llround(1e9 / rate_hz); }
+
+// [fsw].stale_limit base periods must be at most kMaxStaleTimeS: checked here, where the rate
+// the fsw flies (the file's or the fallback) is known; stale_limit x period_ns then stays below
+// 3.6e12 ns (GncCycle's stale check cannot overflow).
+void check_stale_time(const std::string& path, std::uint32_t stale_limit, std::int64_t base_period_ns) {
+  const double stale_s = static_cast<double>(stale_limit) * static_cast<double>(base_period_ns) / 1e9;
+  if (stale_s > config::kMaxStaleTimeS) {
+    char why[160];
+    std::snprintf(why, sizeof why, ": %u ticks of %g s are %g s (accepted: at most %g s without a sensor packet)",
+                  stale_limit, static_cast<double>(base_period_ns) / 1e9, stale_s, config::kMaxStaleTimeS);
+    throw config::ConfigError(path + ": [fsw].stale_limit = " + std::to_string(stale_limit) + why);
+  }
+}
 
 void map_formation_keeping(const config::FswTable& f, executive::GncConfig& g) {
   auto& fk = g.fk;
@@ -98,6 +118,7 @@ FswScenario load_fsw_scenario(const std::string& path) {
   map_pd(s.fsw.pd, out.cfg.gnc.pd);
   if (s.reconfiguration) map_reconfiguration(s, out.cfg.gnc.reconfig);
   out.cfg.base_period_ns = period_ns(s.fsw.rate_hz.value_or(kFallback.rate_hz));
+  check_stale_time(path, out.cfg.gnc.stale_limit, out.cfg.base_period_ns);
   out.mode = s.fsw.mode;
   out.fleet = s.fleet;
   const std::string vehicle = first_missing_vehicle_key(s.fsw);
@@ -108,8 +129,15 @@ FswScenario load_fsw_scenario(const std::string& path) {
 }
 
 void fly_as_follower(std::uint32_t spacecraft_id, FswScenario* sc) {
-  const int id = static_cast<int>(spacecraft_id);
-  if (id >= 1 && id <= sc->fleet.followers) sc->cfg.gnc.fk.rho0 = sc->fleet.rho0_of(id, sc->cfg.gnc.fk.rho0);
+  const std::int64_t id = spacecraft_id;
+  const int n = sc->fleet.followers;
+  if (id >= 1 && id <= n) {
+    sc->cfg.gnc.fk.rho0 = sc->fleet.rho0_of(static_cast<int>(id), sc->cfg.gnc.fk.rho0);
+  } else if (sc->fleet.in_file) {
+    const std::string count = std::to_string(n);
+    throw config::ConfigError("--spacecraft-id " + std::to_string(id) + ": not a follower of the scenario's [fleet] " +
+                              "(followers = " + count + "; accepted: 1.." + count + ")");
+  }
 }
 
 FswScenario fsw_scenario_without_file() {

@@ -29,7 +29,10 @@ FswScenario load_fsw_scenario(const std::string& path);
 FswScenario fsw_scenario_without_file();
 // Follower `spacecraft_id` of the scenario's [fleet] flies its own PCO radius where the fleet
 // gives one ([fleet].radii_m); the law itself is the same for every follower and knows nothing
-// of the others.
+// of the others. An id the scenario's [fleet] table does not have (above its followers) throws
+// config::ConfigError: it would fly [fsw].rho0 in a formation that has no place for it. Without
+// a [fleet] table the scenario is one follower's and sim --followers N makes the fleet, so every
+// id flies [fsw].rho0.
 void fly_as_follower(std::uint32_t spacecraft_id, FswScenario* sc);
 
 }  // namespace fsw::app

@@ -93,11 +93,11 @@ bool make_config(const Options& o, fsw::executive::ExecutiveConfig* cfg) {
   fsw::app::FswScenario sc;
   try {
     sc = o.config_path.empty() ? fsw::app::fsw_scenario_without_file() : fsw::app::load_fsw_scenario(o.config_path);
+    fsw::app::fly_as_follower(o.spacecraft_id, &sc);
   } catch (const fsw::config::ConfigError& e) {
     std::fprintf(stderr, "fsw: %s\n", e.what());
     return false;
   }
-  fsw::app::fly_as_follower(o.spacecraft_id, &sc);
   *cfg = sc.cfg;
   if (o.pd >= 0) cfg->gnc.pd.enabled = o.pd == 1;
   const std::string mode = o.mode_given ? o.mode : sc.mode.value_or(o.mode);

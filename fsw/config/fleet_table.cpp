@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "config/ranges.hpp"
 #include "config/scenario.hpp"
 #include "config/table_reader.hpp"
 
@@ -76,12 +77,13 @@ double FleetTable::phase_of(int k) const {
 FleetTable parse_fleet(const TableReader& r) {
   const std::string& path = r.file();
   FleetTable f;
+  f.in_file = r.present();
   f.followers = static_cast<int>(r.optional_integer("followers", closed(1, kMaxFollowers)).value_or(1));
   f.placement = placement_of(path, r.optional_string("placement").value_or("pco"));
   f.keep_out_m = r.optional_number("keep_out_m", non_negative()).value_or(0.0);
   if (f.placement == Placement::kNested || r.has("radii_m")) {
     if (!r.has("radii_m")) fail(path, "radii_m", "missing (required with placement = \"nested\")");
-    f.radii_m = number_list(r, "radii_m", f.followers, closed(1.0, 1e6));
+    f.radii_m = number_list(r, "radii_m", f.followers, pco_radius_range());
   }
   if (r.has("phases_deg")) f.phases_deg = number_list(r, "phases_deg", f.followers, closed(-360.0, 360.0));
   if (f.placement == Placement::kExplicit) f.hill_states = state_list(r, f.followers);

@@ -25,6 +25,7 @@ enum class Placement : std::uint8_t {
 };
 
 struct FleetTable {
+  bool in_file = false;                    // the file has a [fleet] table (else sim --followers decides)
   int followers = 1;                       // 1..kMaxFollowers
   Placement placement = Placement::kPco;
   double keep_out_m = 0.0;                 // a pair closer than this is an event (0: none)

@@ -1,9 +1,9 @@
 #include "config/scenario.hpp"
 
 #include <filesystem>
-#include <limits>
 
 #include "config/known_keys.hpp"
+#include "config/ranges.hpp"
 #include "config/table_reader.hpp"
 #include "interfaces/can_bus.hpp"
 
@@ -12,7 +12,6 @@ namespace {
 
 // Per-thruster limit: positive and encodable on the bus (fsw/interfaces/can_bus.hpp).
 Range thrust_range() { return open_closed(0.0, interfaces::can::kThrustMaxEncodableN); }
-Range rate_range() { return open_closed(0.0, kMaxRateHz); }
 
 // Every table and key of a SIL scenario file; the parse_* functions below read these and no
 // others (TableReader enforces it), and anything else in a file is refused (known_keys.hpp).
@@ -130,14 +129,14 @@ FswTable parse_fsw(const TableReader& r, const toml::table* fsw_table, const std
   f.mode = r.optional_string("mode");
   check_mode(r, f.mode);
   f.rate_hz = r.optional_number("rate_hz", rate_range());
-  f.mass = r.optional_number("mass", positive());
-  f.inertia = r.optional_numbers<3>("inertia", positive());
-  f.j0 = r.optional_number("j0", positive());
-  f.rho0 = r.optional_number("rho0", positive());
-  f.alpha = r.optional_number("alpha", non_negative());
-  f.beta = r.optional_number("beta", non_negative());
+  f.mass = r.optional_number("mass", mass_range());
+  f.inertia = r.optional_numbers<3>("inertia", inertia_range());
+  f.j0 = r.optional_number("j0", inertia_range());
+  f.rho0 = r.optional_number("rho0", pco_radius_range());
+  f.alpha = r.optional_number("alpha", baumgarte_gain_range());
+  f.beta = r.optional_number("beta", baumgarte_gain_range());
   f.max_thrust = r.optional_number("max_thrust", thrust_range());
-  if (const auto n = r.optional_integer("stale_limit", closed(1, std::numeric_limits<std::uint32_t>::max()))) {
+  if (const auto n = r.optional_integer("stale_limit", stale_limit_range())) {
     f.stale_limit = static_cast<std::uint32_t>(*n);
   }
   f.midpoint_hold = r.optional_boolean("midpoint_hold");
@@ -164,16 +163,16 @@ ReconfigurationTable parse_reconfiguration(const TableReader& r) {
   c.a_initial = r.optional_number("a_initial", positive());
   c.a_final = r.number("a_final", positive());
   c.psi_offset_deg = r.optional_number("psi_offset_deg", closed(-360.0, 360.0)).value_or(0.0);
-  c.t0 = r.number("t0", non_negative());
-  c.tf = r.number("tf", positive());
+  c.t0 = r.number("t0", manoeuvre_time_range());
+  c.tf = r.number("tf", manoeuvre_time_range());
   if (!(c.tf > c.t0)) r.fail("tf", "must be after t0 = " + std::to_string(c.t0) + " s (accepted: > t0)");
   return c;
 }
 
 // [vehicle]: Eqs. (31)-(34); thruster 1 on the +torque side (beta1 > 0 > beta2).
 VehicleTable parse_vehicle(const TableReader& r) {
-  return VehicleTable{r.number("mass", positive()), r.number("jz", positive()), r.number("beta1", positive()),
-                      r.number("beta2", negative())};
+  return VehicleTable{r.number("mass", mass_range()), r.number("jz", inertia_range()),
+                      r.number("beta1", moment_arm_range()), r.number("beta2", negative_moment_arm_range())};
 }
 
 }  // namespace
@@ -220,15 +219,15 @@ PaperScenario load_paper_scenario(const std::string& path) {
   p.leader = {leader.number("radius", positive()), leader.number("raan_deg", any_finite()),
               leader.number("inclination_deg", any_finite()), leader.number("argument_of_latitude_deg", any_finite())};
   const TableReader follower = table("follower");
-  p.follower = {follower.number("mass", positive()), follower.numbers<3>("inertia", positive()),
-                follower.number("j0", positive())};
+  p.follower = {follower.number("mass", mass_range()), follower.numbers<3>("inertia", inertia_range()),
+                follower.number("j0", inertia_range())};
   const TableReader formation = table("formation");
-  p.formation = {formation.number("rho0", positive()), formation.numbers<3>("position_error_hill", any_finite()),
+  p.formation = {formation.number("rho0", pco_radius_range()), formation.numbers<3>("position_error_hill", any_finite()),
                  formation.numbers<3>("velocity_error_hill", any_finite())};
   const TableReader attitude = table("attitude");
   p.attitude = {attitude.numbers<4>("u", any_finite()), attitude.numbers<4>("ud", any_finite())};
   const TableReader control = table("control");
-  p.control = {control.number("alpha", non_negative()), control.number("beta", non_negative())};
+  p.control = {control.number("alpha", baumgarte_gain_range()), control.number("beta", baumgarte_gain_range())};
   const TableReader pd = table("pd");
   p.pd = {pd.number("disturbance_fd", non_negative()), pd.number("kd", non_negative()), pd.number("kp", non_negative())};
   const TableReader run = table("run");

@@ -38,6 +38,7 @@ class TableReader {
   TableReader(std::string file, std::string table_name, const toml::table* table,
               const TableSchema* schema = nullptr);
 
+  bool present() const { return table_ != nullptr; }  // the table is in the file
   bool has(const char* key) const;
   const toml::node* get(const char* key) const;  // null when absent
   double number(const char* key, const Range& r) const;  // required, finite, in r

@@ -14,6 +14,15 @@ namespace {
 
 const std::string kDir = FSW_SCENARIO_DIR;
 
+// cho2013_sil.toml with a [fleet] table of these lines, written to a temporary file.
+std::string fleet_scenario(const std::string& name, const std::string& fleet_lines) {
+  std::stringstream base;
+  base << std::ifstream(kDir + "/cho2013_sil.toml").rdbuf();
+  const std::string path = (std::filesystem::temp_directory_path() / name).string();
+  std::ofstream(path) << base.str() << "\n[fleet]\n" << fleet_lines;
+  return path;
+}
+
 TEST(FswConfig, FormationKeepingScenario) {
   const fsw::app::FswScenario s = fsw::app::load_fsw_scenario(kDir + "/cho2013_sil.toml");
   const auto& g = s.cfg.gnc;
@@ -88,23 +97,73 @@ TEST(FswConfig, WithoutAFileOnlyDesignFallbacksAndNoKeep) {
 }
 
 // The [fleet] table comes with the one load of the file: follower K of nested PCOs flies
-// radii_m[K-1]; a follower the fleet does not list (and a PCO fleet) keeps [fsw].rho0.
+// radii_m[K-1]; a PCO fleet, or a file without [fleet] (sim --followers makes the fleet), keeps
+// [fsw].rho0 for every follower.
 TEST(FswConfig, NestedPcoScenarioGivesEachFollowerItsOwnRadius) {
-  std::stringstream base;
-  base << std::ifstream(kDir + "/cho2013_sil.toml").rdbuf();
-  const std::string path = (std::filesystem::temp_directory_path() / "fsw_config_nested_fleet.toml").string();
-  std::ofstream(path) << base.str() << "\n[fleet]\nfollowers = 3\nplacement = \"nested\"\nradii_m = [1000, 3000.5, 2500]\n";
-  const double expected[] = {1000.0, 3000.5, 2500.0, 2000.0};  // follower 4: not in the fleet, [fsw].rho0
-  for (std::uint32_t id = 1; id <= 4; ++id) {
+  const std::string path = fleet_scenario("fsw_config_nested_fleet.toml",
+                                          "followers = 3\nplacement = \"nested\"\nradii_m = [1000, 3000.5, 2500]\n");
+  const double expected[] = {1000.0, 3000.5, 2500.0};
+  for (std::uint32_t id = 1; id <= 3; ++id) {
     fsw::app::FswScenario s = fsw::app::load_fsw_scenario(path);
     EXPECT_EQ(s.fleet.followers, 3);
     EXPECT_EQ(s.cfg.gnc.fk.rho0, 2000.0) << "before fly_as_follower: [fsw].rho0";
     fsw::app::fly_as_follower(id, &s);
     EXPECT_EQ(s.cfg.gnc.fk.rho0, expected[id - 1]) << "follower " << id;
   }
-  fsw::app::FswScenario pco = fsw::app::load_fsw_scenario(kDir + "/cho2013_sil.toml");
-  fsw::app::fly_as_follower(2, &pco);
-  EXPECT_EQ(pco.cfg.gnc.fk.rho0, 2000.0);
+  for (const std::uint32_t id : {2u, 7u, 32u}) {
+    fsw::app::FswScenario pco = fsw::app::load_fsw_scenario(kDir + "/cho2013_sil.toml");
+    EXPECT_FALSE(pco.fleet.in_file);
+    fsw::app::fly_as_follower(id, &pco);
+    EXPECT_EQ(pco.cfg.gnc.fk.rho0, 2000.0) << "follower " << id;
+  }
+}
+
+// stale_limit base periods at most an hour, at the rate the fsw flies (the file's, or the 10 Hz
+// fallback): rate 0.001 Hz with stale_limit 4294967295 was accepted and stale_limit x period
+// overflowed int64 ns; now the period is at most 10 s and the product at most 3.6e12 ns.
+TEST(FswConfig, StaleTimeAtMostAnHour) {
+  std::stringstream base;
+  base << std::ifstream(kDir + "/cho2013_sil.toml").rdbuf();
+  const auto variant = [&](const std::string& name, const std::string& rate, const std::string& stale) {
+    std::string text = base.str();
+    text.replace(text.find("\nstale_limit = 100"), 18, "\nstale_limit = " + stale);
+    const std::size_t fsw_rate = text.find("rate_hz = 10.0", text.find("\n[fsw]\n"));
+    text.replace(fsw_rate, 14, rate.empty() ? std::string() : "rate_hz = " + rate);
+    const std::string path = (std::filesystem::temp_directory_path() / name).string();
+    std::ofstream(path) << text;
+    return path;
+  };
+  const fsw::app::FswScenario hour = fsw::app::load_fsw_scenario(variant("fsw_stale_hour.toml", "0.1", "360"));
+  EXPECT_EQ(hour.cfg.base_period_ns, 10000000000);  // the floor: 0.1 Hz
+  EXPECT_EQ(static_cast<std::int64_t>(hour.cfg.gnc.stale_limit) * hour.cfg.base_period_ns, 3600000000000);
+  for (const auto& [rate, stale] : {std::pair<std::string, std::string>{"0.1", "361"}, {"", "36001"}, {"1000", "3600001"}}) {
+    const std::string path = variant("fsw_stale_" + stale + ".toml", rate, stale);
+    try {
+      (void)fsw::app::load_fsw_scenario(path);
+      ADD_FAILURE() << "accepted stale_limit = " << stale << " at rate '" << rate << "'";
+    } catch (const fsw::config::ConfigError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("[fsw].stale_limit = " + stale), std::string::npos) << msg;
+      EXPECT_TRUE(msg.find("at most 3600 s") != std::string::npos || msg.find("[1, 3600000]") != std::string::npos)
+          << msg;
+    }
+  }
+}
+
+// An id the scenario's [fleet] does not have is refused (it flew [fsw].rho0 without a word).
+TEST(FswConfig, SpacecraftIdOutsideTheFleetIsRefused) {
+  const std::string path = fleet_scenario("fsw_config_fleet_of_3.toml", "followers = 3\nradii_m = [1000, 2000, 3000]\n");
+  for (const std::uint32_t id : {0u, 4u, 33u, 999u}) {
+    fsw::app::FswScenario s = fsw::app::load_fsw_scenario(path);
+    try {
+      fsw::app::fly_as_follower(id, &s);
+      ADD_FAILURE() << "accepted --spacecraft-id " << id;
+    } catch (const fsw::config::ConfigError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("--spacecraft-id " + std::to_string(id) + ": not a follower"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("accepted: 1..3"), std::string::npos) << msg;
+    }
+  }
 }
 
 }  // namespace

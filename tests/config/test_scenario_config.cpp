@@ -12,6 +12,7 @@
 
 #include "config/scenario.hpp"
 #include "interfaces/can_bus.hpp"
+#include "interfaces/telecommand.hpp"
 
 namespace {
 
@@ -69,22 +70,32 @@ constexpr const char* kKeep = "cho2013_sil.toml";
 constexpr const char* kCase1 = "yoshimura2018_case1_sil.toml";
 
 TEST(ScenarioChecks, RateMustBePositiveAndBounded) {
-  expect_rejected(kKeep, "sil", "rate_hz", "0.0", "= 0", "(0, 1000]");
+  expect_rejected(kKeep, "sil", "rate_hz", "0.0", "= 0", "[0.1, 1000]");
   expect_rejected(kKeep, "sil", "rate_hz", "-10.0", "= -10", "out of range");
-  expect_rejected(kKeep, "sil", "rate_hz", "1e9", "= 1000000000", "(0, 1000]");
-  expect_rejected(kKeep, "fsw", "rate_hz", "0", "= 0", "(0, 1000]");
+  expect_rejected(kKeep, "sil", "rate_hz", "1e9", "= 1000000000", "[0.1, 1000]");
+  expect_rejected(kKeep, "fsw", "rate_hz", "0", "= 0", "[0.1, 1000]");
   expect_rejected(kKeep, "fsw", "rate_hz", "nan", "= nan", "not a finite number");
 }
 
+// A floor of 0.1 Hz (a base period of at most 10 s): 1e-12 Hz made a period of 1e21 ns (the
+// cast to int64 undefined, "-0.0 Hz", no tick and no stop); 1e-300 Hz gave 0 steps of 1e300 s.
+TEST(ScenarioChecks, RateHasAFloorOfATenthOfAHertz) {
+  for (const char* tiny : {"1e-12", "1e-300", "0.001", "0.0999"}) {
+    expect_rejected(kKeep, "fsw", "rate_hz", tiny, "[fsw].rate_hz", "[0.1, 1000]");
+    expect_rejected(kKeep, "sil", "rate_hz", tiny, "[sil].rate_hz", "[0.1, 1000]");
+  }
+}
+
 TEST(ScenarioChecks, StaleLimitIsAPositiveInteger) {
-  expect_rejected(kKeep, "fsw", "stale_limit", "-1", "= -1", "[1, 4294967295]");
+  expect_rejected(kKeep, "fsw", "stale_limit", "-1", "= -1", "[1, 3600000]");
+  expect_rejected(kKeep, "fsw", "stale_limit", "4294967295", "= 4294967295", "[1, 3600000]");
   expect_rejected(kKeep, "fsw", "stale_limit", "0", "= 0", "out of range");
   expect_rejected(kKeep, "fsw", "stale_limit", "2.5", "= 2.5", "expected an integer");
 }
 
 TEST(ScenarioChecks, MassAndDurationMustBeFinitePositive) {
   expect_rejected(kKeep, "fsw", "mass", "nan", "= nan", "not a finite number");
-  expect_rejected(kKeep, "fsw", "mass", "-6.5", "= -6.5", "> 0");
+  expect_rejected(kKeep, "fsw", "mass", "-6.5", "= -6.5", "[0.01, 1000000]");
   expect_rejected(kCase1, "vehicle", "mass", "nan", "= nan", "not a finite number");
   expect_rejected(kKeep, "sil", "duration_periods", "inf", "= inf", "not a finite number");
   expect_rejected(kKeep, "sil", "duration_periods", "0.0", "= 0", "(0, 1000]");
@@ -94,9 +105,10 @@ TEST(ScenarioChecks, MassAndDurationMustBeFinitePositive) {
 }
 
 TEST(ScenarioChecks, MomentArmsOnEitherSide) {  // beta1 > 0 > beta2 (Eq. 34)
-  expect_rejected(kCase1, "vehicle", "beta2", "0.0", "= 0", "< 0");
-  expect_rejected(kCase1, "vehicle", "beta2", "0.5", "= 0.5", "< 0");
-  expect_rejected(kCase1, "vehicle", "beta1", "-0.5", "= -0.5", "> 0");
+  expect_rejected(kCase1, "vehicle", "beta2", "0.0", "= 0", "[-100, 0)");
+  expect_rejected(kCase1, "vehicle", "beta2", "0.5", "= 0.5", "[-100, 0)");
+  expect_rejected(kCase1, "vehicle", "beta1", "-0.5", "= -0.5", "(0, 100]");
+  expect_rejected(kCase1, "vehicle", "beta1", "1e300", "= 1e+300", "(0, 100]");
 }
 
 TEST(ScenarioChecks, ThrustLimitWithinTheBusMaximum) {
@@ -108,7 +120,8 @@ TEST(ScenarioChecks, ThrustLimitWithinTheBusMaximum) {
 }
 
 TEST(ScenarioChecks, ManoeuvreTimes) {
-  expect_rejected(kCase1, "reconfiguration", "t0", "-1.0", "= -1", ">= 0");
+  expect_rejected(kCase1, "reconfiguration", "t0", "-1.0", "= -1", "[0, 10000000]");
+  expect_rejected(kCase1, "reconfiguration", "tf", "1e300", "= 1e+300", "[0, 10000000]");
   expect_rejected(kCase1, "reconfiguration", "tf", "7000.0", "= 7000", "after t0");
   expect_rejected(kCase1, "reconfiguration", "omega", "0.0", "= 0", "> 0");
 }
@@ -125,6 +138,48 @@ TEST(ScenarioChecks, MissingKeysAndWrongTypes) {
   expect_rejected(kCase1, "fsw", "torque_margin", "1.5", "= 1.5", "(0, 1]");
   expect_rejected(kCase1, "scenario", "kind", "\"docking\"", "= \"docking\"", "unknown scenario kind");
   expect_rejected("cho2013.toml", "formation", "rho0", "", "rho0", "missing");
+}
+
+// Upper bounds: rho0 = 1e300, mass = 1e-300, alpha = 1e300 were accepted and the fsw started in
+// KEEP. The PCO radius and the Baumgarte gains are the telecommand's limits (one fact, in
+// fsw/interfaces/telecommand.hpp); mass and inertia span a 10 g chip satellite to the ISS.
+TEST(ScenarioChecks, PhysicalNumbersHaveUpperAndLowerBounds) {
+  const fsw::interfaces::CommandLimits lim{};
+  ASSERT_EQ(lim.rho0_min_m, 200.0);  // the ranges the errors below name
+  ASSERT_EQ(lim.rho0_max_m, 10000.0);
+  ASSERT_EQ(lim.gain_min, 1e-6);
+  ASSERT_EQ(lim.gain_max, 1.0);
+  expect_rejected(kKeep, "fsw", "rho0", "1e300", "= 1e+300", "[200, 10000]");
+  expect_rejected(kKeep, "fsw", "rho0", "199.9", "= 199.9", "[200, 10000]");
+  expect_rejected(kKeep, "fsw", "rho0", "10000.5", "= 10000.5", "[200, 10000]");
+  expect_rejected("cho2013.toml", "formation", "rho0", "1e300", "= 1e+300", "[200, 10000]");
+  expect_rejected(kKeep, "fsw", "mass", "1e-300", "= 1e-300", "[0.01, 1000000]");
+  expect_rejected(kKeep, "fsw", "mass", "1e7", "= 10000000", "[0.01, 1000000]");
+  expect_rejected(kCase1, "vehicle", "mass", "1e-300", "= 1e-300", "[0.01, 1000000]");
+  expect_rejected("cho2013.toml", "follower", "mass", "1e300", "= 1e+300", "[0.01, 1000000]");
+  expect_rejected(kKeep, "fsw", "inertia", "[1.88, 1e300, 1.1]", "= 1e+300", "[1e-06, 1000000000]");
+  expect_rejected(kKeep, "fsw", "j0", "1e-300", "= 1e-300", "[1e-06, 1000000000]");
+  expect_rejected(kCase1, "vehicle", "jz", "1e300", "= 1e+300", "[1e-06, 1000000000]");
+  expect_rejected(kKeep, "fsw", "alpha", "1e300", "= 1e+300", "[1e-06, 1]");
+  expect_rejected(kKeep, "fsw", "beta", "0.0", "= 0", "[1e-06, 1]");
+  expect_rejected("cho2013.toml", "control", "alpha", "2.0", "= 2", "[1e-06, 1]");
+}
+
+// A nested fleet's radii are PCO radii too: the same range as [fsw].rho0.
+TEST(ScenarioChecks, FleetRadiiInThePcoRadiusRange) {
+  const auto dir = std::filesystem::temp_directory_path() / "fsw_config_test";
+  std::filesystem::create_directories(dir);
+  for (const char* radii : {"[1000, 100]", "[1000, 1e6]"}) {
+    const std::string path = (dir / (std::string("radii_") + std::to_string(std::hash<std::string>{}(radii)) + ".toml")).string();
+    std::ofstream(path) << read_text(kDir + "/" + kKeep) << "\n[fleet]\nfollowers = 2\nradii_m = " << radii << "\n";
+    try {
+      (void)cfg::load_sil_scenario(path);
+      ADD_FAILURE() << "accepted radii_m = " << radii;
+    } catch (const cfg::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("[fleet].radii_m: each entry must be a number, [200, 10000]"),
+                std::string::npos) << e.what();
+    }
+  }
 }
 
 // [thrusters].scale_error (the plant's per-thruster delivered/commanded - 1), added next to
