@@ -153,11 +153,12 @@ void Executive::tick_once(std::int64_t wait_ns) {
   // Wait for a valid sensor packet, at most wait_ns. Other traffic and rejected packets wake
   // the poll early; they are validated (and counted) here and the wait goes on until the
   // deadline, so a flood of bad datagrams cannot make the loop tick faster (bounded: each pass
-  // either takes packets or uses up time).
-  const std::int64_t deadline = monotonic_ns() + wait_ns;
+  // either takes packets or uses up time). stop() ends the wait at once. The time left is
+  // wait_ns minus the time elapsed (never an absolute deadline: no sum that could overflow).
+  const std::int64_t wait_start = monotonic_ns();
   bool valid = take_sensors();
-  for (int pass = 0; pass < 1024 && !valid; ++pass) {
-    const std::int64_t left = deadline - monotonic_ns();
+  for (int pass = 0; pass < 1024 && !valid && !stop_.load(); ++pass) {
+    const std::int64_t left = wait_ns - (monotonic_ns() - wait_start);
     if (left <= 0 || bus_->poll(left / 1000) < 0) {
       break;
     }

@@ -49,7 +49,12 @@ class Executive {
   bool init();
   // Runs until stop(), max_ticks, or the plant's last-tick flag. Returns 0 on a clean end.
   int run();
-  void stop() { stop_.store(true); }
+  // From any thread: the flag, and the wait of the current tick ends at once (LcmBus::wake), so
+  // the loop ends within one tick's work whatever the base period.
+  void stop() {
+    stop_.store(true);
+    if (bus_ != nullptr) bus_->wake();
+  }
 
   // One base tick (exposed for tests): wait up to wait_ns for a valid packet (rejected ones do
   // not end the wait), then run the groups.

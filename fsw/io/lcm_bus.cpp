@@ -1,6 +1,8 @@
 #include "io/lcm_bus.hpp"
 
 #include <poll.h>
+#include <sys/eventfd.h>
+#include <unistd.h>
 
 #include <cstring>
 #include <string_view>
@@ -91,7 +93,15 @@ bool LcmBus::open(const char* url) {
     return false;
   }
   lcm_ = lcm_create(url);
-  return lcm_ != nullptr;
+  if (lcm_ == nullptr) {
+    return false;
+  }
+  wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  if (wake_fd_ < 0) {
+    close();
+    return false;
+  }
+  return true;
 }
 
 void LcmBus::close() {
@@ -99,6 +109,22 @@ void LcmBus::close() {
     lcm_destroy(lcm_);
     lcm_ = nullptr;
   }
+  if (wake_fd_ >= 0) {
+    (void)::close(wake_fd_);
+    wake_fd_ = -1;
+  }
+}
+
+void LcmBus::wake() {
+  if (wake_fd_ >= 0) {
+    const std::uint64_t one = 1;
+    (void)!::write(wake_fd_, &one, sizeof one);  // EAGAIN (counter full) still leaves it readable
+  }
+}
+
+void LcmBus::drain_wake() {
+  std::uint64_t count = 0;
+  (void)!::read(wake_fd_, &count, sizeof count);  // non-blocking: resets the counter
 }
 
 int LcmBus::poll(std::int64_t timeout_us) {
@@ -111,14 +137,18 @@ int LcmBus::poll(std::int64_t timeout_us) {
   std::int64_t wait_us = timeout_us < 0 ? 0 : timeout_us;
   // Bounded: at most 256 messages per call, so a flood cannot starve the caller.
   for (int i = 0; i < 256; ++i) {
-    pollfd p{fd, POLLIN, 0};
+    pollfd p[2] = {{fd, POLLIN, 0}, {wake_fd_, POLLIN, 0}};
     timespec ts{};
     ts.tv_sec = static_cast<time_t>(wait_us / 1000000);
     ts.tv_nsec = static_cast<long>((wait_us % 1000000) * 1000);
-    const int r = ::ppoll(&p, 1, &ts, nullptr);
+    const int r = ::ppoll(p, 2, &ts, nullptr);
     if (r < 0) {
       ++errors_;
       return -1;
+    }
+    if ((p[1].revents & POLLIN) != 0) {
+      drain_wake();  // woken: the caller decides (e.g. the executive sees its stop flag)
+      break;
     }
     if (r == 0) {
       break;

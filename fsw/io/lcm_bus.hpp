@@ -2,7 +2,8 @@
 // channel names as std::string per message; the C API with pre-sized buffers does not allocate
 // on the receive path, so the flight software uses that.
 //
-//  * LcmBus owns the lcm_t and waits for traffic with a microsecond timeout.
+//  * LcmBus owns the lcm_t and waits for traffic with a microsecond timeout; wake() (from any
+//    thread) ends a wait at once, whatever its timeout.
 //  * LcmInbox<T, N> subscribes to one channel and decodes each message into a bounded ring;
 //    overflow and decode failures are counted, never silently lost.
 //  * LcmOutbox<T> encodes into a fixed buffer and publishes.
@@ -37,12 +38,18 @@ class LcmBus {
   lcm_t* handle() const { return lcm_; }
 
   // Dispatches every message already received, then waits up to timeout_us for more and
-  // dispatches those. Returns the number of messages dispatched, or -1 on error.
+  // dispatches those, or until wake(). Returns the number of messages dispatched, or -1 on error.
   int poll(std::int64_t timeout_us);
+  // Ends the current (or the next) poll's wait at once: an eventfd in the poll set, made by
+  // open(). Async-signal-safe and lock-free (one write(2)); a no-op on a closed bus.
+  void wake();
   std::uint32_t errors() const { return errors_; }
 
  private:
+  void drain_wake();
+
   lcm_t* lcm_ = nullptr;
+  int wake_fd_ = -1;
   std::uint32_t errors_ = 0;
 };
 

@@ -2,7 +2,9 @@
 // command frames, heartbeat and status out, mode commands, and the fault responses.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <thread>
 #include <limits>
@@ -118,6 +120,46 @@ TEST_F(ExecutiveLoop, StalePacketsGoSafeAndTheHeartbeatSaysSo) {
   ASSERT_EQ(fsw::io::decode_heartbeat(last_, &hb), fsw::io::CodecStatus::kOk);
   EXPECT_EQ(hb.mode, Mode::kSafe);
   EXPECT_GT(hb.fault_count, 0);
+}
+
+// stop() ends the wait for a packet at once, whatever its length: it wakes the poll (an eventfd
+// in its set). Before, the wait ran to its deadline, so a SIGTERM to an fsw at a slow rate
+// waited up to a base period (and at a tiny rate forever). An hour's wait, stopped after 50 ms,
+// must end within 5 s; a run() at a one-hour base period likewise. (A liveness bound with a
+// wide margin, not a speed figure: the old behaviour is an hour.)
+TEST_F(ExecutiveLoop, StopEndsAWaitOfAnyLengthAtOnce) {
+  constexpr std::int64_t kHourNs = 3600LL * 1000000000LL;
+  const auto ends_within_5_s = [](std::thread& worker, std::atomic<bool>& done) {
+    for (int i = 0; i < 500 && !done.load(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (!done.load()) {
+      std::fprintf(stderr, "FAIL: stop() did not end the wait within 5 s\n");
+      std::_Exit(1);  // the worker would block the test for an hour
+    }
+    worker.join();
+  };
+  std::atomic<bool> done{false};
+  std::thread tick([&] {
+    exec_->tick_once(kHourNs);
+    done.store(true);
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  exec_->stop();
+  ends_within_5_s(tick, done);
+  EXPECT_EQ(exec_->counters().ticks, 1u);  // the tick ran its groups once after the wait
+
+  fsw::executive::ExecutiveConfig slow = cfg_;
+  slow.base_period_ns = kHourNs;
+  fsw::executive::Executive exec(&bus_, &bus_, &can_.endpoint(0), slow);
+  ASSERT_TRUE(exec.init());
+  std::atomic<bool> ran{false};
+  std::thread run([&] {
+    (void)exec.run();
+    ran.store(true);
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  exec.stop();
+  ends_within_5_s(run, ran);
+  EXPECT_LE(exec.counters().ticks, 1u);
 }
 
 // Stale detection is time since the last valid packet: a flood of rejected (NaN) packets
