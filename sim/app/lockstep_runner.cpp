@@ -29,6 +29,25 @@ struct LoggedFrame {
 
 constexpr std::int32_t kLoggedSource = 1;  // the fsw's node on the follower's bus
 
+using SteadyClock = std::chrono::steady_clock;
+
+// Free-running pace: the wall time of step k's end, (k + 1) dt / realtime after the start. The
+// options bound realtime and dt (sim_main.cpp); the clamp to 1e9 s keeps the conversion to
+// integer clock ticks defined whatever a caller passes.
+SteadyClock::time_point paced_deadline(SteadyClock::time_point wall0, std::int64_t k, double dt, double realtime) {
+  const double ahead_s = std::min((static_cast<double>(k) + 1.0) * dt / realtime, 1e9);
+  return wall0 + std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(ahead_s));
+}
+
+// Sleeps until `until` in slices of at most 100 ms, returning early once `stop` is set: a
+// SIGTERM ends a slow free-running run at once, not at the end of its step.
+void sleep_until_or_stop(SteadyClock::time_point until, const volatile std::sig_atomic_t& stop) {
+  constexpr auto kSlice = std::chrono::milliseconds(100);
+  for (auto now = SteadyClock::now(); now < until && stop == 0; now = SteadyClock::now()) {
+    std::this_thread::sleep_for(std::min<SteadyClock::duration>(until - now, kSlice));
+  }
+}
+
 }  // namespace
 
 // One step's log entries of one follower, written once the step's status is in (or given up
@@ -443,8 +462,7 @@ RunRecord LockstepRunner::run(const volatile std::sig_atomic_t& stop) {
     write_block(settled);
     log_.flush();
     record_fleet(k, t);
-    deadline = s_.realtime > 0.0 ? wall0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-                                               (static_cast<double>(k) + 1.0) * s_.dt / s_.realtime))
+    deadline = s_.realtime > 0.0 ? paced_deadline(wall0, k, s_.dt, s_.realtime)
                                  : t_pub + std::chrono::milliseconds(s_.step_timeout_ms);
     wait_for_commands(k + s_.k0, t_pub, deadline, stop);
     closed = step_closed();
@@ -455,7 +473,7 @@ RunRecord LockstepRunner::run(const volatile std::sig_atomic_t& stop) {
     if (k == s_.n_steps) break;  // last packet (flagged): its command is not applied
     count_misses(k, t, t_pub);
     if (r_.fsw_lost) break;
-    if (s_.realtime > 0.0) std::this_thread::sleep_until(deadline);
+    if (s_.realtime > 0.0) sleep_until_or_stop(deadline, stop);
     for (auto& f : f_) {
       const bool commanded = f->complete && !f->rec.lost;
       if (!commanded) f->thrust.fill(0.0);

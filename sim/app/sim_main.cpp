@@ -11,6 +11,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,6 +19,8 @@
 #include "app/lockstep_runner.hpp"
 #include "app/run_summary.hpp"
 #include "app/sim_setup.hpp"
+#include "config/cli_range.hpp"
+#include "config/ranges.hpp"
 #include "io/channel_names.hpp"
 #include "io/transport_factory.hpp"
 
@@ -25,6 +28,14 @@ namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void on_signal(int) { g_stop = 1; }
+
+// --realtime: below 1/100 of real time even the 2-orbit paper run (12 000 s) would take two
+// weeks of wall time (a mistake, not a test); above 10^4 a 10 Hz step is 10 us of wall time,
+// faster than the fsw's cycle, so the run is as fast as the lockstep anyway.
+constexpr double kMinRealtime = 0.01;
+constexpr double kMaxRealtime = 1e4;
+// --wait-fsw: an fsw that has not sent a heartbeat within an hour is not starting.
+constexpr double kMaxWaitFswS = 3600.0;
 
 // sim listens to the CAN frames over LCM as node 2 (the fsw sends as node 1).
 constexpr fsw::io::LcmCanEndpoint kLcmCanEndpoint{2, true, nullptr};
@@ -61,26 +72,24 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--log", o.log_path, "write an LCM event log here");
   app.add_option("--summary", o.summary_path, "write the JSON summary here");
   app.add_option("--timing", o.timing_path, "write the JSON timing report here");
+  namespace cfg = fsw::config;
   app.add_option("--duration-periods", o.duration_periods, "override [sil].duration_periods")
-      ->check(CLI::Validator(
-          [](std::string& v) {  // CLI::Range lets NaN through (every comparison is false)
-            char* end = nullptr;
-            const double d = std::strtod(v.c_str(), &end);
-            const bool ok = end != v.c_str() && *end == '\0' && d > 0.0 && d <= fsw::config::kMaxDurationPeriods;
-            return ok ? std::string() : "must be in (0, " + std::to_string(fsw::config::kMaxDurationPeriods) + "] orbits";
-          },
-          "(0, 1000]"));
-  app.add_option("--max-steps", o.max_steps, "stop after this many steps (tests)");
+      ->check(cfg::cli_range(cfg::open_closed(0.0, cfg::kMaxDurationPeriods)));
+  app.add_option("--max-steps", o.max_steps, "stop after this many steps (tests)")
+      ->check(CLI::Range(std::int64_t{0}, std::numeric_limits<std::int64_t>::max()));
   app.add_option("--start-t", o.start_t,
                  "reconfiguration only: start the run at this time before [reconfiguration].t0, the follower "
                  "coasting and its attitude inertially fixed on the planned start direction (for a "
-                 "reconfiguration started by telecommand)");
-  app.add_option("--realtime", o.realtime, "free-running at this multiple of real time (0: lockstep)");
+                 "reconfiguration started by telecommand)")
+      ->check(cfg::cli_range(cfg::manoeuvre_time_range()));
+  app.add_option("--realtime", o.realtime, "free-running at this multiple of real time (0: lockstep)")
+      ->check(cfg::cli_range(cfg::closed(kMinRealtime, kMaxRealtime), 0.0));
   app.add_option("--noise", o.noise, "override [sensors].noise (0/1)")->check(CLI::IsMember({0, 1}));
   app.add_option("--disturbance", o.disturbance, "override [sil].disturbance (0/1)")->check(CLI::IsMember({0, 1}));
   app.add_option("--step-timeout-ms", o.step_timeout_ms, "override [sil].step_timeout_ms")
       ->check(CLI::Range(1, static_cast<int>(fsw::config::kMaxStepTimeoutMs)));
-  app.add_option("--wait-fsw", o.wait_fsw_s, "before step 0, wait up to this long (s) for the fsw heartbeat (0: do not wait)");
+  app.add_option("--wait-fsw", o.wait_fsw_s, "before step 0, wait up to this long (s) for the fsw heartbeat (0: do not wait)")
+      ->check(cfg::cli_range(cfg::closed(0.0, kMaxWaitFswS)));
   app.add_option("--followers", o.followers,
                  "override [fleet].followers: N followers on one PCO at phases 2 pi (k-1)/N (one fsw each, "
                  "--spacecraft-id k)")
