@@ -28,6 +28,8 @@ add_executable(ground-console console/console_main.cpp console/dashboard.cpp)
 target_include_directories(ground-console SYSTEM PRIVATE ${CURSES_INCLUDE_DIRS})
 target_link_libraries(ground-console PRIVATE ground_core ${CURSES_LIBRARIES} CLI11::CLI11
   nlohmann_json::nlohmann_json project_warnings)
+# Its options' range checks (fsw/config/cli_range.hpp).
+target_link_libraries(ground-console PRIVATE fsw_config)
 
 add_subdirectory(can_monitor)
 

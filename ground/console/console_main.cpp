@@ -17,12 +17,22 @@
 #include "console/format.hpp"
 #include "console/points.hpp"
 #include "console/summary.hpp"
+#include "config/cli_range.hpp"
+#include "io/channel_names.hpp"
 #include "io/dds/link_security.hpp"
 
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void on_signal(int) { g_stop = 1; }
+
+// The timing options' ranges (seconds; NaN, inf and negatives refused, fsw/config/cli_range.hpp).
+// --stale, --lost, --command-timeout: above 0 (0 would call every point stale, every follower
+// lost, every command timed out at once) and at most an hour: a link silent that long is down,
+// not slow, and the conversions to int64 nanoseconds stay far from overflow.
+constexpr double kMaxSilenceS = 3600.0;
+// --duration: 0 (until quit) up to 30 days; a longer unattended session is a mistake.
+constexpr double kMaxDurationS = 30.0 * 86400.0;
 
 struct ScriptAction {
   double at_s;
@@ -44,12 +54,18 @@ int main(int argc, char** argv) {
   app.add_option("--record", record_path, "write every telemetry sample, event and ack to this CSV file");
   app.add_option("--limits", limits_path, "limits file (TOML, [limits.<point>] and [follower.<K>.limits.<point>] tables)")->check(CLI::ExistingFile);
   app.add_flag("--headless", headless, "no dashboard: log lines on stdout");
-  app.add_option("--duration", duration, "stop after this many seconds (0: until quit/SIGINT)")->check(CLI::NonNegativeNumber);
-  app.add_option("--spacecraft", opt.spacecraft_id, "spacecraft id to follow");
+  namespace cfg = fsw::config;
+  const CLI::Validator silence = cfg::cli_range(cfg::open_closed(0.0, kMaxSilenceS));
+  app.add_option("--duration", duration, "stop after this many seconds (0: until quit/SIGINT)")
+      ->check(cfg::cli_range(cfg::closed(0.0, kMaxDurationS)));
+  app.add_option("--spacecraft", opt.spacecraft_id, "spacecraft id to follow")
+      ->check(CLI::Range(1u, fsw::io::kMaxSpacecraftId));
   app.add_option("--domain", domain, "DDS domain id (default: CYCLONEDDS_URI / 0)");
-  app.add_option("--stale", opt.stale_s, "seconds without telemetry before values are marked stale");
-  app.add_option("--lost", opt.lost_s, "seconds without telemetry before a follower is LOST in the fleet view");
-  app.add_option("--command-timeout", opt.command_timeout_s, "seconds before a command without final stage times out");
+  app.add_option("--stale", opt.stale_s, "seconds without telemetry before values are marked stale")->check(silence);
+  app.add_option("--lost", opt.lost_s, "seconds without telemetry before a follower is LOST in the fleet view")
+      ->check(silence);
+  app.add_option("--command-timeout", opt.command_timeout_s, "seconds before a command without final stage times out")
+      ->check(silence);
   app.add_option("--at", at, "scripted command 'SECONDS COMMAND...' (seconds after the first telemetry sample); repeatable");
   std::vector<std::string> at_t;
   app.add_option("--at-t", at_t, "scripted command 'T COMMAND...' sent once the telemetry's mission time reaches T s; repeatable");
@@ -68,6 +84,11 @@ int main(int argc, char** argv) {
                  "events and acks are refused and counted (default: any id takes a row)");
   CLI11_PARSE(app, argc, argv);
   // Checked before any DDS participant exists.
+  if (opt.lost_s < opt.stale_s) {  // a follower goes STALE, then LOST
+    std::fprintf(stderr, "ground-console: --lost %g s is shorter than --stale %g s (accepted: --lost >= --stale)\n",
+                 opt.lost_s, opt.stale_s);
+    return 2;
+  }
   if (app.count("--fleet") > 0) {
     std::string why;
     if (!ground::parse_fleet_ids(fleet_spec, &opt.fleet, &why)) {
