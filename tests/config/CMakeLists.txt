@@ -21,3 +21,11 @@ add_test(NAME config.cli_rejects_unknown_keys
                  bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_rejects_unknown_keys.sh $<TARGET_FILE_DIR:sim>
                  ${CMAKE_SOURCE_DIR}/sim/scenarios ${CMAKE_CURRENT_BINARY_DIR}/cli_unknown_keys)
 set_tests_properties(config.cli_rejects_unknown_keys PROPERTIES LABELS unit TIMEOUT 60 SKIP_RETURN_CODE 77)
+# fsw, sim and ground-console refuse an out-of-range option or scenario number (tiny rates,
+# NaN or negative times, a spacecraft id outside the fleet) naming it, and a SIGTERM ends fsw
+# and a free-running sim at once at the slowest pace accepted (in a namespace of its own).
+add_test(NAME config.cli_option_ranges
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/ground/run_in_netns.sh ${FSW_DDS_CONFIG_FILE}
+                 bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_option_ranges.sh $<TARGET_FILE_DIR:sim>
+                 ${CMAKE_SOURCE_DIR}/sim/scenarios ${CMAKE_CURRENT_BINARY_DIR}/cli_option_ranges)
+set_tests_properties(config.cli_option_ranges PROPERTIES LABELS unit TIMEOUT 240 SKIP_RETURN_CODE 77)
