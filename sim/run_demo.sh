@@ -38,6 +38,8 @@ if [ "$(id -u)" = 0 ] && modprobe -q vcan 2>/dev/null; then
   can=vcan0
 fi
 out="$build_dir/sil-demo"
+# A run's results are its own: nothing of an earlier demo is shown as this one's.
+rm -f "$out"/{summary.json,timing.json,ground.csv,ground.html,console.json,console.log,track.csv}
 # --followers N goes to the session runner (one fsw per follower; it passes N on to the plant);
 # --insecure drops the ground link's security (for debugging only); the rest goes to the plant.
 fleet=() sim_args=() insecure=0
@@ -86,6 +88,10 @@ if [ -s "$out/ground.csv" ]; then
   "$build_dir/bin/ground-report" "$out/ground.csv" -o "$out/ground.html" --track "$out/track.csv" \
     --title "SIL demo: Cho & Udwadia 2013 formation keeping" ||
     echo "run_demo: the report could not be built" >&2
+fi
+if [ "$rc" != 0 ] && [ ! -s "$out/summary.json" ]; then
+  echo "run_demo: the run failed (exit $rc) before the plant wrote a summary; see the messages above and $out/" >&2
+  exit "$rc"
 fi
 echo "== summary ($out/summary.json, $out/timing.json)"
 python3 - "$out" <<'PY'

@@ -8,12 +8,15 @@ namespace fsw::sim {
 void ErrorStats::add(double v, bool in_last5) {
   const double a = std::fabs(v);
   max = std::max(max, a);
-  if (in_last5) last5_max = std::max(last5_max, a);
+  if (in_last5) {
+    last5_max = std::max(last5_max, a);
+    ++last5_samples;
+  }
   final = v;
 }
 
 nlohmann::json ErrorStats::json() const {
-  return {{"final", final}, {"max_abs", max}, {"max_abs_last_5pct", last5_max}};
+  return {{"final", final}, {"max_abs", max}, {"max_abs_last_5pct", last5_max}, {"last_5pct_steps", last5_samples}};
 }
 
 FormationKeepingSilPlant::FormationKeepingSilPlant(const PlantConfig& config, const PlantState& initial,
@@ -45,11 +48,17 @@ void FormationKeepingSilPlant::add_summary(nlohmann::json& summary) const {
 }
 
 void FormationKeepingSilPlant::print_summary(std::FILE* out, const RunFigures& run) const {
-  std::fprintf(out,
-               "sim: errors over the last 5%%: |e1| <= %.3e m, |e2| <= %.3e m, e3 <= %.3e deg, |e4| <= %.1e\n"
-               "sim: latency p50 %.1f us, p99 %.1f us; delta-v %.4f m/s\n",
-               e1_.last5_max, e2_.last5_max, e3_.last5_max, e4_.last5_max, run.latency_p50_us, run.latency_p99_us,
-               run.delta_v);
+  if (e1_.last5_samples == 0) {
+    // A run that ended early (fsw lost, --max-steps) never reached its last 5 %: no figure.
+    std::fprintf(out, "sim: errors over the last 5%%: not reached (the run ended early); max |e1| %.3e m, |e2| %.3e m, "
+                      "e3 %.3e deg over the steps flown\n",
+                 e1_.max, e2_.max, e3_.max);
+  } else {
+    std::fprintf(out, "sim: errors over the last 5%%: |e1| <= %.3e m, |e2| <= %.3e m, e3 <= %.3e deg, |e4| <= %.1e\n",
+                 e1_.last5_max, e2_.last5_max, e3_.last5_max, e4_.last5_max);
+  }
+  std::fprintf(out, "sim: latency p50 %.1f us, p99 %.1f us; delta-v %.4f m/s\n", run.latency_p50_us,
+               run.latency_p99_us, run.delta_v);
 }
 
 }  // namespace fsw::sim

@@ -10,6 +10,7 @@ namespace fsw::sim {
 // |e| statistics of one truth error over the run.
 struct ErrorStats {
   double max = 0.0, last5_max = 0.0, final = 0.0;
+  std::int64_t last5_samples = 0;  // 0: the run ended before its last 5 % (last5_max means nothing)
   void add(double v, bool in_last5);
   nlohmann::json json() const;
 };

@@ -88,3 +88,8 @@ add_test(NAME sil.forged_sensor_jumps_refused
                  ${_sil_out}/forged_sensor)
 set_tests_properties(sil.forged_sensor_jumps_refused PROPERTIES LABELS "sil;security" TIMEOUT 180 SKIP_RETURN_CODE 77)
 add_dependencies(sil-sensor-forger fsw sim)
+
+# A fleet size the plant refuses is refused by the session runner before anything starts.
+add_test(NAME sil.run_refuses_a_bad_fleet_size
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_followers.sh $<TARGET_FILE_DIR:fsw> ${_sil_out}/bad_followers)
+set_tests_properties(sil.run_refuses_a_bad_fleet_size PROPERTIES LABELS "sil;unit" TIMEOUT 120)

@@ -60,11 +60,10 @@ done
 [ -x "$bin/fsw" ] && [ -x "$bin/sim" ] || { echo "sil_run: $bin/fsw or $bin/sim missing (build them)" >&2; exit 2; }
 mkdir -p "$out"
 sim_fleet_args=()
-if [ -n "$followers" ]; then
-  sim_fleet_args=(--followers "$followers")
-else
-  followers=$("$bin/sim" -s "$scenario" --print-followers) || { echo "sil_run: cannot read $scenario" >&2; exit 2; }
-fi
+[ -z "$followers" ] || sim_fleet_args=(--followers "$followers")
+# The plant checks N (the one fleet size limit, fsw/config/fleet_table.hpp) before any process starts.
+followers=$("$bin/sim" -s "$scenario" "${sim_fleet_args[@]}" --print-followers) ||
+  { echo "sil_run: refused: scenario $scenario ${sim_fleet_args[*]}" >&2; exit 2; }
 
 in_ns=()
 ns=""

@@ -242,6 +242,9 @@ TEST(Sil, FswDeathIsDetectedAndTheRecordStaysReadable) {
   EXPECT_LT(r.summary["steps_done"].get<long>(), r.summary["steps_planned"].get<long>());
   EXPECT_NE(r.sim_log.find("fsw lost"), std::string::npos);
   EXPECT_GT(count_log_events(r.dir / "sil.lcmlog"), 100);
+  // A run lost before its last 5 % has no last-5 % figure: said so, never a perfect-looking 0.
+  EXPECT_EQ(r.summary["errors"]["e1_m"]["last_5pct_steps"].get<long>(), 0);
+  EXPECT_NE(r.sim_log.find("errors over the last 5%: not reached"), std::string::npos) << r.sim_log;
 }
 
 // RECONFIG: the two-thruster reconfiguration of Yoshimura 2018 (fsw --mode from the scenario's
