@@ -141,7 +141,16 @@ void GroundLink::check_crl() {
 int GroundLink::poll(const std::function<void(const Telemetry&)>& on_tlm,
                      const std::function<void(const Event&)>& on_evt,
                      const std::function<void(const CommandAck&)>& on_ack) {
+  int n = take_everything(on_tlm, on_evt, on_ack);
+  // After the take: a reopen for a changed CRL drops the readers, so what they had already
+  // received is handed on first, never lost with them.
   check_crl();
+  return n;
+}
+
+int GroundLink::take_everything(const std::function<void(const Telemetry&)>& on_tlm,
+                                const std::function<void(const Event&)>& on_evt,
+                                const std::function<void(const CommandAck&)>& on_ack) {
   if (participant_ <= 0) return 0;
   int n = 0;
   for (const Partition& p : partitions_) {

@@ -7,7 +7,8 @@
 // its mtime once a second (fsw/io/dds/crl_watch.hpp) and, when it changed, closes and reopens
 // the participant with its endpoints, so that every fsw authenticates again against the new
 // CRL: a revoked one is refused from then on. Whatever the console keeps (fleet, commands) is
-// not here and survives; samples not yet taken from the old readers are lost.
+// not here and survives; poll() hands on what the old readers received before it reopens (only
+// what arrives during the reopen itself, milliseconds, is lost: best-effort samples).
 #pragma once
 
 #include <cstddef>
@@ -54,9 +55,10 @@ class GroundLink {
   bool open(std::uint32_t domain_id, const std::vector<std::uint32_t>& fleet, std::string* error);
   void close();
 
-  // Reopens the link first if the CRL changed (a failed reopen leaves it closed, retried at the
-  // next check). Then takes everything that arrived; calls the handlers once per valid sample,
-  // in arrival order per topic. Returns the number of samples handled.
+  // Takes everything that arrived; calls the handlers once per valid sample, in arrival order per
+  // topic. Then reopens the link if the CRL changed (a failed reopen leaves it closed, retried at
+  // the next check): what the old readers held is handled before they go. Returns the number of
+  // samples handled.
   int poll(const std::function<void(const Telemetry&)>& on_tlm,
            const std::function<void(const Event&)>& on_evt,
            const std::function<void(const CommandAck&)>& on_ack);
@@ -77,6 +79,9 @@ class GroundLink {
 
  private:
   void check_crl();
+  int take_everything(const std::function<void(const Telemetry&)>& on_tlm,
+                      const std::function<void(const Event&)>& on_evt,
+                      const std::function<void(const CommandAck&)>& on_ack);
   bool open_spacecraft(std::uint32_t id, std::int32_t tlm, std::int32_t evt, std::int32_t ack);
 
   // One expected spacecraft: its partition's subscriber and readers.

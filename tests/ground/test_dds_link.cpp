@@ -3,6 +3,10 @@
 // so that it never puts DDS traffic on a real network.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
@@ -118,6 +122,47 @@ TEST(DdsLink, SamplesClaimingAnotherPartitionsSpacecraftAreRefused) {
   EXPECT_TRUE(got_one.empty());  // spacecraft 2's partition is not read; the forger's refused
   EXPECT_GE(only_one.partition_mismatches().telemetry, 1u);
   dds_delete(pp);
+}
+
+// A changed CRL makes the link recreate its participant and readers; what the old readers had
+// already received is handed on first. Twenty samples wait in the reader when the CRL changes:
+// the poll that reopens the link hands on all twenty (before, it reopened first and lost them).
+TEST(DdsLink, ACrlReopenLosesNoSampleAlreadyReceived) {
+  REQUIRE_SANDBOX();
+  char crl[] = "/tmp/fsw-link-crl-XXXXXX";
+  const int fd = mkstemp(crl);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(write(fd, "a", 1), 1);
+  fd::DdsBridge bridge(fd::BridgeConfig{});
+  ASSERT_TRUE(bridge.start());
+  ground::GroundLink link;
+  link.watch_crl(crl, 1);  // looked at on every poll
+  std::string err;
+  ASSERT_TRUE(link.open(0xFFFFFFFFu, {1}, &err)) << err;
+  int got = 0;
+  auto poll = [&] {
+    return link.poll([&](const ground::Telemetry&) { ++got; }, [](const ground::Event&) {},
+                     [](const ground::CommandAck&) {});
+  };
+  ASSERT_TRUE(wait_for([&] {
+    bridge.push_telemetry(fd::TelemetrySample{});
+    (void)poll();
+    return got >= 5;
+  }, 10s));
+  std::this_thread::sleep_for(200ms);  // what is in flight arrives, and is taken
+  while (poll() > 0) {
+  }
+  const std::uint64_t w0 = bridge.counters().telemetry_written;
+  for (int i = 0; i < 20; ++i) bridge.push_telemetry(fd::TelemetrySample{});
+  ASSERT_TRUE(wait_for([&] { return bridge.counters().telemetry_written >= w0 + 20; }, 5s));
+  std::this_thread::sleep_for(300ms);  // loopback delivery into the reader (microseconds; generous)
+  ASSERT_EQ(pwrite(fd, "bb", 2, 0), 2);  // a new CRL: a new mtime
+  struct timespec later[2] = {{0, UTIME_NOW}, {0, UTIME_NOW}};
+  ASSERT_EQ(futimens(fd, later), 0);
+  EXPECT_EQ(poll(), 20);
+  EXPECT_EQ(link.crl_reloads(), 1u);
+  close(fd);
+  unlink(crl);
 }
 
 TEST(DdsLink, LateJoinerGetsRecentEvents) {
