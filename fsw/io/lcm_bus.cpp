@@ -135,8 +135,8 @@ int LcmBus::poll(std::int64_t timeout_us) {
   const int fd = lcm_get_fileno(lcm_);
   int dispatched = 0;
   std::int64_t wait_us = timeout_us < 0 ? 0 : timeout_us;
-  // Bounded: at most 256 messages per call, so a flood cannot starve the caller.
-  for (int i = 0; i < 256; ++i) {
+  // Bounded: a flood cannot starve the caller.
+  for (std::size_t i = 0; i < kMaxDispatchPerPoll; ++i) {
     pollfd p[2] = {{fd, POLLIN, 0}, {wake_fd_, POLLIN, 0}};
     timespec ts{};
     ts.tv_sec = static_cast<time_t>(wait_us / 1000000);

@@ -24,6 +24,10 @@ namespace fsw::io {
 inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 inline constexpr const char* kDefaultFswOutUrl = "udpm://239.255.76.68:7668?ttl=0";
 
+// The most messages one LcmBus::poll dispatches: a flood cannot starve its caller, and an inbox
+// this deep, emptied after every poll, cannot overflow within one.
+inline constexpr std::size_t kMaxDispatchPerPoll = 256;
+
 class LcmBus {
  public:
   LcmBus() = default;
@@ -37,8 +41,8 @@ class LcmBus {
   bool is_open() const { return lcm_ != nullptr; }
   lcm_t* handle() const { return lcm_; }
 
-  // Dispatches every message already received, then waits up to timeout_us for more and
-  // dispatches those, or until wake(). Returns the number of messages dispatched, or -1 on error.
+  // Dispatches every message already received (at most kMaxDispatchPerPoll), then waits up to
+  // timeout_us for more and dispatches those, or until wake(). Returns the number of messages dispatched, or -1 on error.
   int poll(std::int64_t timeout_us);
   // Ends the current (or the next) poll's wait at once: an eventfd in the poll set, made by
   // open(). Async-signal-safe and lock-free (one write(2)); a no-op on a closed bus.

@@ -1,7 +1,8 @@
 # The sim program (SIL plant process): set-up (sim_setup), the lockstep loop (lockstep_runner)
 # and the reports (run_summary). sim_fleet: the followers' placement and the inter-follower
-# safety record, the fault injector of [[faults]] (also linked by tests/plant).
-add_library(sim_fleet STATIC fleet_setup.cpp fleet_safety.cpp fault_injector.cpp)
+# safety record, the fault injector of [[faults]], the check of the fsw's statuses (also linked by
+# tests/plant).
+add_library(sim_fleet STATIC fleet_setup.cpp fleet_safety.cpp fault_injector.cpp status_check.cpp)
 target_include_directories(sim_fleet PUBLIC ${CMAKE_SOURCE_DIR}/sim)
 target_link_libraries(sim_fleet PUBLIC sim_plant sim_reference fsw_config nlohmann_json::nlohmann_json
                       PRIVATE project_warnings)

@@ -52,18 +52,19 @@ void sleep_until_or_stop(SteadyClock::time_point until, const volatile std::sig_
 
 // One step's log entries of one follower, written once the step's status is in (or given up
 // on), in canonical order whatever the arrival interleaving -- every SIL_SENSOR k, then per
-// follower its command frames of step k and its FSW_STATUS k -- so that a lockstep run's log is
-// reproducible bit for bit, and the same whether a step closes on its own status or the next.
+// follower its command frames of step k and its FSW_STATUS k (the one status taken for the
+// step, app/status_check.hpp) -- so that a lockstep run's log is reproducible bit for bit, and
+// the same whether a step closes on its own status or the next.
 struct LockstepRunner::LogBlock {
   std::int64_t step = 0;
   double t = 0.0;           // the step's simulation time: the log's timestamps
   bool open = false;        // not yet written to the log
   bool has_sensor = false;
   bool status_due = false;  // the step's command set came: its status is coming too
-  bool status_in = false;   // the step's own status has arrived
+  bool status_in = false;   // the step's own status has arrived (and is `status`)
   formation_sensor_t sensor{};
   std::vector<LoggedFrame> frames;
-  std::vector<formation_fsw_status_t> statuses;
+  formation_fsw_status_t status{};  // as logged: its wall-clock fields zeroed
 
   void start(std::int64_t k, double time) {
     step = k;
@@ -71,10 +72,10 @@ struct LockstepRunner::LogBlock {
     open = true;
     has_sensor = status_due = status_in = false;
     frames.clear();
-    statuses.clear();
   }
   // Closes the step as far as the status goes: not due, or in.
   bool status_settled() const { return !open || !status_due || status_in; }
+  StatusSlot slot() const { return {open, step, status_due, status_in}; }
 };
 
 struct LockstepRunner::Follower {
@@ -83,10 +84,7 @@ struct LockstepRunner::Follower {
     rec.id = l.id;
     rec.latency_us.reserve(expected);
     rec.fsw_cycle_us.reserve(expected);
-    for (LogBlock& b : ring) {
-      b.frames.reserve(64);
-      b.statuses.reserve(16);
-    }
+    for (LogBlock& b : ring) b.frames.reserve(64);
   }
   gnc::Vec3 gauss3(double sigma) {
     return gnc::Vec3(sigma * normal(rng), sigma * normal(rng), sigma * normal(rng));
@@ -102,7 +100,10 @@ struct LockstepRunner::Follower {
   LogBlock& cur() { return block(step); }
 
   FollowerLink link;  // before sensor_out: the outbox keeps a pointer to link.names
-  io::LcmInbox<formation_fsw_status_t, 16> status_in;
+  // As deep as one poll dispatches (every poll is followed by a drain), so that a flood of
+  // forged statuses cannot push the fsw's own out of the ring (or out of LCM's queue of the
+  // subscription, which the inbox sizes alike) within one poll.
+  io::LcmInbox<formation_fsw_status_t, io::kMaxDispatchPerPoll> status_in;
   io::LcmOutbox<formation_sensor_t> sensor_out;
   io::ThrusterCommandAssembler assembler;
   std::mt19937_64 rng;
@@ -112,7 +113,9 @@ struct LockstepRunner::Follower {
   std::int64_t consecutive_missed = 0;
   FollowerRecord rec;
   bool complete = false;
-  bool heard = false;  // any frame, or a status not the previous step's, during the current step
+  bool heard = false;  // any frame, or a status taken for the current step, during the current step
+  bool told_refusal = false;  // the first refused status has had its line on stderr
+  Clock::time_point t_pub{};  // the current step's packet was published (latency)
   Thrusts thrust{};
   std::int64_t step = 0;  // the step being waited for (packet numbering)
   // Steps step, step - 1 (open while its status may come, status_lag 1) and step - 2 (settled,
@@ -159,16 +162,12 @@ bool LockstepRunner::wait_for_fsw(double seconds, const volatile std::sig_atomic
   while (!all() && Clock::now() < until && stop == 0) {
     (void)links_.in->poll(10000);
     for (std::size_t i = 0; i < f_.size(); ++i) {
+      take_statuses(*f_[i]);  // before step 0: each is refused (ahead), none waited for
       io::CanFrame fr{};
       while (f_[i]->link.can->receive(&fr, 0) == io::RxStatus::kFrame) {
         io::Heartbeat hb{};
         alive[i] = alive[i] || io::decode_heartbeat(fr, &hb) == io::CodecStatus::kOk;
       }
-    }
-  }
-  for (auto& f : f_) {
-    formation_fsw_status_t ignored{};
-    while (f->status_in.pop(&ignored)) {
     }
   }
   if (!all() && !s_.quiet) {
@@ -241,33 +240,69 @@ void LockstepRunner::drain(Follower& f, std::int64_t step, Clock::time_point t_p
   // Only what the last poll of the shared LCM bus queued (one poll services every follower's
   // channels; a SocketCAN bus is read here). Bounded: a few steps' worth of frames per pass; a
   // frame the transport rejected (counted there) does not end the pass.
+  f.t_pub = t_pub;
+  take_frames(f, step);
+  take_statuses(f);
+}
+
+void LockstepRunner::take_frames(Follower& f, std::int64_t step) {
   io::CanFrame fr{};
   for (int i = 0; i < 64; ++i) {
     const io::RxStatus rs = f.link.can->receive(&fr, io::kQueuedOnly);
     if (rs == io::RxStatus::kDropped) continue;
     if (rs != io::RxStatus::kFrame) break;
     f.heard = true;
-    take_frame(f, fr, step, t_pub);
+    take_frame(f, fr, step, f.t_pub);
   }
+}
+
+// Bounded by the inbox depth.
+void LockstepRunner::take_statuses(Follower& f) {
   formation_fsw_status_t st{};
   while (f.status_in.pop(&st)) take_status(f, st);
 }
 
-// Every status reaches the plant (in arrival order, as before) and the log block of its own step
-// while that block is open (the previous step's, status_lag 1), else the current step's.
+// A status taken (app/status_check.hpp) reaches the plant (in arrival order), the record and the
+// log block of its own step: at most one per step, so the records are bounded by the run's steps.
 void LockstepRunner::take_status(Follower& f, formation_fsw_status_t st) {
+  if (f.rec.lost) {
+    refuse_status(f, st, StatusRefusal::kLost);
+    return;
+  }
+  // Before step 0 no block is open: every status is refused (ahead, or stale).
+  LogBlock& b = f.block(st.step);
+  std::optional<StatusRefusal> why = judge_status(st, s_.dt, f.step, b.slot());
+  if (why == StatusRefusal::kNoCommandSet && links_.socketcan && st.step == f.step) {
+    // Over SocketCAN the frames come on another socket than the status: read what is there
+    // once more before refusing (over LCM both come in order on one socket, already read).
+    take_frames(f, f.step);
+    why = judge_status(st, s_.dt, f.step, b.slot());
+  }
+  if (why) {
+    refuse_status(f, st, *why);
+    return;
+  }
+  ++f.rec.status_accepted;
   f.rec.last_status = st;
   f.rec.have_status = true;
   f.rec.fsw_cycle_us.push_back(static_cast<double>(st.compute_ns) / 1e3);
   f.link.plant->record_status(st);
   st.compute_ns = 0;  // wall-clock fields: zeroed in the log so that it is reproducible
   st.overruns = 0;
-  LogBlock& last = f.block(f.step - 1);
-  const bool previous = last.open && last.step == f.step - 1 && st.step == f.step - 1;
-  LogBlock& b = previous ? last : f.cur();
-  if (!previous) f.heard = true;  // the previous step's status is no sign of life in this step
-  if (st.step == b.step) b.status_in = true;
-  b.statuses.push_back(st);
+  if (st.step == f.step) f.heard = true;  // the previous step's status is no sign of life in this step
+  b.status_in = true;
+  b.status = st;
+}
+
+// Counted; the first refusal of each follower also has a line (a flood has one, not one each).
+void LockstepRunner::refuse_status(Follower& f, const formation_fsw_status_t& st, StatusRefusal why) {
+  f.rec.status_refused.count(why);
+  if (f.told_refusal) return;
+  f.told_refusal = true;
+  std::fprintf(stderr,
+               "sim: follower %d: fsw status of step %lld refused (%s) while waiting for step %lld; further refusals "
+               "are counted (summary: fsw_status_refused)\n",
+               f.link.id, static_cast<long long>(st.step), to_key(why), static_cast<long long>(f.step));
 }
 
 void LockstepRunner::take_frame(Follower& f, const io::CanFrame& fr, std::int64_t step, Clock::time_point t_pub) {
@@ -283,10 +318,12 @@ void LockstepRunner::take_frame(Follower& f, const io::CanFrame& fr, std::int64_
   }
   if (f.assembler.accept(fr) != io::ThrusterCommandAssembler::Result::kComplete) return;
   if (f.assembler.command().seq == static_cast<std::uint8_t>(step % bus::kSeqModulo)) {
+    if (!f.complete) {  // one latency per step, whatever else completes a set of this step
+      f.rec.latency_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t_pub).count());
+    }
     f.complete = true;
     f.cur().status_due = true;
     f.thrust = f.assembler.command().thrust_n;
-    f.rec.latency_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t_pub).count());
   } else {
     ++f.rec.late_sets;
   }
@@ -307,7 +344,11 @@ void LockstepRunner::wait_for_commands(std::int64_t step, Clock::time_point t_pu
                                        const volatile std::sig_atomic_t& stop) {
   while (Clock::now() < deadline && stop == 0) {
     for (auto& f : f_) {
-      if (!f->rec.lost) drain(*f, step, t_pub);
+      if (!f->rec.lost) {
+        drain(*f, step, t_pub);
+      } else {
+        take_statuses(*f);  // refused (lost), so that its inbox never overflows
+      }
     }
     if (step_closed()) return;
     const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now()).count();
@@ -327,10 +368,7 @@ void LockstepRunner::wait_for_last_status(Clock::time_point deadline, const vola
     return std::all_of(f_.begin(), f_.end(), [](const auto& f) { return f->rec.lost || f->cur().status_settled(); });
   };
   auto take = [this]() {
-    formation_fsw_status_t st{};
-    for (auto& f : f_) {
-      while (!f->rec.lost && f->status_in.pop(&st)) take_status(*f, st);
-    }
+    for (auto& f : f_) take_statuses(*f);
   };
   take();
   while (!settled() && Clock::now() < deadline && stop == 0) {
@@ -371,11 +409,23 @@ void LockstepRunner::write_block(std::int64_t s) {
     LogBlock& b = f->block(s);
     if (!b.open || b.step != s) continue;
     log_step_bursts(*f, b);
-    for (const auto& st : b.statuses) {
-      log_.write(f->link.names.status, b.t, st, &formation_fsw_status_t_encode, &formation_fsw_status_t_encoded_size);
+    if (b.status_in) {
+      log_.write(f->link.names.status, b.t, b.status, &formation_fsw_status_t_encode,
+                 &formation_fsw_status_t_encoded_size);
     }
     b.open = false;
   }
+}
+
+// The statuses the LCM inbox refused (not decodable; the ring full), and the run's refusal line.
+void LockstepRunner::record_inbox_refusals(Follower& f) {
+  const io::InboxCounters& c = f.status_in.counters();
+  f.rec.status_refused.set(StatusRefusal::kMalformed, c.decode_errors);
+  f.rec.status_refused.set(StatusRefusal::kOverflow, c.overflows);
+  if (f.rec.status_refused.total() == 0) return;
+  std::fprintf(stderr, "sim: follower %d: %lld fsw statuses refused (%s), %lld taken\n", f.link.id,
+               static_cast<long long>(f.rec.status_refused.total()), f.rec.status_refused.line().c_str(),
+               static_cast<long long>(f.rec.status_accepted));
 }
 
 // Step s's status, due (its command set came) but not in when its wait ended.
@@ -524,6 +574,7 @@ RunRecord LockstepRunner::run(const volatile std::sig_atomic_t& stop) {
     f->faults.finish(static_cast<double>(last) * s_.dt, stderr);
     f->rec.faults = f->faults.json();
     f->rec.frames_rejected = f->assembler.counters().frames_rejected;
+    record_inbox_refusals(*f);
     r_.followers.push_back(f->rec);
   }
   return r_;

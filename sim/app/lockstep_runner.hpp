@@ -7,8 +7,11 @@
 // status k-1 before it even receives packet k, so it is in by the time command set k is, and
 // the status datagram is off the step's critical path); after the last step the runner waits
 // (bounded by that step's timeout) for the last status. status_lag 0 is the former rule (step k
-// closes on status k). Either way every status reaches the plant and the log, and the log's
-// order is canonical, so the two rules give the same log and summary.
+// closes on status k). Either way the fsw's status of every step reaches the plant and the log,
+// and the log's order is canonical, so the two rules give the same log and summary. The bus is
+// open to any local process: a status is taken only if valid, for a step the lockstep waits for
+// whose command set came, at most one per follower and step (app/status_check.hpp); every other
+// is refused and counted per reason, so the per-run records hold at most one entry per step.
 // A single follower is declared lost after max_missed misses in a row and the run stops (as
 // before fleets existed); in a fleet (N > 1) a follower silent for a whole step timeout is marked
 // LOST at once -- its thrusters off, it coasts -- and the others fly on;
@@ -27,6 +30,7 @@
 #include "app/fleet_safety.hpp"
 #include "app/fleet_setup.hpp"
 #include "app/lcm_log_writer.hpp"
+#include "app/status_check.hpp"
 #include "io/can_codec.hpp"
 #include "io/can_transport.hpp"
 #include "io/channel_names.hpp"
@@ -69,6 +73,8 @@ struct FollowerRecord {
   int id = 1;
   std::int64_t missed = 0, late_sets = 0, heartbeats = 0, limited_steps = 0;
   std::int64_t status_missing = 0;  // statuses due (their command set came) never in by the deadline
+  std::int64_t status_accepted = 0;  // statuses taken: at most one per step
+  StatusRefusals status_refused;     // every other status on its channel, by reason
   double delta_v = 0.0, energy = 0.0, impulse = 0.0;
   bool lost = false;
   std::int64_t lost_step = -1;  // step (packet numbering) at which it was marked LOST
@@ -77,8 +83,8 @@ struct FollowerRecord {
   std::uint32_t frames_rejected = 0;
   bool have_status = false;
   formation_fsw_status_t last_status{};
-  std::vector<double> latency_us;    // packet published -> command set complete
-  std::vector<double> fsw_cycle_us;  // the fsw's own tick time, from its status (compute_ns)
+  std::vector<double> latency_us;    // packet published -> command set complete (the first, per step)
+  std::vector<double> fsw_cycle_us;  // the fsw's own tick time, from its status (compute_ns), per step
   nlohmann::json faults = nlohmann::json::array();  // FollowerFaults::json()
 };
 
@@ -136,7 +142,11 @@ class LockstepRunner {
   formation_sensor_t sensor_packet(Follower& f, std::int64_t k);
   void publish_sensors(std::int64_t k, double* t);
   void drain(Follower& f, std::int64_t step, Clock::time_point t_pub);
+  void take_frames(Follower& f, std::int64_t step);
+  void take_statuses(Follower& f);
   void take_status(Follower& f, formation_fsw_status_t st);
+  void refuse_status(Follower& f, const formation_fsw_status_t& st, StatusRefusal why);
+  void record_inbox_refusals(Follower& f);
   bool step_closed() const;
   bool any_dropped() const;
   void wait_for_last_status(Clock::time_point deadline, const volatile std::sig_atomic_t& stop);

@@ -47,6 +47,8 @@ void add_follower(nlohmann::json& j, const SilPlant& plant, const FollowerRecord
   j["missed_steps"] = f.missed;
   j["late_command_sets"] = f.late_sets;
   j["fsw_status_missing"] = f.status_missing;
+  j["fsw_status_accepted"] = f.status_accepted;            // at most one per step
+  j["fsw_status_refused"] = f.status_refused.json();       // by reason (app/status_check.hpp)
   j["can_frames_rejected"] = f.frames_rejected;
   j["faults"] = f.faults;  // [[faults]] of this follower (app/fault_injector.hpp)
   if (f.have_status) j["fsw_last_status"] = last_status(f.last_status);
