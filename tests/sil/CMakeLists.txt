@@ -93,3 +93,14 @@ add_dependencies(sil-sensor-forger fsw sim)
 add_test(NAME sil.run_refuses_a_bad_fleet_size
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_followers.sh $<TARGET_FILE_DIR:fsw> ${_sil_out}/bad_followers)
 set_tests_properties(sil.run_refuses_a_bad_fleet_size PROPERTIES LABELS "sil;unit" TIMEOUT 120)
+
+# A forger on the LCM bus: fsw statuses with broken fields, far ahead or behind the lockstep, a
+# flood of them and forged duplicates of answered steps are refused, counted by reason; the run,
+# its summary and its log are those of the run without the forger (docs/sil.md, "Validation").
+add_executable(sil-status-forger status_forger.cpp)
+target_link_libraries(sil-status-forger PRIVATE fsw_lcm_types)
+add_test(NAME sil.forged_status_refused
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/forged_status.sh $<TARGET_FILE_DIR:fsw> ${CMAKE_SOURCE_DIR}/sim/scenarios
+                 ${_sil_out}/forged_status)
+set_tests_properties(sil.forged_status_refused PROPERTIES LABELS "sil;security" TIMEOUT 180 SKIP_RETURN_CODE 77)
+add_dependencies(sil-status-forger fsw sim)
