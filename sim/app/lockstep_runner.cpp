@@ -162,7 +162,7 @@ bool LockstepRunner::wait_for_fsw(double seconds, const volatile std::sig_atomic
   while (!all() && Clock::now() < until && stop == 0) {
     (void)links_.in->poll(10000);
     for (std::size_t i = 0; i < f_.size(); ++i) {
-      take_statuses(*f_[i]);  // before step 0: each is refused (ahead), none waited for
+      take_statuses(*f_[i]);  // before step 0: each is refused (ahead or stale), none waited for
       io::CanFrame fr{};
       while (f_[i]->link.can->receive(&fr, 0) == io::RxStatus::kFrame) {
         io::Heartbeat hb{};

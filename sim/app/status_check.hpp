@@ -30,8 +30,8 @@ namespace fsw::sim {
 
 enum class StatusRefusal : std::uint8_t {
   kInvalid,       // a field out of range (1.)
-  kAhead,         // a step past the one being waited for, or any status before step 0 (2.)
-  kStale,         // a step whose block is written: no longer waited for (2.)
+  kAhead,         // a step past the one being waited for (2.)
+  kStale,         // a step whose block is written (or, before the run, never opened) (2.)
   kDuplicate,     // its step's status was already taken (4.)
   kNoCommandSet,  // its step's command set had not come (3.)
   kLost,          // its follower is LOST: the lockstep waits for nothing from it
