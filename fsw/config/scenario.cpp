@@ -116,8 +116,8 @@ ThrustersTable parse_thrusters(const TableReader& r) {
 }
 
 FswPdTable parse_fsw_pd(const TableReader& r) {  // Eq. (89) gains
-  return FswPdTable{r.optional_boolean("enabled"), r.optional_number("kd", non_negative()),
-                    r.optional_number("kp", non_negative())};
+  return FswPdTable{r.optional_boolean("enabled"), r.optional_number("kd", pd_kd_range()),
+                    r.optional_number("kp", pd_kp_range())};
 }
 
 void check_mode(const TableReader& r, const std::optional<std::string>& mode) {
@@ -163,7 +163,7 @@ ReconfigurationTable parse_reconfiguration(const TableReader& r) {
   c.x_initial = r.number("x_initial", any_finite());
   c.y_initial = r.number("y_initial", any_finite());
   c.a_initial = r.optional_number("a_initial", positive());
-  c.a_final = r.number("a_final", positive());
+  c.a_final = r.number("a_final", reconfig_size_range());  // a telecommand's size, so it can start there
   c.psi_offset_deg = r.optional_number("psi_offset_deg", closed(-360.0, 360.0)).value_or(0.0);
   c.t0 = r.number("t0", manoeuvre_time_range());
   c.tf = r.number("tf", manoeuvre_time_range());
@@ -248,7 +248,7 @@ PaperScenario load_paper_scenario(const std::string& path) {
   const TableReader control = table("control");
   p.control = {control.number("alpha", baumgarte_gain_range()), control.number("beta", baumgarte_gain_range())};
   const TableReader pd = table("pd");
-  p.pd = {pd.number("disturbance_fd", non_negative()), pd.number("kd", non_negative()), pd.number("kp", non_negative())};
+  p.pd = {pd.number("disturbance_fd", non_negative()), pd.number("kd", pd_kd_range()), pd.number("kp", pd_kp_range())};
   const TableReader run = table("run");
   p.run = {run.number("duration_periods", positive()), run.number("rel_tol", positive()),
            run.number("abs_tol", positive())};

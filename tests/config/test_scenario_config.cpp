@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "config/ranges.hpp"
 #include "config/scenario.hpp"
 #include "interfaces/can_bus.hpp"
 #include "interfaces/telecommand.hpp"
@@ -133,7 +134,7 @@ TEST(ScenarioChecks, MissingKeysAndWrongTypes) {
   expect_rejected(kKeep, "fsw", "midpoint_hold", "1", "= 1", "expected true or false");
   expect_rejected(kKeep, "fsw", "inertia", "[1.88, 1.88]", "inertia", "array of 3 numbers");
   expect_rejected(kKeep, "fsw", "inertia", "[1.88, -1.0, 1.1]", "= -1", "out of range");
-  expect_rejected(kKeep, "fsw.pd", "kd", "-0.02", "= -0.02", ">= 0");
+  expect_rejected(kKeep, "fsw.pd", "kd", "-0.02", "= -0.02", "out of range");
   expect_rejected(kCase1, "fsw", "mode", "\"hover\"", "= \"hover\"", "unknown mode");
   expect_rejected(kCase1, "fsw", "torque_margin", "1.5", "= 1.5", "(0, 1]");
   expect_rejected(kCase1, "scenario", "kind", "\"docking\"", "= \"docking\"", "unknown scenario kind");
@@ -163,6 +164,50 @@ TEST(ScenarioChecks, PhysicalNumbersHaveUpperAndLowerBounds) {
   expect_rejected(kKeep, "fsw", "alpha", "1e300", "= 1e+300", "[1e-06, 1]");
   expect_rejected(kKeep, "fsw", "beta", "0.0", "= 0", "[1e-06, 1]");
   expect_rejected("cho2013.toml", "control", "alpha", "2.0", "= 2", "[1e-06, 1]");
+}
+
+// a_final is a size a telecommand could command (reconfig SIZE_M): the same range, one fact in
+// fsw/interfaces/telecommand.hpp, so a scenario cannot plan a manoeuvre the ground could not.
+TEST(ScenarioChecks, ReconfigurationSizeIsTheTelecommandRange) {
+  const fsw::interfaces::CommandLimits lim{};
+  ASSERT_EQ(lim.reconfig_size_min_m, 100.0);  // the range the errors below name
+  ASSERT_EQ(lim.reconfig_size_max_m, 10000.0);
+  const cfg::Range r = cfg::reconfig_size_range();
+  EXPECT_EQ(r.describe(), "[100, 10000]");
+  for (const char* bad : {"99.9", "10000.5", "1e300", "0.001"}) {
+    expect_rejected(kCase1, "reconfiguration", "a_final", bad, "a_final", "[100, 10000]");
+  }
+  for (const char* name : {"yoshimura2018_case1_sil.toml", "yoshimura2018_case2_sil.toml", "yoshimura2018_case3_sil.toml"}) {
+    const auto s = cfg::load_sil_scenario(kDir + "/" + name);
+    ASSERT_TRUE(s.reconfiguration.has_value()) << name;
+    EXPECT_TRUE(r.contains(s.reconfiguration->a_final)) << name;
+  }
+}
+
+// The PD gains of Eq. (89) act on the follower's mass m through a loop sampled every dt:
+// K_D/m < 2/dt (damping step) and sqrt(K_P/m) < pi/dt (Nyquist), at the heaviest mass (1e6 kg)
+// and the shortest period (1 ms) of the table: K_D <= 2e9 kg/s, K_P <= 1e6 (1000 pi)^2 kg/s^2.
+TEST(ScenarioChecks, PdGainsWithinTheSampledLoopLimits) {
+  EXPECT_EQ(cfg::kMaxPdKd, 2e9);
+  EXPECT_NEAR(cfg::kMaxPdKp, 9.8696044e12, 1e6);  // 1e12 pi^2
+  const std::string kd = cfg::pd_kd_range().describe();
+  const std::string kp = cfg::pd_kp_range().describe();
+  expect_rejected(kKeep, "fsw.pd", "kd", "2.1e9", "kd", kd);
+  expect_rejected(kKeep, "fsw.pd", "kp", "1e13", "kp", kp);
+  expect_rejected(kKeep, "fsw.pd", "kp", "1e300", "kp", kp);
+  expect_rejected(kKeep, "fsw.pd", "kp", "-0.5", "kp", kp);
+  expect_rejected("cho2013.toml", "pd", "kd", "1e300", "kd", kd);
+  expect_rejected("cho2013.toml", "pd", "kp", "1e13", "kp", kp);
+  // The shipped gains (the paper's, Section V) are inside, the bounds themselves accepted.
+  const auto sil = cfg::load_sil_scenario(kDir + "/" + kKeep);
+  ASSERT_TRUE(sil.fsw.pd.has_value());
+  EXPECT_TRUE(cfg::pd_kd_range().contains(*sil.fsw.pd->kd));
+  EXPECT_TRUE(cfg::pd_kp_range().contains(*sil.fsw.pd->kp));
+  const auto paper = cfg::load_paper_scenario(kDir + "/cho2013.toml");
+  EXPECT_TRUE(cfg::pd_kd_range().contains(paper.pd.kd));
+  EXPECT_TRUE(cfg::pd_kp_range().contains(paper.pd.kp));
+  EXPECT_TRUE(cfg::pd_kd_range().contains(cfg::kMaxPdKd));
+  EXPECT_FALSE(cfg::pd_kp_range().contains(std::nextafter(cfg::kMaxPdKp, 1e300)));
 }
 
 // A nested fleet's radii are PCO radii too: the same range as [fsw].rho0.
