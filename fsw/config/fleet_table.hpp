@@ -10,9 +10,11 @@
 #include <string_view>
 #include <vector>
 
+#include "interfaces/fleet_size.hpp"
+
 namespace fsw::config {
 
-inline constexpr int kMaxFollowers = 32;
+inline constexpr int kMaxFollowers = interfaces::kMaxFollowers;
 
 // The keys of [fleet] (any other is refused by the unknown-key check, fsw/config/known_keys.hpp).
 inline constexpr std::string_view kFleetKeys[] = {"followers", "placement", "keep_out_m",

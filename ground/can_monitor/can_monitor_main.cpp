@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "can_monitor/can_monitor.hpp"
+#include "interfaces/fleet_size.hpp"
 #include "io/channel_names.hpp"
 #include "io/lcm_bus.hpp"
 #include "io/lcm_can_transport.hpp"
@@ -63,7 +64,7 @@ int main(int argc, char** argv) {
   app.add_option("--followers", followers,
                  "follow the buses of followers 1..N at once (their CAN-over-LCM channels or vcan interfaces), "
                  "each line prefixed [sc K]")
-      ->check(CLI::Range(1, 32));
+      ->check(CLI::Range(1, fsw::interfaces::kMaxFollowers));
   CLI11_PARSE(app, argc, argv);
 
   fsw::io::LcmBus bus;

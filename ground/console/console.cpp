@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <ctime>
 
+#include "console/fleet_ids.hpp"
 #include "console/format.hpp"
 #include "console/points.hpp"
 
@@ -286,16 +287,11 @@ bool Console::take_address(std::string* line, std::uint32_t* target, bool* handl
   const std::string first = line->substr(0, word_end);
   const auto rest_begin = word_end == std::string::npos ? std::string::npos : line->find_first_not_of(' ', word_end);
   const std::string rest = rest_begin == std::string::npos ? "" : line->substr(rest_begin);
-  auto parse_id = [](const std::string& s, std::uint32_t* id) {
-    if (s.empty() || s.size() > 3 || s.find_first_not_of("0123456789") != std::string::npos) return false;
-    *id = static_cast<std::uint32_t>(std::stoul(s));
-    return *id >= 1;
-  };
   if (first == "select") {
     std::uint32_t id = 0;
     *handled = true;
-    if (!parse_id(rest, &id) || !fleet_.listed(id)) {
-      *message = fleet_.expected().empty() ? "CMD-ERROR select: a spacecraft id 1..999"
+    if (!parse_spacecraft_id(rest, &id) || !fleet_.listed(id)) {
+      *message = fleet_.expected().empty() ? "CMD-ERROR select: a spacecraft id " + spacecraft_id_range()
                                            : "CMD-ERROR select: a spacecraft id of --fleet";
       add_log(3, *message);
       return false;
@@ -309,9 +305,9 @@ bool Console::take_address(std::string* line, std::uint32_t* target, bool* handl
   if (first.empty() || first[0] != '@') return true;
   if (first == "@all") {
     *target = fsw::interfaces::kBroadcastSpacecraftId;
-  } else if (!parse_id(first.substr(1), target) || !fleet_.listed(*target)) {
+  } else if (!parse_spacecraft_id(first.substr(1), target) || !fleet_.listed(*target)) {
     *handled = true;
-    *message = fleet_.expected().empty() ? "CMD-ERROR address: @all or @K (K a spacecraft id 1..999)"
+    *message = fleet_.expected().empty() ? "CMD-ERROR address: @all or @K (K a spacecraft id " + spacecraft_id_range() + ")"
                                          : "CMD-ERROR address: @all or @K (K a spacecraft id of --fleet)";
     add_log(3, *message);
     return false;

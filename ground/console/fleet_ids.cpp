@@ -2,25 +2,28 @@
 
 #include <algorithm>
 
+#include "io/channel_names.hpp"
 #include "link/ground_link.hpp"
 
 namespace ground {
 
-namespace {
-
-constexpr std::uint32_t kMaxId = 999;
-
-// A spacecraft id written plainly: 1..999, digits only, no leading zero.
-bool parse_id(const std::string& s, std::uint32_t* id) {
-  if (s.empty() || s.size() > 3 || s[0] == '0' || s.find_first_not_of("0123456789") != std::string::npos) return false;
-  *id = static_cast<std::uint32_t>(std::stoul(s));
-  return *id <= kMaxId;
+bool parse_spacecraft_id(const std::string& s, std::uint32_t* id) {
+  // At most as many digits as the largest id, so the conversion below cannot overflow.
+  const std::size_t max_digits = std::to_string(fsw::io::kMaxSpacecraftId).size();
+  if (s.empty() || s.size() > max_digits || s[0] == '0' || s.find_first_not_of("0123456789") != std::string::npos) {
+    return false;
+  }
+  const unsigned long v = std::stoul(s);
+  if (v > fsw::io::kMaxSpacecraftId) return false;
+  *id = static_cast<std::uint32_t>(v);
+  return true;
 }
 
-}  // namespace
+std::string spacecraft_id_range() { return "1.." + std::to_string(fsw::io::kMaxSpacecraftId); }
 
 bool parse_fleet_ids(const std::string& spec, std::vector<std::uint32_t>* ids, std::string* error) {
-  const std::string want = " (want ids 1..999 and ranges A-B, comma-separated, e.g. 1-3 or 1,2,5)";
+  const std::string range = spacecraft_id_range();
+  const std::string want = " (want ids " + range + " and ranges A-B, comma-separated, e.g. 1-3 or 1,2,5)";
   auto bad = [&](const std::string& why) {
     *error = "--fleet '" + spec + "': " + why + want;
     return false;
@@ -35,16 +38,16 @@ bool parse_fleet_ids(const std::string& spec, std::vector<std::uint32_t>* ids, s
     const std::size_t dash = item.find('-');
     std::uint32_t lo = 0, hi = 0;
     if (dash == std::string::npos) {
-      if (!parse_id(item, &lo)) return bad("'" + item + "' is not a spacecraft id 1..999");
+      if (!parse_spacecraft_id(item, &lo)) return bad("'" + item + "' is not a spacecraft id " + range);
       hi = lo;
-    } else if (!parse_id(item.substr(0, dash), &lo) || !parse_id(item.substr(dash + 1), &hi)) {
-      return bad("'" + item + "' is not a range A-B of spacecraft ids 1..999");
+    } else if (!parse_spacecraft_id(item.substr(0, dash), &lo) || !parse_spacecraft_id(item.substr(dash + 1), &hi)) {
+      return bad("'" + item + "' is not a range A-B of spacecraft ids " + range);
     } else if (lo > hi) {
       return bad("range '" + item + "' runs backwards");
     }
     for (std::uint32_t id = lo; id <= hi; ++id) {
       if (std::find(out.begin(), out.end(), id) != out.end()) return bad("id " + std::to_string(id) + " listed twice");
-      // Checked per id, so a range like 1-999 stops at once rather than building a long list.
+      // Checked per id, so a range over every id stops at once rather than building a long list.
       if (out.size() == kMaxFollowers) return bad("more than " + std::to_string(kMaxFollowers) + " ids");
       out.push_back(id);
     }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "config/known_keys.hpp"
+#include "console/fleet_ids.hpp"
 #include "console/points.hpp"
 
 namespace ground {
@@ -159,13 +160,6 @@ bool load_table(const toml::table& t, const std::string& origin, const std::stri
   return true;
 }
 
-// A follower id as a section name: a spacecraft id 1..999 written plainly ("2", not "02").
-bool follower_id(const std::string& s, std::uint32_t* id) {
-  if (s.empty() || s.size() > 3 || s[0] == '0' || s.find_first_not_of("0123456789") != std::string::npos) return false;
-  *id = static_cast<std::uint32_t>(std::stoul(s));
-  return true;
-}
-
 // [follower.<K>] sections: each holds only a limits table of the same form as the file's.
 bool load_followers(const toml::table& t, const std::string& origin,
                     std::vector<std::pair<std::uint32_t, std::vector<LimitDef>>>* out, std::string* error) {
@@ -183,8 +177,8 @@ bool load_followers(const toml::table& t, const std::string& origin,
   for (const auto& [key, sec] : *f) {
     const std::string name(key.str());
     std::uint32_t id = 0;
-    if (!follower_id(name, &id)) {
-      *error = origin + ": follower." + name + ": not a spacecraft id (1..999)";
+    if (!parse_spacecraft_id(name, &id)) {  // a follower id as a section name: "2", not "02"
+      *error = origin + ": follower." + name + ": not a spacecraft id (" + spacecraft_id_range() + ")";
       return false;
     }
     const toml::table* st = sec.as_table();

@@ -40,8 +40,8 @@ struct LimitTransition {
 
 // A limits file (TOML): the default set, one [limits.<point>] table per point with any of
 // red_low, yellow_low, yellow_high, red_high, applied to every follower; and per-follower
-// sections [follower.<K>.limits.<point>] (K a spacecraft id, 1..999, at most kMaxFollowers
-// sections): a point named there replaces the default's definition of that point for follower K
+// sections [follower.<K>.limits.<point>] (K a spacecraft id, parse_spacecraft_id; at most
+// kMaxFollowers sections): a point named there replaces the default's definition of that point for follower K
 // (or adds it); the points it does not name keep the default's.
 class LimitsConfig {
  public:

@@ -27,7 +27,7 @@ using Event = formation_ground_Event;
 using CommandAck = formation_ground_CommandAck;
 
 // Followers the console keeps state for (fleet rows, per-follower limits and command counts):
-// the fleet's maximum (sim [fleet], 1..32 followers). Samples of further spacecraft are dropped.
+// the fleet's maximum (sim [fleet], fsw/interfaces/fleet_size.hpp). Samples of further spacecraft are dropped.
 inline constexpr std::size_t kMaxFollowers = fsw::io::dds::kMaxFollowers;
 
 // Samples Cyclone refused at a reader's resource limits (fsw/io/dds/topics.hpp), per reader:

@@ -202,6 +202,7 @@ MAX_ABS = 1e30
 MAX_T = 1e10          # s, three centuries of mission time
 MAX_SEQ = 2.0 ** 53   # sequence numbers and command ids are exact integers below this
 MAX_SPACECRAFT_ID = 2.0 ** 32 - 1  # the IDL's unsigned long
+MAX_FOLLOWERS = 32    # fsw::interfaces::kMaxFollowers (fsw/interfaces/fleet_size.hpp); a test checks they agree
 MAX_LISTED = 50       # skipped rows listed one by one in the report (all are counted)
 # The columns the report reads (the console writes them all, console/recorder.cpp).
 REQUIRED = (["kind", "seq", "t", "mode", "e1", "e2", "e3_deg", "e4", "rho0", "severity", "text"]
@@ -301,7 +302,7 @@ def read_recording(path):
 
 def read_track(path):
     """The fleet track CSV: (times, min distances, {follower id: (xs, ys, zs)}). Rows that are not
-    all finite numbers are skipped; at most 32 followers. Raises ValueError for a file the csv
+    all finite numbers are skipped; at most MAX_FOLLOWERS followers. Raises ValueError for a file the csv
     module cannot read (a field beyond MAX_FIELD, an unterminated quote, a NUL): a track is the
     plant's own output, so such a file is not a track and is skipped whole."""
     csv.field_size_limit(MAX_FIELD)
@@ -317,7 +318,7 @@ def _track_rows(rows):
     header = next(rows, None)
     if not header or header[:2] != ["t", "min_distance_m"] or (len(header) - 2) % 3 != 0:
         raise ValueError("not a fleet track (header t,min_distance_m,x1,y1,z1,...)")
-    n = min((len(header) - 2) // 3, 32)
+    n = min((len(header) - 2) // 3, MAX_FOLLOWERS)
     ts, dmin, paths = [], [], {k: ([], [], []) for k in range(1, n + 1)}
     for row in rows:
         try:

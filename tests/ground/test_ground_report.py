@@ -75,6 +75,11 @@ exec(open(REPORT).read(), module.__dict__)
 assert module.nice_ticks(1e16, 1e16 + 4) == [1e16, 1e16 + 4]
 assert len(module.nice_ticks(0.0, 1.0)) <= 8 and module.nice_ticks(0.0, 1.0)[0] == 0.0
 assert module.nice_ticks(float("nan"), 1.0) == []
+# The fleet maximum is one fact, fsw::interfaces::kMaxFollowers: the report's copy must agree.
+import re
+HEADER_PATH = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "fsw", "interfaces", "fleet_size.hpp")
+m = re.search(r"kMaxFollowers = (\d+);", open(HEADER_PATH).read())
+assert m and module.MAX_FOLLOWERS == int(m.group(1)), (module.MAX_FOLLOWERS, m and m.group(1))
 
 # A recording cut part-way through a row (full disk, killed console): the report says so and
 # keeps every complete row.

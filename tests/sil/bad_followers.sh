@@ -6,8 +6,11 @@ set -u
 bin=$1 out=$2
 here=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$out"
+# One above the fleet maximum, read from its one definition.
+max=$(sed -n 's/.*kMaxFollowers = \([0-9][0-9]*\);.*/\1/p' "$here/../../fsw/interfaces/fleet_size.hpp")
+[ -n "$max" ] || { echo "FAIL: no kMaxFollowers in fsw/interfaces/fleet_size.hpp"; exit 1; }
 status=0
-for n in 0 x -3 33 1e9; do
+for n in 0 x -3 $((max + 1)) 1e9; do
   timeout 20 "$here/sil_run.sh" --bin "$bin" --out "$out/n_$n" --can lcm --insecure --followers "$n" -- --max-steps 5 \
     > "$out/n_$n.log" 2>&1
   rc=$?

@@ -7,6 +7,8 @@
 
 #include <dds/dds.h>
 
+#include "interfaces/fleet_size.hpp"
+
 namespace fsw::io::dds {
 
 inline constexpr const char* kTelemetryTopic = "formation/telemetry";
@@ -29,8 +31,8 @@ void spacecraft_partition(std::uint32_t spacecraft_id, char (&out)[kPartitionNam
 dds_entity_t create_spacecraft_publisher(dds_entity_t participant, std::uint32_t spacecraft_id);
 dds_entity_t create_spacecraft_subscriber(dds_entity_t participant, std::uint32_t spacecraft_id);
 
-// Followers one ground participant reads (the fleet's maximum, sim [fleet]: 1..32).
-inline constexpr std::size_t kMaxFollowers = 32;
+// Followers one ground participant reads: the fleet's maximum (interfaces/fleet_size.hpp).
+inline constexpr std::size_t kMaxFollowers = interfaces::kMaxFollowers;
 
 inline constexpr int kEventHistory = 64;     // events a late joiner gets (per spacecraft)
 inline constexpr int kAckHistory = 8;        // stages kept per ack lane
