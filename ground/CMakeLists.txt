@@ -14,6 +14,7 @@ add_library(ground_core STATIC
   console/console.cpp
   console/fleet_view.cpp
   console/fleet_ids.cpp
+  console/script.cpp
   console/latency_stats.cpp
   console/summary.cpp
 )

@@ -9,13 +9,13 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "console/console.hpp"
 #include "console/dashboard.hpp"
 #include "console/fleet_ids.hpp"
 #include "console/format.hpp"
 #include "console/points.hpp"
+#include "console/script.hpp"
 #include "console/summary.hpp"
 #include "config/cli_range.hpp"
 #include "io/channel_names.hpp"
@@ -32,14 +32,7 @@ extern "C" void on_signal(int) { g_stop = 1; }
 // not slow, and the conversions to int64 nanoseconds stay far from overflow.
 constexpr double kMaxSilenceS = 3600.0;
 // --duration: 0 (until quit) up to 30 days; a longer unattended session is a mistake.
-constexpr double kMaxDurationS = 30.0 * 86400.0;
-
-struct ScriptAction {
-  double at_s;
-  std::string line;
-  bool mission_time = false;  // at_s is the flight's mission time t, not seconds since the first sample
-  bool done = false;
-};
+constexpr double kMaxDurationS = ground::kMaxSessionS;
 
 }  // namespace
 
@@ -80,7 +73,8 @@ int main(int argc, char** argv) {
   app.add_flag("--insecure-transport", insecure_transport, "run without DDS Security (commands still signed)");
   std::string fleet_spec;
   app.add_option("--fleet", fleet_spec,
-                 "the spacecraft ids expected, e.g. 1-3 or 1,2,5 (1..999, at most 32): the console reads their DDS "
+                 "the spacecraft ids expected, e.g. 1-3 or 1,2,5 (" + ground::spacecraft_id_range() + ", at most " +
+                     std::to_string(ground::kMaxFollowers) + "): the console reads their DDS "
                  "partitions only, and refuses and counts any other id's telemetry, events and acks "
                  "(default: the partition of --spacecraft only)");
   CLI11_PARSE(app, argc, argv);
@@ -102,6 +96,18 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  std::vector<ground::ScriptAction> script;
+  for (const auto* list : {&at, &at_t}) {
+    for (const auto& a : *list) {
+      ground::ScriptAction s;
+      std::string why;
+      if (!ground::parse_script_action(a, list == &at_t, &s, &why)) {
+        std::fprintf(stderr, "ground-console: %s\n", why.c_str());
+        return 2;
+      }
+      script.push_back(s);
+    }
+  }
   std::string crl;  // the DDS Security configuration's CRL: the link reopens when it changes
   {  // Secure mode fails closed: no DDS participant without a usable DDS Security configuration.
     bool secured = false;
@@ -113,21 +119,6 @@ int main(int argc, char** argv) {
     if (!secured) std::fprintf(stderr, "ground-console: WARNING: transport without DDS Security\n");
   }
 
-  std::vector<ScriptAction> script;
-  for (const auto* list : {&at, &at_t}) {
-    for (const auto& a : *list) {
-      std::istringstream is(a);
-      ScriptAction s{};
-      std::string rest;
-      if (!(is >> s.at_s) || !std::getline(is, rest)) {
-        std::fprintf(stderr, "ground-console: bad --at/--at-t '%s' (want 'SECONDS COMMAND')\n", a.c_str());
-        return 2;
-      }
-      s.line = rest;
-      s.mission_time = list == &at_t;
-      script.push_back(s);
-    }
-  }
   if (!headless && (isatty(STDIN_FILENO) == 0 || isatty(STDOUT_FILENO) == 0)) {
     std::fprintf(stderr, "ground-console: no terminal, running headless\n");
     headless = true;

@@ -650,12 +650,22 @@ def scenario_fleet(e):
     as spacecraft 7 (an id nobody expects): in partition spacecraft-7, which the console does not
     read, so none of its telemetry, events and acks (it answers the broadcasts) arrive, it takes
     no row, is not recorded and @all never waits for it; spacecraft
-    3, listed but never heard, is reported as such. A malformed --fleet stops the console first."""
+    3, listed but never heard, is reported as such. A malformed --fleet or --at stops the console first."""
     bad = subprocess.run([os.path.join(e.bin, "ground-console"), "--headless", "--fleet", "1-1000"],
                          capture_output=True, text=True, timeout=30, stdin=subprocess.DEVNULL)
     check(bad.returncode == 2 and "--fleet '1-1000': '1-1000' is not a range A-B of spacecraft ids 1..999" in bad.stderr
           and "transport" not in bad.stderr,
           f"a malformed --fleet stops the console before its DDS participant (rc {bad.returncode}): {bad.stderr.strip()}")
+    # A scripted command whose time is not a finite number in range, or with no command, or a
+    # 100 kB value: stopped the same way, naming the option and the value.
+    for opt, value, why in (("--at", "nan noop", "'nan' is not a finite number"), ("--at", "-1 noop", "'-1' is out of range"),
+                            ("--at-t", "1e300 noop", "'1e300' is out of range"), ("--at", "5", "no command after the time"),
+                            ("--at", "5 " + "x" * 100000, "longer than 1024 bytes")):
+        bad = subprocess.run([os.path.join(e.bin, "ground-console"), "--headless", f"{opt}={value}"],
+                             capture_output=True, text=True, timeout=30, stdin=subprocess.DEVNULL)
+        check(bad.returncode == 2 and f"ground-console: {opt} '{value[:60]}" in bad.stderr and why in bad.stderr
+              and "transport" not in bad.stderr and len(bad.stderr) < 400,
+              f"{opt} '{value[:20]}' stops the console at start-up (rc {bad.returncode}): {bad.stderr.strip()[:200]}")
     lim = e.path("limits.toml")
     with open(lim, "w") as f:
         f.write("[limits.e1]\nyellow_high = 1500.0\nred_high = 2000.0\n"

@@ -17,12 +17,14 @@ extern "C" std::size_t __sanitizer_get_current_allocated_bytes();  // libasan's 
 #include <vector>
 
 #include "interfaces/modes.hpp"
+#include "io/channel_names.hpp"
 #include "console/commands.hpp"
 #include "console/console.hpp"
 #include "console/fleet_ids.hpp"
 #include "console/format.hpp"
 #include "console/limits.hpp"
 #include "console/points.hpp"
+#include "console/script.hpp"
 #include "console/recorder.hpp"
 #include "console/summary.hpp"
 
@@ -1276,5 +1278,91 @@ TEST(FleetIds, ParsingErrorsNameTheBadItem) {
     EXPECT_FALSE(parse_fleet_ids(spec, &ids, &err)) << spec;
     EXPECT_EQ(err, msg + want) << spec;
     EXPECT_EQ(ids, std::vector<std::uint32_t>{42}) << spec << ": unchanged on error";
+  }
+}
+
+// One reader of a spacecraft id (--fleet, select, @K, [follower.<K>]), bounded by the one constant
+// fsw::io::kMaxSpacecraftId: the largest id is accepted, the next refused, the message names it.
+TEST(FleetIds, SpacecraftIdsAreBoundedByTheOneConstant) {
+  const std::uint32_t max = fsw::io::kMaxSpacecraftId;
+  std::uint32_t id = 0;
+  EXPECT_TRUE(parse_spacecraft_id(std::to_string(max), &id));
+  EXPECT_EQ(id, max);
+  EXPECT_FALSE(parse_spacecraft_id(std::to_string(max + 1), &id));
+  EXPECT_FALSE(parse_spacecraft_id("4294967296", &id));  // 2^32: no wrap in the conversion
+  EXPECT_FALSE(parse_spacecraft_id("99999999999999999999", &id));
+  for (const char* bad : {"", "0", "02", "+3", "-1", " 2", "2 ", "x"}) EXPECT_FALSE(parse_spacecraft_id(bad, &id)) << bad;
+  EXPECT_EQ(spacecraft_id_range(), "1.." + std::to_string(max));
+  std::vector<std::uint32_t> ids;
+  std::string err;
+  EXPECT_TRUE(parse_fleet_ids(std::to_string(max), &ids, &err)) << err;
+  EXPECT_FALSE(parse_fleet_ids(std::to_string(max + 1), &ids, &err));
+  EXPECT_NE(err.find("spacecraft id 1.." + std::to_string(max)), std::string::npos) << err;
+  LimitsConfig c;
+  const std::string toml = "[follower." + std::to_string(max + 1) + ".limits.e1]\nred_high = 1.0\n";
+  EXPECT_FALSE(c.load_string(toml, &err));
+  EXPECT_NE(err.find("not a spacecraft id (1.." + std::to_string(max) + ")"), std::string::npos) << err;
+}
+
+// --at / --at-t: the time is a finite number in its range and a command follows, or start-up
+// stops with the option and the value; a 100 kB value is refused by length (and not echoed whole).
+TEST(ScriptActions, TimesAreRangeCheckedAndACommandFollows) {
+  ScriptAction a;
+  std::string err;
+  ASSERT_TRUE(parse_script_action("  5.5   rho0 1500  ", false, &a, &err)) << err;
+  EXPECT_EQ(a.at_s, 5.5);
+  EXPECT_EQ(a.line, "rho0 1500");
+  EXPECT_FALSE(a.mission_time);
+  ASSERT_TRUE(parse_script_action("0 noop", true, &a, &err)) << err;
+  EXPECT_EQ(a.at_s, 0.0);
+  EXPECT_TRUE(a.mission_time);
+  ASSERT_TRUE(parse_script_action("2592000 quit", false, &a, &err)) << err;  // 30 days: the last second
+  ASSERT_TRUE(parse_script_action("1e7 quit", true, &a, &err)) << err;       // kMaxManoeuvreTimeS
+  const std::string at_want = " (want 'SECONDS COMMAND', SECONDS in [0, 2592000] s)";
+  const std::string att_want = " (want 'T COMMAND', T in [0, 10000000] s)";
+  const std::pair<std::string, std::string> at_bad[] = {
+      {"nan noop", "--at 'nan noop': 'nan' is not a finite number"},
+      {"-nan noop", "--at '-nan noop': '-nan' is not a finite number"},
+      {"inf noop", "--at 'inf noop': 'inf' is not a finite number"},
+      {"1e999 noop", "--at '1e999 noop': '1e999' is not a finite number"},
+      {"-1 noop", "--at '-1 noop': '-1' is out of range"},
+      {"2592000.5 noop", "--at '2592000.5 noop': '2592000.5' is out of range"},
+      {"1e300 noop", "--at '1e300 noop': '1e300' is out of range"},
+      {"5s noop", "--at '5s noop': '5s' is not a number"},
+      {"noop", "--at 'noop': 'noop' is not a number"},
+      {"5", "--at '5': no command after the time"},
+      {"5   ", "--at '5   ': no command after the time"},
+      {"", "--at '': no time"},
+      {"   ", "--at '   ': no time"}};
+  for (const auto& [v, msg] : at_bad) {
+    EXPECT_FALSE(parse_script_action(v, false, &a, &err)) << v;
+    EXPECT_EQ(err, msg + at_want) << v;
+  }
+  EXPECT_FALSE(parse_script_action("10000000.5 noop", true, &a, &err));
+  EXPECT_EQ(err, "--at-t '10000000.5 noop': '10000000.5' is out of range" + att_want);
+  EXPECT_FALSE(parse_script_action("nan noop", true, &a, &err));
+  EXPECT_EQ(err, "--at-t 'nan noop': 'nan' is not a finite number" + att_want);
+  const std::string huge = "5 " + std::string(100 * 1024, 'x');
+  EXPECT_FALSE(parse_script_action(huge, false, &a, &err));
+  EXPECT_EQ(err, "--at '5 " + std::string(58, 'x') + "...' (102402 bytes): longer than 1024 bytes" + at_want);
+  const std::string longest = "5 " + std::string(kMaxScriptLineBytes - 2, 'x');
+  EXPECT_TRUE(parse_script_action(longest, false, &a, &err)) << err;
+  EXPECT_FALSE(parse_script_action(longest + "x", false, &a, &err));
+}
+
+// The largest spacecraft id and the fleet maximum are facts of fsw (io/channel_names.hpp,
+// interfaces/fleet_size.hpp); the ground's sources name the constants, never a copy of the number.
+TEST(FleetIds, GroundSourcesHoldNoCopyOfTheLimits) {
+  const std::string root = GROUND_SOURCE_DIR;
+  const char* files[] = {"console/fleet_ids.cpp", "console/fleet_ids.hpp", "console/console.cpp", "console/limits.cpp",
+                         "console/limits.hpp", "console/console_main.cpp", "link/ground_link.hpp",
+                         "can_monitor/can_monitor_main.cpp"};
+  const char* copies[] = {"..999", "= 999", "1, 32)", "at most 32", "1..32"};
+  for (const char* f : files) {
+    std::ifstream in(root + "/" + f);
+    ASSERT_TRUE(in.good()) << f;
+    std::stringstream ss;
+    ss << in.rdbuf();
+    for (const char* c : copies) EXPECT_EQ(ss.str().find(c), std::string::npos) << f << " holds '" << c << "'";
   }
 }
