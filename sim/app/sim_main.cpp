@@ -104,7 +104,7 @@ void add_options(CLI::App& app, Options& o) {
       ->check(CLI::IsMember({0, 1}));
   app.add_option("--deaf-status-of", o.deaf_status_of,
                  "fault injection (tests): never listen to follower K's fsw status (0: none)")
-      ->check(CLI::Range(0, 32));
+      ->check(CLI::Range(0, fsw::config::kMaxFollowers));
   app.add_flag("-q,--quiet", o.quiet, "no progress lines");
   app.add_flag("--print-followers", o.print_followers, "print the scenario's number of followers and exit (launchers)");
 }
