@@ -29,7 +29,7 @@ wait $fsw; fsw_rc=$?
 [ "$sim_rc" = 0 ] || fail "sim exit $sim_rc"
 [ "$forger_rc" = 0 ] || fail "forger exit $forger_rc (it never saw step 100)"
 [ "$fsw_rc" = 0 ] || fail "fsw exit $fsw_rc"
-forged=$(sed -n 's/^forged=\([0-9]*\)$/\1/p' "$out/forger.log")
+forged=$(sed -n 's/^forged=\([0-9]*\) .*$/\1/p' "$out/forger.log")
 [ "$forged" = 6 ] || fail "forger published $forged packets, expected 6"
 done_line=$(grep '^fsw: done:' "$out/fsw.log") || fail "no final line from the fsw"
 echo "$done_line"
@@ -44,8 +44,13 @@ assert st["mode"] == 2, st["mode"]  # KEEP throughout
 assert st["sensor_rejected"] == 6, st["sensor_rejected"]
 assert st["sensor_accepted"] >= steps - 2, st["sensor_accepted"]
 PY
-case "$done_line" in *"jump while live:6"*) ;; *) fail "the six forged packets are not counted as jumps while live" ;; esac
+# The five far ahead can only be jumps; the one inside the window is a jump while live, or, if
+# a loaded host delivered it after the plant had passed its step, a stale step. Never accepted.
+live=$(echo "$done_line" | sed -n 's/.*jump while live:\([0-9]*\).*/\1/p')
+stale=$(echo "$done_line" | sed -n 's/.*stale step:\([0-9]*\).*/\1/p')
+[ "${live:-0}" -ge 5 ] && [ $(( ${live:-0} + ${stale:-0} )) = 6 ] ||
+  fail "the six forged packets are not all refused as jumps while live (or the in-window one as stale)"
 case "$done_line" in *" resyncs=0 "*) ;; *) fail "the window was re-synchronised" ;; esac
 case "$done_line" in *" mode=KEEP "*) ;; *) fail "the fsw left KEEP" ;; esac
 grep -q "SAFE" "$out/fsw.log" && fail "the fsw went SAFE"
-echo "PASS: 6 forged packets refused as jumps while live; $steps steps, none missed, KEEP throughout"
+echo "PASS: 6 forged packets refused (jump while live: $live, stale: ${stale:-0}); $steps steps, none missed, KEEP throughout"

@@ -1,7 +1,8 @@
 // sil-sensor-forger: a hostile local process on the SIL's LCM bus (tests/sil/forged_sensor.sh).
-// It listens to the plant's sensor packets and, right after the genuine packet of step TRIGGER,
-// publishes forged copies that are valid in every field but the step: one inside the step window
-// (step + GAP) and a burst of BURST agreeing packets far ahead (step + 1000000 + i), each with a
+// It listens to the plant's sensor packets and, once it has seen the genuine packet of step
+// TRIGGER, takes what else is queued and publishes, ahead of the newest step seen (N), forged
+// copies valid in every field but the step: one inside the step window (N + GAP) and a burst of
+// BURST agreeing packets far ahead (N + 1000000 + i), each with a
 // consistent t = step * dt. A freshness check that trusts the step would move its window and lock
 // the real plant out. Prints how many packets it forged; bounded by --timeout.
 //   sil-sensor-forger URL CHANNEL TRIGGER GAP BURST TIMEOUT_S
@@ -12,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <cstdint>
 
 extern "C" {
 #include "formation_sensor_t.h"
@@ -24,7 +26,9 @@ struct Plan {
   const char* channel = nullptr;
   lcm_t* lcm = nullptr;
   int forged = 0;
-  bool done = false;
+  bool done = false;                  // the trigger step was seen
+  formation_sensor_t template_packet{};
+  std::int64_t newest = -1;           // the newest step seen on the bus
 };
 
 void forge(Plan* p, formation_sensor_t m, long step) {
@@ -38,13 +42,11 @@ void forge(Plan* p, formation_sensor_t m, long step) {
 void on_sensor(const lcm_recv_buf_t* rbuf, const char*, void* user) {
   auto* p = static_cast<Plan*>(user);
   formation_sensor_t m{};
-  if (p->done || formation_sensor_t_decode(rbuf->data, 0, static_cast<int>(rbuf->data_size), &m) < 0 ||
-      m.step != p->trigger) {
-    return;
-  }
-  forge(p, m, m.step + p->gap);
-  for (long i = 1; i <= p->burst; ++i) forge(p, m, m.step + 1000000 + i);
+  if (formation_sensor_t_decode(rbuf->data, 0, static_cast<int>(rbuf->data_size), &m) < 0) return;
+  if (m.step > p->newest) p->newest = m.step;
+  if (p->done || m.step != p->trigger) return;
   p->done = true;
+  p->template_packet = m;
 }
 
 }  // namespace
@@ -72,7 +74,16 @@ int main(int argc, char** argv) {
   while (!p.done && std::chrono::steady_clock::now() < end) {
     if (poll(&fd, 1, 100) > 0) lcm_handle(p.lcm);
   }
-  std::printf("forged=%d\n", p.forged);
+  if (p.done) {
+    // Ahead of the newest step seen (a loaded host may deliver the trigger late): the packets
+    // claim steps the plant has not sent yet.
+    while (lcm_handle_timeout(p.lcm, 0) > 0) {
+    }
+    formation_sensor_t m = p.template_packet;
+    forge(&p, m, p.newest + p.gap);
+    for (long i = 1; i <= p.burst; ++i) forge(&p, m, p.newest + 1000000 + i);
+  }
+  std::printf("forged=%d newest=%lld\n", p.forged, static_cast<long long>(p.newest));
   lcm_destroy(p.lcm);
   return p.done ? 0 : 1;
 }
