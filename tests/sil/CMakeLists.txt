@@ -84,7 +84,8 @@ add_dependencies(test_fleet fsw sim)
 add_executable(sil-sensor-forger sensor_forger.cpp)
 target_link_libraries(sil-sensor-forger PRIVATE fsw_lcm_types)
 add_test(NAME sil.forged_sensor_jumps_refused
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/forged_sensor.sh $<TARGET_FILE_DIR:fsw> ${CMAKE_SOURCE_DIR}/sim/scenarios
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/ground/run_in_netns.sh ${FSW_DDS_CONFIG_FILE}
+                 bash ${CMAKE_CURRENT_SOURCE_DIR}/forged_sensor.sh $<TARGET_FILE_DIR:fsw> ${CMAKE_SOURCE_DIR}/sim/scenarios
                  ${_sil_out}/forged_sensor)
 set_tests_properties(sil.forged_sensor_jumps_refused PROPERTIES LABELS "sil;security" TIMEOUT 180 SKIP_RETURN_CODE 77)
 add_dependencies(sil-sensor-forger fsw sim)
@@ -100,7 +101,8 @@ set_tests_properties(sil.run_refuses_a_bad_fleet_size PROPERTIES LABELS "sil;uni
 add_executable(sil-status-forger status_forger.cpp)
 target_link_libraries(sil-status-forger PRIVATE fsw_lcm_types)
 add_test(NAME sil.forged_status_refused
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/forged_status.sh $<TARGET_FILE_DIR:fsw> ${CMAKE_SOURCE_DIR}/sim/scenarios
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/ground/run_in_netns.sh ${FSW_DDS_CONFIG_FILE}
+                 bash ${CMAKE_CURRENT_SOURCE_DIR}/forged_status.sh $<TARGET_FILE_DIR:fsw> ${CMAKE_SOURCE_DIR}/sim/scenarios
                  ${_sil_out}/forged_status)
 set_tests_properties(sil.forged_status_refused PROPERTIES LABELS "sil;security" TIMEOUT 180 SKIP_RETURN_CODE 77)
 add_dependencies(sil-status-forger fsw sim)

@@ -4,15 +4,10 @@
 # (step + 1000001..5), each valid but for the step the forger chose. The flight software must
 # refuse every one as a jump while the plant is live (counted per reason), keep its window on the
 # plant's stream, never go SAFE, and the lockstep run must end complete with no missed step.
-# Runs in a private network namespace. usage: forged_sensor.sh BIN_DIR SCENARIO_DIR OUT_DIR
+# Run in a private network namespace (ctest: tests/ground/run_in_netns.sh). usage: forged_sensor.sh BIN_DIR SCENARIO_DIR OUT_DIR
 set -u
 bin=$1 scenarios=$2 out=$3
-here=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$out"
-if [ "${FORGED_SENSOR_IN_NS:-0}" != 1 ]; then
-  FORGED_SENSOR_IN_NS=1 exec "$here/../ground/run_in_netns.sh" "$here/../../fsw/interfaces/dds/cyclonedds-loopback.xml" \
-    env FORGED_SENSOR_IN_NS=1 bash "$0" "$@"
-fi
 fail() { echo "FAIL: $*"; for f in fsw.log sim.log forger.log; do echo "--- $f"; tail -5 "$out/$f"; done; exit 1; }
 url="udpm://239.255.76.67:7667?ttl=0"
 steps=400
@@ -20,7 +15,8 @@ timeout 120 "$bin/fsw" -c "$scenarios/cho2013_sil.toml" --can lcm > "$out/fsw.lo
 fsw=$!
 timeout 60 "$bin/sil-sensor-forger" "$url" SIL_SENSOR 100 20 5 50 > "$out/forger.log" 2>&1 &
 forger=$!
-sleep 0.3  # the forger's subscription is up before the plant's first packet
+# The plant starts once the forger's subscription is up (bounded: 10 s).
+for _ in $(seq 100); do grep -q '^ready$' "$out/forger.log" && break; sleep 0.1; done
 timeout 100 "$bin/sim" -s "$scenarios/cho2013_sil.toml" --can lcm --noise 0 --max-steps $steps \
   --summary "$out/summary.json" > "$out/sim.log" 2>&1
 sim_rc=$?

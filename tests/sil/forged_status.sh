@@ -6,15 +6,10 @@
 # The plant must refuse every one of them, counted by reason (exactly the forger's counts), and
 # the run must be the run without the forger: the same summary (but for the refusal counts) and
 # the same LCM log byte for byte, one fsw cycle time per step in the timing report.
-# Runs in a private network namespace. usage: forged_status.sh BIN_DIR SCENARIO_DIR OUT_DIR
+# Run in a private network namespace (ctest: tests/ground/run_in_netns.sh). usage: forged_status.sh BIN_DIR SCENARIO_DIR OUT_DIR
 set -u
 bin=$1 scenarios=$2 out=$3
-here=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$out"
-if [ "${FORGED_STATUS_IN_NS:-0}" != 1 ]; then
-  FORGED_STATUS_IN_NS=1 exec "$here/../ground/run_in_netns.sh" "$here/../../fsw/interfaces/dds/cyclonedds-loopback.xml" \
-    env FORGED_STATUS_IN_NS=1 bash "$0" "$@"
-fi
 fail() { echo "FAIL: $*"; for f in ref/fsw.log ref/sim.log run/fsw.log run/sim.log forger.log; do echo "--- $f"; tail -5 "$out/$f"; done; exit 1; }
 sensor_url="udpm://239.255.76.67:7667?ttl=0" fsw_url="udpm://239.255.76.68:7668?ttl=0"
 steps=600 first=50 count=400 flood=20
@@ -57,7 +52,9 @@ forged = {k: int(v) for k, v in re.findall(r"(\w+)=(-?\d+)", open(f"{out}/forger
 refused = run["fsw_status_refused"]
 print("refused:", json.dumps(refused))
 assert ref["fsw_status_refused"]["total"] == 0, ref["fsw_status_refused"]
-assert forged["forged"] > 2000, forged  # the window was flooded (a burst per step it kept up with)
+# Every kind was sent (how many depends on how many steps a loaded host let the forger keep up
+# with: 806-3574 measured); the counts below must match the forger's exactly whatever that is.
+assert min(forged[k] for k in ("invalid", "ahead", "behind", "duplicate")) > 0, forged
 assert refused["total"] == forged["forged"], (refused, forged)
 assert refused["invalid"] == forged["invalid"], (refused, forged)
 assert refused["ahead"] == forged["ahead"], (refused, forged)

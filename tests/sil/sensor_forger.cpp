@@ -1,6 +1,6 @@
 // sil-sensor-forger: a hostile local process on the SIL's LCM bus (tests/sil/forged_sensor.sh).
 // It listens to the plant's sensor packets and, once it has seen the genuine packet of step
-// TRIGGER, takes what else is queued and publishes, ahead of the newest step seen (N), forged
+// TRIGGER (or a later one), takes what else is queued and publishes, ahead of the newest step seen (N), forged
 // copies valid in every field but the step: one inside the step window (N + GAP) and a burst of
 // BURST agreeing packets far ahead (N + 1000000 + i), each with a
 // consistent t = step * dt. A freshness check that trusts the step would move its window and lock
@@ -44,7 +44,7 @@ void on_sensor(const lcm_recv_buf_t* rbuf, const char*, void* user) {
   formation_sensor_t m{};
   if (formation_sensor_t_decode(rbuf->data, 0, static_cast<int>(rbuf->data_size), &m) < 0) return;
   if (m.step > p->newest) p->newest = m.step;
-  if (p->done || m.step != p->trigger) return;
+  if (p->done || m.step < p->trigger) return;
   p->done = true;
   p->template_packet = m;
 }
@@ -69,6 +69,8 @@ int main(int argc, char** argv) {
   p.lcm = lcm_create(argv[1]);
   if (p.lcm == nullptr) return 2;
   lcm_subscribe(p.lcm, p.channel, &on_sensor, &p);
+  std::printf("ready\n");  // the launcher starts the plant after this line
+  std::fflush(stdout);
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   pollfd fd{lcm_get_fileno(p.lcm), POLLIN, 0};
   while (!p.done && std::chrono::steady_clock::now() < end) {
