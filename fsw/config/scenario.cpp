@@ -7,6 +7,7 @@
 #include "config/ranges.hpp"
 #include "config/table_reader.hpp"
 #include "interfaces/can_bus.hpp"
+#include "interfaces/thruster_layout.hpp"
 
 namespace fsw::config {
 namespace {
@@ -177,15 +178,18 @@ VehicleTable parse_vehicle(const TableReader& r) {
                       r.number("beta1", moment_arm_range()), r.number("beta2", negative_moment_arm_range())};
 }
 
-// The two-thruster vehicle's plant (sim/plant/reconfig_plant.hpp) has no thruster fault model.
-void refuse_thruster_faults_of_reconfiguration(const SilScenario& s) {
+// The two-thruster vehicle (sim/plant/reconfig_plant.hpp) has thrusters f1 and f2 only: a
+// thruster fault names one of their slots (fsw/interfaces/thruster_layout.hpp).
+void check_thruster_faults_of_reconfiguration(const SilScenario& s) {
   if (!s.scenario.is_reconfiguration()) return;
   for (std::size_t i = 0; i < s.faults.size(); ++i) {
-    if (s.faults[i].is_thruster()) {
-      throw ConfigError(s.path + ": [faults[" + std::to_string(i) + "]].kind = \"" +
-                        std::string(fault_kind_name(s.faults[i].kind)) +
-                        "\": thruster faults are not modelled for [scenario].kind = \"reconfiguration\" "
-                        "(accepted there: \"sensor_dropout\", \"sensor_bias\")");
+    const config::FaultEntry& f = s.faults[i];
+    const auto slot = static_cast<std::size_t>(f.slot);
+    if (f.is_thruster() && slot != interfaces::kReconfigSlotF1 && slot != interfaces::kReconfigSlotF2) {
+      throw ConfigError(s.path + ": [faults[" + std::to_string(i) + "]].slot = " + std::to_string(f.slot) +
+                        ": no such thruster on the two-thruster vehicle of [scenario].kind = \"reconfiguration\" "
+                        "(accepted there: " + std::to_string(interfaces::kReconfigSlotF2) + " = f2, " +
+                        std::to_string(interfaces::kReconfigSlotF1) + " = f1)");
     }
   }
 }
@@ -221,7 +225,7 @@ SilScenario load_sil_scenario(const std::string& path) {
   }
   s.fleet = parse_fleet(table("fleet"));
   s.faults = parse_faults(path, root, s.fleet.followers, find_table(kSilFile, "faults"));
-  refuse_thruster_faults_of_reconfiguration(s);
+  check_thruster_faults_of_reconfiguration(s);
   return s;
 }
 

@@ -21,7 +21,7 @@ ReconfigPlant::ReconfigPlant(const ReconfigPlantConfig& config, const ReconfigSt
     : c_(config), s_(initial) {}
 
 ReconfigStepUse ReconfigPlant::advance(double dt, const std::array<double, interfaces::kNumThrusters>& thrust_in,
-                                       double* other) {
+                                       double* other, const ThrusterOverrides& stuck) {
   ReconfigStepUse use{};
   auto clip = [&](double f) {
     const double v = std::isfinite(f) ? f : 0.0;
@@ -29,8 +29,11 @@ ReconfigStepUse ReconfigPlant::advance(double dt, const std::array<double, inter
     use.limited = use.limited || r != f;
     return r;
   };
-  use.f1 = clip(thrust_in[interfaces::kReconfigSlotF1]);
-  use.f2 = clip(thrust_in[interfaces::kReconfigSlotF2]);
+  constexpr std::size_t kF1 = interfaces::kReconfigSlotF1, kF2 = interfaces::kReconfigSlotF2;
+  use.f1_commanded = clip(thrust_in[kF1]);
+  use.f2_commanded = clip(thrust_in[kF2]);
+  use.f1 = stuck.forced[kF1] ? stuck.thrust[kF1] : use.f1_commanded;
+  use.f2 = stuck.forced[kF2] ? stuck.thrust[kF2] : use.f2_commanded;
   double rest = 0.0;
   for (std::size_t i = 0; i < thrust_in.size(); ++i) {
     if (i != interfaces::kReconfigSlotF1 && i != interfaces::kReconfigSlotF2) rest += std::fabs(thrust_in[i]);

@@ -49,7 +49,8 @@ struct ReconfigState {
 };
 
 struct ReconfigStepUse {
-  double f1 = 0.0, f2 = 0.0;  // N, applied (after clipping)
+  double f1 = 0.0, f2 = 0.0;  // N, applied (after clipping, or as a stuck thruster forces them)
+  double f1_commanded = 0.0, f2_commanded = 0.0;  // N, what the clipped commands would have applied
   double energy = 0.0;        // |F / m|^2 dt, m^2/s^3
   double delta_v = 0.0;       // m/s
   double impulse = 0.0;       // N s
@@ -60,9 +61,11 @@ class ReconfigPlant {
  public:
   ReconfigPlant(const ReconfigPlantConfig& config, const ReconfigState& initial);
   // Advances by dt holding the bus thrusts (slots kReconfigSlotF1/F2; the other ten thrusters
-  // do not exist on this vehicle and must be zero: their sum is returned in `other`).
+  // do not exist on this vehicle and must be zero: their sum is returned in `other`). A slot
+  // `stuck` forces (sim/app/fault_injector.hpp; only F1/F2 can be) delivers its forced thrust
+  // instead of its command.
   ReconfigStepUse advance(double dt, const std::array<double, interfaces::kNumThrusters>& thrust,
-                          double* other = nullptr);
+                          double* other = nullptr, const ThrusterOverrides& stuck = {});
   const ReconfigState& state() const { return s_; }
   const ReconfigPlantConfig& config() const { return c_; }
   // The same state in ECI (leader and follower translation, quaternion, body rate).

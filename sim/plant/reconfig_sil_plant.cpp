@@ -36,9 +36,9 @@ void ReconfigSilPlant::record_status(const formation_fsw_status_t& st) {
 }
 
 StepUse ReconfigSilPlant::advance(double dt, const Thrusts& thrust, bool commanded,
-                                  const ThrusterOverrides& /*stuck*/) {  // refused by the scenario
+                                  const ThrusterOverrides& stuck) {
   double other = 0.0;
-  const ReconfigStepUse ru = plant_.advance(dt, thrust, &other);
+  const ReconfigStepUse ru = plant_.advance(dt, thrust, &other, stuck);
   if (commanded) {
     const double f1 = thrust[interfaces::kReconfigSlotF1];
     const double f2 = thrust[interfaces::kReconfigSlotF2];
@@ -46,7 +46,12 @@ StepUse ReconfigSilPlant::advance(double dt, const Thrusts& thrust, bool command
     max_cmd_thrust_ = std::max({max_cmd_thrust_, f1, f2});
     max_other_thrust_ = std::max(max_other_thrust_, other);
   }
-  return StepUse{ru.delta_v, ru.energy, ru.impulse, ru.limited};
+  StepUse use{ru.delta_v, ru.energy, ru.impulse, ru.limited};
+  use.slot_impulse[interfaces::kReconfigSlotF1] = ru.f1 * dt;
+  use.slot_impulse[interfaces::kReconfigSlotF2] = ru.f2 * dt;
+  use.slot_as_commanded[interfaces::kReconfigSlotF1] = ru.f1_commanded * dt;
+  use.slot_as_commanded[interfaces::kReconfigSlotF2] = ru.f2_commanded * dt;
+  return use;
 }
 
 double ReconfigSilPlant::period() const { return 2.0 * std::numbers::pi / plant_.config().omega; }

@@ -162,15 +162,27 @@ TEST(FaultTable, AtMost32FaultsAndOnlyAnArrayOfTables) {
   }
 }
 
-TEST(FaultTable, ThrusterFaultsOfTheTwoThrusterVehicleAreRefused) {
+// The two-thruster vehicle has f2 (slot 0) and f1 (slot 1) only: a fault of either is taken, one
+// of a slot that vehicle does not have is refused.
+TEST(FaultTable, ThrusterFaultsOfTheTwoThrusterVehicleNameItsTwoThrusters) {
   const fs::path dir = fs::temp_directory_path() / "fsw_fault_table_test";
-  const std::string path = (dir / "reconfig_fault.toml").string();
+  fs::create_directories(dir);
   std::ifstream in(std::string(FSW_SCENARIO_DIR) + "/yoshimura2018_case1_sil.toml");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::ofstream(path) << text << "\n[[faults]]\nkind = \"thruster_stuck_off\"\nfollower = 1\nslot = 1\nstart = 0.0\n";
-  EXPECT_EQ(error_of(path), path + ": [faults[0]].kind = \"thruster_stuck_off\": thruster faults are not modelled "
-                                   "for [scenario].kind = \"reconfiguration\" (accepted there: \"sensor_dropout\", "
-                                   "\"sensor_bias\")");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto with_fault = [&](int slot) {
+    const std::string path = (dir / ("reconfig_fault_" + std::to_string(slot) + ".toml")).string();
+    std::ofstream(path) << text << "\n[[faults]]\nkind = \"thruster_stuck_off\"\nfollower = 1\nslot = " << slot
+                        << "\nstart = 0.0\n";
+    return path;
+  };
+  for (int slot : {0, 1}) {
+    const cfg::SilScenario s = cfg::load_sil_scenario(with_fault(slot));
+    ASSERT_EQ(s.faults.size(), 1u);
+    EXPECT_EQ(s.faults[0].slot, slot);
+  }
+  const std::string path = with_fault(2);
+  EXPECT_EQ(error_of(path), path + ": [faults[0]].slot = 2: no such thruster on the two-thruster vehicle of "
+                                   "[scenario].kind = \"reconfiguration\" (accepted there: 0 = f2, 1 = f1)");
 }
 
 }  // namespace

@@ -514,4 +514,28 @@ TEST(ReconfigPlant, ThrustIsClippedAndOtherThrustersReported) {
   EXPECT_EQ(other, 0.002);
 }
 
+// A stuck thruster of the two-thruster vehicle ([[faults]], sim/app/fault_injector.hpp): f1 stuck
+// off and f2 stuck on at 0.3 of max thrust deliver 0 and 0.3 max whatever is commanded, while
+// the commanded (clipped) thrusts are still reported for the fault's accounting; the torque is
+// the forced pair's, beta2 x 0.3 max (Eqs. 30-31), so psi_dot moves by exactly that over the step.
+TEST(ReconfigPlant, StuckThrustersDeliverTheirForcedThrustAndTheTorqueFollows) {
+  fsw::sim::ReconfigPlant p = fsw::test::reconfig_plant_at_t0(0.1);
+  const fsw::sim::ReconfigPlantConfig& c = p.config();
+  std::array<double, fsw::interfaces::kNumThrusters> thr{};
+  thr[fsw::interfaces::kReconfigSlotF1] = 0.004;
+  thr[fsw::interfaces::kReconfigSlotF2] = 2.0 * c.max_thrust;  // clipped to max_thrust as commanded
+  fsw::sim::ThrusterOverrides stuck{};
+  stuck.forced[fsw::interfaces::kReconfigSlotF1] = true;  // off: thrust 0
+  stuck.forced[fsw::interfaces::kReconfigSlotF2] = true;
+  stuck.thrust[fsw::interfaces::kReconfigSlotF2] = 0.3 * c.max_thrust;
+  const double psi_dot0 = p.state().psi_dot;
+  const auto use = p.advance(5.0, thr, nullptr, stuck);
+  EXPECT_EQ(use.f1, 0.0);
+  EXPECT_EQ(use.f2, 0.3 * c.max_thrust);
+  EXPECT_EQ(use.f1_commanded, 0.004);
+  EXPECT_EQ(use.f2_commanded, c.max_thrust);
+  EXPECT_DOUBLE_EQ(use.impulse, 0.3 * c.max_thrust * 5.0);
+  EXPECT_NEAR(p.state().psi_dot - psi_dot0, c.beta2 * 0.3 * c.max_thrust / c.jz * 5.0, 1e-15);
+}
+
 }  // namespace

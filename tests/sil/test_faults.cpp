@@ -48,6 +48,16 @@ std::string scenario(const std::string& name, const std::string& faults, int sta
   return path;
 }
 
+// yoshimura2018_case1_sil.toml (the two-thruster reconfiguration, from t0 = 7036 s) with `faults`.
+std::string reconfig_scenario(const std::string& name, const std::string& faults) {
+  const fs::path out = fs::path(FSW_SIL_OUT_DIR) / "fault_scenarios";
+  fs::create_directories(out);
+  const std::string path = (out / name).string();
+  std::ofstream(path) << fsw::test::slurp(std::string(FSW_SCENARIO_DIR) + "/yoshimura2018_case1_sil.toml") << "\n"
+                      << faults;
+  return path;
+}
+
 SilSession run(const std::string& name, const std::string& scenario_path, const std::string& sim_args,
                const std::string& runner_args = "") {
   return fsw::test::run_sil_session(FSW_SIL_RUN, FSW_BIN_DIR, fs::path(FSW_SIL_OUT_DIR) / name,
@@ -85,6 +95,33 @@ TEST(SilFaults, StuckThrustersDeliverTheirForcedThrustWhateverTheFswCommands) {
   EXPECT_NE(r.sim_log.find("sim: follower 1: fault thruster_stuck_on slot 0 active at t = 2.000 s"), std::string::npos)
       << r.sim_log;
   EXPECT_NE(r.sim_log.find("sim: follower 1: fault thruster_stuck_off slot 11 ended at t = 7.000 s"), std::string::npos);
+}
+
+// The two-thruster vehicle in RECONFIG: f1 (slot 1) stuck off over [7136, 7236) s and f2 (slot 0)
+// stuck on at half thrust over [7300, 7400) s, 100 s into the manoeuvre. The fsw flies on
+// (nothing on the bus tells it), and each slot delivers what the fault forces.
+TEST(SilFaults, StuckThrustersOfTheTwoThrusterVehicleDeliverTheirForcedThrust) {
+  constexpr double kReconfigMaxThrust = 0.01677;  // [thrusters].max_thrust of yoshimura2018_case1_sil.toml
+  const std::string faults =
+      "[[faults]]\nkind = \"thruster_stuck_off\"\nfollower = 1\nslot = 1\nstart = 7136.0\nend = 7236.0\n"
+      "[[faults]]\nkind = \"thruster_stuck_on\"\nfollower = 1\nslot = 0\nlevel = 0.5\nstart = 7300.0\nend = 7400.0\n";
+  const SilSession r = run("faults_stuck_reconfig", reconfig_scenario("stuck_reconfig.toml", faults), "--max-steps 4000");
+  FSW_SKIP_IF_NO_NETNS(r);
+  ASSERT_EQ(r.rc, 0) << r.sim_log;
+  const json& list = r.summary.at("faults");
+  ASSERT_EQ(list.size(), 2u);
+  const json& off = list[0];
+  EXPECT_EQ(off["slot"], 1);
+  EXPECT_EQ(off["delivered_impulse_N_s"].get<double>(), 0.0) << off.dump();
+  EXPECT_GT(off["commanded_impulse_N_s"].get<double>(), 1e-3) << "f1 was commanded over the window";
+  EXPECT_EQ(off["impulse_change_N_s"].get<double>(), -off["commanded_impulse_N_s"].get<double>());
+  const json& on = list[1];
+  EXPECT_EQ(on["slot"], 0);
+  EXPECT_NEAR(on["delivered_impulse_N_s"].get<double>(), 0.5 * kReconfigMaxThrust * 100.0,
+              0.5 * kReconfigMaxThrust * kDt);
+  EXPECT_NEAR(on["active_to_s"].get<double>(), 7400.0, 1e-9);
+  EXPECT_NE(r.sim_log.find("sim: follower 1: fault thruster_stuck_off slot 1 active at t = 7136.000 s"),
+            std::string::npos) << r.sim_log;
 }
 
 // A dropout of 5 s against a stale limit of 30 ticks (3 s of the fsw's wall clock; the plant
