@@ -1,7 +1,7 @@
 include(GoogleTest)
 
 # Test labels. Each test carries the label of its area (unit, io, executive, plant, paper,
-# reconfiguration, sil, vm, fuzz, ground, campaign, bench), plus, where it applies:
+# reconfiguration, sil, vm, fuzz, ground, campaign, bench, docs), plus, where it applies:
 #   long      takes minutes (long SIL scenarios, long reference runs, bounded libFuzzer runs):
 #             runs once, in the Release preset
 #   scenario  an end-to-end scenario of several programs (the ground scenarios): Release only
@@ -106,3 +106,5 @@ add_subdirectory(fuzz)
 add_subdirectory(reconfiguration)
 add_subdirectory(ground)
 add_subdirectory(campaign)
+# README.md and docs/*.md against the tree: the paths, options and test names they cite.
+add_subdirectory(docs)
