@@ -44,7 +44,7 @@ PATH_EXT = SOURCE_EXT + (".toml", ".md", ".xml", ".txt", ".json")
 # Endings that make a dotted word a file name, not a test name.
 FILE_EXT = PATH_EXT + (".c", ".csv", ".html", ".lcmlog", ".log", ".state", ".so", ".o", ".a",
                        ".gz", ".pem", ".p7s", ".crl", ".svg", ".png", ".tar")
-SENTENCE_END = re.compile(r"[.!?:]\s+[A-Z(*]|\|")
+SENTENCE_END = re.compile(r"[.!?:]\s+([A-Z(*]|$)|\|")
 OPTION = re.compile(r"^--[A-Za-z][A-Za-z0-9_-]*")
 GTEST_NAME = re.compile(r"^[A-Z][A-Za-z0-9_]*\.[A-Za-z0-9_*]+$")
 DOTTED_NAME = re.compile(r"^[a-z][a-z0-9_]*(\.[a-z0-9_*]+)+$")
