@@ -6,7 +6,7 @@ set(_check ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_doc_reference
     --ctest ${CMAKE_CTEST_COMMAND})
 add_test(NAME docs.references_resolve
          COMMAND ${_check} --allow ${CMAKE_CURRENT_SOURCE_DIR}/allowed_references.txt)
-# The checker itself: a doc with one stale path, option and test name gives exactly those three.
+# The checker itself: a doc with one stale path, option, test name and key gives exactly those four.
 add_test(NAME docs.references_checker_reports_stale COMMAND ${_check} --self-test)
 set_tests_properties(docs.references_resolve docs.references_checker_reports_stale
                      PROPERTIES LABELS docs TIMEOUT 60)

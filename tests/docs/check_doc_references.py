@@ -7,7 +7,9 @@
       after `prog` was named in the same paragraph, table or list item) must be listed by
       `prog --help` (built programs) or appear in the program's source (scripts);
   (c) tests: a ctest name cited (`Suite.Case`, `Suite.*`, `sil.name`, `fuzz_smoke_*`) must
-      match a test of `ctest -N`.
+      match a test of `ctest -N`;
+  (d) keys: a TOML key cited as `[table].key` must be a key some program reads (a string
+      literal in its sources) or one a tracked .toml file sets.
 
 A reference that is meant not to resolve goes in the allow-list (one per line, with a reason).
 An allow-list entry that no longer matches anything is an error too, so the list stays short.
@@ -67,6 +69,13 @@ class Tree:
             self.files.add(path)
             if meta.startswith("100755") or path.endswith((".sh", ".py")):
                 self.scripts.setdefault(os.path.basename(path), path)
+        self.keys = set()                      # TOML keys: quoted in sources, set in files
+        for f in self.files:
+            if f.endswith((".cpp", ".hpp", ".py")):
+                self.keys.update(re.findall(r'"([a-z_][a-z0-9_]*)"', read(os.path.join(root, f))))
+            elif f.endswith(".toml"):
+                self.keys.update(re.findall(r"^\s*#?\s*([a-z_][a-z0-9_]*)\s*=",
+                                            read(os.path.join(root, f)), re.M))
         self.dirs = {os.path.dirname(f) for f in self.files}
         for d in list(self.dirs):
             while d:
@@ -272,6 +281,11 @@ class Checker:
 
     def check_single_word(self, doc, line, word):
         t = self.tree
+        m = re.match(r"^\[\[?([a-z_.]+|follower\.<K>)\]\]?\.([a-z_][a-z0-9_]*)$", word)
+        if m:
+            if m.group(2) not in t.keys:
+                self.problem(doc, line, "key", word, "no program reads this key")
+            return
         w = word.replace("…", "*")
         w = re.sub(r"\.\.\.$", "*", w)
         if t.is_test_citation(w):
@@ -369,11 +383,12 @@ def run(tree, docs, allow_path):
 
 
 def self_test(tree):
-    """The checker on a doc with one stale reference of each kind: exactly those three."""
+    """The checker on a doc with one stale reference of each kind: exactly those four."""
     prog = "sim" if "sim" in tree.binaries else sorted(tree.binaries)[0]
     doc = ("# broken\n\nRun `sim/no_such_script.sh` and `" + prog + " --no-such-option 1`;"
-           " the test `NoSuchSuite.NoSuchCase` checks it.\n\n"
-           "Fine: `sim/run_demo.sh`, `" + prog + " --help`, `" + tree.tests[0] + "`.\n")
+           " the test `NoSuchSuite.NoSuchCase` checks it; `[fsw].no_such_key`.\n\n"
+           "Fine: `sim/run_demo.sh`, `" + prog + " --help`, `" + tree.tests[0] + "`,"
+           " `[fsw].rate_hz`.\n")
     with tempfile.TemporaryDirectory() as d:
         path = os.path.join(d, "broken.md")   # absolute: read as it is, not under the root
         with open(path, "w") as f:
@@ -381,10 +396,10 @@ def self_test(tree):
         failures, _ = run(tree, [path], None)
     kinds = sorted(f.split(": ")[1] for f in failures)
     print("\n".join(failures))
-    if kinds != ["option", "path", "test"] or len(failures) != 3:
-        print(f"self-test: expected one path, one option and one test problem, got {kinds}")
+    if kinds != ["key", "option", "path", "test"]:
+        print(f"self-test: expected one path, option, test and key problem each, got {kinds}")
         return 1
-    print("self-test: the three stale references were reported")
+    print("self-test: the four stale references were reported, nothing else")
     return 0
 
 
