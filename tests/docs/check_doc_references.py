@@ -48,7 +48,7 @@ FILE_EXT = PATH_EXT + (".c", ".csv", ".html", ".lcmlog", ".log", ".state", ".so"
                        ".gz", ".pem", ".p7s", ".crl", ".svg", ".png", ".tar")
 SENTENCE_END = re.compile(r"[.!?:]\s+([A-Z(*]|$)|\|")
 OPTION = re.compile(r"^--[A-Za-z][A-Za-z0-9_-]*")
-GTEST_NAME = re.compile(r"^[A-Z][A-Za-z0-9_]*\.[A-Za-z0-9_*]+$")
+GTEST_NAME = re.compile(r"^([a-z][a-z0-9_]*\.)?[A-Z][A-Za-z0-9_]*\.[A-Za-z0-9_*]+$")
 DOTTED_NAME = re.compile(r"^[a-z][a-z0-9_]*(\.[a-z0-9_*]+)+$")
 UNDERSCORE_NAME = re.compile(r"^[a-z][a-z0-9]*_[a-z0-9_*]+$")
 
@@ -59,15 +59,10 @@ class Tree:
     def __init__(self, root, bin_dir, build_dir, ctest):
         self.root = root
         self.bin_dir = bin_dir
-        out = subprocess.run(["git", "-C", root, "ls-files", "-s"], check=True,
-                             capture_output=True, text=True).stdout
         self.files, self.scripts = set(), {}
-        for line in out.splitlines():
-            meta, path = line.split("\t", 1)
-            if not os.path.exists(os.path.join(root, path)):
-                continue                       # deleted in the work tree, not yet committed
+        for path, executable in tracked_files(root):
             self.files.add(path)
-            if meta.startswith("100755") or path.endswith((".sh", ".py")):
+            if executable or path.endswith((".sh", ".py")):
                 self.scripts.setdefault(os.path.basename(path), path)
         self.keys = set()                      # TOML keys: quoted in sources, set in files
         for f in self.files:
@@ -164,6 +159,23 @@ class Tree:
         return any(fnmatch.fnmatchcase(t, pattern) or
                    fnmatch.fnmatchcase(re.sub(r"/\d+$", "", t.split("/", 1)[-1]), pattern)
                    for t in self.tests)
+
+
+def tracked_files(root):
+    """(path, executable) of every file of the tree: git's list in a checkout (so that a build
+    folder or a stray file does not count), else every file outside build/ (a source tarball)."""
+    r = subprocess.run(["git", "-C", root, "ls-files", "-s"], capture_output=True, text=True)
+    if r.returncode == 0 and r.stdout:
+        for line in r.stdout.splitlines():
+            meta, path = line.split("\t", 1)
+            if os.path.exists(os.path.join(root, path)):   # not deleted in the work tree
+                yield path, meta.startswith("100755")
+        return
+    for d, subdirs, files in os.walk(root):
+        subdirs[:] = [s for s in subdirs if s not in (".git", "build")]
+        for f in files:
+            full = os.path.join(d, f)
+            yield os.path.relpath(full, root), os.access(full, os.X_OK)
 
 
 def read(path):
