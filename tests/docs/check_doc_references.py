@@ -7,7 +7,7 @@
       after `prog` was named in the same paragraph, table or list item) must be listed by
       `prog --help` (built programs) or appear in the program's source (scripts);
   (c) tests: a ctest name cited (`Suite.Case`, `Suite.*`, `sil.name`, `fuzz_smoke_*`) must
-      match a test of `ctest -N`;
+      match a test of `ctest -N` (or a case of a gtest program that one of them runs whole);
   (d) keys: a TOML key cited as `[table].key` must be a key some program reads (a string
       literal in its sources) or one a tracked .toml file sets.
 
@@ -20,6 +20,7 @@ Usage: check_doc_references.py --root REPO --bin BUILD/bin --build BUILD [--ctes
 """
 import argparse
 import fnmatch
+import json
 import os
 import re
 import shlex
@@ -82,9 +83,15 @@ class Tree:
             self.binaries = {f for f in os.listdir(bin_dir)
                              if os.access(os.path.join(bin_dir, f), os.X_OK)
                              and os.path.isfile(os.path.join(bin_dir, f))}
-        out = subprocess.run([ctest, "--test-dir", build_dir, "-N"], check=True,
+        out = subprocess.run([ctest, "--test-dir", build_dir, "--show-only=json-v1"], check=True,
                              capture_output=True, text=True).stdout
-        self.tests = re.findall(r"^\s*Test\s+#\d+: (\S+)", out, re.M)
+        listed = json.loads(out)["tests"]
+        self.tests = [t["name"] for t in listed]
+        # gtest programs that a ctest test runs whole (no --gtest_filter): their cases count.
+        self.whole_programs = sorted({a for t in listed for a in t.get("command", [])
+                                      if os.path.basename(a).startswith("test_")
+                                      and os.path.dirname(a) == os.path.abspath(bin_dir)
+                                      and not any("--gtest_filter" in x for x in t["command"])})
         if not self.tests:
             raise SystemExit(f"check_doc_references: no tests listed by ctest in {build_dir}")
         self.dotted_prefixes = {t.split(".")[0] for t in self.tests if DOTTED_NAME.match(t)}
@@ -156,9 +163,31 @@ class Tree:
         return False
 
     def test_exists(self, pattern):
-        return any(fnmatch.fnmatchcase(t, pattern) or
-                   fnmatch.fnmatchcase(re.sub(r"/\d+$", "", t.split("/", 1)[-1]), pattern)
-                   for t in self.tests)
+        if any(fnmatch.fnmatchcase(t, pattern) or
+               fnmatch.fnmatchcase(re.sub(r"/\d+$", "", t.split("/", 1)[-1]), pattern)
+               for t in self.tests):
+            return True
+        return any(fnmatch.fnmatchcase(t, pattern) for t in self.whole_gtest_cases())
+
+    def whole_gtest_cases(self):
+        """Cases of the gtest programs that ctest runs whole (ground.dds_link runs
+        test_ground_dds_link in a network namespace): `DdsLink.X` names one of those."""
+        if not hasattr(self, "_whole"):
+            self._whole = []
+            for b in self.whole_programs:
+                try:
+                    out = subprocess.run([b, "--gtest_list_tests"],
+                                         capture_output=True, text=True, timeout=20,
+                                         stdin=subprocess.DEVNULL).stdout
+                except subprocess.TimeoutExpired:
+                    continue
+                suite = ""
+                for line in out.splitlines():
+                    if line and not line.startswith(" "):
+                        suite = line.split()[0]
+                    elif line.strip() and suite:
+                        self._whole.append(suite + line.split()[0])
+        return self._whole
 
 
 def tracked_files(root):
