@@ -65,10 +65,13 @@ class Tree:
             self.files.add(path)
             if executable or path.endswith((".sh", ".py")):
                 self.scripts.setdefault(os.path.basename(path), path)
-        self.keys = set()                      # TOML keys: quoted in sources, set in files
+        self.keys = set()      # TOML keys: quoted in the programs' sources, set in their files
         for f in self.files:
+            if f.startswith("tests/"):
+                continue                       # the tests quote misspelt keys on purpose
             if f.endswith((".cpp", ".hpp", ".py")):
-                self.keys.update(re.findall(r'"([a-z_][a-z0-9_]*)"', read(os.path.join(root, f))))
+                code = re.sub(r"(//|#).*", "", read(os.path.join(root, f)))   # not comments
+                self.keys.update(re.findall(r'"([a-z_][a-z0-9_]*)"', code))
             elif f.endswith(".toml"):
                 self.keys.update(re.findall(r"^\s*#?\s*([a-z_][a-z0-9_]*)\s*=",
                                             read(os.path.join(root, f)), re.M))
