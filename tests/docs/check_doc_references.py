@@ -3,9 +3,10 @@
 
   (a) paths: a repository path in backticks, in a code block or a Markdown link must name a
       tracked file or folder (globs, {a,b} and <placeholder> allowed);
-  (b) options: a `--option` given to one of the project's programs (`prog --opt`, or `--opt`
-      after `prog` was named in the same paragraph, table or list item) must be listed by
-      `prog --help` (built programs) or appear in the program's source (scripts);
+  (b) options: a `--option` given to one of the project's programs (`prog --opt` in one span
+      or command line, or a span `--opt` after `prog` was named in the same sentence) must be
+      listed by `prog --help` (built programs) or appear in the program's source (scripts);
+      what a script hands on (after `--`, `--console-arg X`) is checked against its receiver;
   (c) tests: a ctest name cited (`Suite.Case`, `Suite.*`, `sil.name`, `fuzz_smoke_*`) must
       match a test of `ctest -N` (or a case of a gtest program that one of them runs whole);
   (d) keys: a TOML key cited as `[table].key` must be a key some program reads (a string
@@ -338,7 +339,8 @@ class Checker:
             return
         if (w.startswith(("build/", "/", "~", "$", "<", ".")) or "://" in w or "=" in w
                 or w.split("/", 1)[0] in t.top or w.startswith("-") or "::" in w
-                or re.search(r"(^|/)[A-Z][A-Z0-9_]+(/|$)", w) or not re.match(r"^[\w./*{},<>-]+$", w)):
+                or re.search(r"(^|/)[A-Z][A-Z0-9_]+(/|$)", w)
+                or not re.match(r"^[\w./*{},<>-]+$", w)):
             return      # outputs, placeholders (DIR/), URLs, options, code; top: strict below
         if "/" in w:
             if (w.endswith("/") or w.endswith(PATH_EXT) or w.endswith(".*")) and \
