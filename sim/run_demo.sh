@@ -132,8 +132,15 @@ cj = f"{d}/console.json"
 if os.path.exists(cj):
     c = json.load(open(cj))
     lat = c["latency_us"]
-    print(f"  ground console   {c['telemetry_count']} samples, {c['telemetry_gaps']} lost, {c['event_count']} events, "
-          f"latency flight->console p50 {lat['p50']:.0f} us, p99 {lat['p99']:.0f} us")
+    cf = c.get("fleet", {})
+    if cf.get("followers", 1) > 1:  # the fleet's totals, then each follower's counts
+        print(f"  ground console   {cf['samples']} samples of {cf['followers']} followers, {cf['lost_samples']} lost, "
+              f"{c['event_count']} events, latency flight->console p50 {lat['p50']:.0f} us, p99 {lat['p99']:.0f} us")
+        for f in c["followers"]:
+            print(f"  console, sc {f['id']:<2}  {f['samples']} samples, {f['lost_samples']} lost, last mode {f['last_mode']}")
+    else:
+        print(f"  ground console   {c['telemetry_count']} samples, {c['telemetry_gaps']} lost, {c['event_count']} events, "
+              f"latency flight->console p50 {lat['p50']:.0f} us, p99 {lat['p99']:.0f} us")
 if os.path.exists(f"{d}/ground.html"):
     print(f"  report           {d}/ground.html (recording {d}/ground.csv)")
 PY
