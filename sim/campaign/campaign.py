@@ -16,6 +16,7 @@ docs/campaigns.md describes the campaign file, the table and the report.
 import argparse
 import json
 import os
+import shlex
 import signal
 import sys
 import tempfile
@@ -45,25 +46,49 @@ def job_for(campaign, index, bin_dir, isolation):
 
 
 def check_scenarios(campaign, bin_dir, isolation):
-    """Before anything flies: the campaign's base scenario and run 0's files (the base with the
-    campaign's overrides and draws) as sim reads them; CampaignError with sim's message if not."""
+    """Before anything flies: the campaign's base scenario, run 0's files (the base with the
+    campaign's overrides and draws) and the files of the two extremes of every dispersion and
+    fault (draws.extreme) as sim reads them; CampaignError with sim's message if not."""
     err = flight.scenario_error(bin_dir, campaign["scenario"])
     if err:
         raise campaign_file.CampaignError(f"{campaign['path']}: [campaign].scenario: {err}")
-    _, job = job_for(campaign, 0, bin_dir, isolation)
+    cases = [("the scenario written for run 0", draws.draw(campaign, 0)),
+             ("the scenario written with every dispersion at mean + its spread and every fault at its "
+              "latest window", draws.extreme(campaign, +1)),
+             ("the scenario written with every dispersion at mean - its spread and every fault at its "
+              "earliest window", draws.extreme(campaign, -1))]
     with tempfile.TemporaryDirectory(prefix="campaign-check-") as d:
-        for name, text in job["files"].items():
-            with open(os.path.join(d, name), "w") as f:
-                f.write(text)
-        err = flight.scenario_error(bin_dir, os.path.join(d, "scenario.toml"))
-    if err:
-        raise campaign_file.CampaignError(f"{campaign['path']}: the scenario written for run 0: {err}")
+        for what, drawn in cases:
+            try:
+                files = draws.scenario_files(campaign, drawn)
+            except ValueError as e:  # a value no scenario file can hold (inf)
+                raise campaign_file.CampaignError(f"{campaign['path']}: {what}: {e}") from None
+            for name, text in files.items():
+                with open(os.path.join(d, name), "w") as f:
+                    f.write(text)
+            err = flight.scenario_error(bin_dir, os.path.join(d, "scenario.toml"))
+            if err:
+                raise campaign_file.CampaignError(f"{campaign['path']}: {what}: {err}")
 
 
-def refly_command(campaign_path, index, out=None):
-    rel = os.path.relpath(campaign_path, ROOT)
-    cmd = f"python3 sim/campaign/campaign.py refly {rel} --run {index}"
-    return cmd + (f" --compare {os.path.relpath(out, ROOT)}" if out else "")
+def sources(campaign, bin_dir):
+    """The programs a run is flown with: a resume must fly the same ones (store.check_sources)."""
+    return {name: os.path.join(os.path.abspath(bin_dir), name) for name in ("fsw", "sim")}
+
+
+def refly_command(campaign_path, index, out=None, bin_dir=None):
+    """The command that re-flies run `index` from the checkout's root, every path quoted for the
+    shell; --bin when the campaign was not flown with the default build."""
+    def arg(path):
+        return shlex.quote(os.path.relpath(path, ROOT))
+    cmd = f"python3 sim/campaign/campaign.py refly {arg(campaign_path)} --run {index}"
+    if bin_dir and os.path.abspath(bin_dir) != os.path.abspath(DEFAULT_BIN):
+        cmd += f" --bin {arg(bin_dir)}"
+    return cmd + (f" --compare {arg(out)}" if out else "")
+
+
+class ClusterLost(RuntimeError):
+    """The client lost its Dask cluster: the runs not yet back are not recorded (flown on resume)."""
 
 
 class Progress:
@@ -111,23 +136,72 @@ def _hms(s):
     return f"{s // 3600}:{s % 3600 // 60:02d}:{s % 60:02d}"
 
 
+CONNECT_TIMEOUT_S = 30
+
+
+def connect(address, timeout_s=CONNECT_TIMEOUT_S):
+    """A Client of the scheduler at `address`, or CampaignError naming it within about timeout_s
+    (a malformed address, nothing listening, a host that does not answer, something that is not a
+    Dask scheduler)."""
+    from dask.distributed import Client
+    try:
+        return Client(address, timeout=timeout_s)
+    except Exception as e:  # noqa: B902 (OSError, ValueError, TimeoutError; MemoryError from a peer
+        # that is not a scheduler, its first bytes read as a frame length)
+        raise campaign_file.CampaignError(f"--scheduler {address}: no Dask scheduler reached within "
+                                          f"{timeout_s} s: {type(e).__name__}: {str(e)[:300]}") from None
+
+
 def _client(args):
     import dask
     from dask.distributed import Client, LocalCluster
     # A worker that dies while flying a run: its runs go to another worker, up to this many times.
     dask.config.set({"distributed.scheduler.allowed-failures": args.allowed_failures})
     if args.scheduler:
-        return Client(args.scheduler), None
+        return connect(args.scheduler), None
     n = args.workers or os.cpu_count() or 1
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                            host="127.0.0.1")
     return Client(cluster), cluster
 
 
+def outcome_row(campaign, modes, i, drawn, result=None, error=None):
+    """The row a finished future of run i gives (result: what flight.py returned; error: what
+    future.result() raised), or None when nothing is to be recorded: the run was interrupted
+    from outside (its sim got SIGINT/SIGTERM: Ctrl-C, a batch system's preemption), so it is
+    flown again on resume instead of counting as a failure. ClusterLost when the client lost the
+    cluster (a cancelled future is no run's outcome)."""
+    from concurrent.futures import CancelledError
+    if isinstance(error, CancelledError):
+        raise ClusterLost(f"{type(error).__name__}: {error}")
+    if error is not None:  # KilledWorker: the run killed every worker it was given
+        result = {"index": i, "rc": -1, "files": {}, "stderr": f"{type(error).__name__}: {error}"[-flight.LOG_TAIL_BYTES:]}
+    r = flight.row(campaign, modes, i, drawn, result)
+    if r["reason"] == "interrupted":
+        return None
+    if result["rc"] < 0:
+        what = "worker lost" if result["rc"] == -1 else "task error"
+        r["reason"] = f"{what}: {(result['stderr'].splitlines() or [''])[0][:200]}"
+        r["status"], r["passed"], r["why_not"] = "failed", False, "run failed"
+    return r
+
+
 def cmd_run(args):
     campaign = campaign_file.load(args.campaign)
     check_scenarios(campaign, args.bin, args.isolation)
-    st = store.Store(args.out, campaign)
+    st = store.Store(args.out, campaign, create=True)
+    try:
+        return _run(args, campaign, st)
+    finally:
+        st.unlock()
+
+
+def _run(args, campaign, st):
+    st.check_sources(sources(campaign, args.bin))
+    st.check_base(campaign)
+    for i, why in st.set_aside_bad(campaign["runs"]):
+        print(f"campaign: run {i}: {st.run_dir(i)}/row.json {why}: kept as row.json.bad, the run is flown again",
+              file=sys.stderr)
     modes = flight.mode_names(ROOT)
     pending = [i for i in range(campaign["runs"]) if not st.done(i)]
     already = campaign["runs"] - len(pending)
@@ -160,16 +234,15 @@ def _fly_pending(args, campaign, st, modes, pending, prog):
         for fut in as_completed(futures):
             i = index_of[fut.key]
             try:
-                result = flight.result_of(i, fut.result())
-            except Exception as e:  # KilledWorker: the run killed every worker it was given
-                result = {"index": i, "rc": -1, "files": {},
-                          "stderr": f"{type(e).__name__}: {e}"[-flight.LOG_TAIL_BYTES:]}
-            r = flight.row(campaign, modes, i, drawn[i], result)
-            if result["rc"] < 0:
-                what = "worker lost" if result["rc"] == -1 else "task error"
-                r["reason"] = f"{what}: {(result['stderr'].splitlines() or [''])[0][:200]}"
-                r["status"], r["passed"], r["why_not"] = "failed", False, "run failed"
-            st.write_result(i, result, r)
+                result, error = flight.result_of(i, fut.result()), None
+            except Exception as e:  # noqa: B902 (outcome_row tells a lost worker from a lost cluster)
+                result, error = None, e
+            r = outcome_row(campaign, modes, i, drawn[i], result, error)
+            if r is None:
+                print(f"\ncampaign: run {i} was interrupted from outside: not recorded, flown on resume",
+                      file=sys.stderr)
+                continue
+            st.write_result(i, result or {}, r)
             prog.update(r["status"] != "ok")
             fut.release()
     finally:
@@ -179,12 +252,14 @@ def _fly_pending(args, campaign, st, modes, pending, prog):
 
 
 def _finish(campaign, st):
+    fsw = st.sources().get("fsw")  # the re-fly commands fly the build the campaign flew
+    bin_dir = os.path.dirname(fsw["path"]) if fsw else None
     rows = st.rows(campaign["runs"])
     table = st.write_table(flight.columns(campaign), rows)
     html = report.write(campaign, rows, os.path.join(st.out, "report.html"),
-                        lambda i: refly_command(campaign["path"], i, st.out))
+                        lambda i: refly_command(campaign["path"], i, st.out, bin_dir))
     report.write_markdown(campaign, rows, os.path.join(st.out, "summary.md"),
-                          lambda i: refly_command(campaign["path"], i))
+                          lambda i: refly_command(campaign["path"], i, bin_dir=bin_dir))
     n_ok = sum(r["passed"] for r in rows)
     failed = sum(r["status"] != "ok" for r in rows)
     print(f"campaign {campaign['name']}: {len(rows)}/{campaign['runs']} runs, {failed} failed, "
@@ -197,6 +272,7 @@ def cmd_refly(args):
     if not 0 <= args.run < campaign["runs"]:
         print(f"campaign: --run {args.run}: not in [0, {campaign['runs']})", file=sys.stderr)
         return 2
+    st = store.Store(args.compare, campaign) if args.compare else None  # before flying: a typo stops here
     check_scenarios(campaign, args.bin, args.isolation)
     d, job = job_for(campaign, args.run, args.bin, args.isolation)
     result = flight.fly(job)
@@ -207,8 +283,7 @@ def cmd_refly(args):
             with open(os.path.join(args.keep, name), "w") as f:
                 f.write(text)
     print(json.dumps(r, indent=1))
-    if args.compare:
-        st = store.Store(args.compare, campaign)
+    if st is not None:
         if not st.done(args.run):
             print(f"campaign: {args.compare} has no row for run {args.run}", file=sys.stderr)
             return 1
@@ -224,7 +299,11 @@ def cmd_refly(args):
 
 def cmd_report(args):
     campaign = campaign_file.load(args.campaign)
-    _finish(campaign, store.Store(args.out, campaign))
+    st = store.Store(args.out, campaign)
+    for i, why in st.bad(campaign["runs"]):
+        print(f"campaign: run {i}: {st.run_dir(i)}/row.json {why}: left out (`run` sets it aside and flies "
+              "the run again)", file=sys.stderr)
+    _finish(campaign, st)
     return 0
 
 
@@ -257,6 +336,10 @@ def main(argv):
     except (campaign_file.CampaignError, store.StoreError) as e:
         print(f"campaign: {e}", file=sys.stderr)
         return 2
+    except ClusterLost as e:
+        print(f"\ncampaign: the Dask cluster was lost ({e}); the runs not back are not recorded, "
+              "run the same command to resume", file=sys.stderr)
+        return 3
     except KeyboardInterrupt:
         print("\ncampaign: interrupted; the finished runs are kept, run the same command to resume",
               file=sys.stderr)

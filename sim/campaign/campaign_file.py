@@ -203,6 +203,8 @@ def _dispersion(path, name, t):
     widths = d["half_width"] if dist == "uniform" else [s * d["bound"] for s in d["sigma"]]
     spread = "half_width" if dist == "uniform" else "bound sigma"
     for i, (m, w) in enumerate(zip(d["mean"], widths)):
+        if not math.isfinite(abs(m) + w):
+            _fail(path, f"{key}", t, f"|mean| + {spread} finite (component {i})")
         if name in ("mass_error", "inertia_error") and m - w <= -1.0:
             _fail(path, f"{key}", t, f"mean - {spread} > -1 (component {i}: the true value would not be positive)")
         if name == "thrust_scale_error" and abs(m) + w > MAX_THRUST_SCALE_ERROR:
@@ -241,6 +243,8 @@ def _fault(path, kind, t):
     f = {"probability": _number(path, f"{key}.probability", t["probability"], lo=0.0, hi=1.0),
          "start_s": _bounds(path, f"{key}.start_s", t["start_s"], 0.0),
          "duration_s": _bounds(path, f"{key}.duration_s", t["duration_s"], 0.0, lo_open=True)}
+    if not math.isfinite(f["start_s"][1] + f["duration_s"][1]):
+        _fail(path, key, t, "start_s[1] + duration_s[1] finite (the latest end of the window)")
     if kind == "thruster_stuck_on":  # the scenario's (0, 1]
         f["level"] = _bounds(path, f"{key}.level", t["level"], 0.0, hi=1.0, lo_open=True)
     if kind == "sensor_bias":

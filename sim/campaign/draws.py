@@ -90,6 +90,31 @@ def draw(campaign, index):
     return {"seed": noise_seed(campaign["seed"], index), "values": values, "faults": draw_faults(campaign, index)}
 
 
+def extreme(campaign, sign):
+    """A run's inputs with every dispersion at mean + sign x (half_width or bound sigma) and every
+    fault kind hit, at the latest (sign > 0) or earliest window, its largest or smallest level and
+    bias: with the base values, the ends of every scenario value a run can be given. The scenario's
+    checks are ranges per value, so a campaign whose two extremes sim accepts writes no run sim
+    refuses."""
+    values = {}
+    for name, d in campaign["dispersions"].items():
+        widths = d["half_width"] if d["dist"] == "uniform" else [s * d["bound"] for s in d["sigma"]]
+        values[name] = [m + sign * w for m, w in zip(d["mean"], widths)]
+    end = 1 if sign > 0 else 0
+    faults = []
+    for kind, f in campaign.get("faults", {}).items():
+        start = f["start_s"][end]
+        e = {"kind": kind, "follower": 1, "start": start, "end": start + f["duration_s"][end]}
+        if kind.startswith("thruster_"):
+            e["slot"] = 0 if kind == "thruster_stuck_off" else 1
+        if kind == "thruster_stuck_on":
+            e["level"] = f["level"][end]
+        if kind == "sensor_bias":
+            e["position_m"] = [sign * s * f["bound"] for s in f["sigma_m"]]
+        faults.append(e)
+    return {"seed": noise_seed(campaign["seed"], 0), "values": values, "faults": faults}
+
+
 def faults_text(faults):
     """A run's faults in one cell: 'thruster_stuck_off slot 3 [12.5, 40.1) s; sensor_bias ...'."""
     parts = []

@@ -12,6 +12,7 @@ import math
 import campaign_file
 import draws
 import stats
+import store
 
 SHOWN_FIGURES = ["e1_last5_m", "e2_last5_m", "e3_last5_deg", "e1_max_m", "e2_max_m", "e3_max_deg",
                  "delta_v_m_s", "energy_m2_s3", "saturations", "missed_steps"]
@@ -128,7 +129,10 @@ def severity(criteria, r):
         if k == "end_mode":
             worst = max(worst, 0.0 if r["end_mode"] == limit else math.inf)
         elif isinstance(r.get(k), (int, float)):
-            worst = max(worst, r[k] / limit if limit > 0 else (math.inf if r[k] > 0 else 0.0))
+            v = r[k]
+            if not math.isfinite(v):  # NaN fails its criterion (flight.judge): never ranked as best
+                return math.inf
+            worst = max(worst, v / limit if limit > 0 else (math.inf if v > 0 else 0.0))
     return worst
 
 
@@ -199,8 +203,7 @@ def write(campaign, rows, path, refly_cmd):
                    + f"<td class='l'>{html.escape(r.get('faults') or 'none')}</td>"
                    + f"<td class='l'>{html.escape(refly_cmd(r['run']))}</td></tr>")
     out.append("</table></body></html>\n")
-    with open(path, "w") as fh:
-        fh.write("\n".join(out))
+    store.atomic_write(path, "\n".join(out))  # a `report` beside a `run` never leaves half a page
     return path
 
 
@@ -227,6 +230,5 @@ def write_markdown(campaign, rows, path, refly_cmd):
     for r in sorted(rows, key=lambda r: -severity(crit, r))[:5]:
         out.append(f"| {r['run']} | {r['passed']} | {_fmt(severity(crit, r))} | {r.get('faults') or 'none'} "
                    f"| `{refly_cmd(r['run'])}` |")
-    with open(path, "w") as fh:
-        fh.write("\n".join(out) + "\n")
+    store.atomic_write(path, "\n".join(out) + "\n")
     return path

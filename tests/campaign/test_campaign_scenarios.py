@@ -88,6 +88,34 @@ def test_campaign_refuses_a_bad_base_scenario(bin_dir, work):
     check(not os.path.exists(out), "... before it makes its output directory (nothing flown)")
 
 
+def test_campaign_refuses_an_extreme_sim_refuses(bin_dir, work):
+    """A dispersion whose run 0 sim accepts but whose largest value it refuses: refused before
+    anything flies (else the runs drawn near that end would each fail alone)."""
+    d = os.path.join(work, "extreme")
+    os.makedirs(d, exist_ok=True)
+    limit = 1e6 / 6.5 - 1.0  # mass_error at which 6.5 kg (1 + e) reaches the scenario's 1e6 kg
+    body = '[campaign]\nname = "x"\nscenario = "{}"\nruns = 3\nseed = 13\n' \
+           '[dispersions.mass_error]\ndist = "uniform"\nhalf_width = 0.5\nmean = {!r}\n'
+    camp_path = os.path.join(d, "campaign.toml")
+    with open(camp_path, "w") as f:
+        f.write(body.format(os.path.join(SCENARIOS, "cho2013_sil.toml"), 0.0))
+    u0 = draws.draw(campaign_file.load(camp_path), 0)["values"]["mass_error"][0]  # run 0's offset
+    mean = limit - (u0 + 0.5) / 2  # run 0 below the limit, mean + half_width above it
+    with open(camp_path, "w") as f:
+        f.write(body.format(os.path.join(SCENARIOS, "cho2013_sil.toml"), mean))
+    c = campaign_file.load(camp_path)
+    path = write_run(work, c, 0)
+    check(flight.scenario_error(bin_dir, path) == "", f"run 0 (mass_error {mean + u0:.9g}) is read by sim")
+    out = os.path.join(d, "out")
+    p = subprocess.run([sys.executable, os.path.join(ROOT, "sim", "campaign", "campaign.py"), "run", camp_path,
+                        "--out", out, "--bin", bin_dir, "--workers", "1"], capture_output=True, text=True, timeout=120)
+    want = f"campaign: {camp_path}: the scenario written with every dispersion at mean + its spread"
+    check(p.returncode == 2 and want in p.stderr and "mass" in p.stderr,
+          f"the largest mass_error (sim refuses it) stops the campaign: exit {p.returncode}, "
+          f"{p.stderr.strip().splitlines()[-1:] or 'no message'}")
+    check(not os.path.exists(out), "... before it makes its output directory (nothing flown)")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--bin", required=True)
@@ -99,6 +127,7 @@ def main():
     test_written_scenarios_load(bin_dir, args.work)
     test_misspelt_key_refused(bin_dir, args.work)
     test_campaign_refuses_a_bad_base_scenario(bin_dir, args.work)
+    test_campaign_refuses_an_extreme_sim_refuses(bin_dir, args.work)
     print(f"{RESULTS['passed']} passed, {RESULTS['failed']} failed")
     return 1 if RESULTS["failed"] else 0
 

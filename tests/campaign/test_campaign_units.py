@@ -3,19 +3,30 @@
 published values, the per-run draws (reproducible, independent of the campaign size, inside their
 bounds, with the requested spread), the attitude dispersion against the rotation it should be, the
 knowledge errors in the scenario files, and the campaign file's refusals. No fsw/sim run."""
+import contextlib
+import io
+import json
 import math
 import os
+import shlex
+import shutil
+import socket
 import sys
 import tempfile
+import threading
 import tomllib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "sim", "campaign"))
 
+import campaign  # noqa: E402
 import campaign_file  # noqa: E402
 import draws  # noqa: E402
+import flight  # noqa: E402
+import report  # noqa: E402
 import stats  # noqa: E402
+import store  # noqa: E402
 
 RESULTS = {"passed": 0, "failed": 0}
 BASE = os.path.join(ROOT, "sim", "scenarios", "cho2013_sil.toml")
@@ -349,9 +360,292 @@ def test_toml_roundtrip():
     check(tomllib.loads(draws.dump_toml(x)) == x, "floats read back to the same doubles")
 
 
+# --- the campaign directory against a careless or hostile user ----------------------------------
+
+FAKE_BIN = {"sim": "#!/bin/sh\nexit 0\n", "fsw": "#!/bin/sh\nexit 0\n"}  # sim --print-followers accepts
+
+
+def work_dir():
+    d = tempfile.mkdtemp(prefix="campaign-units-")
+    shutil.copy(BASE, os.path.join(d, "cho2013_sil.toml"))
+    shutil.copy(os.path.join(ROOT, "sim", "scenarios", "cho2013.toml"), os.path.join(d, "cho2013.toml"))
+    os.makedirs(os.path.join(d, "bin"))
+    for name, text in FAKE_BIN.items():
+        with open(os.path.join(d, "bin", name), "w") as f:
+            f.write(text)
+        os.chmod(os.path.join(d, "bin", name), 0o755)
+    return d
+
+
+def campaign_in(d, runs=2, name="c.toml", body=""):
+    """A campaign file in d on d's copy of the base scenario: (path, loaded campaign)."""
+    path = os.path.join(d, name)
+    with open(path, "w") as f:
+        f.write(f'[campaign]\nname = "u"\nscenario = "cho2013_sil.toml"\nruns = {runs}\nseed = 5\n' + body)
+    return path, campaign_file.load(path)
+
+
+def fake_row(c, i):
+    d = draws.draw(c, i)
+    return flight.row(c, flight.mode_names(ROOT), i, d, {"rc": 0, "files": {}, "stderr": ""})
+
+
+def finished(d, c, out, runs):
+    """out as a campaign run finished it: inputs, rows and sources of every run."""
+    st = store.Store(out, c, create=True)
+    st.check_sources(campaign.sources(c, os.path.join(d, "bin")))
+    for i in range(runs):
+        st.write_inputs(i, draws.draw(c, i), draws.scenario_files(c, draws.draw(c, i)))
+        st.write_result(i, {"files": {}}, fake_row(c, i))
+    st.unlock()
+    return st
+
+
+def finished_campaign(runs=2):
+    """A work dir with a campaign of `runs` runs, finished in d/out: (d, campaign file, campaign,
+    out, its Store)."""
+    d = work_dir()
+    path, c = campaign_in(d, runs=runs)
+    out = os.path.join(d, "out")
+    return d, path, c, out, finished(d, c, out, runs)
+
+
+def cli(argv):
+    """campaign.main(argv): (exit status, stderr)."""
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        try:
+            rc = campaign.main(argv)
+        except Exception as e:  # a traceback instead of a clear error
+            rc = f"{type(e).__name__}: {e}"
+    return rc, err.getvalue()
+
+
+def listing(d):
+    return sorted(os.path.relpath(os.path.join(a, f), d) for a, _, fs in os.walk(d) for f in fs)
+
+
+def test_out_dir_not_a_campaign():
+    d = work_dir()
+    path, c = campaign_in(d)
+    user = os.path.join(d, "mine")
+    os.makedirs(user)
+    with open(os.path.join(user, "results.csv"), "w") as f:
+        f.write("my own table\n")
+    rc, err = cli(["run", path, "--out", user, "--bin", os.path.join(d, "bin")])
+    check(rc == 2 and f"{user}: not empty and not a campaign directory" in err,
+          f"run into a non-empty folder without campaign.toml refused (exit {rc}): {err.strip()[-160:]}")
+    check(listing(user) == ["results.csv"] and open(os.path.join(user, "results.csv")).read() == "my own table\n",
+          f"nothing written there, the user's file untouched: {listing(user)}")
+    a_file = os.path.join(d, "a_file")
+    open(a_file, "w").close()
+    rc, err = cli(["run", path, "--out", a_file, "--bin", os.path.join(d, "bin")])
+    check(rc == 2 and f"{a_file}: not a directory" in err, f"--out naming a file refused (exit {rc}): {err.strip()[-120:]}")
+    missing = os.path.join(d, "typo")
+    rc, err = cli(["report", path, "--out", missing])
+    check(rc == 2 and f"{missing}: not a campaign directory" in err and not os.path.exists(missing),
+          f"report of a folder that does not exist refused, nothing created (exit {rc})")
+    rc, err = cli(["refly", path, "--run", "0", "--compare", missing, "--bin", os.path.join(d, "nobin")])
+    check(rc == 2 and f"{missing}: not a campaign directory" in err and not os.path.exists(missing),
+          f"refly --compare of a folder that does not exist refused before flying, nothing created: {err.strip()[-120:]}")
+    shutil.rmtree(d)
+
+
+def test_rows_on_resume():
+    d, path, c, out, st = finished_campaign(6)
+    rd = st.run_dir
+    whole = open(os.path.join(rd(1), "row.json")).read()
+    bad = {1: whole[:len(whole) // 2],                      # cut mid-write (no atomic rename)
+           2: "\x00\xff garbage",                          # not JSON
+           3: whole.replace('"run": 1', '"run": 0'),         # run 0's row again, in run 3's place
+           4: json.dumps({"run": 4})}                       # a row of another table
+    for i, text in bad.items():
+        with open(os.path.join(rd(i), "row.json"), "w") as f:
+            f.write(text)
+    os.makedirs(rd(25))                                     # a run the campaign does not have
+    shutil.copy(os.path.join(rd(5), "row.json"), os.path.join(rd(25), "row.json"))
+    st = store.Store(out, c, create=True)
+    rows = st.rows(6)
+    check([r["run"] for r in rows] == [0, 5], f"only the valid rows read, none twice, none beyond runs: "
+          f"{[r['run'] for r in rows]}")
+    check([st.done(i) for i in range(6)] == [True, False, False, False, False, True],
+          "a truncated, garbage, duplicate or foreign row is not a finished run (flown again)")
+    aside = st.set_aside_bad(6)
+    check([i for i, _ in aside] == [1, 2, 3, 4] and all(why for _, why in aside), f"set aside with a reason: {aside}")
+    check(all(open(os.path.join(rd(i), "row.json.bad")).read() == bad[i] for i in bad)
+          and not any(os.path.exists(os.path.join(rd(i), "row.json")) for i in bad),
+          "each bad row kept byte for byte as row.json.bad, nothing lost")
+    st.write_result(1, {"files": {}}, fake_row(c, 1))
+    check(st.done(1) and json.dumps(st.row(1)) == json.dumps(fake_row(c, 1)), "run 1 flown again: its new row is read")
+    check(not any(f.startswith("row.json.tmp") for i in range(6) for f in os.listdir(rd(i))),
+          "no temporary file left by the row writes")
+    st.unlock()
+    shutil.rmtree(d)
+
+
+def test_two_runners_one_folder():
+    d, path, c, out, _ = finished_campaign()
+    first = store.Store(out, c, create=True)   # another runner holds the folder
+    table = os.path.join(out, "results.csv")
+    rc, err = cli(["run", path, "--out", out, "--bin", os.path.join(d, "bin")])
+    check(rc == 2 and f"{out}: in use by another campaign.py (pid {os.getpid()})" in err and not os.path.exists(table),
+          f"a second runner on the same folder refused, nothing written (exit {rc}): {err.strip()[-160:]}")
+    first.unlock()
+    rc, err = cli(["run", path, "--out", out, "--bin", os.path.join(d, "bin")])
+    check(rc == 0 and os.path.exists(table), f"once the first one is done, the same command runs (exit {rc})")
+    summary = open(os.path.join(out, "summary.md")).read()
+    check(f"--bin {shlex.quote(os.path.relpath(os.path.join(d, 'bin'), ROOT))}" in summary,
+          "the report's re-fly commands fly the campaign's --bin")
+    shutil.rmtree(d)
+
+
+def test_resume_after_inputs_changed():
+    d, path, c, out, _ = finished_campaign()
+    bin_dir = os.path.join(d, "bin")
+    rc, err = cli(["run", path, "--out", out, "--bin", bin_dir])
+    check(rc == 0, f"the same campaign again: accepted (exit {rc}) {err.strip()[-200:]}")
+    paper = os.path.join(d, "cho2013.toml")
+    text = open(paper).read()
+    with open(paper, "w") as f:
+        f.write(text.replace("mass = 6.5", "mass = 6.6", 1))
+    rc, err = cli(["run", path, "--out", out, "--bin", bin_dir])
+    check(rc == 2 and "the base scenario or its paper file changed" in err,
+          f"the paper file changed after the campaign started: refused (exit {rc}): {err.strip()[-200:]}")
+    with open(paper, "w") as f:
+        f.write(text + "# a comment changes no run\n")
+    rc, err = cli(["run", path, "--out", out, "--bin", bin_dir])
+    check(rc == 0, f"a comment added to the paper file changes no run: accepted (exit {rc}) {err.strip()[-200:]}")
+    with open(os.path.join(bin_dir, "fsw"), "a") as f:
+        f.write("# rebuilt\n")
+    rc, err = cli(["run", path, "--out", out, "--bin", bin_dir])
+    check(rc == 2 and f"{os.path.join(bin_dir, 'fsw')} differs from the build" in err,
+          f"another fsw build than the campaign's: refused (exit {rc}): {err.strip()[-200:]}")
+    with open(os.path.join(bin_dir, "fsw"), "w") as f:
+        f.write(FAKE_BIN["fsw"])
+    moved = os.path.join(d, "elsewhere")   # the same campaign file's bytes, next to another base scenario
+    os.makedirs(moved)
+    shutil.copy(path, moved)
+    shutil.copy(paper, moved)
+    with open(os.path.join(moved, "cho2013_sil.toml"), "w") as f:
+        f.write(open(BASE).read().replace("step_timeout_ms = 2000", "step_timeout_ms = 3000"))
+    rc, err = cli(["run", os.path.join(moved, "c.toml"), "--out", out, "--bin", bin_dir])
+    check(rc == 2 and "the base scenario or its paper file changed" in err,
+          f"the same campaign file next to another base scenario: refused (exit {rc}): {err.strip()[-200:]}")
+    shutil.rmtree(d)
+
+
+def test_refly_command_quoted():
+    d = tempfile.mkdtemp(prefix="campaign units $(touch pwned) ; ")
+    path = os.path.join(d, "my campaign 'x'.toml")
+    out = os.path.join(d, "out dir")
+    bin_dir = os.path.join(d, "b in")
+    cmd = campaign.refly_command(path, 7, out, bin_dir)
+    argv = shlex.split(cmd)
+    check(argv[argv.index("refly") + 1] == os.path.relpath(path, ROOT) and argv[argv.index("--compare") + 1]
+          == os.path.relpath(out, ROOT) and argv[argv.index("--run") + 1] == "7", f"re-fly command quoted: {cmd}")
+    check(argv[argv.index("--bin") + 1] == os.path.relpath(bin_dir, ROOT), "re-fly command names the campaign's --bin")
+    check("--bin" not in campaign.refly_command(path, 7, out, campaign.DEFAULT_BIN),
+          "the default --bin is left out")
+    shutil.rmtree(d)
+
+
+def test_report_nan_and_markup():
+    c = load_text(campaign_text('[criteria]\ne1_max_m = 0.5\n').replace('name = "t"', 'name = "<b>x</b>&"'))
+    rows = []
+    for i, e1 in enumerate([0.1, float("nan"), float("inf"), 0.2]):
+        r = fake_row(c, i)
+        r.update(status="ok", reason="", e1_max_m=e1)
+        r["why_not"] = flight.judge(c["criteria"], r)
+        r["passed"] = r["why_not"] == ""
+        rows.append(r)
+    check([report.severity(c["criteria"], r) for r in rows][1:3] == [math.inf, math.inf],
+          "a NaN or infinite figure is the worst severity (never ranked as the best run)")
+    with tempfile.TemporaryDirectory() as d:
+        p = report.write(c, rows, os.path.join(d, "r.html"), lambda i: f"refly <{i}>")
+        html = open(p).read()
+        worst = html[html.index("Worst runs"):]
+        check("<b>x</b>" not in html and "&lt;b&gt;x&lt;/b&gt;&amp;" in html and "refly &lt;1&gt;" in html,
+              "the campaign name and the command are escaped in the report")
+        check(worst.index("<tr><td>1</td>") < worst.index("<tr><td>0</td>")
+              and worst.index("<tr><td>2</td>") < worst.index("<tr><td>3</td>"),
+              "the NaN and inf runs are listed before the finite ones among the worst runs")
+
+
+def test_fault_window_finite():
+    check(refused(campaign_text("[faults.sensor_dropout]\nprobability = 0.5\nstart_s = [0.0, 1e308]\n"
+                                "duration_s = [1.0, 1e308]\n"), ["[faults.sensor_dropout]", "finite"]),
+          "a fault window whose end overflows to inf refused")
+
+
+def _garbage_server():
+    """A TCP port on 127.0.0.1 that answers every connection with an HTTP error: not a scheduler."""
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(4)
+
+    def serve():
+        for _ in range(4):
+            try:
+                conn, _ = srv.accept()
+            except OSError:
+                return
+            conn.sendall(b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n" * 4)
+            conn.close()
+    threading.Thread(target=serve, daemon=True).start()
+    return srv
+
+
+def test_scheduler_address():
+    closed = socket.socket()
+    closed.bind(("127.0.0.1", 0))
+    port = closed.getsockname()[1]
+    closed.close()                    # nothing listens there
+    srv = _garbage_server()
+    for addr in ("bogus", "tcp://127.0.0.1", f"tcp://127.0.0.1:{port}", f"tcp://127.0.0.1:{srv.getsockname()[1]}"):
+        try:
+            client = campaign.connect(addr, timeout_s=3)
+            client.close()
+            err = "connected"
+        except campaign_file.CampaignError as e:
+            err = str(e)
+        except BaseException as e:  # noqa: B902 (a traceback, a MemoryError: what the user would get)
+            err = f"uncaught {type(e).__name__}"
+        check(err.startswith(f"--scheduler {addr}: "), f"--scheduler {addr}: a clear error: {err[:160]}")
+    srv.close()
+
+
+def test_run_outcomes():
+    """What a finished future becomes: a row, or nothing recorded (flown again on resume)."""
+    import distributed
+
+    class Worker:  # the scheduler's WorkerState, as KilledWorker names it
+        address = "tcp://127.0.0.1:4711"
+    c = load_text(campaign_text(""))
+    modes = flight.mode_names(ROOT)
+    d = draws.draw(c, 3)
+    killed = campaign.outcome_row(c, modes, 3, d, error=distributed.KilledWorker("run-00003", Worker(), 3))
+    check(killed["status"] == "failed" and killed["reason"].startswith("worker lost"), f"KilledWorker: {killed['reason']}")
+    try:
+        campaign.outcome_row(c, modes, 3, d, error=distributed.client.FutureCancelledError("run-00003", "x"))
+        lost = "recorded"
+    except campaign.ClusterLost as e:
+        lost = str(e)
+    check(lost != "recorded", f"a future cancelled (the scheduler lost) is not recorded as a failed run: {lost}")
+    summary = json.dumps({"interrupted": True, "steps_done": 10, "steps_planned": 1210, "fsw_lost": False,
+                          "missed_steps": 0})
+    r = campaign.outcome_row(c, modes, 3, d, result={"index": 3, "rc": 130, "stderr": "", "files":
+                                                      {"summary.json": summary}})
+    check(r is None, "a run interrupted from outside (SIGINT/SIGTERM of its sim) is not recorded")
+    r = campaign.outcome_row(c, modes, 3, d, result={"index": 3, "rc": 124, "stderr": "", "files": {}})
+    check(r["status"] == "failed" and r["reason"].startswith("timeout"), "a run's own timeout is a failed row")
+
+
 if __name__ == "__main__":
     for name, fn in list(globals().items()):
         if name.startswith("test_") and callable(fn):
-            fn()
+            try:
+                fn()
+            except Exception as e:  # one test's crash is its failure; the others still run
+                check(False, f"{name} raised {type(e).__name__}: {e}")
     print(f"{RESULTS['passed']} passed, {RESULTS['failed']} failed")
     sys.exit(1 if RESULTS["failed"] else 0)
