@@ -273,6 +273,8 @@ def cmd_refly(args):
         print(f"campaign: --run {args.run}: not in [0, {campaign['runs']})", file=sys.stderr)
         return 2
     st = store.Store(args.compare, campaign) if args.compare else None  # before flying: a typo stops here
+    if args.keep:
+        _keep_dir(args.keep)
     check_scenarios(campaign, args.bin, args.isolation)
     d, job = job_for(campaign, args.run, args.bin, args.isolation)
     result = flight.fly(job)
@@ -307,6 +309,33 @@ def cmd_report(args):
     return 0
 
 
+MAX_WORKERS = 4096
+
+
+def _count(lo, hi):
+    """argparse type: an integer in [lo, hi] (--workers -5 made a cluster of no worker: a hang)."""
+    def parse(text):
+        try:
+            v = int(text)
+        except ValueError:
+            v = None
+        if v is None or not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(f"{text!r}: accepted: an integer in [{lo}, {hi}]")
+        return v
+    return parse
+
+
+def _keep_dir(path):
+    """refly --keep: a new or empty folder, or one a --keep filled before (only its file names):
+    the run's files never overwrite a user's scenario.toml or summary.json."""
+    ours = set(flight.RESULT_FILES) | {"scenario.toml", "paper.toml", "fsw.log", "sim.log"}
+    if os.path.exists(path) and not os.path.isdir(path):
+        raise store.StoreError(f"--keep {path}: not a directory")
+    if os.path.isdir(path) and not set(os.listdir(path)) <= ours:
+        raise store.StoreError(f"--keep {path}: holds other files than a kept run's ({', '.join(sorted(ours))}); "
+                               "give a new or empty folder")
+
+
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -318,9 +347,10 @@ def main(argv):
                        help="auto: a network namespace per run as root, else LCM URLs unique to the run")
     run = sub.choices["run"]
     run.add_argument("--out", required=True)
-    run.add_argument("--workers", type=int, default=0, help="LocalCluster size (default: the cores)")
+    run.add_argument("--workers", type=_count(0, MAX_WORKERS), default=0,
+                     help="LocalCluster size (default 0: the cores)")
     run.add_argument("--scheduler", default="", help="an existing Dask scheduler, e.g. tcp://HOST:8786")
-    run.add_argument("--allowed-failures", type=int, default=3,
+    run.add_argument("--allowed-failures", type=_count(0, 100), default=3,
                      help="worker deaths a run may cause before it is recorded as failed")
     refly = sub.choices["refly"]
     refly.add_argument("--run", type=int, required=True)

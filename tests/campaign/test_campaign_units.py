@@ -416,6 +416,8 @@ def cli(argv):
     with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
         try:
             rc = campaign.main(argv)
+        except SystemExit as e:  # argparse's refusal
+            rc = e.code
         except Exception as e:  # a traceback instead of a clear error
             rc = f"{type(e).__name__}: {e}"
     return rc, err.getvalue()
@@ -448,6 +450,26 @@ def test_out_dir_not_a_campaign():
     rc, err = cli(["refly", path, "--run", "0", "--compare", missing, "--bin", os.path.join(d, "nobin")])
     check(rc == 2 and f"{missing}: not a campaign directory" in err and not os.path.exists(missing),
           f"refly --compare of a folder that does not exist refused before flying, nothing created: {err.strip()[-120:]}")
+    shutil.rmtree(d)
+
+
+def test_options_out_of_range():
+    d = work_dir()
+    path, _ = campaign_in(d)
+    out = os.path.join(d, "out")
+    for opt, v in (("--workers", "-5"), ("--workers", "1e3"), ("--allowed-failures", "-1")):
+        rc, err = cli(["run", path, "--out", out, "--bin", os.path.join(d, "bin"), opt, v])
+        check(rc == 2 and f"{opt}: '{v}': accepted: an integer in [0, " in err and not os.path.exists(out),
+              f"{opt} {v} refused before anything starts (a cluster of no worker waited forever): {err.strip()[-100:]}")
+    keep = os.path.join(d, "keep")
+    os.makedirs(keep)
+    with open(os.path.join(keep, "scenario.toml"), "w") as f:
+        f.write("# mine\n")
+    with open(os.path.join(keep, "notes.txt"), "w") as f:
+        f.write("mine\n")
+    rc, err = cli(["refly", path, "--run", "0", "--keep", keep, "--bin", os.path.join(d, "bin")])
+    check(rc == 2 and f"--keep {keep}: holds other files" in err and open(os.path.join(keep, "scenario.toml")).read()
+          == "# mine\n", f"refly --keep into a user's folder refused, its scenario.toml untouched (exit {rc})")
     shutil.rmtree(d)
 
 
