@@ -4,7 +4,8 @@ them (fsw -c SCENARIO --can lcm, then sim -s SCENARIO --can lcm --summary --timi
 every other run:
   as root: in a network namespace of its own (unshare(CLONE_NEWNET), loopback up with multicast
            routed to it, as tests/ground/run_in_netns.sh), on the default LCM URLs;
-  otherwise: on LCM URLs unique to the run (--lcm-port-base: two multicast groups and ports).
+  otherwise: on LCM URLs of a slot no other pair on this host holds (claim_slot: two multicast
+           groups and ports; --lcm-port-base is the slot tried first, the run index).
 fsw and sim die with this process (PR_SET_PDEATHSIG), so a worker that dies leaves no run behind.
 
     fly_pair.py --bin build/release/bin --scenario RUN/scenario.toml --out RUN [--timeout-s S]
@@ -14,11 +15,13 @@ Writes RUN/{summary.json,timing.json,fsw.log,sim.log,exit.json}; exits with sim'
 """
 import argparse
 import ctypes
+import fcntl
 import json
 import os
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 
 CLONE_NEWNET = 0x40000000
@@ -40,13 +43,43 @@ def enter_private_network():
         subprocess.run(cmd, check=True, capture_output=True)
 
 
-def unique_urls(port_base):
-    """Two LCM URLs of their own for a run that shares the host's network (not root)."""
-    g = port_base % 60000
+# A slot: a pair of LCM URLs (ports 10000 + 2 s and 10001 + 2 s) on the host's loopback (TTL 0).
+NUM_SLOTS = 25000
+SLOT_DIR = os.path.join(tempfile.gettempdir(), "fsw-campaign-lcm-slots")
+
+
+def unique_urls(slot):
+    """The two LCM URLs of a slot in [0, NUM_SLOTS): groups and ports of their own."""
+    g = slot % NUM_SLOTS
     a, b = 1 + (g // 250) % 250, 1 + g % 250
-    sensors = f"udpm://239.254.{a}.{b}:{10000 + (2 * g) % 50000}?ttl=0"
-    fsw_out = f"udpm://239.253.{a}.{b}:{10001 + (2 * g) % 50000}?ttl=0"
+    sensors = f"udpm://239.254.{a}.{b}:{10000 + 2 * g}?ttl=0"
+    fsw_out = f"udpm://239.253.{a}.{b}:{10001 + 2 * g}?ttl=0"
     return sensors, fsw_out
+
+
+def claim_slot(preferred):
+    """(slot, fd): the first slot from `preferred` on that no other process on this host holds,
+    held (flock on SLOT_DIR/<slot>) until fd is closed or this process ends, however it ends.
+    Two pairs on one slot hear each other's packets: two campaigns flown at once (run k of each)
+    or a run re-flown beside its campaign would fly on each other's commands."""
+    os.makedirs(SLOT_DIR, exist_ok=True)
+    try:
+        os.chmod(SLOT_DIR, 0o1777)  # every user's pairs share the host's ports
+    except PermissionError:
+        pass  # made by another user, who set it
+    for k in range(NUM_SLOTS):
+        slot = (preferred + k) % NUM_SLOTS
+        path = os.path.join(SLOT_DIR, str(slot))
+        try:
+            fd = os.open(path, os.O_RDONLY | os.O_CREAT, 0o444)
+        except PermissionError:
+            continue
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            return slot, fd
+        except BlockingIOError:
+            os.close(fd)
+    raise OSError(f"all {NUM_SLOTS} LCM URL slots of {SLOT_DIR} are held")
 
 
 def stop(proc, grace_s):
@@ -88,7 +121,8 @@ def main(argv):
     if isolation == "netns":
         enter_private_network()
     else:
-        sensors, fsw_out = unique_urls(a.lcm_port_base)
+        slot, _held = claim_slot(a.lcm_port_base)  # held until this process ends (fsw and sim with it)
+        sensors, fsw_out = unique_urls(slot)
         fsw_cmd += ["--lcm-url", sensors, "--lcm-url-out", fsw_out]
         sim_cmd += ["--lcm-url", sensors, "--lcm-url-fsw", fsw_out]
     t0 = time.monotonic()

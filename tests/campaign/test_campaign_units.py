@@ -24,6 +24,7 @@ import campaign  # noqa: E402
 import campaign_file  # noqa: E402
 import draws  # noqa: E402
 import flight  # noqa: E402
+import fly_pair  # noqa: E402
 import report  # noqa: E402
 import stats  # noqa: E402
 import store  # noqa: E402
@@ -471,6 +472,27 @@ def test_options_out_of_range():
     check(rc == 2 and f"--keep {keep}: holds other files" in err and open(os.path.join(keep, "scenario.toml")).read()
           == "# mine\n", f"refly --keep into a user's folder refused, its scenario.toml untouched (exit {rc})")
     shutil.rmtree(d)
+
+
+def test_lcm_slots():
+    """--isolation url: two pairs flown at once with the same run index (two campaigns, or a re-fly
+    beside its campaign) flew on each other's packets (measured: one run timed out after 30 steps,
+    the other finished with other figures than alone). Now each pair holds a slot of its own."""
+    base = 4711
+    first, fd1 = fly_pair.claim_slot(base)
+    second, fd2 = fly_pair.claim_slot(base)
+    check(first == base and second != first, f"run {base} twice at once: slots {first} and {second}")
+    check(set(fly_pair.unique_urls(first)).isdisjoint(fly_pair.unique_urls(second))
+          and len({u.split(":")[-1] for u in fly_pair.unique_urls(first) + fly_pair.unique_urls(second)}) == 4,
+          "the two slots' URLs share no group and no port")
+    os.close(fd1)
+    again, fd3 = fly_pair.claim_slot(base)
+    check(again == base, "a slot is free again once its pair ends")
+    last, fd4 = fly_pair.claim_slot(fly_pair.NUM_SLOTS - 1)
+    ports = [int(u.split(":")[-1].split("?")[0]) for u in fly_pair.unique_urls(last)]
+    check(ports == [59998, 59999], f"the last slot's ports {ports} stay below 60000")
+    for fd in (fd2, fd3, fd4):
+        os.close(fd)
 
 
 def test_rows_on_resume():
