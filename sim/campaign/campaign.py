@@ -160,8 +160,15 @@ def _client(args):
     if args.scheduler:
         return connect(args.scheduler), None
     n = args.workers or os.cpu_count() or 1
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
-                           host="127.0.0.1")
+    # Ctrl-C reaches the whole process group: only this process is to act on it (it closes the
+    # cluster). Worker processes started with SIGINT ignored keep it ignored, instead of each
+    # printing a KeyboardInterrupt traceback over the runner's message.
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
+                               host="127.0.0.1")
+    finally:
+        signal.signal(signal.SIGINT, previous)
     return Client(cluster), cluster
 
 

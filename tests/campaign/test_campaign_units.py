@@ -495,6 +495,26 @@ def test_lcm_slots():
         os.close(fd)
 
 
+def test_local_workers_ignore_sigint():
+    """Ctrl-C reaches the whole process group; the LocalCluster's workers printed a KeyboardInterrupt
+    traceback each over the runner's "interrupted" message. They start with SIGINT ignored; the
+    runner keeps its own handler (it closes the cluster)."""
+    import argparse
+    import signal
+    client, cluster = campaign._client(argparse.Namespace(scheduler="", workers=1, allowed_failures=3))
+    try:
+        ignored = []
+        for pid in client.run(os.getpid).values():
+            with open(f"/proc/{pid}/status") as f:
+                mask = int(next(line for line in f if line.startswith("SigIgn:")).split()[1], 16)
+            ignored.append(bool(mask & (1 << (signal.SIGINT - 1))))
+    finally:
+        client.close()
+        cluster.close()
+    check(ignored == [True], f"the LocalCluster's worker ignores SIGINT: {ignored}")
+    check(signal.getsignal(signal.SIGINT) is signal.default_int_handler, "the runner keeps its SIGINT handler")
+
+
 def test_rows_on_resume():
     d, path, c, out, st = finished_campaign(6)
     rd = st.run_dir
