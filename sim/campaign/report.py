@@ -136,6 +136,16 @@ def severity(criteria, r):
     return worst
 
 
+def figure_summary(rows, f):
+    """(percentiles {50, 95, 99}, max, label) of figure f. Percentiles over the finite values; a
+    completed run whose value is not finite is counted in the label, and +inf is the max, so a
+    diverged run never disappears from the table."""
+    v = [x for x in _col(rows, f) if math.isfinite(x)]
+    odd = [x for r, x in zip(rows, _col(rows, f)) if r["status"] == "ok" and not math.isfinite(x)]
+    top = math.inf if math.inf in odd else (max(v) if v else math.nan)
+    return stats.percentiles(v), top, f + (f" ({len(odd)} runs not finite: left out)" if odd else "")
+
+
 def influences(rows, disp_cols, fig_cols):
     pairs = []
     for f in fig_cols:
@@ -174,10 +184,9 @@ def write(campaign, rows, path, refly_cmd):
     out.append("<h2>Percentiles</h2><table><tr><th>figure</th><th>p50</th><th>p95</th><th>p99</th><th>max</th>"
                "<th>limit</th></tr>")
     for f in figs:
-        v = [x for x in _col(rows, f) if math.isfinite(x)]
-        p = stats.percentiles(v)
-        out.append(f"<tr><td class='l'>{f}</td>" + "".join(f"<td>{_fmt(p[q])}</td>" for q in (50, 95, 99))
-                   + f"<td>{_fmt(max(v) if v else float('nan'))}</td><td>{_fmt(crit.get(f, ''))}</td></tr>")
+        p, top, label = figure_summary(rows, f)
+        out.append(f"<tr><td class='l'>{label}</td>" + "".join(f"<td>{_fmt(p[q])}</td>" for q in (50, 95, 99))
+                   + f"<td>{_fmt(top)}</td><td>{_fmt(crit.get(f, ''))}</td></tr>")
     out.append("</table><p>Percentiles by linear interpolation between order statistics (numpy's default).</p>")
     out.append("<h2>Distributions</h2>")
     for f in figs:
@@ -221,10 +230,9 @@ def write_markdown(campaign, rows, path, refly_cmd):
                                       for k, v in crit.items()) or "none") + ".", "",
            "| figure | p50 | p95 | p99 | max | limit |", "|---|---|---|---|---|---|"]
     for f in SHOWN_FIGURES:
-        v = [x for x in _col(rows, f) if math.isfinite(x)]
-        p = stats.percentiles(v)
-        out.append(f"| `{f}` | " + " | ".join(_fmt(p[q]) for q in (50, 95, 99))
-                   + f" | {_fmt(max(v) if v else float('nan'))} | {_fmt(crit.get(f, '')) if f in crit else ''} |")
+        p, top, label = figure_summary(rows, f)
+        out.append(f"| `{label}` | " + " | ".join(_fmt(p[q]) for q in (50, 95, 99))
+                   + f" | {_fmt(top)} | {_fmt(crit.get(f, '')) if f in crit else ''} |")
     out += ["", "Worst runs (largest value/limit over the criteria):", "",
             "| run | passed | value/limit | faults | re-fly |", "|---|---|---|---|---|"]
     for r in sorted(rows, key=lambda r: -severity(crit, r))[:5]:

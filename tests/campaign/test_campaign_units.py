@@ -630,6 +630,14 @@ def test_report_nan_and_markup():
         worst = html[html.index("Worst runs"):]
         check("<b>x</b>" not in html and "&lt;b&gt;x&lt;/b&gt;&amp;" in html and "refly &lt;1&gt;" in html,
               "the campaign name and the command are escaped in the report")
+        pct = html[html.index("<h2>Percentiles"):html.index("<h2>Distributions")]
+        row = pct[pct.index("<td class='l'>e1_max_m"):].split("</tr>")[0]
+        check("e1_max_m (2 runs not finite: left out)" in row and row.count("<td>") == 5
+              and row.split("<td>")[4].startswith("inf"), f"the percentile table counts the NaN and inf runs and "
+              f"its max is inf: {row}")
+        md = report.write_markdown(c, rows, os.path.join(d, "s.md"), lambda i: "refly")
+        check("| `e1_max_m (2 runs not finite: left out)` | 0.15 | 0.195 | 0.199 | inf | 0.5 |" in open(md).read(),
+              "the Markdown table the same (p50/p95/p99 of 0.1 and 0.2)")
         check(worst.index("<tr><td>1</td>") < worst.index("<tr><td>0</td>")
               and worst.index("<tr><td>2</td>") < worst.index("<tr><td>3</td>"),
               "the NaN and inf runs are listed before the finite ones among the worst runs")
