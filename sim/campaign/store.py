@@ -11,7 +11,7 @@
     OUT/results.csv                  one row per finished run, in run order
 A run without a valid row.json is flown again on resume; a run with one never is. A row.json that
 is not this run's row of this campaign (cut short, garbage, another run's, another table's) is set
-aside as row.json.bad, kept as it was, and the run flown again.
+aside as row.json.bad (.bad.1, ... when that exists), kept as it was, and the run flown again.
 """
 import csv
 import fcntl
@@ -45,6 +45,15 @@ def _cell(v):
     if isinstance(v, bool):
         return "true" if v else "false"
     return "" if v is None else str(v)
+
+
+def _free_name(path):
+    """path, else path.1, path.2, ...: the first that does not exist (an earlier one is kept)."""
+    name, k = path, 0
+    while os.path.exists(name):
+        k += 1
+        name = f"{path}.{k}"
+    return name
 
 
 def sha256_of(path):
@@ -171,7 +180,7 @@ class Store:
         out = self.bad(runs)
         for i, _ in out:
             path = os.path.join(self.run_dir(i), "row.json")
-            os.replace(path, path + ".bad")
+            os.replace(path, _free_name(path + ".bad"))
         return out
 
     def check_inputs(self, index, files):

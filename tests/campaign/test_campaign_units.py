@@ -539,6 +539,12 @@ def test_rows_on_resume():
     check(all(open(os.path.join(rd(i), "row.json.bad")).read() == bad[i] for i in bad)
           and not any(os.path.exists(os.path.join(rd(i), "row.json")) for i in bad),
           "each bad row kept byte for byte as row.json.bad, nothing lost")
+    with open(os.path.join(rd(2), "row.json"), "w") as f:
+        f.write("cut again")
+    check(st.set_aside_bad(6) == [(2, "unreadable: Expecting value: line 1 column 1 (char 0)")]
+          and open(os.path.join(rd(2), "row.json.bad")).read() == bad[2]
+          and open(os.path.join(rd(2), "row.json.bad.1")).read() == "cut again",
+          "a second bad row of a run is kept beside the first (row.json.bad.1)")
     st.write_result(1, {"files": {}}, fake_row(c, 1))
     check(st.done(1) and json.dumps(st.row(1)) == json.dumps(fake_row(c, 1)), "run 1 flown again: its new row is read")
     check(not any(f.startswith("row.json.tmp") for i in range(6) for f in os.listdir(rd(i))),
