@@ -222,36 +222,54 @@ def _run(args, campaign, st):
     return _finish(campaign, st)
 
 
+# Runs submitted and not yet back, per worker (at least MIN_IN_FLIGHT): the cluster is kept busy
+# while the client holds a bounded number of jobs and records every result as it comes, instead
+# of preparing and submitting all runs (10^6: about an hour and gigabytes) before the first row.
+IN_FLIGHT_PER_WORKER = 4
+MIN_IN_FLIGHT = 256
+
+
 def _fly_pending(args, campaign, st, modes, pending, prog):
     from dask.distributed import as_completed
     import subprocess
     client, cluster = _client(args)
-    drawn = {}
-    futures = []
+    drawn, index_of = {}, {}
+    todo = iter(pending)
+    done = as_completed()
+
+    def submit_next():
+        i = next(todo, None)
+        if i is None:
+            return
+        d, job = job_for(campaign, i, args.bin, args.isolation)
+        st.write_inputs(i, d, job["files"])
+        drawn[i] = d
+        # The workers need this checkout (fsw, sim, sim/campaign) at the same path.
+        fut = client.submit(subprocess.run, flight.task_command(), input=json.dumps(job),
+                            capture_output=True, text=True, timeout=campaign["timeout_s"] + 120,
+                            key=f"run-{i:05d}-{os.getpid()}-{time.time_ns()}", pure=False)
+        index_of[fut.key] = i
+        done.add(fut)
+
     try:
-        for i in pending:
-            d, job = job_for(campaign, i, args.bin, args.isolation)
-            st.write_inputs(i, d, job["files"])
-            drawn[i] = d
-            # The workers need this checkout (fsw, sim, sim/campaign) at the same path.
-            futures.append(client.submit(subprocess.run, flight.task_command(), input=json.dumps(job),
-                                         capture_output=True, text=True, timeout=campaign["timeout_s"] + 120,
-                                         key=f"run-{i:05d}-{os.getpid()}-{time.time_ns()}", pure=False))
-        index_of = {f.key: int(f.key.split("-")[1]) for f in futures}
-        for fut in as_completed(futures):
-            i = index_of[fut.key]
+        workers = len(client.scheduler_info().get("workers", {}))
+        for _ in range(max(MIN_IN_FLIGHT, IN_FLIGHT_PER_WORKER * workers)):
+            submit_next()
+        for fut in done:
+            i = index_of.pop(fut.key)
             try:
                 result, error = flight.result_of(i, fut.result()), None
             except Exception as e:  # noqa: B902 (outcome_row tells a lost worker from a lost cluster)
                 result, error = None, e
-            r = outcome_row(campaign, modes, i, drawn[i], result, error)
+            fut.release()
+            r = outcome_row(campaign, modes, i, drawn.pop(i), result, error)
             if r is None:
                 print(f"\ncampaign: run {i} was interrupted from outside: not recorded, flown on resume",
                       file=sys.stderr)
-                continue
-            st.write_result(i, result or {}, r)
-            prog.update(r["status"] != "ok")
-            fut.release()
+            else:
+                st.write_result(i, result or {}, r)
+                prog.update(r["status"] != "ok")
+            submit_next()
     finally:
         client.close()
         if cluster is not None:

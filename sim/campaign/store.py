@@ -83,7 +83,7 @@ class Store:
                 raise StoreError(f"{self.out}: not a campaign directory (no campaign.toml)")
             # Never write into a folder of the user's: results.csv, report.html, runs/ would
             # overwrite or mix with what is there.
-            if os.path.isdir(self.out) and os.listdir(self.out):
+            if os.path.isdir(self.out) and set(os.listdir(self.out)) - {".lock"}:  # .lock: a runner starting
                 raise StoreError(f"{self.out}: not empty and not a campaign directory (no campaign.toml); "
                                  "give a new or empty --out")
             os.makedirs(self.out, exist_ok=True)
@@ -125,6 +125,9 @@ class Store:
         records their paths and sha256; a resume with another build is refused: its rows would
         mix with rows of the first."""
         path = os.path.join(self.out, "sources.json")
+        for p in sources.values():
+            if not os.access(p, os.X_OK):  # else every run would fail on it
+                raise StoreError(f"{p}: no such program (--bin)")
         now = {name: {"path": p, "sha256": sha256_of(p)} for name, p in sources.items()}
         if not os.path.exists(path):
             atomic_write(path, json.dumps(now, indent=1) + "\n", sync=True)

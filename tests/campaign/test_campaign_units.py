@@ -440,6 +440,10 @@ def test_out_dir_not_a_campaign():
           f"run into a non-empty folder without campaign.toml refused (exit {rc}): {err.strip()[-160:]}")
     check(listing(user) == ["results.csv"] and open(os.path.join(user, "results.csv")).read() == "my own table\n",
           f"nothing written there, the user's file untouched: {listing(user)}")
+    os.unlink(os.path.join(d, "bin", "fsw"))
+    rc, err = cli(["run", path, "--out", os.path.join(d, "new"), "--bin", os.path.join(d, "bin")])
+    check(rc == 2 and f"{os.path.join(d, 'bin', 'fsw')}: no such program (--bin)" in err,
+          f"a --bin without fsw refused before anything flies (exit {rc}): {err.strip()[-120:]}")
     a_file = os.path.join(d, "a_file")
     open(a_file, "w").close()
     rc, err = cli(["run", path, "--out", a_file, "--bin", os.path.join(d, "bin")])
@@ -513,6 +517,38 @@ def test_local_workers_ignore_sigint():
         cluster.close()
     check(ignored == [True], f"the LocalCluster's worker ignores SIGINT: {ignored}")
     check(signal.getsignal(signal.SIGINT) is signal.default_int_handler, "the runner keeps its SIGINT handler")
+
+
+def test_runs_in_flight_bounded():
+    """A campaign prepared and submitted every run before it recorded the first row (10^6 runs:
+    about an hour and gigabytes in the client). Now at most MIN_IN_FLIGHT runs are out at once."""
+    d = work_dir()
+    path, _ = campaign_in(d, runs=12)
+    out = os.path.join(d, "out")
+    seen = {"in": 0, "out": 0, "most": 0}
+    write_inputs, write_result = store.Store.write_inputs, store.Store.write_result
+
+    def inputs(self, *a):
+        seen["in"] += 1
+        seen["most"] = max(seen["most"], seen["in"] - seen["out"])
+        return write_inputs(self, *a)
+
+    def result(self, *a):
+        seen["out"] += 1
+        return write_result(self, *a)
+    saved = getattr(campaign, "MIN_IN_FLIGHT", None), getattr(campaign, "IN_FLIGHT_PER_WORKER", None)
+    campaign.MIN_IN_FLIGHT, campaign.IN_FLIGHT_PER_WORKER = 3, 1
+    store.Store.write_inputs, store.Store.write_result = inputs, result
+    try:
+        rc, err = cli(["run", path, "--out", out, "--bin", os.path.join(d, "bin"), "--workers", "1"])
+    finally:
+        store.Store.write_inputs, store.Store.write_result = write_inputs, write_result
+        campaign.MIN_IN_FLIGHT, campaign.IN_FLIGHT_PER_WORKER = saved
+    rows = store.read_table(os.path.join(out, "results.csv")) if os.path.exists(os.path.join(out, "results.csv")) else []
+    check(rc == 0, f"the campaign of 12 runs ended, a row each (the fake sim fails them) (exit {rc})")
+    check([int(r["run"]) for r in rows] == list(range(12)), f"12 rows, one per run: {len(rows)}")
+    check(seen["in"] == 12 and seen["most"] == 3, f"at most 3 runs out at once (most {seen['most']}, {seen['in']} submitted)")
+    shutil.rmtree(d)
 
 
 def test_rows_on_resume():
