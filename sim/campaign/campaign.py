@@ -319,6 +319,9 @@ def cmd_refly(args):
         if diff:
             for k in diff:
                 print(f"differs: {k}: campaign {old.get(k)!r}, re-flown {r[k]!r}", file=sys.stderr)
+            other = st.other_build(sources(campaign, args.bin))
+            if other:  # the likely why: a rebuild since the campaign (a missed step is the other)
+                print(f"campaign: {other}", file=sys.stderr)
             return 1
         print(f"run {args.run}: re-flown row equals the campaign's, bit for bit", file=sys.stderr)
     return 0

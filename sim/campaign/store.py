@@ -128,17 +128,25 @@ class Store:
         for p in sources.values():
             if not os.access(p, os.X_OK):  # else every run would fail on it
                 raise StoreError(f"{p}: no such program (--bin)")
-        now = {name: {"path": p, "sha256": sha256_of(p)} for name, p in sources.items()}
         if not os.path.exists(path):
+            now = {name: {"path": p, "sha256": sha256_of(p)} for name, p in sources.items()}
             atomic_write(path, json.dumps(now, indent=1) + "\n", sync=True)
             return
+        other = self.other_build(sources)
+        if other:
+            raise StoreError(other + ": its rows would mix two builds; fly that build again or give a new --out")
+
+    def other_build(self, sources):
+        """"" when the programs at `sources` are those check_sources recorded (or none is), else
+        what differs: "<path> differs from the build the campaign in OUT started with (...)"."""
         then = self.sources()
         for name, p in sources.items():
             was = then.get(name, {}).get("sha256")
-            if was != now[name]["sha256"]:
-                raise StoreError(f"{p} differs from the build the campaign in {self.out} started with "
-                                 f"(sha256 {was}, now {now[name]['sha256']}): its rows would mix two builds; "
-                                 "fly that build again or give a new --out")
+            now = sha256_of(p) if os.path.exists(p) else "none"
+            if then and was != now:
+                return (f"{p} differs from the build the campaign in {self.out} started with "
+                        f"(sha256 {was}, now {now})")
+        return ""
 
     def sources(self):
         """What check_sources recorded: {name: {"path", "sha256"}} ({} before the first run)."""

@@ -626,6 +626,15 @@ def test_resume_after_inputs_changed():
     rc, err = cli(["run", path, "--out", out, "--bin", bin_dir])
     check(rc == 2 and f"{os.path.join(bin_dir, 'fsw')} differs from the build" in err,
           f"another fsw build than the campaign's: refused (exit {rc}): {err.strip()[-200:]}")
+    row = os.path.join(out, "runs", "00000", "row.json")
+    kept = open(row).read()
+    with open(row, "w") as f:
+        f.write(kept.replace('"exit_code": 0', '"exit_code": 9'))
+    rc, err = cli(["refly", path, "--run", "0", "--compare", out, "--bin", bin_dir])
+    check(rc == 1 and "differs: exit_code" in err and f"{os.path.join(bin_dir, 'fsw')} differs from the build" in err,
+          f"refly --compare with another build: the difference and the build named (exit {rc}): {err.strip()[-160:]}")
+    with open(row, "w") as f:
+        f.write(kept)
     with open(os.path.join(bin_dir, "fsw"), "w") as f:
         f.write(FAKE_BIN["fsw"])
     moved = os.path.join(d, "elsewhere")   # the same campaign file's bytes, next to another base scenario
