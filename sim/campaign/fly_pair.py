@@ -19,6 +19,7 @@ import fcntl
 import json
 import os
 import signal
+import stat
 import subprocess
 import sys
 import tempfile
@@ -62,17 +63,21 @@ def claim_slot(preferred):
     held (flock on SLOT_DIR/<slot>) until fd is closed or this process ends, however it ends.
     Two pairs on one slot hear each other's packets: two campaigns flown at once (run k of each)
     or a run re-flown beside its campaign would fly on each other's commands."""
-    os.makedirs(SLOT_DIR, exist_ok=True)
     try:
-        os.chmod(SLOT_DIR, 0o1777)  # every user's pairs share the host's ports
-    except PermissionError:
-        pass  # made by another user, who set it
+        os.mkdir(SLOT_DIR)
+        os.chmod(SLOT_DIR, 0o1777)  # every user's pairs share the host's ports (sticky, as /tmp)
+    except FileExistsError:
+        pass  # made before, by this or another user
+    st = os.lstat(SLOT_DIR)
+    if not stat.S_ISDIR(st.st_mode) or (st.st_uid not in (0, os.geteuid()) and not st.st_mode & stat.S_ISVTX):
+        # A symlink or someone else's writable folder in /tmp: nothing is opened through it.
+        raise OSError(f"{SLOT_DIR}: not a directory of this user's or root's, or a sticky one")
     for k in range(NUM_SLOTS):
         slot = (preferred + k) % NUM_SLOTS
         path = os.path.join(SLOT_DIR, str(slot))
-        try:
-            fd = os.open(path, os.O_RDONLY | os.O_CREAT, 0o444)
-        except PermissionError:
+        try:  # read-only, never through a symlink: a slot file is only a lock
+            fd = os.open(path, os.O_RDONLY | os.O_CREAT | os.O_NOFOLLOW, 0o444)
+        except OSError:  # another user's slot file we cannot open, a symlink: not ours to use
             continue
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)

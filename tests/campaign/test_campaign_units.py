@@ -497,6 +497,33 @@ def test_lcm_slots():
     check(ports == [59998, 59999], f"the last slot's ports {ports} stay below 60000")
     for fd in (fd2, fd3, fd4):
         os.close(fd)
+    mode = os.lstat(fly_pair.SLOT_DIR).st_mode
+    check(mode & 0o1777 == 0o1777, f"the slot folder is shared and sticky, as /tmp ({oct(mode & 0o7777)})")
+    victim = os.path.join(tempfile.mkdtemp(prefix="campaign-units-victim-"), "secret")
+    with open(victim, "w") as f:
+        f.write("x")
+    os.chmod(victim, 0o600)
+    link = os.path.join(fly_pair.SLOT_DIR, "4799")
+    if os.path.lexists(link):
+        os.unlink(link)
+    os.symlink(victim, link)  # planted by another user of the host
+    slot, fd = fly_pair.claim_slot(4799)
+    os.close(fd)
+    os.unlink(link)
+    check(slot == 4800 and os.stat(victim).st_mode & 0o777 == 0o600 and open(victim).read() == "x",
+          f"a slot file that is a symlink is passed over, never opened (slot {slot})")
+    saved = fly_pair.SLOT_DIR
+    fly_pair.SLOT_DIR = os.path.join(os.path.dirname(victim), "slots")
+    os.symlink(os.path.dirname(victim), fly_pair.SLOT_DIR)  # the slot folder itself a symlink
+    try:
+        fly_pair.claim_slot(1)
+        err = "claimed"
+    except OSError as e:
+        err = str(e)
+    fly_pair.SLOT_DIR = saved
+    check("not a directory of this user's" in err and os.stat(os.path.dirname(victim)).st_mode & 0o777 == 0o700,
+          f"a slot folder that is a symlink is refused, its target's mode untouched: {err}")
+    shutil.rmtree(os.path.dirname(victim))
 
 
 def test_local_workers_ignore_sigint():
