@@ -94,7 +94,8 @@ class Store:
                 if f.read() != text:
                     self.unlock()
                     raise StoreError(f"{self.out} holds another campaign (its campaign.toml differs from "
-                                     f"{campaign['path']}); give a new --out")
+                                     f"{campaign['path']}: another file, or this one edited since; rows of "
+                                     "the two would mix); give a new --out")
         else:
             atomic_write(copy, text, sync=True)
         if create:

@@ -637,6 +637,14 @@ def test_resume_after_inputs_changed():
     bin_dir = os.path.join(d, "bin")
     rc, err = cli(["run", path, "--out", out, "--bin", bin_dir])
     check(rc == 0, f"the same campaign again: accepted (exit {rc}) {err.strip()[-200:]}")
+    camp = open(path).read()
+    with open(path, "w") as f:
+        f.write(camp.replace("seed = 5", "seed = 6"))
+    rc, err = cli(["run", path, "--out", out, "--bin", bin_dir])
+    check(rc == 2 and f"{out} holds another campaign (its campaign.toml differs from {path}: another file, or "
+          "this one edited since" in err, f"the campaign file edited after the campaign started: refused (exit {rc})")
+    with open(path, "w") as f:
+        f.write(camp)
     paper = os.path.join(d, "cho2013.toml")
     text = open(paper).read()
     with open(paper, "w") as f:
