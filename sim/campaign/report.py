@@ -12,6 +12,7 @@ import math
 import campaign_file
 import draws
 import stats
+import store
 
 SHOWN_FIGURES = ["e1_last5_m", "e2_last5_m", "e3_last5_deg", "e1_max_m", "e2_max_m", "e3_max_deg",
                  "delta_v_m_s", "energy_m2_s3", "saturations", "missed_steps"]
@@ -128,8 +129,21 @@ def severity(criteria, r):
         if k == "end_mode":
             worst = max(worst, 0.0 if r["end_mode"] == limit else math.inf)
         elif isinstance(r.get(k), (int, float)):
-            worst = max(worst, r[k] / limit if limit > 0 else (math.inf if r[k] > 0 else 0.0))
+            v = r[k]
+            if not math.isfinite(v):  # NaN fails its criterion (flight.judge): never ranked as best
+                return math.inf
+            worst = max(worst, v / limit if limit > 0 else (math.inf if v > 0 else 0.0))
     return worst
+
+
+def figure_summary(rows, f):
+    """(percentiles {50, 95, 99}, max, label) of figure f. Percentiles over the finite values; a
+    completed run whose value is not finite is counted in the label, and +inf is the max, so a
+    diverged run never disappears from the table."""
+    v = [x for x in _col(rows, f) if math.isfinite(x)]
+    odd = [x for r, x in zip(rows, _col(rows, f)) if r["status"] == "ok" and not math.isfinite(x)]
+    top = math.inf if math.inf in odd else (max(v) if v else math.nan)
+    return stats.percentiles(v), top, f + (f" ({len(odd)} runs not finite: left out)" if odd else "")
 
 
 def influences(rows, disp_cols, fig_cols):
@@ -170,10 +184,9 @@ def write(campaign, rows, path, refly_cmd):
     out.append("<h2>Percentiles</h2><table><tr><th>figure</th><th>p50</th><th>p95</th><th>p99</th><th>max</th>"
                "<th>limit</th></tr>")
     for f in figs:
-        v = [x for x in _col(rows, f) if math.isfinite(x)]
-        p = stats.percentiles(v)
-        out.append(f"<tr><td class='l'>{f}</td>" + "".join(f"<td>{_fmt(p[q])}</td>" for q in (50, 95, 99))
-                   + f"<td>{_fmt(max(v) if v else float('nan'))}</td><td>{_fmt(crit.get(f, ''))}</td></tr>")
+        p, top, label = figure_summary(rows, f)
+        out.append(f"<tr><td class='l'>{label}</td>" + "".join(f"<td>{_fmt(p[q])}</td>" for q in (50, 95, 99))
+                   + f"<td>{_fmt(top)}</td><td>{_fmt(crit.get(f, ''))}</td></tr>")
     out.append("</table><p>Percentiles by linear interpolation between order statistics (numpy's default).</p>")
     out.append("<h2>Distributions</h2>")
     for f in figs:
@@ -199,8 +212,7 @@ def write(campaign, rows, path, refly_cmd):
                    + f"<td class='l'>{html.escape(r.get('faults') or 'none')}</td>"
                    + f"<td class='l'>{html.escape(refly_cmd(r['run']))}</td></tr>")
     out.append("</table></body></html>\n")
-    with open(path, "w") as fh:
-        fh.write("\n".join(out))
+    store.atomic_write(path, "\n".join(out))  # a `report` beside a `run` never leaves half a page
     return path
 
 
@@ -218,15 +230,13 @@ def write_markdown(campaign, rows, path, refly_cmd):
                                       for k, v in crit.items()) or "none") + ".", "",
            "| figure | p50 | p95 | p99 | max | limit |", "|---|---|---|---|---|---|"]
     for f in SHOWN_FIGURES:
-        v = [x for x in _col(rows, f) if math.isfinite(x)]
-        p = stats.percentiles(v)
-        out.append(f"| `{f}` | " + " | ".join(_fmt(p[q]) for q in (50, 95, 99))
-                   + f" | {_fmt(max(v) if v else float('nan'))} | {_fmt(crit.get(f, '')) if f in crit else ''} |")
+        p, top, label = figure_summary(rows, f)
+        out.append(f"| `{label}` | " + " | ".join(_fmt(p[q]) for q in (50, 95, 99))
+                   + f" | {_fmt(top)} | {_fmt(crit.get(f, '')) if f in crit else ''} |")
     out += ["", "Worst runs (largest value/limit over the criteria):", "",
             "| run | passed | value/limit | faults | re-fly |", "|---|---|---|---|---|"]
     for r in sorted(rows, key=lambda r: -severity(crit, r))[:5]:
         out.append(f"| {r['run']} | {r['passed']} | {_fmt(severity(crit, r))} | {r.get('faults') or 'none'} "
                    f"| `{refly_cmd(r['run'])}` |")
-    with open(path, "w") as fh:
-        fh.write("\n".join(out) + "\n")
+    store.atomic_write(path, "\n".join(out) + "\n")
     return path
