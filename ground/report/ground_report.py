@@ -44,6 +44,34 @@ def default_dbc():
 
 
 MODES = {}
+
+
+def shown(s):
+    """s with every character that is not shown as itself written as \\xHH, \\uHHHH or \\UHHHHHHHH:
+    controls (ESC, CSI, OSC, BEL, C1, DEL, tab, line breaks), bidirectional and other format
+    characters, separators other than the space, and the lone surrogates Python makes of bytes
+    that are not UTF-8. As ground-console shows such text (console/text.hpp), so that nothing read
+    from a recording, a file name or the DBC acts on a terminal or hides in the page."""
+    s = str(s)
+    if s.isprintable():
+        return s
+    out = []
+    for c in s:
+        o = ord(c)
+        out.append(c if c.isprintable() else f"\\x{o:02X}" if o < 0x100 else f"\\u{o:04X}" if o < 0x10000
+                   else f"\\U{o:08X}")
+    return "".join(out)
+
+
+def esc(s):
+    """Text for the page: shown() and HTML-escaped (quotes too: safe inside attributes)."""
+    return html.escape(shown(s))
+
+
+def warn(message):
+    print("ground-report: " + shown(message), file=sys.stderr)
+
+
 PALETTE = ["#4c78a8", "#f58518", "#54a24b", "#e45756", "#72b7b2", "#b279a2", "#ff9da6", "#9d755d",
            "#bab0ac", "#eeca3b", "#1f77b4", "#8c564b"]
 W, H = 900, 300
@@ -89,9 +117,9 @@ def plot(title, series, ylabel, xlabel="mission time t [s]", ylog=False, step=Fa
     if ylog:
         pts = [(x, y) for x, y in pts if y > 0]
     out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" '
-           f'font-family="sans-serif" font-size="11"><title>{html.escape(title)}</title>',
+           f'font-family="sans-serif" font-size="11"><title>{esc(title)}</title>',
            f'<rect width="{W}" height="{H}" fill="white"/>',
-           f'<text x="{ML}" y="18" font-size="14" font-weight="bold">{html.escape(title)}</text>']
+           f'<text x="{ML}" y="18" font-size="14" font-weight="bold">{esc(title)}</text>']
     if not pts:
         out.append(f'<text x="{W/2}" y="{H/2}" text-anchor="middle">no data</text></svg>')
         return "".join(out)
@@ -128,8 +156,8 @@ def plot(title, series, ylabel, xlabel="mission time t [s]", ylog=False, step=Fa
         Y = sy(t)
         out.append(f'<line x1="{ML}" y1="{Y:.1f}" x2="{ML+pw}" y2="{Y:.1f}" stroke="#eee"/>'
                    f'<text x="{ML-5}" y="{Y+4:.1f}" text-anchor="end">{fmt(t)}</text>')
-    out.append(f'<text x="{ML+pw/2}" y="{H-8}" text-anchor="middle">{html.escape(xlabel)}</text>')
-    out.append(f'<text transform="translate(14,{MT+ph/2}) rotate(-90)" text-anchor="middle">{html.escape(ylabel)}</text>')
+    out.append(f'<text x="{ML+pw/2}" y="{H-8}" text-anchor="middle">{esc(xlabel)}</text>')
+    out.append(f'<text transform="translate(14,{MT+ph/2}) rotate(-90)" text-anchor="middle">{esc(ylabel)}</text>')
     for i, (name, xs, ys) in enumerate(series):
         colour = PALETTE[i % len(PALETTE)]
         path = []
@@ -150,7 +178,7 @@ def plot(title, series, ylabel, xlabel="mission time t [s]", ylog=False, step=Fa
             out.append(f'<path d="{" ".join(path)}" fill="none" stroke="{colour}" stroke-width="1.4"/>')
         ly = MT + 12 + 14 * i
         out.append(f'<line x1="{ML+pw+10}" y1="{ly-4}" x2="{ML+pw+28}" y2="{ly-4}" stroke="{colour}" stroke-width="2"/>'
-                   f'<text x="{ML+pw+32}" y="{ly}">{html.escape(name)}</text>')
+                   f'<text x="{ML+pw+32}" y="{ly}">{esc(name)}</text>')
     out.append("</svg>")
     return "".join(out)
 
@@ -173,16 +201,16 @@ def mode_timeline(ts, modes):
             m = modes[start]
             X0, X1 = sx(ts[start]), sx(ts[i - 1] if i == len(ts) else ts[i])
             out.append(f'<rect x="{X0:.1f}" y="30" width="{max(1.0, X1 - X0):.1f}" height="40" '
-                       f'fill="{MODE_COLOURS.get(MODES.get(m), "#000")}"><title>{html.escape(str(MODES.get(m, m)))}</title></rect>')
+                       f'fill="{MODE_COLOURS.get(MODES.get(m), "#000")}"><title>{esc(str(MODES.get(m, m)))}</title></rect>')
             if X1 - X0 > 50:
-                out.append(f'<text x="{(X0+X1)/2:.1f}" y="54" text-anchor="middle" fill="white">{html.escape(str(MODES.get(m, m)))}</text>')
+                out.append(f'<text x="{(X0+X1)/2:.1f}" y="54" text-anchor="middle" fill="white">{esc(str(MODES.get(m, m)))}</text>')
             start = i
     for t in nice_ticks(x0, x1):
         out.append(f'<text x="{sx(t):.1f}" y="86" text-anchor="middle">{fmt(t)}</text>')
     out.append(f'<text x="{ML+pw/2}" y="104" text-anchor="middle">mission time t [s]</text>')
     for i, name in enumerate(MODES[c] for c in sorted(MODES)):
         out.append(f'<rect x="{ML+pw+10}" y="{28+14*i}" width="12" height="10" fill="{MODE_COLOURS.get(name, "#000")}"/>'
-                   f'<text x="{ML+pw+26}" y="{37+14*i}">{html.escape(name)}</text>')
+                   f'<text x="{ML+pw+26}" y="{37+14*i}">{esc(name)}</text>')
     return "".join(out) + "</svg>"
 
 
@@ -412,13 +440,13 @@ def commands_html(ack):
     parts.append("<table><tr><th>command id</th><th>kind</th><th>spacecraft</th><th>stages</th><th>outcome</th>"
                  "<th>reason</th></tr>")
     for cid, kind, legs in cmds:
-        parts.append(f"<tr class='cmd'><td>{cid}</td><td>{html.escape(kind)}</td><td colspan='4'>"
-                     f"<b>{html.escape(outcome_summary(legs))}</b></td></tr>")
+        parts.append(f"<tr class='cmd'><td>{cid}</td><td>{esc(kind)}</td><td colspan='4'>"
+                     f"<b>{esc(outcome_summary(legs))}</b></td></tr>")
         for sc, stages, reason, outcome in legs:
             cls = "" if outcome in (None, "EXECUTED") else " class='sev3'"
-            parts.append(f"<tr{cls}><td>{cid}</td><td>{html.escape(kind)}</td><td>{html.escape(sc)}</td>"
-                         f"<td>{html.escape(' > '.join(stages))}</td><td>{html.escape(outcome or 'no final stage')}</td>"
-                         f"<td>{html.escape(reason)}</td></tr>")
+            parts.append(f"<tr{cls}><td>{cid}</td><td>{esc(kind)}</td><td>{esc(sc)}</td>"
+                         f"<td>{esc(' > '.join(stages))}</td><td>{esc(outcome or 'no final stage')}</td>"
+                         f"<td>{esc(reason)}</td></tr>")
     parts.append("</table>")
     return "".join(parts), sum(sc == NO_SPACECRAFT for _, _, legs in cmds for sc, *_ in legs)
 
@@ -434,7 +462,7 @@ def skipped_html(skipped, mid_row):
         parts.append(f"<p>{len(skipped)} row(s) skipped; the first {min(len(skipped), MAX_LISTED)}:</p>"
                      "<table><tr><th>line</th><th>reason</th></tr>")
         for line, why in skipped[:MAX_LISTED]:
-            parts.append(f"<tr><td>{line}</td><td>{html.escape(why)}</td></tr>")
+            parts.append(f"<tr><td>{line}</td><td>{esc(why)}</td></tr>")
         parts.append("</table>")
     return "".join(parts)
 
@@ -450,21 +478,21 @@ def main():
     try:
         MODES.update(dbc_mode_names(a.dbc))
     except (OSError, ValueError) as e:
-        print(f"ground-report: mode names: {e}", file=sys.stderr)
+        warn(f"mode names: {e}")
         return 2
     try:
         tlm, evt, ack, skipped, mid_row = read_recording(a.recording)
     except (OSError, ValueError) as e:
-        print(f"ground-report: {a.recording}: {e}", file=sys.stderr)
+        warn(f"{a.recording}: {e}")
         return 2
     for line, why in skipped[:MAX_LISTED]:
-        print(f"ground-report: {a.recording}:{line}: row skipped: {why}", file=sys.stderr)
+        warn(f"{a.recording}:{line}: row skipped: {why}")
     if len(skipped) > MAX_LISTED:
-        print(f"ground-report: {a.recording}: {len(skipped) - MAX_LISTED} more rows skipped", file=sys.stderr)
+        warn(f"{a.recording}: {len(skipped) - MAX_LISTED} more rows skipped")
     if mid_row:
-        print(f"ground-report: {a.recording}: the recording ends part-way through a row", file=sys.stderr)
+        warn(f"{a.recording}: the recording ends part-way through a row")
     if not tlm:
-        print(f"ground-report: {a.recording}: no telemetry rows", file=sys.stderr)
+        warn(f"{a.recording}: no telemetry rows")
         return 1
     # A fleet recording: the detailed plots are the first spacecraft's, and every follower gets
     # its line in the per-follower plots.
@@ -511,28 +539,30 @@ def main():
         try:
             figs += track_figures(a.track)
         except (OSError, ValueError) as e:  # read_track turns a csv.Error into a ValueError
-            print(f"ground-report: {a.track}: track skipped: {e}", file=sys.stderr)
-            figs.append(("Fleet track", f"<p>The track {html.escape(a.track)} was skipped: "
-                                        f"{html.escape(str(e)[:300])}</p>"))
+            warn(f"{a.track}: track skipped: {e}")
+            figs.append(("Fleet track", f"<p>The track {esc(a.track)} was skipped: "
+                                        f"{esc(str(e)[:300])}</p>"))
     modes = [int(num(r, "mode")) for r in tlm]
     title = a.title or f"Formation run report: {os.path.basename(a.recording)}"
     seqs = [num(r, "seq") for r in tlm]
     lost = int(seqs[-1] - seqs[0] + 1 - len(seqs)) if len(seqs) > 1 else 0
     last = tlm[-1]
+    # No script, no fetch: the page is text and inline SVG (a defence behind the escaping).
     parts = ["<!DOCTYPE html><html><head><meta charset='utf-8'>",
-             f"<title>{html.escape(title)}</title>",
+             "<meta http-equiv='Content-Security-Policy' content=\"default-src 'none'; style-src 'unsafe-inline'\">",
+             f"<title>{esc(title)}</title>",
              "<style>body{font-family:sans-serif;margin:20px;max-width:1100px}table{border-collapse:collapse}"
              "td,th{border:1px solid #ccc;padding:3px 8px;font-size:12px}th{background:#f4f4f4}"
              ".sev3,.sev4{color:#c00}.sev2{color:#b60}</style></head><body>",
-             f"<h1>{html.escape(title)}</h1>",
+             f"<h1>{esc(title)}</h1>",
              "<table><tr><th>samples</th><th>lost</th><th>mission time</th><th>final mode</th>"
              "<th>final e1 [m]</th><th>final e2 [m]</th><th>final e3 [deg]</th><th>final rho0 [m]</th></tr>",
              f"<tr><td>{len(tlm)}</td><td>{lost}</td><td>{t[0]:.1f} .. {t[-1]:.1f} s</td>"
-             f"<td>{MODES.get(modes[-1], modes[-1])}</td><td>{num(last,'e1'):.4g}</td><td>{num(last,'e2'):.4g}</td>"
+             f"<td>{esc(MODES.get(modes[-1], modes[-1]))}</td><td>{num(last,'e1'):.4g}</td><td>{num(last,'e2'):.4g}</td>"
              f"<td>{num(last,'e3_deg'):.4g}</td><td>{num(last,'rho0'):.1f}</td></tr></table>"]
     parts.append(skipped_html(skipped, mid_row))
     for name, svg in figs:
-        parts.append(f"<h2>{html.escape(name)}</h2>{svg}")
+        parts.append(f"<h2>{esc(name)}</h2>{svg}")
     parts.append(f"<h2>Mode timeline</h2>{mode_timeline(t, modes)}")
     parts.append("<h2>Events</h2><table><tr><th>t [s]</th><th>spacecraft</th><th>severity</th><th>text</th></tr>")
     for r in evt:
@@ -540,21 +570,21 @@ def main():
         sc = _spacecraft(r)  # blank in older recordings
         sc = "" if sc == NO_SPACECRAFT else sc
         parts.append(f"<tr class='sev{sev}'><td>{num(r, 't') or 0:.1f}</td><td>{sc}</td><td>{sev}</td>"
-                     f"<td>{html.escape(r['text'])}</td></tr>")
+                     f"<td>{esc(r['text'])}</td></tr>")
     link = [(k, num(last, k)) for k in ("commands_rejected", "commands_reader_full", "crl_reloads")]
     if any(v is not None for _, v in link):  # older recordings lack some of these columns
         parts.append("</table><h2>Ground link</h2><table><tr>" + "".join(f"<th>{k}</th>" for k, _ in link) + "</tr><tr>"
                      + "".join(f"<td>{'' if v is None else int(v)}</td>" for _, v in link) + "</tr>")
     cmd_table, unattributed = commands_html(ack)
     if unattributed:
-        print(f"ground-report: {a.recording}: {unattributed} command leg(s) from acks without a spacecraft id "
-              "(an older recording): listed under spacecraft '?'", file=sys.stderr)
+        warn(f"{a.recording}: {unattributed} command leg(s) from acks without a spacecraft id "
+             "(an older recording): listed under spacecraft '?'")
     parts.append("</table>" + cmd_table + "</body></html>\n")
     with open(a.output, "w") as f:
         f.write("\n".join(parts))
     note = f", {len(skipped)} rows skipped" if skipped else ""
     note += ", recording ends mid-row" if mid_row else ""
-    print(f"ground-report: {len(tlm)} samples, {len(evt)} events{note} -> {a.output}")
+    print("ground-report: " + shown(f"{len(tlm)} samples, {len(evt)} events{note} -> {a.output}"))
     return 0
 
 

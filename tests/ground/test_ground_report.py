@@ -123,3 +123,40 @@ p, html = run("unterminated_quote", good + ['EVT,5' + ',' * (len(POINTS) + 1) + 
 kept = int(p.stdout.split("ground-report: ")[1].split(" samples")[0]) if " samples" in p.stdout else 0
 assert p.returncode == 0 and "row skipped: unreadable" in p.stderr and 5 <= kept < 59, (p.stdout, p.stderr)
 print(f"OK: {len(crafted)} crafted rows skipped with their line numbers; cut recording reported")
+
+# Hostile text: every text a recording, its file name, the title or the DBC brings reaches the
+# page HTML-escaped, and no control character (ESC, CSI, OSC, BEL, C1, bidi overrides) reaches the
+# page, stdout or stderr raw: each is shown as \xHH (\uHHHH above U+00FF). A page that slipped
+# anyway could run no script: its Content-Security-Policy allows no script, no fetch.
+CTRL = "\x1b]0;owned\x07\x1b[2J\x9b31m\u202e\x00"
+SCRIPT = "<script>alert(1)</script><img src=x onerror=alert(2)>"
+hostile_dir = os.path.join(WORK, "hostile" + CTRL.replace("\x00", "").replace("/", "") + "<svg onload=alert(3)>")
+os.makedirs(hostile_dir, exist_ok=True)
+rec = os.path.join(hostile_dir, "rec" + CTRL.replace("\x00", "") + ".csv")
+ack_cols = {p: "" for p in POINTS}
+ack_cols.update(seq="77", t="")
+ack_row = ",".join(["ACK", "9"] + [ack_cols[p] for p in POINTS] + ["3", f'"SET_RHO0{SCRIPT} REJECTED: {SCRIPT}{CTRL}"'])
+with open(rec, "w", newline="") as f:
+    f.write("\n".join([HEADER] + good + [evt(1, 1.0, sev="3", text=f'"{SCRIPT}{CTRL}"'), ack_row,
+                                          tlm(9, 9.0, mode=99)]) + "\n")
+dbc = os.path.join(WORK, "hostile.dbc")
+with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "fsw", "interfaces", "can",
+                       "formation.dbc")) as f:
+    text = f.read().replace('2 "KEEP"', '2 "<i id=evil>KEEP</i>\x1b[5m"')
+with open(dbc, "w") as f:
+    f.write(text)
+out = os.path.join(WORK, "hostile.html")
+p = subprocess.run([sys.executable, REPORT, rec, "-o", out, "--dbc", dbc, "--title", "run " + SCRIPT + CTRL[:8]],
+                   capture_output=True, text=True, timeout=120)
+assert p.returncode == 0 and "Traceback" not in p.stderr, (p.returncode, p.stderr)
+page = open(out).read()
+for bad in ("<script", "<img", "<svg onload", "<i id=evil>"):
+    assert bad not in page.lower(), (bad, [page[max(0, k - 80):k + 80] for k in [page.lower().find(bad)]])
+assert "&lt;script&gt;alert(1)&lt;/script&gt;" in page and "&lt;i id=evil&gt;KEEP" in page
+for stream, s in (("page", page), ("stdout", p.stdout), ("stderr", p.stderr)):
+    bad = [c for c in s if (ord(c) < 0x20 and c not in "\n\t") or 0x7f <= ord(c) <= 0x9f or c == "\u202e"]
+    assert not bad, (stream, bad[:5])
+assert "\\x1B]0;owned\\x07\\x1B[2J\\x9B31m\\u202E\\x00" in page, "escaped controls not shown in the event text"
+assert "\\x1B]0;owned" in p.stderr and ":9: row skipped" in p.stderr, p.stderr  # the file name, shown escaped
+assert "<meta http-equiv='Content-Security-Policy' content=\"default-src 'none'; style-src 'unsafe-inline'\">" in page
+print("OK: hostile texts escaped in the page, on stdout and stderr")
