@@ -17,6 +17,7 @@ add_library(ground_core STATIC
   console/script.cpp
   console/latency_stats.cpp
   console/summary.cpp
+  console/text.cpp
 )
 target_include_directories(ground_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ground_core PUBLIC fsw_dds_bridge fsw_telecommand fsw_dds_types fsw_security PkgConfig::TOMLPP

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <sstream>
 
+#include "console/text.hpp"
+
 namespace ground {
 
 namespace {
@@ -239,7 +241,7 @@ void VerificationTracker::sent(std::uint64_t cmd_id, const std::string& text, st
                                std::uint32_t target, const std::vector<std::uint32_t>& addressed) {
   CommandRecord r;
   r.cmd_id = cmd_id;
-  r.text = text;
+  r.text = printable(text);  // shown on the dashboard and in the summary
   r.sent_ns = now_ns;
   r.kind = kind;
   r.target = target;
@@ -280,7 +282,8 @@ void VerificationTracker::apply(CommandRecord* r, CommandLeg* leg, fd::Stage sta
   leg->stages.push_back(stage);
   leg->last = stage;
   if (stage != fd::Stage::kTimedOut) leg->any = true;
-  if (stage == fd::Stage::kRejected || stage == fd::Stage::kFailed || stage == fd::Stage::kTimedOut) leg->reason = reason;
+  // The reason is the flight's text off the network: kept escaped, as it is shown.
+  if (stage == fd::Stage::kRejected || stage == fd::Stage::kFailed || stage == fd::Stage::kTimedOut) leg->reason = printable(reason);
   if (stage == fd::Stage::kRejected || stage == fd::Stage::kExecuted || stage == fd::Stage::kFailed ||
       stage == fd::Stage::kTimedOut) {
     leg->final = true;

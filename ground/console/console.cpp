@@ -10,6 +10,7 @@
 #include "console/fleet_ids.hpp"
 #include "console/format.hpp"
 #include "console/points.hpp"
+#include "console/text.hpp"
 
 namespace ground {
 
@@ -89,8 +90,10 @@ const LatencyStats& Console::latency() const {
   return selected_row() != nullptr ? selected_row()->latency : kNone;
 }
 
+// Every log line goes to a terminal (stdout headless, the dashboard): whatever it quotes (an
+// event text, an ack reason, a command line) reaches it escaped and bounded.
 void Console::add_log(int severity, const std::string& text) {
-  LogLine l{now_ns(), severity, text};
+  LogLine l{now_ns(), severity, printable(text)};
   if (on_log) on_log(l);
   log_.push_back(l);
   while (log_.size() > 500) log_.pop_front();
@@ -125,7 +128,7 @@ void Console::fleet_event(std::uint32_t spacecraft_id, int severity, double t, c
   std::snprintf(e.text, sizeof e.text, "%s", text.c_str());
   ++evt_count_;
   if (event_texts_.size() == kKeepEvents) event_texts_.pop_front();
-  event_texts_.emplace_back(text);
+  event_texts_.emplace_back(printable(text));
   record(recorder_.event(e, now));
   add_log(severity, text);
 }
@@ -195,7 +198,7 @@ void Console::on_event(const Event& e, std::int64_t now) {
   const std::string w = who(e.spacecraft_id);
   ++evt_count_;
   if (event_texts_.size() == kKeepEvents) event_texts_.pop_front();
-  event_texts_.emplace_back(w + e.text);
+  event_texts_.emplace_back(printable(w + e.text));  // the network's text: for the summary, escaped
   record(recorder_.event(e, now));
   char t[32];
   char buf[200];

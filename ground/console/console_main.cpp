@@ -17,6 +17,7 @@
 #include "console/points.hpp"
 #include "console/script.hpp"
 #include "console/summary.hpp"
+#include "console/text.hpp"
 #include "config/cli_range.hpp"
 #include "io/channel_names.hpp"
 #include "io/dds/link_security.hpp"
@@ -25,6 +26,10 @@ namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void on_signal(int) { g_stop = 1; }
+
+// An error line on stderr: what it quotes (a file's key, an option's value, a path) may hold
+// anything, so it is shown escaped (console/text.hpp).
+void complain(const std::string& message) { std::fprintf(stderr, "ground-console: %s\n", ground::printable(message).c_str()); }
 
 // The timing options' ranges (seconds; NaN, inf and negatives refused, fsw/config/cli_range.hpp).
 // --stale, --lost, --command-timeout: above 0 (0 would call every point stale, every follower
@@ -87,12 +92,11 @@ int main(int argc, char** argv) {
   if (app.count("--fleet") > 0) {
     std::string why;
     if (!ground::parse_fleet_ids(fleet_spec, &opt.fleet, &why)) {
-      std::fprintf(stderr, "ground-console: %s\n", why.c_str());
+      complain(why);
       return 2;
     }
     if (!std::binary_search(opt.fleet.begin(), opt.fleet.end(), opt.spacecraft_id)) {
-      std::fprintf(stderr, "ground-console: --spacecraft %u is not in --fleet '%s'\n", opt.spacecraft_id,
-                   fleet_spec.c_str());
+      complain("--spacecraft " + std::to_string(opt.spacecraft_id) + " is not in --fleet '" + fleet_spec + "'");
       return 2;
     }
   }
@@ -102,7 +106,7 @@ int main(int argc, char** argv) {
       ground::ScriptAction s;
       std::string why;
       if (!ground::parse_script_action(a, list == &at_t, &s, &why)) {
-        std::fprintf(stderr, "ground-console: %s\n", why.c_str());
+        complain(why);
         return 2;
       }
       script.push_back(s);
@@ -113,7 +117,7 @@ int main(int argc, char** argv) {
     bool secured = false;
     std::string why;
     if (!fsw::io::dds::transport_allowed(opt.insecure || insecure_transport, &secured, &crl, &why)) {
-      std::fprintf(stderr, "ground-console: %s\n", why.c_str());
+      complain(why);
       return 2;
     }
     if (!secured) std::fprintf(stderr, "ground-console: WARNING: transport without DDS Security\n");
@@ -129,17 +133,17 @@ int main(int argc, char** argv) {
   if (!limits_path.empty()) {
     ground::LimitsConfig limits;
     if (!limits.load_file(limits_path, &err)) {
-      std::fprintf(stderr, "ground-console: %s\n", err.c_str());
+      complain(err);
       return 2;
     }
     console.set_limits(limits);
   }
   if (!record_path.empty() && !console.recorder().open(record_path, &err)) {
-    std::fprintf(stderr, "ground-console: %s\n", err.c_str());
+    complain(err);
     return 2;
   }
   if (!key_file.empty() && !console.signer().open(key_file, key_id, seq_file, &err)) {
-    std::fprintf(stderr, "ground-console: %s\n", err.c_str());
+    complain(err);
     return 2;
   }
   if (opt.insecure) {
@@ -147,7 +151,7 @@ int main(int argc, char** argv) {
   }
   console.link().watch_crl(crl);
   if (!console.link().open(domain, console.link_fleet(), &err)) {
-    std::fprintf(stderr, "ground-console: %s\n", err.c_str());
+    complain(err);
     return 3;
   }
   if (console.link().read_only()) {
@@ -194,19 +198,18 @@ int main(int argc, char** argv) {
   console.pump();
 
   const std::int64_t end = ground::now_ns();
-  const auto j = ground::summary(console, end);
   bool summary_failed = false;
   if (!summary_path.empty()) {
     std::ofstream out(summary_path);
-    out << j.dump(2) << "\n";
+    out << ground::summary_text(console, end);
     out.close();
     summary_failed = !out;
-    if (summary_failed) std::fprintf(stderr, "ground-console: cannot write the summary %s\n", summary_path.c_str());
+    if (summary_failed) complain("cannot write the summary " + summary_path);
   }
   for (const auto& line : ground::summary_lines(console, end)) std::fprintf(stderr, "%s\n", line.c_str());
   if (console.recorder().failed()) {
-    std::fprintf(stderr, "ground-console: recording failed: %s; %zu rows written, %zu not written\n",
-                 console.recorder().error().c_str(), console.recorder().rows(), console.recorder().rows_lost());
+    complain("recording failed: " + console.recorder().error() + "; " + std::to_string(console.recorder().rows()) +
+             " rows written, " + std::to_string(console.recorder().rows_lost()) + " not written");
     return 4;
   }
   return summary_failed ? 4 : 0;

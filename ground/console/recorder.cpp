@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "console/points.hpp"
+#include "console/text.hpp"
 #include "io/dds/telecommand.hpp"
 
 namespace ground {
@@ -75,7 +76,9 @@ bool Recorder::tail_row(const char* kind, std::int64_t recv_ns, std::uint32_t sp
     else if (p.name == "spacecraft_id") ok = ok && std::fprintf(f_, ",%u", spacecraft_id) >= 0;
     else ok = ok && std::fputc(',', f_) != EOF;
   }
-  ok = ok && std::fprintf(f_, ",%d,%s\n", sev, csv_quote(text).c_str()) >= 0;
+  // Escaped as the console shows it: a recording holds no byte that acts on a terminal (cat,
+  // tail -f) and is valid UTF-8 for whatever reads it.
+  ok = ok && std::fprintf(f_, ",%d,%s\n", sev, csv_quote(printable(text)).c_str()) >= 0;
   return finish_row(ok);
 }
 

@@ -197,6 +197,12 @@ nlohmann::json summary(const Console& c, std::int64_t now) {
   return j;
 }
 
+// Every text in it is printable() already; the replacing handler is there so that no text
+// that is not UTF-8 can ever make dump() throw and end the console without its summary.
+std::string summary_text(const Console& c, std::int64_t now) {
+  return summary(c, now).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
 std::vector<std::string> summary_lines(const Console& c, std::int64_t now) {
   std::vector<std::string> out;
   const FleetRow* sel = c.fleet().row(c.selected());

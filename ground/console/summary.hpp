@@ -18,6 +18,8 @@ double telemetry_rate_hz(const FleetRow& r);
 nlohmann::json follower_summary(const Console& c, const FleetRow& r, std::int64_t now);
 nlohmann::json fleet_summary(const Console& c, std::int64_t now);
 nlohmann::json summary(const Console& c, std::int64_t now);
+// summary() as the text of the --summary file (indented, one trailing newline).
+std::string summary_text(const Console& c, std::int64_t now);
 // The exit lines: the selected follower's (as before), then with several followers one per
 // follower and one for the fleet.
 std::vector<std::string> summary_lines(const Console& c, std::int64_t now);

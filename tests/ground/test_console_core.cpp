@@ -3,6 +3,7 @@
 // shown (engineering notation, mode names); the fleet: per-follower acks, limits, rejoin, summary.
 #include <gtest/gtest.h>
 #include <malloc.h>
+#include <sys/stat.h>
 #if defined(__SANITIZE_ADDRESS__)
 extern "C" std::size_t __sanitizer_get_current_allocated_bytes();  // libasan's allocator statistics
 #endif
@@ -10,6 +11,7 @@ extern "C" std::size_t __sanitizer_get_current_allocated_bytes();  // libasan's 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <fstream>
 #include <sstream>
@@ -27,6 +29,7 @@ extern "C" std::size_t __sanitizer_get_current_allocated_bytes();  // libasan's 
 #include "console/script.hpp"
 #include "console/recorder.hpp"
 #include "console/summary.hpp"
+#include "console/text.hpp"
 
 using namespace ground;
 namespace fd = fsw::io::dds;
@@ -188,6 +191,7 @@ TEST(Recorder, WritesHeaderAndRowsFlushed) {
   {
     Recorder r;
     std::string err;
+    std::remove(path.c_str());  // a recording is never overwritten: a stale one from an earlier run goes first
     ASSERT_TRUE(r.open(path, &err)) << err;
     Telemetry t{};
     t.seq = 5;
@@ -231,6 +235,7 @@ TEST(Recorder, EveryFollowersEventsKeepTheirSpacecraftId) {
   {
     Console c(Console::Options{});  // the detail view follows spacecraft 1
     std::string err;
+    std::remove(path.c_str());  // a recording is never overwritten: a stale one from an earlier run goes first
     ASSERT_TRUE(c.recorder().open(path, &err)) << err;
     Event e{};
     e.spacecraft_id = 2;
@@ -386,6 +391,7 @@ TEST(Recorder, EveryFollowersAcksKeepTheirSpacecraftId) {
   {
     Recorder r;
     std::string err;
+    std::remove(path.c_str());  // a recording is never overwritten: a stale one from an earlier run goes first
     ASSERT_TRUE(r.open(path, &err)) << err;
     for (const std::uint32_t sc : {1u, 2u, 3u}) {
       CommandAck a{};
@@ -421,6 +427,7 @@ TEST(Recorder, KeepsFullPrecision) {
   {
     Recorder r;
     std::string err;
+    std::remove(path.c_str());  // a recording is never overwritten: a stale one from an earlier run goes first
     ASSERT_TRUE(r.open(path, &err)) << err;
     Telemetry t{};
     t.e1 = 5.123456789012345e-7;
@@ -690,6 +697,7 @@ TEST(ForgedAcks, TheConsoleLogsRejectedAcksAndDoesNotRecordThem) {
   {
     Console c(Console::Options{});
     std::string err;
+    std::remove(path.c_str());  // a recording is never overwritten: a stale one from an earlier run goes first
     ASSERT_TRUE(c.recorder().open(path, &err)) << err;
     for (int i = 0; i < 30; ++i) c.on_ack(ack(1000 + static_cast<std::uint64_t>(i), fd::Stage::kExecuted), 1);
     EXPECT_EQ(c.verification().rejected(AckRejection::kUnknownCommand), 30u);
@@ -791,6 +799,7 @@ TEST(FleetAcks, ACommandToAllIsOutstandingUntilEveryLiveFollowerAnsweredOrTimedO
   const std::string path = ::testing::TempDir() + "/ground_fleet_timeout.csv";
   Console c(o);
   std::string err;
+  std::remove(path.c_str());  // a recording is never overwritten: a stale one from an earlier run goes first
   ASSERT_TRUE(c.recorder().open(path, &err)) << err;
   const std::int64_t now = fall_silent(&c, 4, 3, 100 * kS);  // follower 4 LOST
   c.check_fleet(now);
@@ -937,6 +946,7 @@ TEST(FleetRejoin, ALostFollowerRejoinsAfterTenConsistentSamplesWithTheGapCounted
   o.lost_s = 3.0;
   Console c(o);
   std::string err;
+  std::remove(path.c_str());  // a recording is never overwritten: a stale one from an earlier run goes first
   ASSERT_TRUE(c.recorder().open(path, &err)) << err;
   std::int64_t now = 100 * kS;
   for (std::uint64_t s = 1; s <= 50; ++s) {
@@ -1365,4 +1375,103 @@ TEST(FleetIds, GroundSourcesHoldNoCopyOfTheLimits) {
     ss << in.rdbuf();
     for (const char* c : copies) EXPECT_EQ(ss.str().find(c), std::string::npos) << f << " holds '" << c << "'";
   }
+}
+
+// ---- Hostile text: what comes off the network or from a file reaches no terminal raw. ----
+namespace {
+// No byte of s could act on a terminal: printable ASCII only (the texts below use no UTF-8).
+bool terminal_safe(const std::string& s) {
+  return std::all_of(s.begin(), s.end(), [](char ch) {
+    const auto c = static_cast<unsigned char>(ch);
+    return c >= 0x20 && c < 0x7F;
+  });
+}
+// An event text a forger (or a broken fsw) could send: a window title (OSC), clear screen (CSI),
+// a carriage return and line feed to fake a log line, 8-bit CSI, invalid UTF-8.
+constexpr const char kHostile[] = "\x1b]0;owned\x07\x1b[2J\r\nACK id=1 EXECUTED\x9b" "31m\xff\xc0\x80";
+constexpr const char kHostileShown[] =
+    "\\x1B]0;owned\\x07\\x1B[2J\\x0D\\x0AACK id=1 EXECUTED\\x9B31m\\xFF\\xC0\\x80";
+}  // namespace
+
+TEST(HostileText, PrintableEscapesControlsAndInvalidUtf8AndKeepsTheRest) {
+  EXPECT_EQ(printable("mode KEEP -> SAFE, \"stale\""), "mode KEEP -> SAFE, \"stale\"");
+  EXPECT_EQ(printable(kHostile), kHostileShown);
+  EXPECT_EQ(printable(std::string("a\0b", 3)), "a\\x00b");
+  EXPECT_EQ(printable("\x7f\t"), "\\x7F\\x09");
+  // Well-formed UTF-8 is kept (e3 in degrees, a Greek rho, an emoji) ...
+  EXPECT_EQ(printable("e3 = 1.2\xc2\xb0 \xcf\x81" "0 \xf0\x9f\x9b\xb0"), "e3 = 1.2\xc2\xb0 \xcf\x81" "0 \xf0\x9f\x9b\xb0");
+  // ... but not C1 controls (U+009B is CSI), bidi overrides, line separators, surrogates,
+  // overlong forms, code points past U+10FFFF or a sequence cut short.
+  EXPECT_EQ(printable("\xc2\x9b" "2J"), "\\xC2\\x9B2J");
+  EXPECT_EQ(printable("abc\xe2\x80\xae" "fed"), "abc\\xE2\\x80\\xAEfed");
+  EXPECT_EQ(printable("\xe2\x81\xa6x\xe2\x80\xa8"), "\\xE2\\x81\\xA6x\\xE2\\x80\\xA8");
+  EXPECT_EQ(printable("\xed\xa0\x80"), "\\xED\\xA0\\x80");
+  EXPECT_EQ(printable("\xe0\x80\xaf"), "\\xE0\\x80\\xAF");
+  EXPECT_EQ(printable("\xf4\x90\x80\x80"), "\\xF4\\x90\\x80\\x80");
+  EXPECT_EQ(printable("\xe2\x82"), "\\xE2\\x82");
+  // Idempotent: applying it again changes nothing.
+  EXPECT_EQ(printable(printable(kHostile)), printable(kHostile));
+  // Bounded: cut at a character, never inside an escape or a UTF-8 sequence, then "...".
+  EXPECT_EQ(printable(std::string(5000, 'x')).size(), kMaxShownBytes);
+  EXPECT_EQ(printable(std::string(5000, 'x')).substr(kMaxShownBytes - 4), "x...");
+  EXPECT_EQ(printable("abcdefgh", 8), "abcdefgh");
+  EXPECT_EQ(printable("abcdefghi", 8), "abcde...");
+  EXPECT_EQ(printable("ab\x1b" "cdef", 8), "ab...");
+  EXPECT_EQ(printable("ab\xcf\x81\xcf\x81\xcf\x81", 8), "ab\xcf\x81\xcf\x81\xcf\x81");
+  EXPECT_EQ(printable("ab\xcf\x81\xcf\x81\xcf\x81", 7), "ab\xcf\x81...");
+  EXPECT_EQ(printable(printable(std::string(5000, '\x1b'))), printable(std::string(5000, '\x1b')));
+}
+
+// Event texts and ack reasons go to the log (stdout headless, the dashboard), the event list,
+// the JSON summary and the recording: escaped everywhere. The summary of a text with invalid
+// UTF-8 used to throw (nlohmann::json's dump) and end the console without it.
+TEST(HostileText, EventTextsAndAckReasonsAreEscapedInLogSummaryAndRecording) {
+  const std::string path = ::testing::TempDir() + "/ground_hostile_text.csv";
+  std::remove(path.c_str());
+  std::vector<std::string> printed;
+  {
+    Console c(insecure_options());
+    c.on_log = [&](const LogLine& l) { printed.push_back(l.text); };
+    std::string err;
+    ASSERT_TRUE(c.recorder().open(path, &err)) << err;
+    Event e{};
+    e.spacecraft_id = 1;
+    e.severity = 3;
+    std::snprintf(e.text, sizeof e.text, "%s", kHostile);
+    c.on_event(e, 100);
+    bool quit = false;
+    c.execute("rho0 1500", &quit, 200);
+    const std::uint64_t id = sent_id(c, "rho0 1500");
+    ASSERT_NE(id, 0u);
+    CommandAck a = ack(id, fd::Stage::kReceived, static_cast<int>(fd::CommandKind::kSetRho0));
+    c.on_ack(a, 300);
+    a.stage = static_cast<std::uint8_t>(fd::Stage::kRejected);
+    std::snprintf(a.text, sizeof a.text, "%s", kHostile);
+    c.on_ack(a, 400);
+    // A scripted line is the operator's, but it may hold anything too.
+    c.execute("noop\x1b[2J\x9b", &quit, 500);
+    ASSERT_GE(printed.size(), 4u);
+    for (const auto& l : printed) EXPECT_TRUE(terminal_safe(l)) << l;
+    for (const auto& l : c.log()) EXPECT_TRUE(terminal_safe(l.text)) << l.text;
+    EXPECT_TRUE(logged(c, std::string("EVT t=0.00000 s ") + kHostileShown));
+    EXPECT_TRUE(logged(c, std::string("REJECTED: ") + kHostileShown));
+    ASSERT_EQ(c.event_texts().size(), 1u);
+    EXPECT_EQ(c.event_texts().back(), kHostileShown);
+    EXPECT_EQ(c.verification().records().at(id).reason, kHostileShown);
+    EXPECT_NE(VerificationTracker::stages_text(c.verification().records().at(id)).find(kHostileShown), std::string::npos);
+    std::string text;
+    ASSERT_NO_THROW(text = summary_text(c, 600));
+    const auto j = nlohmann::json::parse(text);
+    EXPECT_EQ(j["events"][0], kHostileShown);
+    EXPECT_EQ(j["commands"][0]["reason"], kHostileShown);
+  }
+  std::ifstream in(path);
+  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string rest = all;
+  rest.erase(std::remove(rest.begin(), rest.end(), '\n'), rest.end());
+  EXPECT_TRUE(terminal_safe(rest));
+  EXPECT_EQ(std::count(all.begin(), all.end(), '\n'), 4);  // header, EVT, two ACK rows
+  EXPECT_NE(all.find(std::string(",3,") + kHostileShown + "\n"), std::string::npos);
+  EXPECT_NE(all.find(std::string("SET_RHO0 REJECTED: ") + kHostileShown + "\n"), std::string::npos);
+  std::remove(path.c_str());
 }
