@@ -1,5 +1,8 @@
 #include "console/recorder.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstring>
 
@@ -25,9 +28,19 @@ Recorder::~Recorder() {
 
 bool Recorder::open(const std::string& path, std::string* error) {
   path_ = path;
-  f_ = std::fopen(path.c_str(), "w");
+  // A new file only: O_EXCL refuses any existing name (a previous recording, a directory, a
+  // symlink even to nothing), so that nothing already recorded is overwritten.
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    const int e = errno;
+    *error = path + ": " +
+             (e == EEXIST ? std::string("exists (a recording never overwrites anything: give a new name)") : std::strerror(e));
+    return false;
+  }
+  f_ = ::fdopen(fd, "w");
   if (f_ == nullptr) {
     *error = path + ": " + std::strerror(errno);
+    ::close(fd);
     return false;
   }
   bool ok = std::fputs("kind,recv_ns", f_) >= 0;

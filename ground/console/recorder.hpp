@@ -20,6 +20,7 @@ class Recorder {
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
   ~Recorder();
+  // Creates path, which must not exist (nothing is ever overwritten: see recorder.cpp).
   bool open(const std::string& path, std::string* error);
   bool is_open() const { return f_ != nullptr; }
   // Each returns false if the row could not be written (then failed() is true).

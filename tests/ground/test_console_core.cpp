@@ -1475,3 +1475,38 @@ TEST(HostileText, EventTextsAndAckReasonsAreEscapedInLogSummaryAndRecording) {
   EXPECT_NE(all.find(std::string("SET_RHO0 REJECTED: ") + kHostileShown + "\n"), std::string::npos);
   std::remove(path.c_str());
 }
+
+// --record never overwrites: an existing file (a previous recording), a symlink (to anything)
+// and a directory are refused with a message, and what was there is untouched.
+TEST(HostileRecording, AnExistingPathIsRefusedAndLeftUntouched) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "ground_record_refused";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "subdir");
+  auto write = [](const fs::path& p, const std::string& s) { std::ofstream(p) << s; };
+  auto read = [](const fs::path& p) {
+    std::ifstream in(p);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  write(dir / "old.csv", "kind,recv_ns\nTLM,1\n");
+  write(dir / "target", "precious\n");
+  fs::create_symlink(dir / "target", dir / "link.csv");
+  fs::create_symlink(dir / "missing", dir / "dangling.csv");
+  for (const char* name : {"old.csv", "link.csv", "dangling.csv", "subdir"}) {
+    Recorder r;
+    std::string err;
+    EXPECT_FALSE(r.open((dir / name).string(), &err)) << name;
+    EXPECT_NE(err.find((dir / name).string() + ": "), std::string::npos) << err;
+    EXPECT_NE(err.find("exists"), std::string::npos) << err;
+    EXPECT_FALSE(r.is_open());
+  }
+  EXPECT_EQ(read(dir / "old.csv"), "kind,recv_ns\nTLM,1\n");
+  EXPECT_EQ(read(dir / "target"), "precious\n");
+  EXPECT_FALSE(fs::exists(dir / "missing"));
+  // A new name is recorded to as before.
+  Recorder r;
+  std::string err;
+  EXPECT_TRUE(r.open((dir / "new.csv").string(), &err)) << err;
+  EXPECT_EQ(read(dir / "new.csv").rfind("kind,recv_ns,", 0), 0u);
+  fs::remove_all(dir);
+}
