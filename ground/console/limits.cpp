@@ -1,8 +1,15 @@
 #include "console/limits.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
 #include <array>
 #include <iterator>
 #include <sstream>
@@ -149,6 +156,10 @@ bool load_table(const toml::table& t, const std::string& origin, const std::stri
                  nearest(kn, kThresholdKeys) + "?)";
         return false;
       }
+      if (!std::isfinite(*x)) {  // NaN never compares true: the limit would look armed and watch nothing
+        *error = origin + ": " + where + "limits." + name + "." + kn + " is not a finite number";
+        return false;
+      }
       d.*th->member = *x;
     }
     if (!thresholds_in_order(d)) {
@@ -242,8 +253,35 @@ bool LimitsConfig::load(const Parse& parse, const std::string& origin, std::stri
   }
 }
 
+// Opened without blocking (a FIFO would hold the console at start-up until a writer came) and
+// read only if it is a regular file of at most kMaxLimitsFileBytes (a device such as /dev/zero
+// never ends).
 bool LimitsConfig::load_file(const std::string& path, std::string* error) {
-  return load([&] { return toml::parse_file(path); }, path, error);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    *error = path + ": " + std::strerror(errno);
+    return false;
+  }
+  std::string text, why;
+  const std::string too_big = path + ": larger than " + std::to_string(kMaxLimitsFileBytes) + " bytes";
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    why = path + ": not a regular file";
+  } else if (static_cast<std::uint64_t>(st.st_size) > kMaxLimitsFileBytes) {
+    why = too_big;
+  } else {
+    char buf[4096];
+    ssize_t n = 0;
+    while (text.size() <= kMaxLimitsFileBytes && (n = ::read(fd, buf, sizeof buf)) > 0) text.append(buf, static_cast<std::size_t>(n));
+    if (n < 0) why = path + ": " + std::strerror(errno);
+    else if (text.size() > kMaxLimitsFileBytes) why = too_big;  // it grew while read
+  }
+  ::close(fd);
+  if (!why.empty()) {
+    *error = why;
+    return false;
+  }
+  return load([&] { return toml::parse(text, path); }, path, error);
 }
 
 bool LimitsConfig::load_string(const std::string& toml_text, std::string* error) {

@@ -3,6 +3,7 @@
 // operator acknowledges it, and then falls back to the current state.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -43,6 +44,10 @@ struct LimitTransition {
 // sections [follower.<K>.limits.<point>] (K a spacecraft id, parse_spacecraft_id; at most
 // kMaxFollowers sections): a point named there replaces the default's definition of that point for follower K
 // (or adds it); the points it does not name keep the default's.
+// The largest limits file read: one table per telemetry point for the default set and for
+// each of the fleet's followers is a few kilobytes.
+inline constexpr std::size_t kMaxLimitsFileBytes = 1 << 20;
+
 class LimitsConfig {
  public:
   // Each returns false with a message on any error (and then leaves the configuration as it was).

@@ -1510,3 +1510,48 @@ TEST(HostileRecording, AnExistingPathIsRefusedAndLeftUntouched) {
   EXPECT_EQ(read(dir / "new.csv").rfind("kind,recv_ns,", 0), 0u);
   fs::remove_all(dir);
 }
+
+// A threshold that is not a finite number would never trip (every comparison with NaN is
+// false): the limit would look armed and watch nothing. Refused, naming the key.
+TEST(HostileLimits, NonFiniteThresholdsAreRefused) {
+  for (const char* v : {"nan", "-nan", "inf", "-inf", "+inf"}) {
+    const std::string err = limits_error(std::string("[limits.e1]\nred_high = ") + v + "\n");
+    EXPECT_NE(err.find("limits.e1.red_high is not a finite number"), std::string::npos) << v << ": " << err;
+  }
+  EXPECT_NE(limits_error("[limits.e1]\nyellow_low = nan\nred_high = 200.0\n").find("limits.e1.yellow_low"),
+            std::string::npos);
+  EXPECT_NE(limits_error("[follower.2.limits.e1]\nred_low = -inf\n").find("follower.2.limits.e1.red_low is not a finite"),
+            std::string::npos);
+  EXPECT_EQ(limits_error("[limits.e1]\nred_high = 1e308\nred_low = -1e308\n"), "");
+}
+
+// The limits file is read only if it is a regular file of at most kMaxLimitsFileBytes: a device
+// (/dev/zero: endless), a FIFO or a huge file stops the console with a message at once.
+TEST(HostileLimits, OnlyARegularFileOfBoundedSizeIsRead) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "ground_limits_files";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  LimitsConfig c;
+  std::string err;
+  EXPECT_FALSE(c.load_file("/dev/zero", &err));
+  EXPECT_EQ(err, "/dev/zero: not a regular file");
+  ASSERT_EQ(mkfifo((dir / "fifo").c_str(), 0600), 0);
+  EXPECT_FALSE(c.load_file((dir / "fifo").string(), &err));  // opened without blocking, then refused
+  EXPECT_EQ(err, (dir / "fifo").string() + ": not a regular file");
+  {
+    std::ofstream big(dir / "big.toml");
+    big << "[limits.e1]\nred_high = 1.0\n" << std::string(kMaxLimitsFileBytes, '#') << "\n";
+  }
+  EXPECT_FALSE(c.load_file((dir / "big.toml").string(), &err));
+  EXPECT_NE(err.find("larger than " + std::to_string(kMaxLimitsFileBytes) + " bytes"), std::string::npos) << err;
+  EXPECT_FALSE(c.load_file((dir / "absent.toml").string(), &err));
+  EXPECT_NE(err.find("No such file"), std::string::npos) << err;
+  {
+    std::ofstream ok(dir / "ok.toml");
+    ok << "[limits.e1]\nred_high = 1.0\n";
+  }
+  EXPECT_TRUE(c.load_file((dir / "ok.toml").string(), &err)) << err;
+  EXPECT_TRUE(c.load_file(std::string(GROUND_SOURCE_DIR) + "/config/limits.toml", &err)) << err;
+  fs::remove_all(dir);
+}
