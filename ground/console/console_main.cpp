@@ -157,8 +157,13 @@ int main(int argc, char** argv) {
   if (console.link().read_only()) {
     std::fprintf(stderr, "ground-console: read-only participant (no permission to publish commands)\n");
   }
+  // Each of these ends the session as quit does: the recording is closed after its last row and
+  // the summary written. A closed stdout (headless, piped into a reader that went away) is not
+  // a reason to end it: its log lines are then lost, nothing else.
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  std::signal(SIGHUP, on_signal);
+  std::signal(SIGPIPE, SIG_IGN);
 
   const std::int64_t start = ground::now_ns();
   auto run_script = [&] {

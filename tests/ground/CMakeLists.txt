@@ -30,7 +30,7 @@ set_tests_properties(ground.dds_link PROPERTIES LABELS ground TIMEOUT 120 SKIP_R
 # End-to-end scenarios: ground-test-source + ground-console (+ report, Python subscriber).
 # Label scenario: Release only (tests/CMakeLists.txt).
 set(GROUND_SCENARIOS rate late_joiner rho0 reject limits kill9 report report_render dashboard bench python_subscriber
-    crowded_domain full_disk forged fleet)
+    crowded_domain full_disk forged fleet signals)
 foreach(s IN LISTS GROUND_SCENARIOS)
   add_test(NAME ground.scenario.${s}
     COMMAND ${GROUND_NETNS} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ground_scenarios.py

@@ -749,6 +749,63 @@ def scenario_fleet(e):
     check("ground-console: sc 2: " in out and "ground-console: fleet: 2 followers" in out, "exit lines per follower")
 
 
+def recorded_rows(path):
+    """The recording's header and rows; fails unless the file ends with a complete row."""
+    text = open(path).read()
+    if not text.endswith("\n"):
+        fail(f"{path} ends part-way through a row")
+    rows = list(csv.reader(text.splitlines()))
+    return rows[0], rows[1:]
+
+
+def scenario_signals(e):
+    """SIGTERM, SIGINT and SIGHUP end the console as quit does: exit 0, the recording complete to
+    its last row, the summary written and counting every row. A headless console whose stdout
+    reader went away keeps running (SIGPIPE ignored): its scripted command still goes out and its
+    summary is written. An existing --record path is refused at start, untouched."""
+    src = e.source("--rate", "20", "--duration", "40", "--events", "3")
+    for name, sig in (("sigterm", signal.SIGTERM), ("sigint", signal.SIGINT), ("sighup", signal.SIGHUP)):
+        rec, summ = e.path(f"rec_{name}.csv"), f"{name}.json"
+        con = e.console("--record", rec, summary=summ, stdout_name=f"{name}.out")
+        deadline = time.time() + 20
+        while time.time() < deadline and (not os.path.exists(rec) or open(rec).read().count("\nTLM,") < 20):
+            time.sleep(0.1)
+        con.send_signal(sig)
+        try:
+            rc = con.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            con.kill()
+            fail(f"{name}: the console did not stop")
+        check(rc == 0, f"{name}: the console exits 0 (rc {rc})")
+        header, rows = recorded_rows(rec)
+        check(all(len(r) == len(header) for r in rows), f"{name}: every one of {len(rows)} rows complete")
+        s = e.load(summ)
+        tlm = sum(r[0] == "TLM" for r in rows)
+        check(tlm >= 20 and s["telemetry_count"] == tlm, f"{name}: {tlm} TLM rows = telemetry_count {s['telemetry_count']}")
+        check(s["recording"]["rows"] == len(rows) and s["recording"]["rows_lost"] == 0,
+              f"{name}: the summary counts the {len(rows)} rows recorded, none lost")
+        check("telemetry samples" in e.text(f"{name}.out"), f"{name}: the exit line written")
+    # stdout read by nobody: the first log line used to end the console by SIGPIPE.
+    con = subprocess.Popen([os.path.join(e.bin, "ground-console"), "--headless", "--insecure", "--summary",
+                            e.path("pipe.json"), "--duration", "10", "--at", "1 noop"], stdout=subprocess.PIPE,
+                           stderr=open(e.path("pipe.err"), "w"), stdin=subprocess.DEVNULL)
+    con.stdout.close()
+    rc = con.wait(timeout=40)
+    check(rc == 0, f"a console whose stdout reader went away runs to its end and exits 0 (rc {rc})")
+    s = e.load("pipe.json")
+    check(command(s, "noop") is not None and s["telemetry_count"] > 0, "its scripted noop was sent, its summary written")
+    # An existing recording is never overwritten.
+    before = open(e.path("rec_sigterm.csv"), "rb").read()
+    con = e.console("--record", e.path("rec_sigterm.csv"), summary="exists.json", stdout_name="exists.out")
+    rc = con.wait(timeout=20)
+    out = e.text("exists.out")
+    check(rc == 2 and "rec_sigterm.csv: exists (a recording never overwrites anything" in out,
+          f"an existing --record path refused at start, exit 2: {out.strip()[:200]}")
+    check(open(e.path("rec_sigterm.csv"), "rb").read() == before, "the existing recording untouched")
+    src.terminate()
+    src.wait(timeout=30)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--bin", required=True)
