@@ -10,11 +10,27 @@ using fsw::io::CodecStatus;
 namespace {
 using fsw::interfaces::mode_name;
 
+// The frame as candump writes it: a 29-bit id with 8 hex digits (never to be read as the
+// standard frame of the same number), "R" for a remote frame, then ERROR-FRAME for an error frame.
 std::string hex(const fsw::io::CanFrame& f) {
   char b[64];
-  int n = std::snprintf(b, sizeof b, "%03X#", f.id);
-  for (int i = 0; i < f.dlc && i < 8; ++i) n += std::snprintf(b + n, sizeof b - static_cast<std::size_t>(n), "%02X", f.data[static_cast<std::size_t>(i)]);
+  int n = std::snprintf(b, sizeof b, f.extended ? "%08X#" : "%03X#", f.id);
+  if (f.remote) {
+    n += std::snprintf(b + n, sizeof b - static_cast<std::size_t>(n), "R");
+  } else {
+    for (int i = 0; i < f.dlc && i < 8; ++i) {
+      n += std::snprintf(b + n, sizeof b - static_cast<std::size_t>(n), "%02X", f.data[static_cast<std::size_t>(i)]);
+    }
+  }
+  if (f.error) std::snprintf(b + n, sizeof b - static_cast<std::size_t>(n), " ERROR-FRAME");
   return b;
+}
+
+// A line about a bad frame: the first ten of a kind, then every thousandth, with the count so
+// far (the console's rule for rejections); empty otherwise. The counters stay exact.
+std::string bounded(std::uint64_t count, const std::string& line) {
+  if (count > 10 && count % 1000 != 0) return std::string();
+  return line + " (" + std::to_string(count) + " so far)";
 }
 }  // namespace
 
@@ -25,12 +41,10 @@ std::string CanMonitor::on_frame(const fsw::io::CanFrame& f) {
     fsw::io::Heartbeat hb{};
     const CodecStatus s = fsw::io::decode_heartbeat(f, &hb);
     if (s == CodecStatus::kBadCrc) {
-      ++c_.bad_crc;
-      return "BAD-CRC " + hex(f) + " (FSW_HEARTBEAT)";
+      return bounded(++c_.bad_crc, "BAD-CRC " + hex(f) + " (FSW_HEARTBEAT)");
     }
     if (s != CodecStatus::kOk) {
-      ++c_.malformed;
-      return std::string("MALFORMED ") + hex(f) + " (FSW_HEARTBEAT: " + fsw::io::to_string(s) + ")";
+      return bounded(++c_.malformed, std::string("MALFORMED ") + hex(f) + " (FSW_HEARTBEAT: " + fsw::io::to_string(s) + ")");
     }
     ++c_.heartbeats;
     std::string gap;
@@ -48,18 +62,15 @@ std::string CanMonitor::on_frame(const fsw::io::CanFrame& f) {
   }
   const bool thr = !f.extended && f.id >= bus::kThrCmdBaseId && f.id < bus::kThrCmdBaseId + bus::kThrCmdFrames;
   if (!thr) {
-    ++c_.unknown_ids;
-    return "UNKNOWN " + hex(f);
+    return bounded(++c_.unknown_ids, "UNKNOWN " + hex(f));
   }
   fsw::io::ThrusterFrame tf{};
   const CodecStatus s = fsw::io::decode_thruster_frame(f, &tf);
   if (s == CodecStatus::kBadCrc) {
-    ++c_.bad_crc;
-    return "BAD-CRC " + hex(f) + " (THR_CMD_" + std::to_string(f.id - bus::kThrCmdBaseId) + ")";
+    return bounded(++c_.bad_crc, "BAD-CRC " + hex(f) + " (THR_CMD_" + std::to_string(f.id - bus::kThrCmdBaseId) + ")");
   }
   if (s != CodecStatus::kOk) {
-    ++c_.malformed;
-    return std::string("MALFORMED ") + hex(f) + " (" + fsw::io::to_string(s) + ")";
+    return bounded(++c_.malformed, std::string("MALFORMED ") + hex(f) + " (" + fsw::io::to_string(s) + ")");
   }
   ++c_.thruster_frames;
   const auto r = assembler_.accept(f);

@@ -27,7 +27,9 @@ struct CanMonitorCounters {
 class CanMonitor {
  public:
   // Decodes one frame. Returns a line for the operator when there is something to say (a
-  // complete command set, a heartbeat, or a problem), else an empty string.
+  // complete command set, a heartbeat, or a problem), else an empty string. Lines about bad
+  // frames (BAD-CRC, MALFORMED, UNKNOWN) are bounded per kind: the first ten, then every
+  // thousandth, each with the count so far; the counters count every frame.
   std::string on_frame(const fsw::io::CanFrame& frame);
   const CanMonitorCounters& counters() const { return c_; }
   std::string summary() const;

@@ -15,6 +15,8 @@
 #include <vector>
 
 #include "can_monitor/can_monitor.hpp"
+#include "config/cli_range.hpp"
+#include "console/script.hpp"
 #include "interfaces/fleet_size.hpp"
 #include "io/channel_names.hpp"
 #include "io/lcm_bus.hpp"
@@ -59,7 +61,9 @@ int main(int argc, char** argv) {
   app.add_option("--can", can, "SocketCAN interface (e.g. vcan0), or 'lcm' for the bus carried over LCM");
   app.add_option("--lcm-url", lcm_url, "LCM URL when --can lcm (ttl=0 udpm or memq)");
   app.add_option("--channel", channel, "LCM channel of the bus when --can lcm");
-  app.add_option("--duration", duration, "stop after this many seconds (0: until SIGINT)");
+  // NaN, a negative or an infinite duration would run until SIGINT without saying so.
+  app.add_option("--duration", duration, "stop after this many seconds (0: until SIGINT)")
+      ->check(fsw::config::cli_range(fsw::config::closed(0.0, ground::kMaxSessionS)));
   app.add_flag("-q,--quiet", quiet, "print only problems and the final summary");
   app.add_option("--followers", followers,
                  "follow the buses of followers 1..N at once (their CAN-over-LCM channels or vcan interfaces), "

@@ -81,6 +81,10 @@ add_test(NAME ground.can.monitor_replays_sil_log
 set_tests_properties(ground.can.cantools_decode ground.can.monitor_lcm ground.can.monitor_lcm_fleet_bursts
                      ground.can.monitor_replays_sil_log PROPERTIES
   LABELS ground TIMEOUT 120 SKIP_RETURN_CODE 77)
+# can-monitor's options: a --duration that is not a finite number in [0, 30 days] is refused.
+add_test(NAME ground.can.monitor_options
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can_inspection.sh options ${CMAKE_BINARY_DIR}/bin ${FSW_DBC_FILE})
+set_tests_properties(ground.can.monitor_options PROPERTIES LABELS ground TIMEOUT 120)
 
 # ground-report against crafted and truncated recordings (bad rows skipped with line numbers).
 add_test(NAME ground.report_hostile_recordings

@@ -6,6 +6,7 @@
 #   can_inspection.sh monitor BIN DBC  : can-monitor --can lcm decodes the frames live from the
 #       bus carried over LCM (run inside a network namespace: run_in_netns.sh) and flags the
 #       sequence gap and the bad checksum.
+#   can_inspection.sh options BIN DBC : a --duration that is not a number in [0, 30 days] is refused.
 #   can_inspection.sh replay BIN DBC SIL_RUN : a short lockstep SIL (SIL_RUN = tests/sil/sil_run.sh,
 #       its own namespace) records sil.lcmlog; lcm-logplayer plays it into this namespace and
 #       can-monitor --can lcm decodes every logged command set, with no bad message: the log
@@ -100,6 +101,21 @@ if [ "$mode" = replay ]; then
     || fail "transport counts of the replay"
   [ "$rc" -eq 0 ] || fail "can-monitor saw problems in the replay (rc $rc)"
   rm -rf "$tmp" "$out"
+  echo "PASS"
+  exit 0
+fi
+if [ "$mode" = options ]; then
+  # Bad --duration values stop can-monitor at once with the range; before any bus is opened.
+  # (The timeout only guards the test against the defect: such a value used to run forever.)
+  for v in nan -nan -1 inf 1e99 5s ""; do
+    out=$(timeout 10 "$bin/can-monitor" --can lcm --lcm-url memq:// --duration "$v" 2>&1)
+    rc=$?
+    [ "$rc" -ne 124 ] || fail "--duration '$v' ran on"
+    [ "$rc" -ne 0 ] && echo "$out" | grep -q "is outside the accepted range \[0, 2592000\]" ||
+      fail "--duration '$v': rc $rc, $out"
+  done
+  out=$("$bin/can-monitor" --can lcm --lcm-url memq:// --duration 0.2 2>&1) || fail "--duration 0.2: $out"
+  echo "$out" | grep -q "^SUMMARY frames=0 " || fail "--duration 0.2: no summary: $out"
   echo "PASS"
   exit 0
 fi
