@@ -50,6 +50,8 @@ bool parse_script_action(const std::string& value, bool mission_time, ScriptActi
   const std::string shown = "'" + time + "'";
   if (stop != time.c_str() + time.size()) return bad(shown + " is not a number");
   if (!std::isfinite(t)) return bad(shown + " is not a finite number");
+  // strtod also reads hexadecimal ("0x10" = 16 s): a time is written in decimal.
+  if (time.find_first_not_of("0123456789+-.eE") != std::string::npos) return bad(shown + " is not a decimal number");
   if (t < 0.0 || t > max_s) return bad(shown + " is out of range");
   std::size_t cmd = end;
   while (cmd < value.size() && is_space(value[cmd])) ++cmd;

@@ -1555,3 +1555,34 @@ TEST(HostileLimits, OnlyARegularFileOfBoundedSizeIsRead) {
   EXPECT_TRUE(c.load_file(std::string(GROUND_SOURCE_DIR) + "/config/limits.toml", &err)) << err;
   fs::remove_all(dir);
 }
+
+// A scripted time is a decimal number, as documented: strtod also reads hexadecimal ("0x10" is
+// 16 s, "0x1p3" 8 s), which no operator means when writing a time.
+TEST(HostileScript, HexadecimalTimesAreRefused) {
+  ScriptAction a;
+  std::string err;
+  const std::string want = " (want 'SECONDS COMMAND', SECONDS in [0, 2592000] s)";
+  for (const char* t : {"0x10", "0X10", "0x1p3", "-0x0"}) {
+    EXPECT_FALSE(parse_script_action(std::string(t) + " noop", false, &a, &err)) << t;
+    EXPECT_EQ(err, "--at '" + std::string(t) + " noop': '" + t + "' is not a decimal number" + want);
+  }
+  for (const char* t : {"16", "+16", "1.6e1", "-0", "0.0"}) {
+    EXPECT_TRUE(parse_script_action(std::string(t) + " noop", false, &a, &err)) << t << ": " << err;
+  }
+}
+
+// Addresses the console cannot take: each refused with its message, nothing sent or tracked.
+TEST(HostileScript, BadAddressesAreRefusedAndNothingIsSent) {
+  Console c(fleet_options("1-3"));
+  bool quit = false;
+  const std::string want = "CMD-ERROR address: @all or @K (K a spacecraft id of --fleet)";
+  for (const char* line : {"@0 noop", "@99 noop", "@1- noop", "@3-1 noop", "@1,1,1 noop", "@ noop", "@01 noop",
+                           "@1e0 noop", "@-1 noop", "@4294967297 noop", "@1\x1b[2J noop", "@al noop"}) {
+    EXPECT_EQ(c.execute(line, &quit, 1000), want) << line;
+  }
+  EXPECT_EQ(c.execute("select 0", &quit, 1000), "CMD-ERROR select: a spacecraft id of --fleet");
+  EXPECT_EQ(c.execute("@all", &quit, 1000), "empty command");
+  EXPECT_EQ(c.execute("@2", &quit, 1000), "empty command");
+  EXPECT_TRUE(c.verification().records().empty());
+  EXPECT_FALSE(quit);
+}
