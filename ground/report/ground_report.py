@@ -475,6 +475,11 @@ def main():
     ap.add_argument("--dbc", default=default_dbc(), help="the CAN DBC whose Mode value table names the modes")
     ap.add_argument("--track", default=None, help="the plant's fleet track CSV (sim --track)")
     a = ap.parse_args()
+    # The page must not replace what it is made from: a recording cannot be made again.
+    for name, path in (("recording", a.recording), ("track", a.track)):
+        if path and os.path.exists(path) and os.path.exists(a.output) and os.path.samefile(path, a.output):
+            warn(f"-o {a.output}: is an input of the report (the {name}): give another name")
+            return 2
     try:
         MODES.update(dbc_mode_names(a.dbc))
     except (OSError, ValueError) as e:

@@ -160,3 +160,18 @@ assert "\\x1B]0;owned\\x07\\x1B[2J\\x9B31m\\u202E\\x00" in page, "escaped contro
 assert "\\x1B]0;owned" in p.stderr and ":9: row skipped" in p.stderr, p.stderr  # the file name, shown escaped
 assert "<meta http-equiv='Content-Security-Policy' content=\"default-src 'none'; style-src 'unsafe-inline'\">" in page
 print("OK: hostile texts escaped in the page, on stdout and stderr")
+
+# -o naming the recording itself (or the track) would replace the recording with the page: the
+# one file that cannot be made again. Refused, exit 2, the recording untouched.
+rec = os.path.join(WORK, "self.csv")
+with open(rec, "w") as f:
+    f.write("\n".join([HEADER] + good) + "\n")
+before = open(rec, "rb").read()
+os.symlink(rec, os.path.join(WORK, "self_link.html")) if not os.path.lexists(os.path.join(WORK, "self_link.html")) else None
+for out, extra in ((rec, []), (os.path.join(WORK, "self_link.html"), []), (os.path.join(WORK, ".", "self.csv"), []),
+                   (os.path.join(WORK, "track_long.csv"), ["--track", os.path.join(WORK, "track_long.csv")])):
+    track_before = open(os.path.join(WORK, "track_long.csv"), "rb").read()
+    p = subprocess.run([sys.executable, REPORT, rec, "-o", out] + extra, capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2 and "is an input of the report" in p.stderr, (out, p.returncode, p.stderr)
+    assert open(rec, "rb").read() == before and open(os.path.join(WORK, "track_long.csv"), "rb").read() == track_before
+print("OK: -o naming an input refused, the recording untouched")
