@@ -100,6 +100,15 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  // The summary is written at exit over whatever its path names: never over one of the
+  // session's own files (the recording would be lost, the limits or key file destroyed).
+  for (const auto& [option, path] : {std::pair<const char*, const std::string&>{"--record", record_path},
+                                     {"--limits", limits_path}, {"--command-key", key_file}, {"--command-seq", seq_file}}) {
+    if (!summary_path.empty() && !path.empty() && ground::same_file(summary_path, path)) {
+      complain("--summary " + summary_path + " is the file of " + option + ": give another name");
+      return 2;
+    }
+  }
   std::vector<ground::ScriptAction> script;
   for (const auto* list : {&at, &at_t}) {
     for (const auto& a : *list) {

@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 
 #include "console/points.hpp"
 #include "console/text.hpp"
@@ -20,6 +21,16 @@ std::string csv_quote(const std::string& s) {
     o += (c == '\n' || c == '\r') ? ' ' : c;
   }
   return o + "\"";
+}
+
+bool same_file(const std::string& a, const std::string& b) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::equivalent(a, b, ec)) return true;
+  const fs::path ca = fs::weakly_canonical(a, ec);
+  if (ec) return false;
+  const fs::path cb = fs::weakly_canonical(b, ec);
+  return !ec && ca == cb;
 }
 
 Recorder::~Recorder() {

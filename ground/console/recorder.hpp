@@ -45,5 +45,8 @@ class Recorder {
 };
 
 std::string csv_quote(const std::string& s);
+// Whether a and b name the same file: the same inode (a symlink, a hard link, another path), or,
+// before either exists, the same path once made absolute and normal ("./x" and "x").
+bool same_file(const std::string& a, const std::string& b);
 
 }  // namespace ground

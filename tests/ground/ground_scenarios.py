@@ -802,6 +802,15 @@ def scenario_signals(e):
     check(rc == 2 and "rec_sigterm.csv: exists (a recording never overwrites anything" in out,
           f"an existing --record path refused at start, exit 2: {out.strip()[:200]}")
     check(open(e.path("rec_sigterm.csv"), "rb").read() == before, "the existing recording untouched")
+    # --summary naming the recording would replace it at exit: refused at start.
+    for summ, rec in (("same.csv", "same.csv"), ("./same2.csv", "same2.csv")):
+        con = subprocess.Popen([os.path.join(e.bin, "ground-console"), "--headless", "--insecure", "--summary",
+                                e.path(summ), "--record", e.path(rec)], stdout=open(e.path("same.out"), "w"),
+                               stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+        rc = con.wait(timeout=20)
+        out = e.text("same.out")
+        check(rc == 2 and "is the file of --record: give another name" in out and not os.path.exists(e.path(rec)),
+              f"--summary {summ} --record {rec}: refused at start, exit 2, nothing created")
     src.terminate()
     src.wait(timeout=30)
 

@@ -1586,3 +1586,22 @@ TEST(HostileScript, BadAddressesAreRefusedAndNothingIsSent) {
   EXPECT_TRUE(c.verification().records().empty());
   EXPECT_FALSE(quit);
 }
+
+// What --summary is checked against at start-up (console_main): the recording, the limits and
+// key files must never be the file the summary replaces at exit.
+TEST(HostileRecording, SameFileSeesLinksAndOtherSpellings) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "ground_same_file";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "a.csv") << "x\n";
+  fs::create_symlink(dir / "a.csv", dir / "link.json");
+  fs::create_hard_link(dir / "a.csv", dir / "hard.json");
+  EXPECT_TRUE(same_file((dir / "a.csv").string(), (dir / "link.json").string()));
+  EXPECT_TRUE(same_file((dir / "a.csv").string(), (dir / "hard.json").string()));
+  EXPECT_TRUE(same_file((dir / "a.csv").string(), (dir / "." / "a.csv").string()));
+  EXPECT_TRUE(same_file((dir / "new.csv").string(), (dir / "sub" / ".." / "new.csv").string()));  // neither exists yet
+  EXPECT_FALSE(same_file((dir / "a.csv").string(), (dir / "b.csv").string()));
+  EXPECT_FALSE(same_file((dir / "new.csv").string(), (dir / "new.json").string()));
+  fs::remove_all(dir);
+}
