@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   const long samples = argc > 2 ? std::strtol(argv[2], nullptr, 10) : 20;
   ground::Recorder rec;
   std::string error;
+  std::remove(argv[1]);  // a seed, made afresh each run (the Recorder never overwrites a file)
   if (!rec.open(argv[1], &error)) {
     std::fprintf(stderr, "fuzz_make_recording: %s\n", error.c_str());
     return 1;
