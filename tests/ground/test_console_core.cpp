@@ -1605,3 +1605,25 @@ TEST(HostileRecording, SameFileSeesLinksAndOtherSpellings) {
   EXPECT_FALSE(same_file((dir / "new.csv").string(), (dir / "new.json").string()));
   fs::remove_all(dir);
 }
+
+// Numbers of a command line: decimal, finite, the whole word (std::from_chars); what was
+// already right, kept so.
+TEST(HostileScript, CommandNumbersAreDecimalFiniteAndWhole) {
+  ParsedLine p;
+  std::string err;
+  for (const char* arg : {"1e309", "-1e309", "inf", "nan", "0x5DC", "1500x", "1500.0.0", "+1500", "1,500", "1e", ""}) {
+    const std::string line = std::string("!rho0 ") + arg + (std::string(arg).empty() ? "x" : "");
+    EXPECT_FALSE(parse_command_line(line, &p, &err)) << line;
+    EXPECT_NE(err.find("is not a finite number"), std::string::npos) << line << ": " << err;
+  }
+  EXPECT_FALSE(parse_command_line(std::string("rho0 1500\0junk", 14), &p, &err));
+  EXPECT_EQ(err, std::string("rho0: '1500\0junk' is not a finite number", 40));
+  EXPECT_FALSE(parse_command_line("rho0 -0", &p, &err));  // checked: outside [200, 10000] m
+  EXPECT_NE(err.find("outside"), std::string::npos);
+  ASSERT_TRUE(parse_command_line("!rho0 -0", &p, &err)) << err;  // unchecked: the flight validates
+  EXPECT_TRUE(std::signbit(p.cmd.args[0]));
+  EXPECT_FALSE(parse_command_line("rho0 1500 1500", &p, &err));
+  EXPECT_EQ(err, "rho0: expected 1 argument(s), got 2");
+  EXPECT_FALSE(parse_command_line(std::string(100000, 'x'), &p, &err));
+  EXPECT_EQ(err.rfind("unknown command '", 0), 0u);
+}
