@@ -1,9 +1,14 @@
 #include "console/recorder.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 
 #include "console/points.hpp"
+#include "console/text.hpp"
 #include "io/dds/telecommand.hpp"
 
 namespace ground {
@@ -18,15 +23,35 @@ std::string csv_quote(const std::string& s) {
   return o + "\"";
 }
 
+bool same_file(const std::string& a, const std::string& b) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::equivalent(a, b, ec)) return true;
+  const fs::path ca = fs::weakly_canonical(a, ec);
+  if (ec) return false;
+  const fs::path cb = fs::weakly_canonical(b, ec);
+  return !ec && ca == cb;
+}
+
 Recorder::~Recorder() {
   if (f_ != nullptr) std::fclose(f_);
 }
 
 bool Recorder::open(const std::string& path, std::string* error) {
   path_ = path;
-  f_ = std::fopen(path.c_str(), "w");
+  // A new file only: O_EXCL refuses any existing name (a previous recording, a directory, a
+  // symlink even to nothing), so that nothing already recorded is overwritten.
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    const int e = errno;
+    *error = path + ": " +
+             (e == EEXIST ? std::string("exists (a recording never overwrites anything: give a new name)") : std::strerror(e));
+    return false;
+  }
+  f_ = ::fdopen(fd, "w");
   if (f_ == nullptr) {
     *error = path + ": " + std::strerror(errno);
+    ::close(fd);
     return false;
   }
   bool ok = std::fputs("kind,recv_ns", f_) >= 0;
@@ -75,7 +100,9 @@ bool Recorder::tail_row(const char* kind, std::int64_t recv_ns, std::uint32_t sp
     else if (p.name == "spacecraft_id") ok = ok && std::fprintf(f_, ",%u", spacecraft_id) >= 0;
     else ok = ok && std::fputc(',', f_) != EOF;
   }
-  ok = ok && std::fprintf(f_, ",%d,%s\n", sev, csv_quote(text).c_str()) >= 0;
+  // Escaped as the console shows it: a recording holds no byte that acts on a terminal (cat,
+  // tail -f) and is valid UTF-8 for whatever reads it.
+  ok = ok && std::fprintf(f_, ",%d,%s\n", sev, csv_quote(printable(text)).c_str()) >= 0;
   return finish_row(ok);
 }
 

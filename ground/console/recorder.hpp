@@ -20,6 +20,7 @@ class Recorder {
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
   ~Recorder();
+  // Creates path, which must not exist (nothing is ever overwritten: see recorder.cpp).
   bool open(const std::string& path, std::string* error);
   bool is_open() const { return f_ != nullptr; }
   // Each returns false if the row could not be written (then failed() is true).
@@ -44,5 +45,8 @@ class Recorder {
 };
 
 std::string csv_quote(const std::string& s);
+// Whether a and b name the same file: the same inode (a symlink, a hard link, another path), or,
+// before either exists, the same path once made absolute and normal ("./x" and "x").
+bool same_file(const std::string& a, const std::string& b);
 
 }  // namespace ground

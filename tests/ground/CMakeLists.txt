@@ -30,7 +30,7 @@ set_tests_properties(ground.dds_link PROPERTIES LABELS ground TIMEOUT 120 SKIP_R
 # End-to-end scenarios: ground-test-source + ground-console (+ report, Python subscriber).
 # Label scenario: Release only (tests/CMakeLists.txt).
 set(GROUND_SCENARIOS rate late_joiner rho0 reject limits kill9 report report_render dashboard bench python_subscriber
-    crowded_domain full_disk forged fleet)
+    crowded_domain full_disk forged fleet signals)
 foreach(s IN LISTS GROUND_SCENARIOS)
   add_test(NAME ground.scenario.${s}
     COMMAND ${GROUND_NETNS} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ground_scenarios.py
@@ -81,6 +81,10 @@ add_test(NAME ground.can.monitor_replays_sil_log
 set_tests_properties(ground.can.cantools_decode ground.can.monitor_lcm ground.can.monitor_lcm_fleet_bursts
                      ground.can.monitor_replays_sil_log PROPERTIES
   LABELS ground TIMEOUT 120 SKIP_RETURN_CODE 77)
+# can-monitor's options: a --duration that is not a finite number in [0, 30 days] is refused.
+add_test(NAME ground.can.monitor_options
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can_inspection.sh options ${CMAKE_BINARY_DIR}/bin ${FSW_DBC_FILE})
+set_tests_properties(ground.can.monitor_options PROPERTIES LABELS ground TIMEOUT 120)
 
 # ground-report against crafted and truncated recordings (bad rows skipped with line numbers).
 add_test(NAME ground.report_hostile_recordings

@@ -3,6 +3,7 @@
 // shown (engineering notation, mode names); the fleet: per-follower acks, limits, rejoin, summary.
 #include <gtest/gtest.h>
 #include <malloc.h>
+#include <sys/stat.h>
 #if defined(__SANITIZE_ADDRESS__)
 extern "C" std::size_t __sanitizer_get_current_allocated_bytes();  // libasan's allocator statistics
 #endif
@@ -10,6 +11,7 @@ extern "C" std::size_t __sanitizer_get_current_allocated_bytes();  // libasan's 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <fstream>
 #include <sstream>
@@ -27,6 +29,7 @@ extern "C" std::size_t __sanitizer_get_current_allocated_bytes();  // libasan's 
 #include "console/script.hpp"
 #include "console/recorder.hpp"
 #include "console/summary.hpp"
+#include "console/text.hpp"
 
 using namespace ground;
 namespace fd = fsw::io::dds;
@@ -188,6 +191,7 @@ TEST(Recorder, WritesHeaderAndRowsFlushed) {
   {
     Recorder r;
     std::string err;
+    std::remove(path.c_str());  // a recording is never overwritten: a stale one from an earlier run goes first
     ASSERT_TRUE(r.open(path, &err)) << err;
     Telemetry t{};
     t.seq = 5;
@@ -231,6 +235,7 @@ TEST(Recorder, EveryFollowersEventsKeepTheirSpacecraftId) {
   {
     Console c(Console::Options{});  // the detail view follows spacecraft 1
     std::string err;
+    std::remove(path.c_str());  // a recording is never overwritten: a stale one from an earlier run goes first
     ASSERT_TRUE(c.recorder().open(path, &err)) << err;
     Event e{};
     e.spacecraft_id = 2;
@@ -386,6 +391,7 @@ TEST(Recorder, EveryFollowersAcksKeepTheirSpacecraftId) {
   {
     Recorder r;
     std::string err;
+    std::remove(path.c_str());  // a recording is never overwritten: a stale one from an earlier run goes first
     ASSERT_TRUE(r.open(path, &err)) << err;
     for (const std::uint32_t sc : {1u, 2u, 3u}) {
       CommandAck a{};
@@ -421,6 +427,7 @@ TEST(Recorder, KeepsFullPrecision) {
   {
     Recorder r;
     std::string err;
+    std::remove(path.c_str());  // a recording is never overwritten: a stale one from an earlier run goes first
     ASSERT_TRUE(r.open(path, &err)) << err;
     Telemetry t{};
     t.e1 = 5.123456789012345e-7;
@@ -690,6 +697,7 @@ TEST(ForgedAcks, TheConsoleLogsRejectedAcksAndDoesNotRecordThem) {
   {
     Console c(Console::Options{});
     std::string err;
+    std::remove(path.c_str());  // a recording is never overwritten: a stale one from an earlier run goes first
     ASSERT_TRUE(c.recorder().open(path, &err)) << err;
     for (int i = 0; i < 30; ++i) c.on_ack(ack(1000 + static_cast<std::uint64_t>(i), fd::Stage::kExecuted), 1);
     EXPECT_EQ(c.verification().rejected(AckRejection::kUnknownCommand), 30u);
@@ -791,6 +799,7 @@ TEST(FleetAcks, ACommandToAllIsOutstandingUntilEveryLiveFollowerAnsweredOrTimedO
   const std::string path = ::testing::TempDir() + "/ground_fleet_timeout.csv";
   Console c(o);
   std::string err;
+  std::remove(path.c_str());  // a recording is never overwritten: a stale one from an earlier run goes first
   ASSERT_TRUE(c.recorder().open(path, &err)) << err;
   const std::int64_t now = fall_silent(&c, 4, 3, 100 * kS);  // follower 4 LOST
   c.check_fleet(now);
@@ -937,6 +946,7 @@ TEST(FleetRejoin, ALostFollowerRejoinsAfterTenConsistentSamplesWithTheGapCounted
   o.lost_s = 3.0;
   Console c(o);
   std::string err;
+  std::remove(path.c_str());  // a recording is never overwritten: a stale one from an earlier run goes first
   ASSERT_TRUE(c.recorder().open(path, &err)) << err;
   std::int64_t now = 100 * kS;
   for (std::uint64_t s = 1; s <= 50; ++s) {
@@ -1365,4 +1375,255 @@ TEST(FleetIds, GroundSourcesHoldNoCopyOfTheLimits) {
     ss << in.rdbuf();
     for (const char* c : copies) EXPECT_EQ(ss.str().find(c), std::string::npos) << f << " holds '" << c << "'";
   }
+}
+
+// ---- Hostile text: what comes off the network or from a file reaches no terminal raw. ----
+namespace {
+// No byte of s could act on a terminal: printable ASCII only (the texts below use no UTF-8).
+bool terminal_safe(const std::string& s) {
+  return std::all_of(s.begin(), s.end(), [](char ch) {
+    const auto c = static_cast<unsigned char>(ch);
+    return c >= 0x20 && c < 0x7F;
+  });
+}
+// An event text a forger (or a broken fsw) could send: a window title (OSC), clear screen (CSI),
+// a carriage return and line feed to fake a log line, 8-bit CSI, invalid UTF-8.
+constexpr const char kHostile[] = "\x1b]0;owned\x07\x1b[2J\r\nACK id=1 EXECUTED\x9b" "31m\xff\xc0\x80";
+constexpr const char kHostileShown[] =
+    "\\x1B]0;owned\\x07\\x1B[2J\\x0D\\x0AACK id=1 EXECUTED\\x9B31m\\xFF\\xC0\\x80";
+}  // namespace
+
+TEST(HostileText, PrintableEscapesControlsAndInvalidUtf8AndKeepsTheRest) {
+  EXPECT_EQ(printable("mode KEEP -> SAFE, \"stale\""), "mode KEEP -> SAFE, \"stale\"");
+  EXPECT_EQ(printable(kHostile), kHostileShown);
+  EXPECT_EQ(printable(std::string("a\0b", 3)), "a\\x00b");
+  EXPECT_EQ(printable("\x7f\t"), "\\x7F\\x09");
+  // Well-formed UTF-8 is kept (e3 in degrees, a Greek rho, an emoji) ...
+  EXPECT_EQ(printable("e3 = 1.2\xc2\xb0 \xcf\x81" "0 \xf0\x9f\x9b\xb0"), "e3 = 1.2\xc2\xb0 \xcf\x81" "0 \xf0\x9f\x9b\xb0");
+  // ... but not C1 controls (U+009B is CSI), bidi overrides, line separators, surrogates,
+  // overlong forms, code points past U+10FFFF or a sequence cut short.
+  EXPECT_EQ(printable("\xc2\x9b" "2J"), "\\xC2\\x9B2J");
+  EXPECT_EQ(printable("abc\xe2\x80\xae" "fed"), "abc\\xE2\\x80\\xAEfed");
+  EXPECT_EQ(printable("\xe2\x81\xa6x\xe2\x80\xa8"), "\\xE2\\x81\\xA6x\\xE2\\x80\\xA8");
+  EXPECT_EQ(printable("\xed\xa0\x80"), "\\xED\\xA0\\x80");
+  EXPECT_EQ(printable("\xe0\x80\xaf"), "\\xE0\\x80\\xAF");
+  EXPECT_EQ(printable("\xf4\x90\x80\x80"), "\\xF4\\x90\\x80\\x80");
+  EXPECT_EQ(printable("\xe2\x82"), "\\xE2\\x82");
+  // Idempotent: applying it again changes nothing.
+  EXPECT_EQ(printable(printable(kHostile)), printable(kHostile));
+  // Bounded: cut at a character, never inside an escape or a UTF-8 sequence, then "...".
+  EXPECT_EQ(printable(std::string(5000, 'x')).size(), kMaxShownBytes);
+  EXPECT_EQ(printable(std::string(5000, 'x')).substr(kMaxShownBytes - 4), "x...");
+  EXPECT_EQ(printable("abcdefgh", 8), "abcdefgh");
+  EXPECT_EQ(printable("abcdefghi", 8), "abcde...");
+  EXPECT_EQ(printable("ab\x1b" "cdef", 8), "ab...");
+  EXPECT_EQ(printable("ab\xcf\x81\xcf\x81\xcf\x81", 8), "ab\xcf\x81\xcf\x81\xcf\x81");
+  EXPECT_EQ(printable("ab\xcf\x81\xcf\x81\xcf\x81", 7), "ab\xcf\x81...");
+  EXPECT_EQ(printable(printable(std::string(5000, '\x1b'))), printable(std::string(5000, '\x1b')));
+}
+
+// Event texts and ack reasons go to the log (stdout headless, the dashboard), the event list,
+// the JSON summary and the recording: escaped everywhere. The summary of a text with invalid
+// UTF-8 used to throw (nlohmann::json's dump) and end the console without it.
+TEST(HostileText, EventTextsAndAckReasonsAreEscapedInLogSummaryAndRecording) {
+  const std::string path = ::testing::TempDir() + "/ground_hostile_text.csv";
+  std::remove(path.c_str());
+  std::vector<std::string> printed;
+  {
+    Console c(insecure_options());
+    c.on_log = [&](const LogLine& l) { printed.push_back(l.text); };
+    std::string err;
+    ASSERT_TRUE(c.recorder().open(path, &err)) << err;
+    Event e{};
+    e.spacecraft_id = 1;
+    e.severity = 3;
+    std::snprintf(e.text, sizeof e.text, "%s", kHostile);
+    c.on_event(e, 100);
+    bool quit = false;
+    c.execute("rho0 1500", &quit, 200);
+    const std::uint64_t id = sent_id(c, "rho0 1500");
+    ASSERT_NE(id, 0u);
+    CommandAck a = ack(id, fd::Stage::kReceived, static_cast<int>(fd::CommandKind::kSetRho0));
+    c.on_ack(a, 300);
+    a.stage = static_cast<std::uint8_t>(fd::Stage::kRejected);
+    std::snprintf(a.text, sizeof a.text, "%s", kHostile);
+    c.on_ack(a, 400);
+    // A scripted line is the operator's, but it may hold anything too.
+    c.execute("noop\x1b[2J\x9b", &quit, 500);
+    ASSERT_GE(printed.size(), 4u);
+    for (const auto& l : printed) EXPECT_TRUE(terminal_safe(l)) << l;
+    for (const auto& l : c.log()) EXPECT_TRUE(terminal_safe(l.text)) << l.text;
+    EXPECT_TRUE(logged(c, std::string("EVT t=0.00000 s ") + kHostileShown));
+    EXPECT_TRUE(logged(c, std::string("REJECTED: ") + kHostileShown));
+    ASSERT_EQ(c.event_texts().size(), 1u);
+    EXPECT_EQ(c.event_texts().back(), kHostileShown);
+    EXPECT_EQ(c.verification().records().at(id).reason, kHostileShown);
+    EXPECT_NE(VerificationTracker::stages_text(c.verification().records().at(id)).find(kHostileShown), std::string::npos);
+    std::string text;
+    ASSERT_NO_THROW(text = summary_text(c, 600));
+    const auto j = nlohmann::json::parse(text);
+    EXPECT_EQ(j["events"][0], kHostileShown);
+    EXPECT_EQ(j["commands"][0]["reason"], kHostileShown);
+  }
+  std::ifstream in(path);
+  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string rest = all;
+  rest.erase(std::remove(rest.begin(), rest.end(), '\n'), rest.end());
+  EXPECT_TRUE(terminal_safe(rest));
+  EXPECT_EQ(std::count(all.begin(), all.end(), '\n'), 4);  // header, EVT, two ACK rows
+  EXPECT_NE(all.find(std::string(",3,") + kHostileShown + "\n"), std::string::npos);
+  EXPECT_NE(all.find(std::string("SET_RHO0 REJECTED: ") + kHostileShown + "\n"), std::string::npos);
+  std::remove(path.c_str());
+}
+
+// --record never overwrites: an existing file (a previous recording), a symlink (to anything)
+// and a directory are refused with a message, and what was there is untouched.
+TEST(HostileRecording, AnExistingPathIsRefusedAndLeftUntouched) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "ground_record_refused";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "subdir");
+  auto write = [](const fs::path& p, const std::string& s) { std::ofstream(p) << s; };
+  auto read = [](const fs::path& p) {
+    std::ifstream in(p);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  write(dir / "old.csv", "kind,recv_ns\nTLM,1\n");
+  write(dir / "target", "precious\n");
+  fs::create_symlink(dir / "target", dir / "link.csv");
+  fs::create_symlink(dir / "missing", dir / "dangling.csv");
+  for (const char* name : {"old.csv", "link.csv", "dangling.csv", "subdir"}) {
+    Recorder r;
+    std::string err;
+    EXPECT_FALSE(r.open((dir / name).string(), &err)) << name;
+    EXPECT_NE(err.find((dir / name).string() + ": "), std::string::npos) << err;
+    EXPECT_NE(err.find("exists"), std::string::npos) << err;
+    EXPECT_FALSE(r.is_open());
+  }
+  EXPECT_EQ(read(dir / "old.csv"), "kind,recv_ns\nTLM,1\n");
+  EXPECT_EQ(read(dir / "target"), "precious\n");
+  EXPECT_FALSE(fs::exists(dir / "missing"));
+  // A new name is recorded to as before.
+  Recorder r;
+  std::string err;
+  EXPECT_TRUE(r.open((dir / "new.csv").string(), &err)) << err;
+  EXPECT_EQ(read(dir / "new.csv").rfind("kind,recv_ns,", 0), 0u);
+  fs::remove_all(dir);
+}
+
+// A threshold that is not a finite number would never trip (every comparison with NaN is
+// false): the limit would look armed and watch nothing. Refused, naming the key.
+TEST(HostileLimits, NonFiniteThresholdsAreRefused) {
+  for (const char* v : {"nan", "-nan", "inf", "-inf", "+inf"}) {
+    const std::string err = limits_error(std::string("[limits.e1]\nred_high = ") + v + "\n");
+    EXPECT_NE(err.find("limits.e1.red_high is not a finite number"), std::string::npos) << v << ": " << err;
+  }
+  EXPECT_NE(limits_error("[limits.e1]\nyellow_low = nan\nred_high = 200.0\n").find("limits.e1.yellow_low"),
+            std::string::npos);
+  EXPECT_NE(limits_error("[follower.2.limits.e1]\nred_low = -inf\n").find("follower.2.limits.e1.red_low is not a finite"),
+            std::string::npos);
+  EXPECT_EQ(limits_error("[limits.e1]\nred_high = 1e308\nred_low = -1e308\n"), "");
+}
+
+// The limits file is read only if it is a regular file of at most kMaxLimitsFileBytes: a device
+// (/dev/zero: endless), a FIFO or a huge file stops the console with a message at once.
+TEST(HostileLimits, OnlyARegularFileOfBoundedSizeIsRead) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "ground_limits_files";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  LimitsConfig c;
+  std::string err;
+  EXPECT_FALSE(c.load_file("/dev/zero", &err));
+  EXPECT_EQ(err, "/dev/zero: not a regular file");
+  ASSERT_EQ(mkfifo((dir / "fifo").c_str(), 0600), 0);
+  EXPECT_FALSE(c.load_file((dir / "fifo").string(), &err));  // opened without blocking, then refused
+  EXPECT_EQ(err, (dir / "fifo").string() + ": not a regular file");
+  {
+    std::ofstream big(dir / "big.toml");
+    big << "[limits.e1]\nred_high = 1.0\n" << std::string(kMaxLimitsFileBytes, '#') << "\n";
+  }
+  EXPECT_FALSE(c.load_file((dir / "big.toml").string(), &err));
+  EXPECT_NE(err.find("larger than " + std::to_string(kMaxLimitsFileBytes) + " bytes"), std::string::npos) << err;
+  EXPECT_FALSE(c.load_file((dir / "absent.toml").string(), &err));
+  EXPECT_NE(err.find("No such file"), std::string::npos) << err;
+  {
+    std::ofstream ok(dir / "ok.toml");
+    ok << "[limits.e1]\nred_high = 1.0\n";
+  }
+  EXPECT_TRUE(c.load_file((dir / "ok.toml").string(), &err)) << err;
+  EXPECT_TRUE(c.load_file(std::string(GROUND_SOURCE_DIR) + "/config/limits.toml", &err)) << err;
+  fs::remove_all(dir);
+}
+
+// A scripted time is a decimal number, as documented: strtod also reads hexadecimal ("0x10" is
+// 16 s, "0x1p3" 8 s), which no operator means when writing a time.
+TEST(HostileScript, HexadecimalTimesAreRefused) {
+  ScriptAction a;
+  std::string err;
+  const std::string want = " (want 'SECONDS COMMAND', SECONDS in [0, 2592000] s)";
+  for (const char* t : {"0x10", "0X10", "0x1p3", "-0x0"}) {
+    EXPECT_FALSE(parse_script_action(std::string(t) + " noop", false, &a, &err)) << t;
+    EXPECT_EQ(err, "--at '" + std::string(t) + " noop': '" + t + "' is not a decimal number" + want);
+  }
+  for (const char* t : {"16", "+16", "1.6e1", "-0", "0.0"}) {
+    EXPECT_TRUE(parse_script_action(std::string(t) + " noop", false, &a, &err)) << t << ": " << err;
+  }
+}
+
+// Addresses the console cannot take: each refused with its message, nothing sent or tracked.
+TEST(HostileScript, BadAddressesAreRefusedAndNothingIsSent) {
+  Console c(fleet_options("1-3"));
+  bool quit = false;
+  const std::string want = "CMD-ERROR address: @all or @K (K a spacecraft id of --fleet)";
+  for (const char* line : {"@0 noop", "@99 noop", "@1- noop", "@3-1 noop", "@1,1,1 noop", "@ noop", "@01 noop",
+                           "@1e0 noop", "@-1 noop", "@4294967297 noop", "@1\x1b[2J noop", "@al noop"}) {
+    EXPECT_EQ(c.execute(line, &quit, 1000), want) << line;
+  }
+  EXPECT_EQ(c.execute("select 0", &quit, 1000), "CMD-ERROR select: a spacecraft id of --fleet");
+  EXPECT_EQ(c.execute("@all", &quit, 1000), "empty command");
+  EXPECT_EQ(c.execute("@2", &quit, 1000), "empty command");
+  EXPECT_TRUE(c.verification().records().empty());
+  EXPECT_FALSE(quit);
+}
+
+// What --summary is checked against at start-up (console_main): the recording, the limits and
+// key files must never be the file the summary replaces at exit.
+TEST(HostileRecording, SameFileSeesLinksAndOtherSpellings) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "ground_same_file";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "a.csv") << "x\n";
+  fs::create_symlink(dir / "a.csv", dir / "link.json");
+  fs::create_hard_link(dir / "a.csv", dir / "hard.json");
+  EXPECT_TRUE(same_file((dir / "a.csv").string(), (dir / "link.json").string()));
+  EXPECT_TRUE(same_file((dir / "a.csv").string(), (dir / "hard.json").string()));
+  EXPECT_TRUE(same_file((dir / "a.csv").string(), (dir / "." / "a.csv").string()));
+  EXPECT_TRUE(same_file((dir / "new.csv").string(), (dir / "sub" / ".." / "new.csv").string()));  // neither exists yet
+  EXPECT_FALSE(same_file((dir / "a.csv").string(), (dir / "b.csv").string()));
+  EXPECT_FALSE(same_file((dir / "new.csv").string(), (dir / "new.json").string()));
+  fs::remove_all(dir);
+}
+
+// Numbers of a command line: decimal, finite, the whole word (std::from_chars); what was
+// already right, kept so.
+TEST(HostileScript, CommandNumbersAreDecimalFiniteAndWhole) {
+  ParsedLine p;
+  std::string err;
+  for (const char* arg : {"1e309", "-1e309", "inf", "nan", "0x5DC", "1500x", "1500.0.0", "+1500", "1,500", "1e", ""}) {
+    const std::string line = std::string("!rho0 ") + arg + (std::string(arg).empty() ? "x" : "");
+    EXPECT_FALSE(parse_command_line(line, &p, &err)) << line;
+    EXPECT_NE(err.find("is not a finite number"), std::string::npos) << line << ": " << err;
+  }
+  EXPECT_FALSE(parse_command_line(std::string("rho0 1500\0junk", 14), &p, &err));
+  EXPECT_EQ(err, std::string("rho0: '1500\0junk' is not a finite number", 40));
+  EXPECT_FALSE(parse_command_line("rho0 -0", &p, &err));  // checked: outside [200, 10000] m
+  EXPECT_NE(err.find("outside"), std::string::npos);
+  ASSERT_TRUE(parse_command_line("!rho0 -0", &p, &err)) << err;  // unchecked: the flight validates
+  EXPECT_TRUE(std::signbit(p.cmd.args[0]));
+  EXPECT_FALSE(parse_command_line("rho0 1500 1500", &p, &err));
+  EXPECT_EQ(err, "rho0: expected 1 argument(s), got 2");
+  EXPECT_FALSE(parse_command_line(std::string(100000, 'x'), &p, &err));
+  EXPECT_EQ(err.rfind("unknown command '", 0), 0u);
 }
