@@ -503,6 +503,7 @@ def main():
     # its line in the per-follower plots.
     ids = sorted({int(num(r, "spacecraft_id")) for r in tlm if num(r, "spacecraft_id") is not None})
     by_id = {i: [r for r in tlm if num(r, "spacecraft_id") == i] for i in ids}
+    samples_read = f"{len(tlm)} samples" + (f" of {len(ids)} spacecraft" if len(ids) > 1 else "")
     if len(ids) > 1:
         tlm = by_id[ids[0]]
     t = [num(r, "t") for r in tlm]
@@ -589,7 +590,7 @@ def main():
         f.write("\n".join(parts))
     note = f", {len(skipped)} rows skipped" if skipped else ""
     note += ", recording ends mid-row" if mid_row else ""
-    print("ground-report: " + shown(f"{len(tlm)} samples, {len(evt)} events{note} -> {a.output}"))
+    print("ground-report: " + shown(f"{samples_read}, {len(evt)} events{note} -> {a.output}"))
     return 0
 
 

@@ -84,6 +84,8 @@ assert legs == [("7", "1", "RECEIVED > ACCEPTED > EXECUTED", "EXECUTED", ""),
                 ("7", "2", "RECEIVED > REJECTED", "REJECTED", REASON),
                 ("7", "3", "RECEIVED > ACCEPTED > EXECUTED", "EXECUTED", "")], legs
 assert "carry no spacecraft id" not in page and "without a spacecraft id" not in p.stderr, p.stderr
+# The closing line counts every follower's samples, not the first one's (the detailed plots'): 9 of 3.
+assert "ground-report: 9 samples of 3 spacecraft, " in p.stdout, p.stdout
 print("ok: fleet recording: command 7 EXECUTED by sc 1, 3; REJECTED by sc 2, each follower's stages on its own row")
 
 # A follower that never sent a final stage (a recording cut before the console's time-out) is
