@@ -1,8 +1,6 @@
 #include "security/command_auth.hpp"
 
-#include <fcntl.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include <openssl/crypto.h>
 
@@ -11,6 +9,8 @@
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
+
+#include "security/durable_file.hpp"
 
 namespace fsw::security {
 
@@ -37,38 +37,6 @@ std::uint64_t fnv1a(const char* s, std::size_t n) noexcept {
   return h;
 }
 
-// Reads a whole small file into buf (NUL-terminated). -1: cannot open, -2: read error or too big.
-long read_small_file(const char* path, char* buf, std::size_t cap, struct stat* st) noexcept {
-  const int fd = ::open(path, O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    return -1;
-  }
-  if (st != nullptr && ::fstat(fd, st) != 0) {
-    ::close(fd);
-    return -2;
-  }
-  std::size_t used = 0;
-  for (int i = 0; i < 64 && used + 1 < cap; ++i) {  // bounded: a small file in a few reads
-    const ssize_t n = ::read(fd, buf + used, cap - 1 - used);
-    if (n < 0) {
-      ::close(fd);
-      return -2;
-    }
-    if (n == 0) {
-      break;
-    }
-    used += static_cast<std::size_t>(n);
-  }
-  char extra = 0;
-  const bool too_big = used + 1 >= cap && ::read(fd, &extra, 1) > 0;
-  ::close(fd);
-  if (too_big) {
-    return -2;
-  }
-  buf[used] = '\0';
-  return static_cast<long>(used);
-}
-
 int hex_value(char c) noexcept {
   if (c >= '0' && c <= '9') return c - '0';
   if (c >= 'a' && c <= 'f') return c - 'a' + 10;
@@ -76,24 +44,73 @@ int hex_value(char c) noexcept {
   return -1;
 }
 
-bool parse_key_line(const char* line, KeyEntry* out) noexcept {
-  unsigned long long id = 0;
-  char hex[2 * kKeySize + 2] = {};
-  char rest = 0;
-  if (std::sscanf(line, "%llu %65s %c", &id, hex, &rest) != 2 || id == 0 || id > 0xFFFFFFFFULL ||
-      std::strlen(hex) != 2 * kKeySize) {
+bool is_blank(char c) noexcept { return c == ' ' || c == '\t' || c == '\r'; }
+
+const char* skip_blanks(const char* p) noexcept {
+  while (is_blank(*p)) {
+    ++p;
+  }
+  return p;
+}
+
+// A decimal number 0..max at *p (digits only: no sign, no blank), *p advanced past it. Bounded:
+// the overflow check stops it within 20 digits.
+bool parse_decimal(const char** p, std::uint64_t max, std::uint64_t* out) noexcept {
+  const char* s = *p;
+  std::uint64_t v = 0;
+  while (*s >= '0' && *s <= '9') {
+    const auto d = static_cast<std::uint64_t>(*s - '0');
+    if (v > (max - d) / 10) {
+      return false;
+    }
+    v = v * 10 + d;
+    ++s;
+  }
+  if (s == *p) {
     return false;
   }
+  *p = s;
+  *out = v;
+  return true;
+}
+
+// "<key id 1..2^32-1> <64 hex digits>", blanks around the fields (and a CRLF end) allowed.
+bool parse_key_line(const char* line, KeyEntry* out) noexcept {
+  const char* p = skip_blanks(line);
+  std::uint64_t id = 0;
+  if (!parse_decimal(&p, 0xFFFFFFFFULL, &id) || id == 0 || !is_blank(*p)) {
+    return false;
+  }
+  p = skip_blanks(p);
   for (std::size_t i = 0; i < kKeySize; ++i) {
-    const int hi = hex_value(hex[2 * i]);
-    const int lo = hex_value(hex[2 * i + 1]);
-    if (hi < 0 || lo < 0) {
+    const int hi = hex_value(p[2 * i]);
+    const int lo = hi < 0 ? -1 : hex_value(p[2 * i + 1]);
+    if (lo < 0) {
       return false;
     }
     out->key[i] = static_cast<std::uint8_t>(hi * 16 + lo);
   }
-  OPENSSL_cleanse(hex, sizeof hex);
+  if (*skip_blanks(p + 2 * kKeySize) != '\0') {
+    return false;
+  }
   out->key_id = static_cast<std::uint32_t>(id);
+  return true;
+}
+
+// "key <id> <seq> <0|1>", exactly as persist() writes it.
+bool parse_state_line(const char* line, std::uint32_t* id, std::uint64_t* seq, bool* retired) noexcept {
+  const char* p = line;
+  std::uint64_t key = 0;
+  if (std::strncmp(p, "key ", 4) != 0) {
+    return false;
+  }
+  p += 4;
+  if (!parse_decimal(&p, 0xFFFFFFFFULL, &key) || key == 0 || *p++ != ' ' || !parse_decimal(&p, ~0ULL, seq) ||
+      *p++ != ' ' || (p[0] != '0' && p[0] != '1') || p[1] != '\0') {
+    return false;
+  }
+  *id = static_cast<std::uint32_t>(key);
+  *retired = p[0] == '1';
   return true;
 }
 
@@ -145,9 +162,12 @@ void sign(const HmacSha256& key, const Telecommand& c, Mac* out) noexcept {
 int read_key_file(const char* path, std::array<KeyEntry, kMaxKeys>* keys, char* err, std::size_t err_size) {
   char buf[kFileMax];
   struct stat st {};
-  const long n = read_small_file(path, buf, sizeof buf, &st);
-  if (n < 0) {
-    std::snprintf(err, err_size, "cannot read key file %s%s", path, n == -1 ? "" : " (read error or too big)");
+  std::size_t n = 0;
+  const ReadResult r = read_small_file(path, true, buf, sizeof buf, &n, &st);
+  if (r != ReadResult::kOk) {
+    const int open_errno = errno;
+    OPENSSL_cleanse(buf, sizeof buf);
+    std::snprintf(err, err_size, "cannot read key file %s: %s", path, read_result_text(r, open_errno));
     return -1;
   }
   if ((st.st_mode & 077) != 0) {
@@ -244,17 +264,27 @@ bool CommandAuthenticator::open_state(const char* state_file, bool init_if_missi
   }
   std::snprintf(state_path_.data(), state_path_.size(), "%s", state_file);
   char buf[kFileMax];
-  const long n = read_small_file(state_file, buf, sizeof buf, nullptr);
-  if (n == -1 && errno == ENOENT && init_if_missing) {
+  std::size_t n = 0;
+  struct stat st {};
+  // Not through a symbolic link: the rename of each write would replace the link by a file.
+  const ReadResult r = read_small_file(state_file, false, buf, sizeof buf, &n, &st);
+  const int open_errno = errno;
+  if (r == ReadResult::kCannotOpen && open_errno == ENOENT && init_if_missing) {
     state_ok_ = persist();  // every key at sequence 0
     if (!state_ok_) {
       std::snprintf(err, err_size, "cannot create the anti-replay state %s", state_file);
     }
     return state_ok_;
   }
-  if (n < 0) {
+  if (r != ReadResult::kOk) {
     std::snprintf(err, err_size, "anti-replay state %s %s: commands refused until re-keyed (docs/ground.md)",
-                  state_file, n == -1 ? "missing" : "unreadable");
+                  state_file, read_result_text(r, open_errno));
+    return false;
+  }
+  // Whoever may write it may lower a sequence number (the check line guards against accidents).
+  if ((st.st_mode & 022) != 0) {
+    std::snprintf(err, err_size, "anti-replay state %s is writable by group/others (mode %03o): chmod 600 it",
+                  state_file, static_cast<unsigned>(st.st_mode & 0777));
     return false;
   }
   const char* check = std::strstr(buf, "check ");
@@ -267,22 +297,29 @@ bool CommandAuthenticator::open_state(const char* state_file, bool init_if_missi
     return false;
   }
   buf[body] = '\0';
+  std::array<bool, kMaxKeys> seen{};  // one line per key: a second could lower its sequence number
   const bool ok = for_each_line(buf + std::strlen(kStateHeader), [&](const char* line, int) {
-    unsigned long long id = 0, seq = 0;
-    unsigned retired = 0;
-    if (std::sscanf(line, "key %llu %llu %u", &id, &seq, &retired) != 3 || id == 0 || id > 0xFFFFFFFFULL) {
+    std::uint32_t id = 0;
+    std::uint64_t seq = 0;
+    bool retired = false;
+    if (!parse_state_line(line, &id, &seq, &retired)) {
       return false;
     }
-    Slot* s = find(static_cast<std::uint32_t>(id));
+    Slot* s = find(id);
     if (s == nullptr) {  // a key no longer in the key file: its history is kept
       if (n_keys_ >= kMaxKeys) {
         return false;
       }
       s = &slots_[n_keys_++];
-      s->key_id = static_cast<std::uint32_t>(id);
+      s->key_id = id;
     }
+    const auto at = static_cast<std::size_t>(s - slots_.data());
+    if (seen[at]) {
+      return false;
+    }
+    seen[at] = true;
     s->last_seq = seq;
-    s->retired = retired != 0;
+    s->retired = retired;
     return true;
   });
   if (!ok) {
@@ -305,35 +342,7 @@ bool CommandAuthenticator::persist() noexcept {
   }
   used += std::snprintf(buf + used, sizeof buf - static_cast<std::size_t>(used), "check %016llx\n",
                         static_cast<unsigned long long>(fnv1a(buf, static_cast<std::size_t>(used))));
-  char tmp[kPathMax + 8];
-  std::snprintf(tmp, sizeof tmp, "%s.tmp", state_path_.data());
-  const int fd = ::open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
-  if (fd < 0) {
-    return false;
-  }
-  const bool written = ::write(fd, buf, static_cast<std::size_t>(used)) == used && ::fsync(fd) == 0;
-  const bool closed = ::close(fd) == 0;
-  if (!written || !closed || ::rename(tmp, state_path_.data()) != 0) {
-    (void)::unlink(tmp);
-    return false;
-  }
-  // The rename itself is durable once the directory is synced.
-  char dir[kPathMax];
-  std::snprintf(dir, sizeof dir, "%s", state_path_.data());
-  char* slash = std::strrchr(dir, '/');
-  if (slash == nullptr) {
-    std::snprintf(dir, sizeof dir, ".");
-  } else if (slash == dir) {
-    slash[1] = '\0';
-  } else {
-    *slash = '\0';
-  }
-  const int dfd = ::open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    (void)::fsync(dfd);
-    (void)::close(dfd);
-  }
-  return true;
+  return replace_file_durably(state_path_.data(), buf, static_cast<std::size_t>(used));
 }
 
 void CommandAuthenticator::count(RejectReason r) const noexcept {

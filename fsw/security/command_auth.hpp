@@ -1,8 +1,9 @@
 // Telecommand authentication in the manner of CCSDS SDLS (authentication + anti-replay): each
 // command carries a key id, a per-key sequence number and an HMAC-SHA-256 over the canonical
 // encoding of every field that changes what it does. The authenticator holds the loaded keys
-// and, per key, the last accepted sequence number, persisted to a file (written to a temporary
-// file, fsynced and renamed) BEFORE accept() returns, so that a restart opens no replay window.
+// and, per key, the last accepted sequence number, persisted to a file (durable_file.hpp: a
+// temporary file, fsynced, renamed, the directory fsynced) BEFORE accept() returns, so that a
+// restart opens no replay window.
 //
 // Fail safe: if the state file is missing (and initialisation was not asked for), unreadable or
 // corrupt, every command is refused with kAuthStateUnavailable until the operator re-keys (new
@@ -56,9 +57,10 @@ struct KeyEntry {
   std::array<std::uint8_t, kKeySize> key{};
 };
 
-// Reads a key file (lines "<key id> <64 hex>", '#' comments). Refuses a file readable or
-// writable by group or others (it must be mode 0600 or stricter), key id 0, duplicates and
-// more than kMaxKeys keys. Returns the number of keys, or -1 with a message in err.
+// Reads a key file (lines "<key id> <64 hex>", '#' comments). Refuses what is not a regular
+// file (a FIFO never blocks it), a file readable or writable by group or others (it must be mode
+// 0600 or stricter), key id 0 or a signed one, duplicates and more than kMaxKeys keys. Returns
+// the number of keys, or -1 with a message in err.
 int read_key_file(const char* path, std::array<KeyEntry, kMaxKeys>* keys, char* err, std::size_t err_size);
 
 class CommandAuthenticator {
@@ -72,8 +74,10 @@ class CommandAuthenticator {
   bool load_keys(const char* key_file, char* err, std::size_t err_size);
   bool add_key(const KeyEntry& k) noexcept;  // tests and tools
   // Reads the anti-replay state. A missing file is created (every key at sequence 0) only if
-  // init_if_missing; otherwise, and for a corrupt file, the authenticator refuses every command
-  // (returns false; state_ok() stays false). Keys absent from the state start at 0: a new key.
+  // init_if_missing; otherwise, and for a corrupt file (bad check line, a line persist() never
+  // writes, a key twice), one writable by group or others, a symbolic link or not a regular file,
+  // the authenticator refuses every command (returns false; state_ok() stays false). Keys absent
+  // from the state start at 0: a new key.
   bool open_state(const char* state_file, bool init_if_missing, char* err, std::size_t err_size);
   bool state_ok() const noexcept { return state_ok_; }
 

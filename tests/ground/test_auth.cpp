@@ -1,12 +1,16 @@
 // Telecommand authentication (fsw/security): HMAC-SHA-256 against the RFC 4231 test vectors
 // (independent truth), the canonical encoding, the authenticator's verdicts, the anti-replay
 // state persisted across a restart (a new authenticator on the same file), fail-safe handling
-// of a missing or corrupt state, key retirement, and key-file checks.
+// of a missing, corrupt, unsafe or unwritable state, key retirement, and key-file checks.
 #include <gtest/gtest.h>
 #include <openssl/hmac.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -301,4 +305,182 @@ TEST(auth_keyfile, ModeAndFormatChecked) {
   std::ofstream(p) << "5 " << std::string(64, 'a') << "\n5 " << std::string(64, 'b') << "\n";
   EXPECT_EQ(fs::read_key_file(p.c_str(), &keys, err, sizeof err), -1);
   EXPECT_NE(std::string(err).find("twice"), std::string::npos) << err;
+}
+
+// --- The persisted anti-replay state under hostile conditions --------------------------------
+
+namespace {
+
+// The program's own fsync (it takes precedence over libc's for every caller linked in here):
+// fails for a directory while g_fail_dir_sync is set, as a file system that cannot make the
+// rename durable would.
+bool g_fail_dir_sync = false;
+
+// FNV-1a 64 as the state file's check line uses it (written again here, independently).
+std::uint64_t fnv(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (const unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
+  return h;
+}
+
+// A state file with these key lines and a correct check line: only the lines can be wrong.
+void write_state(const std::string& path, const std::string& lines, mode_t mode = 0600) {
+  const std::string body = "fsw-command-auth-state 1\n" + lines;
+  char check[40];
+  std::snprintf(check, sizeof check, "check %016llx\n", static_cast<unsigned long long>(fnv(body)));
+  std::ofstream(path, std::ios::trunc) << body << check;
+  ::chmod(path.c_str(), mode);
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+}  // namespace
+
+extern "C" int fsync(int fd) {
+  struct stat st {};
+  if (g_fail_dir_sync && ::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
+    errno = EIO;
+    return -1;
+  }
+  return static_cast<int>(::syscall(SYS_fsync, fd));
+}
+
+// The rename is durable only once its directory is synced: if that fails, the command is
+// refused (a power cut could otherwise bring back the older state after it executed).
+TEST(auth_state, DirectorySyncFailureRefusesTheCommand) {
+  Fixture f;
+  fs::CommandAuthenticator a;
+  f.load(&a);
+  const Telecommand c = command(7, 3);
+  g_fail_dir_sync = true;
+  const RejectReason r = a.accept(c, mac_of(f.k1, c).data());
+  g_fail_dir_sync = false;
+  EXPECT_EQ(r, RejectReason::kAuthStateUnavailable);
+  EXPECT_EQ(a.last_sequence(7), 0u);
+  EXPECT_EQ(a.counters().state_write_errors, 1u);
+  EXPECT_EQ(a.accept(c, mac_of(f.k1, c).data()), RejectReason::kNone) << "the ground may send it again";
+}
+
+// A full disk (here: a file size limit, which also holds for root) refuses the command and
+// leaves the stored state as it was.
+TEST(auth_state, FullDiskRefusesTheCommandAndKeepsTheStoredState) {
+  Fixture f;
+  fs::CommandAuthenticator a;
+  f.load(&a);
+  const std::string before = slurp(f.state);
+  struct rlimit old {};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  struct rlimit tiny = old;
+  tiny.rlim_cur = 16;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &tiny), 0);
+  const Telecommand c = command(7, 3);
+  const RejectReason r = a.accept(c, mac_of(f.k1, c).data());
+  ::setrlimit(RLIMIT_FSIZE, &old);
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_EQ(r, RejectReason::kAuthStateUnavailable);
+  EXPECT_EQ(a.last_sequence(7), 0u);
+  EXPECT_EQ(slurp(f.state), before);
+  EXPECT_FALSE(std::ifstream(f.state + ".tmp").good()) << "no partial temporary file left";
+}
+
+// A temporary file left by a crash, or a symbolic link put in its place, is replaced, never
+// written through: the file it points to is untouched.
+TEST(auth_state, TemporaryFileSymlinkIsNotFollowed) {
+  Fixture f;
+  fs::CommandAuthenticator a;
+  f.load(&a);
+  const std::string victim = f.dir.file("victim");
+  std::ofstream(victim) << "precious\n";
+  ASSERT_EQ(::symlink(victim.c_str(), (f.state + ".tmp").c_str()), 0);
+  const Telecommand c = command(7, 3);
+  EXPECT_EQ(a.accept(c, mac_of(f.k1, c).data()), RejectReason::kNone);
+  EXPECT_EQ(slurp(victim), "precious\n");
+  fs::CommandAuthenticator b;
+  f.load(&b, false);
+  EXPECT_EQ(b.last_sequence(7), 3u);
+}
+
+// Lines that the fsw never writes are corrupt, even under a valid check line: a second line for
+// a key (which would lower its sequence number), a sign, a number out of range, a flag other
+// than 0/1, anything after the fields.
+TEST(auth_state, LinesTheFswNeverWritesAreCorrupt) {
+  Fixture f;
+  for (const char* bad : {"key 7 10 0\nkey 7 3 0\n", "key 7 -1 0\n", "key 7 18446744073709551616 0\n",
+                          "key 7 99999999999999999999999 0\n", "key 7 10 2\n", "key 7 10 0 extra\n", "key 7 10\n",
+                          "key -4294967289 10 0\n", "key +7 10 0\n", "key 4294967296 10 0\n", "key 0 10 0\n"}) {
+    write_state(f.state, bad);
+    fs::CommandAuthenticator a;
+    ASSERT_TRUE(a.add_key(f.k1));
+    char err[fs::kErrorMax] = "";
+    EXPECT_FALSE(a.open_state(f.state.c_str(), false, err, sizeof err)) << bad;
+    EXPECT_NE(std::string(err).find("bad line"), std::string::npos) << bad << ": " << err;
+    const Telecommand c = command(7, 11);
+    EXPECT_EQ(a.accept(c, mac_of(f.k1, c).data()), RejectReason::kAuthStateUnavailable) << bad;
+  }
+  write_state(f.state, "key 7 18446744073709551615 0\nkey 8 10 1\n");  // the largest number is valid
+  fs::CommandAuthenticator a;
+  f.load(&a, false);
+  EXPECT_EQ(a.last_sequence(7), ~0ULL);
+  EXPECT_TRUE(a.retired(8));
+}
+
+// Whoever may write the state may reset a sequence number (the check line is against accidents):
+// a state writable by group or others, or not a plain file, is refused.
+TEST(auth_state, StateWritableByOthersOrNotAPlainFileIsRefused) {
+  Fixture f;
+  char err[fs::kErrorMax] = "";
+  write_state(f.state, "key 7 10 0\n", 0620);
+  {
+    fs::CommandAuthenticator a;
+    ASSERT_TRUE(a.add_key(f.k1));
+    EXPECT_FALSE(a.open_state(f.state.c_str(), false, err, sizeof err));
+    EXPECT_NE(std::string(err).find("chmod 600"), std::string::npos) << err;
+  }
+  ::chmod(f.state.c_str(), 0600);
+  const std::string link = f.dir.file("link");
+  ASSERT_EQ(::symlink(f.state.c_str(), link.c_str()), 0);
+  {
+    fs::CommandAuthenticator a;
+    ASSERT_TRUE(a.add_key(f.k1));
+    EXPECT_FALSE(a.open_state(link.c_str(), false, err, sizeof err));
+    EXPECT_NE(std::string(err).find("not a regular file"), std::string::npos) << err;
+  }
+  const std::string sub = f.dir.file("sub");
+  ASSERT_EQ(::mkdir(sub.c_str(), 0700), 0);
+  {
+    fs::CommandAuthenticator a;
+    ASSERT_TRUE(a.add_key(f.k1));
+    EXPECT_FALSE(a.open_state(sub.c_str(), true, err, sizeof err));
+    EXPECT_NE(std::string(err).find("not a regular file"), std::string::npos) << err;
+  }
+}
+
+// A key file that is not a plain file (a directory, a FIFO that would block the start) is named
+// as such; a key id with a sign is not a key id.
+TEST(auth_keyfile, NotAPlainFileOrSignedIdIsRefused) {
+  TempDir dir;
+  std::array<fs::KeyEntry, fs::kMaxKeys> keys{};
+  char err[fs::kErrorMax] = "";
+  const std::string sub = dir.file("sub");
+  ASSERT_EQ(::mkdir(sub.c_str(), 0700), 0);
+  EXPECT_EQ(fs::read_key_file(sub.c_str(), &keys, err, sizeof err), -1);
+  EXPECT_NE(std::string(err).find("not a regular file"), std::string::npos) << err;
+  const std::string fifo = dir.file("fifo");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(fs::read_key_file(fifo.c_str(), &keys, err, sizeof err), -1);
+  EXPECT_NE(std::string(err).find("not a regular file"), std::string::npos) << err;
+  const std::string p = dir.file("keys");
+  const std::string a64(64, 'a');
+  for (const std::string& bad : {"-18446744073709551615 " + a64, "+5 " + a64, "5\t" + a64 + " # note"}) {
+    std::ofstream(p, std::ios::trunc) << bad << "\n";
+    ::chmod(p.c_str(), 0600);
+    EXPECT_EQ(fs::read_key_file(p.c_str(), &keys, err, sizeof err), -1) << bad;
+  }
+  std::ofstream(p, std::ios::trunc) << "  5\t" << a64 << " \r\n";  // blanks and a CRLF end are fine
+  EXPECT_EQ(fs::read_key_file(p.c_str(), &keys, err, sizeof err), 1) << err;
+  EXPECT_EQ(keys[0].key_id, 5u);
 }
