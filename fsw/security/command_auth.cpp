@@ -53,27 +53,6 @@ const char* skip_blanks(const char* p) noexcept {
   return p;
 }
 
-// A decimal number 0..max at *p (digits only: no sign, no blank), *p advanced past it. Bounded:
-// the overflow check stops it within 20 digits.
-bool parse_decimal(const char** p, std::uint64_t max, std::uint64_t* out) noexcept {
-  const char* s = *p;
-  std::uint64_t v = 0;
-  while (*s >= '0' && *s <= '9') {
-    const auto d = static_cast<std::uint64_t>(*s - '0');
-    if (v > (max - d) / 10) {
-      return false;
-    }
-    v = v * 10 + d;
-    ++s;
-  }
-  if (s == *p) {
-    return false;
-  }
-  *p = s;
-  *out = v;
-  return true;
-}
-
 // "<key id 1..2^32-1> <64 hex digits>", blanks around the fields (and a CRLF end) allowed.
 bool parse_key_line(const char* line, KeyEntry* out) noexcept {
   const char* p = skip_blanks(line);

@@ -97,6 +97,26 @@ ReadResult read_small_file(const char* path, bool follow_links, char* buf, std::
   return too_big ? ReadResult::kTooBig : ReadResult::kOk;
 }
 
+// Bounded: the overflow check stops it within 20 digits.
+bool parse_decimal(const char** p, std::uint64_t max, std::uint64_t* out) noexcept {
+  const char* s = *p;
+  std::uint64_t v = 0;
+  while (*s >= '0' && *s <= '9') {
+    const auto d = static_cast<std::uint64_t>(*s - '0');
+    if (v > (max - d) / 10) {
+      return false;
+    }
+    v = v * 10 + d;
+    ++s;
+  }
+  if (s == *p) {
+    return false;
+  }
+  *p = s;
+  *out = v;
+  return true;
+}
+
 const char* read_result_text(ReadResult r, int open_errno) noexcept {
   switch (r) {
     case ReadResult::kOk: return "read";

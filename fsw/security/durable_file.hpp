@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 
 #include <cstddef>
+#include <cstdint>
 
 namespace fsw::security {
 
@@ -25,6 +26,10 @@ enum class ReadResult { kOk, kCannotOpen, kNotRegular, kTooBig, kReadError };
 // open's for kCannotOpen.
 ReadResult read_small_file(const char* path, bool follow_links, char* buf, std::size_t cap, std::size_t* len,
                            struct stat* st) noexcept;
+
+// A decimal number 0..max at *p (digits only: no sign, no blank), *p advanced past it. The
+// number fields of these small text files (key ids, sequence numbers).
+bool parse_decimal(const char** p, std::uint64_t max, std::uint64_t* out) noexcept;
 
 // The reason for one of the failures above, for a message ("missing", "not a regular file", ...).
 const char* read_result_text(ReadResult r, int open_errno) noexcept;

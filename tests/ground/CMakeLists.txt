@@ -126,3 +126,6 @@ target_link_libraries(bench-auth PRIVATE fsw_telecommand fsw_security benchmark:
 # The limits file's unknown tables, points and keys, each with the nearest accepted name.
 fsw_add_gtest(test_ground_limits_keys SOURCES test_limits_keys.cpp LIBS ground_core LABELS ground TIMEOUT 60)
 target_compile_definitions(test_ground_limits_keys PRIVATE GROUND_SOURCE_DIR="${CMAKE_SOURCE_DIR}/ground")
+
+# The console's command signer: its sequence counter across restarts and hostile counter files.
+fsw_add_gtest(test_ground_auth_signer SOURCES test_auth_signer.cpp LIBS ground_core LABELS ground TIMEOUT 60)
