@@ -17,6 +17,7 @@
 #include <string>
 
 #include "security/command_auth.hpp"
+#include "support/temp_dir.hpp"
 
 namespace fs = fsw::security;
 using fsw::interfaces::CommandKind;
@@ -61,21 +62,10 @@ fs::Mac mac_of(const fs::KeyEntry& k, const Telecommand& c) {
   return m;
 }
 
-class TempDir {
- public:
-  TempDir() {
-    char t[] = "/tmp/fsw-auth-XXXXXX";
-    path_ = mkdtemp(t);
-  }
-  ~TempDir() { std::system(("rm -rf " + path_).c_str()); }
-  std::string file(const char* name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
-};
+using test_support::TempDir;
 
 struct Fixture {
-  TempDir dir;
+  TempDir dir{"fsw-auth"};
   std::string state = dir.file("state");
   fs::KeyEntry k1 = key(7, 0x10);
   fs::KeyEntry k2 = key(8, 0x80);

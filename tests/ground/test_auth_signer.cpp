@@ -6,12 +6,12 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <fstream>
 #include <string>
 
 #include "console/signer.hpp"
 #include "security/command_auth.hpp"
+#include "support/temp_dir.hpp"
 
 namespace fs = fsw::security;
 
@@ -22,14 +22,12 @@ constexpr std::uint32_t kKeyId = 77;
 class auth_signer : public ::testing::Test {
  protected:
   void SetUp() override {
-    char t[] = "/tmp/fsw-signer-XXXXXX";
-    ASSERT_NE(mkdtemp(t), nullptr);
-    dir_ = t;
-    key_ = dir_ + "/command.key";
+    ASSERT_TRUE(tmp_.ok());
+    dir_ = tmp_.path();
+    key_ = tmp_.file("command.key");
     std::ofstream(key_) << kKeyId << " " << std::string(64, 'a') << "\n";
     ::chmod(key_.c_str(), 0600);
   }
-  void TearDown() override { (void)std::system(("rm -rf '" + dir_ + "'").c_str()); }
   std::string seq_file() const { return key_ + ".seq"; }
   void write_seq(const std::string& text) const { std::ofstream(seq_file(), std::ios::trunc) << text; }
   // Signs one command; its sequence number, or 0 if refused (*error says why).
@@ -43,6 +41,7 @@ class auth_signer : public ::testing::Test {
                                           std::chrono::system_clock::now().time_since_epoch())
                                           .count());
   }
+  test_support::TempDir tmp_{"fsw-signer"};
   std::string dir_, key_;
 };
 
