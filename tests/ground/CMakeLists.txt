@@ -129,3 +129,7 @@ target_compile_definitions(test_ground_limits_keys PRIVATE GROUND_SOURCE_DIR="${
 
 # The console's command signer: its sequence counter across restarts and hostile counter files.
 fsw_add_gtest(test_ground_auth_signer SOURCES test_auth_signer.cpp LIBS ground_core LABELS ground TIMEOUT 60)
+# make-credentials on hostile ground: modes, an existing set, the repository, a failure half way,
+# revocation twice, the CRL's validity, options out of range, paths (a few seconds, no DDS).
+add_test(NAME ground.make_credentials COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/make_credentials_cases.sh)
+set_tests_properties(ground.make_credentials PROPERTIES LABELS ground TIMEOUT 60)
