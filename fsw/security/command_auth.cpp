@@ -385,11 +385,7 @@ RejectReason CommandAuthenticator::retire(std::uint32_t key_id) noexcept {
   if (s->retired) {
     return RejectReason::kKeyRetired;
   }
-  std::size_t active = 0;
-  for (std::size_t i = 0; i < n_keys_; ++i) {
-    active += (slots_[i].loaded && !slots_[i].retired) ? 1u : 0u;
-  }
-  if (active <= 1) {
+  if (active_keys() <= 1) {
     return RejectReason::kLastKey;
   }
   s->retired = true;
@@ -399,6 +395,14 @@ RejectReason CommandAuthenticator::retire(std::uint32_t key_id) noexcept {
     return RejectReason::kAuthStateUnavailable;
   }
   return RejectReason::kNone;
+}
+
+std::size_t CommandAuthenticator::active_keys() const noexcept {
+  std::size_t active = 0;
+  for (std::size_t i = 0; i < n_keys_; ++i) {
+    active += (slots_[i].loaded && !slots_[i].retired) ? 1u : 0u;
+  }
+  return active;
 }
 
 std::uint64_t CommandAuthenticator::last_sequence(std::uint32_t key_id) const noexcept {

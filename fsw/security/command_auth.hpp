@@ -91,6 +91,9 @@ class CommandAuthenticator {
   RejectReason retire(std::uint32_t key_id) noexcept;
 
   std::size_t key_count() const noexcept { return n_keys_; }
+  // Keys that may still command: loaded from the key file and not retired. 0 after open_state
+  // means every command is refused "command key retired" (a lock-out the fsw announces).
+  std::size_t active_keys() const noexcept;
   std::uint64_t last_sequence(std::uint32_t key_id) const noexcept;
   bool retired(std::uint32_t key_id) const noexcept;
   // Any thread (relaxed atomic counters).

@@ -474,3 +474,36 @@ TEST(auth_keyfile, NotAPlainFileOrSignedIdIsRefused) {
   EXPECT_EQ(fs::read_key_file(p.c_str(), &keys, err, sizeof err), 1) << err;
   EXPECT_EQ(keys[0].key_id, 5u);
 }
+
+// Rotation's outcomes (the bridge accepts the RETIRE_KEY command first, then retires): a key may
+// retire itself while another is active; a replayed RETIRE_KEY is refused by its sequence number
+// before it could retire anything; a key known only from the state (gone from the key file) is
+// unknown.
+TEST(auth_replay, RetireSelfReplayAndStateOnlyKeys) {
+  Fixture f;
+  {
+    fs::CommandAuthenticator a;
+    f.load(&a);
+    Telecommand r = command(7, 20);
+    r.kind = CommandKind::kRetireKey;
+    r.args[0] = 7.0;  // key 7 retires key 7 (8 stays)
+    ASSERT_EQ(a.accept(r, mac_of(f.k1, r).data()), RejectReason::kNone);
+    EXPECT_EQ(a.retire(7), RejectReason::kNone);
+    const Telecommand next = command(7, 21);
+    EXPECT_EQ(a.accept(next, mac_of(f.k1, next).data()), RejectReason::kKeyRetired);
+    Telecommand again = command(8, 30);
+    again.kind = CommandKind::kRetireKey;
+    again.args[0] = 7.0;
+    ASSERT_EQ(a.accept(again, mac_of(f.k2, again).data()), RejectReason::kNone);
+    EXPECT_EQ(a.retire(7), RejectReason::kKeyRetired);
+    EXPECT_EQ(a.accept(again, mac_of(f.k2, again).data()), RejectReason::kReplay) << "a replayed RETIRE_KEY";
+    EXPECT_EQ(a.active_keys(), 1u);
+  }
+  fs::CommandAuthenticator b;  // restarted with key 8 only: 7 is in the state, not the file
+  ASSERT_TRUE(b.add_key(f.k2));
+  char err[fs::kErrorMax];
+  ASSERT_TRUE(b.open_state(f.state.c_str(), false, err, sizeof err)) << err;
+  EXPECT_EQ(b.retire(7), RejectReason::kUnknownKey);
+  EXPECT_EQ(b.retire(8), RejectReason::kLastKey);
+  EXPECT_EQ(b.last_sequence(7), 20u) << "its history is kept";
+}

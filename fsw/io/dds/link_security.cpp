@@ -46,6 +46,10 @@ bool setup_link_security(const LinkSecurityOptions& o, security::CommandAuthenti
   }
   if (!auth->open_state(o.auth_state.c_str(), o.auth_state_init, err, sizeof err)) {
     *warning = err;  // runs, refusing every command
+  } else if (auth->active_keys() == 0) {
+    // Every key of the file was retired (by telecommand, persisted): a lock-out, as loud as a
+    // lost state. Only a new key (make-credentials, restart) commands again.
+    *warning = "every command key in " + o.command_keys + " is retired: add a new one (docs/ground.md \"Rotation\")";
   }
   config->auth = auth;
   return true;
@@ -63,8 +67,9 @@ void announce_link_security(const LinkSecurityOptions& o, DdsBridge* bridge, con
     (void)bridge->push_event(Severity::kCritical, 0.0, text);
   }
   if (!warning.empty()) {
-    std::fprintf(stderr, "fsw: CRITICAL: %s\n", warning.c_str());
-    (void)bridge->push_event(Severity::kCritical, 0.0, "anti-replay state unavailable: every telecommand refused");
+    const std::string text = "every telecommand refused: " + warning;  // the fact first (events are 119 chars)
+    std::fprintf(stderr, "fsw: CRITICAL: %s\n", text.c_str());
+    (void)bridge->push_event(Severity::kCritical, 0.0, text.c_str());
   }
 }
 

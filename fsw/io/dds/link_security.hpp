@@ -26,7 +26,8 @@ struct LinkSecurityOptions {
 // Returns false with a message: neither keys nor --insecure given, unreadable/unsafe key file,
 // or (secure transport) CYCLONEDDS_URI without a usable DDS Security configuration.
 // A missing or corrupt state is not a start-up failure: the fsw runs and refuses every command
-// (kAuthStateUnavailable) until re-keyed; *warning says so.
+// (kAuthStateUnavailable) until re-keyed; *warning says so. So it does when every key of the
+// file is retired (each command refused kKeyRetired).
 bool setup_link_security(const LinkSecurityOptions& o, security::CommandAuthenticator* auth, BridgeConfig* config,
                          std::string* error, std::string* warning);
 

@@ -2,6 +2,10 @@
 
 #include <dds/ddsrt/dynlib.h>
 #include <fcntl.h>
+#include <openssl/bio.h>
+#include <openssl/pem.h>
+#include <openssl/x509.h>
+#include <openssl/x509_vfy.h>
 #include <unistd.h>
 
 #include <fstream>
@@ -178,6 +182,93 @@ bool plugin_loads(const std::string& section, const Plugin& p, std::string* erro
   return ok;
 }
 
+// An OpenSSL time as text ("Dec 21 10:00:00 2026 GMT").
+std::string time_text(const ASN1_TIME* t) {
+  if (t == nullptr) return "?";
+  BIO* b = BIO_new(BIO_s_mem());
+  if (b == nullptr) return "?";
+  (void)ASN1_TIME_print(b, t);
+  char* data = nullptr;
+  const long n = BIO_get_mem_data(b, &data);
+  std::string out = n > 0 ? std::string(data, static_cast<std::size_t>(n)) : "?";
+  BIO_free(b);
+  return out;
+}
+
+template <typename T, typename Read>
+T* read_pem(const std::string& path, Read read) {
+  BIO* b = BIO_new_file(path.c_str(), "r");
+  if (b == nullptr) return nullptr;
+  T* x = read(b, nullptr, nullptr, nullptr);
+  BIO_free(b);
+  return x;
+}
+
+// What a failed verification means for the operator, with the dates that decide it.
+std::string verify_failure(int code, X509* cert, X509_CRL* crl) {
+  std::string why = X509_verify_cert_error_string(code);
+  switch (code) {
+    case X509_V_ERR_CERT_HAS_EXPIRED:
+      return why + " (not after " + time_text(X509_get0_notAfter(cert)) + "): issue a new one (make-credentials)";
+    case X509_V_ERR_CERT_NOT_YET_VALID:
+      return why + " (not before " + time_text(X509_get0_notBefore(cert)) + "; is the clock right?)";
+    case X509_V_ERR_CRL_HAS_EXPIRED:
+      return why + " (next update was " + time_text(X509_CRL_get0_nextUpdate(crl)) +
+             "): make-credentials DIR --renew-crl";
+    case X509_V_ERR_CRL_NOT_YET_VALID:
+      return why + " (last update " + time_text(X509_CRL_get0_lastUpdate(crl)) + "; is the clock right?)";
+    case X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT_LOCALLY:
+    case X509_V_ERR_CERT_SIGNATURE_FAILURE:
+      return why + ": the certificate was not issued by this IdentityCA (another credential set?)";
+    case X509_V_ERR_UNABLE_TO_GET_CRL:
+    case X509_V_ERR_CRL_SIGNATURE_FAILURE:
+      return why + ": the CRL is not the IdentityCA's";
+    default: return why;
+  }
+}
+
+// The local identity as Cyclone's authentication plugin judges it when the participant is
+// created (the chain to the IdentityCA, the validity dates, the CRL, the private key), checked
+// here so that a refusal names its reason: Cyclone only reports a failed participant creation.
+bool identity_verifies(const std::string& ca_path, const std::string& cert_path, const std::string& key_path,
+                       const std::string& crl_path, std::string* error) {
+  X509* ca = read_pem<X509>(ca_path, PEM_read_bio_X509);
+  X509* cert = read_pem<X509>(cert_path, PEM_read_bio_X509);
+  EVP_PKEY* key = read_pem<EVP_PKEY>(key_path, PEM_read_bio_PrivateKey);
+  X509_CRL* crl = read_pem<X509_CRL>(crl_path, PEM_read_bio_X509_CRL);
+  X509_STORE* store = X509_STORE_new();
+  X509_STORE_CTX* ctx = X509_STORE_CTX_new();
+  bool ok = false;
+  if (ca == nullptr) {
+    *error = "DDS Security: IdentityCA " + ca_path + " is not a PEM certificate";
+  } else if (cert == nullptr) {
+    *error = "DDS Security: IdentityCertificate " + cert_path + " is not a PEM certificate";
+  } else if (key == nullptr) {
+    *error = "DDS Security: PrivateKey " + key_path + " is not an unencrypted PEM private key";
+  } else if (X509_check_private_key(cert, key) != 1) {
+    *error = "DDS Security: PrivateKey " + key_path + " does not belong to IdentityCertificate " + cert_path;
+  } else if (crl == nullptr) {
+    *error = "DDS Security: CRL " + crl_path + " is not a PEM CRL (malformed or truncated)";
+  } else if (store == nullptr || ctx == nullptr || X509_STORE_add_cert(store, ca) != 1 ||
+             X509_STORE_add_crl(store, crl) != 1 || X509_STORE_CTX_init(ctx, store, cert, nullptr) != 1) {
+    *error = "DDS Security: cannot check IdentityCertificate " + cert_path + " (OpenSSL)";
+  } else {
+    X509_STORE_CTX_set_flags(ctx, X509_V_FLAG_CRL_CHECK);
+    ok = X509_verify_cert(ctx) == 1;
+    if (!ok) {
+      *error = "DDS Security: IdentityCertificate " + cert_path + " refused against IdentityCA " + ca_path + " and CRL " +
+               crl_path + ": " + verify_failure(X509_STORE_CTX_get_error(ctx), cert, crl);
+    }
+  }
+  X509_STORE_CTX_free(ctx);
+  X509_STORE_free(store);
+  X509_CRL_free(crl);
+  EVP_PKEY_free(key);
+  X509_free(cert);
+  X509_free(ca);
+  return ok;
+}
+
 }  // namespace
 
 bool check_transport_security(const char* cyclonedds_uri, TransportSecurity* out, std::string* error) {
@@ -197,10 +288,18 @@ bool check_transport_security(const char* cyclonedds_uri, TransportSecurity* out
   for (const Plugin& p : kPlugins) {
     if (!plugin_loads(section, p, error)) return false;
   }
-  for (const char* tag : {"IdentityCA", "IdentityCertificate", "PrivateKey", "PermissionsCA", "Governance", "Permissions"}) {
+  std::string ca, cert, key;
+  if (!credential_usable(section, "IdentityCA", &ca, error) || !credential_usable(section, "IdentityCertificate", &cert, error) ||
+      !credential_usable(section, "PrivateKey", &key, error)) {
+    return false;
+  }
+  for (const char* tag : {"PermissionsCA", "Governance", "Permissions"}) {
     if (!credential_usable(section, tag, nullptr, error)) return false;
   }
-  return credential_usable(section, "CRL", &out->crl_path, error);
+  if (!credential_usable(section, "CRL", &out->crl_path, error)) return false;
+  // data: URIs (empty paths) are Cyclone's to judge alone.
+  if (ca.empty() || cert.empty() || key.empty() || out->crl_path.empty()) return true;
+  return identity_verifies(ca, cert, key, out->crl_path, error);
 }
 
 }  // namespace fsw::io::dds

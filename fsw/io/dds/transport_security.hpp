@@ -10,8 +10,12 @@
 //     path as the participant's) and its init and finalize functions found;
 //   - IdentityCA, IdentityCertificate, PrivateKey, PermissionsCA, Governance, Permissions and,
 //     for revocation, the CRL: each given, and each "file:" one readable and not empty.
-// Not checked: the certificates' contents (Cyclone validates them when the participant is
-// created; a failure there is a failed start), a <Domain id> other than the one used.
+//   - (file: credentials) the identity as Cyclone's authentication plugin will judge it: the
+//     certificate issued by the IdentityCA, within its validity dates, not revoked by a CRL that
+//     is the CA's, well formed and not expired, and the PrivateKey the certificate's. Each
+//     refusal names its reason and dates (Cyclone itself only fails the participant's creation).
+// Not checked: governance and permissions signatures (Cyclone validates them when the
+// participant is created; a failure there is a failed start), a <Domain id> other than the one used.
 #pragma once
 
 #include <string>
