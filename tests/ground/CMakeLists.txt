@@ -130,3 +130,12 @@ target_link_libraries(bench-auth PRIVATE fsw_telecommand fsw_security benchmark:
 # The limits file's unknown tables, points and keys, each with the nearest accepted name.
 fsw_add_gtest(test_ground_limits_keys SOURCES test_limits_keys.cpp LIBS ground_core LABELS ground TIMEOUT 60)
 target_compile_definitions(test_ground_limits_keys PRIVATE GROUND_SOURCE_DIR="${CMAKE_SOURCE_DIR}/ground")
+
+# The console's command signer: its sequence counter across restarts and hostile counter files.
+fsw_add_gtest(test_ground_auth_signer SOURCES test_auth_signer.cpp LIBS ground_core LABELS ground TIMEOUT 60)
+# make-credentials on hostile ground: modes, an existing set, the repository, a failure half way,
+# revocation twice, the CRL's validity, options out of range, paths (a few seconds, no DDS).
+add_test(NAME ground.make_credentials COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/make_credentials_cases.sh)
+set_tests_properties(ground.make_credentials PROPERTIES LABELS ground TIMEOUT 60)
+# The transport check verifies the identity: its test makes a credential set at run time.
+target_compile_definitions(test_ground_transport_security PRIVATE MAKE_CREDENTIALS="${CMAKE_SOURCE_DIR}/ground/security/make-credentials")
