@@ -57,17 +57,9 @@ if [ "$insecure" = 1 ]; then
   echo "== WARNING: --insecure: ground link without DDS Security, telecommands not authenticated"
 else
   creds="${SIL_DEMO_CREDENTIALS:-${XDG_STATE_HOME:-$HOME/.local/state}/formation-flying/credentials}"
-  if [ -f "$creds/command_keys" ] && [ "$(cat "$creds/format" 2>/dev/null)" != "$(ground/security/make-credentials --format)" ]; then
-    # A set made by an older make-credentials (e.g. permissions without the per-spacecraft
-    # partitions) is refused by today's fsw and console: kept aside, a fresh one made.
-    old_set="$creds.old-$(date +%Y%m%d%H%M%S)"
-    mv "$creds" "$old_set"
-    echo "== credentials in $creds were made by an older make-credentials: moved to $old_set"
-  fi
-  if [ ! -f "$creds/command_keys" ]; then
-    echo "== first run: fresh credentials in $creds"
-    ground/security/make-credentials "$creds"
-  fi
+  # Made on the first run; a set of an older format or with a certificate about to end is kept
+  # aside and made again, a CRL about to end renewed (ground/security/keep-credentials).
+  ground/security/keep-credentials "$creds"
   security=(--credentials "$creds")
 fi
 echo "== SIL: fsw + sim in a private network namespace, CAN transport: $can"

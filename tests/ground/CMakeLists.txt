@@ -137,5 +137,9 @@ fsw_add_gtest(test_ground_auth_signer SOURCES test_auth_signer.cpp LIBS ground_c
 # revocation twice, the CRL's validity, options out of range, paths (a few seconds, no DDS).
 add_test(NAME ground.make_credentials COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/make_credentials_cases.sh)
 set_tests_properties(ground.make_credentials PROPERTIES LABELS ground TIMEOUT 60)
+# The demo's credential upkeep: a fresh set, an expired CRL renewed, an old-format set or an
+# expired certificate moved aside and made again (ground/security/keep-credentials).
+add_test(NAME ground.keep_credentials COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/keep_credentials_cases.sh)
+set_tests_properties(ground.keep_credentials PROPERTIES LABELS ground TIMEOUT 60)
 # The transport check verifies the identity: its test makes a credential set at run time.
 target_compile_definitions(test_ground_transport_security PRIVATE MAKE_CREDENTIALS="${CMAKE_SOURCE_DIR}/ground/security/make-credentials")
