@@ -10,12 +10,22 @@ With --track (the plant's fleet track, sim --track: t, min_distance_m, x1, y1, z
 report adds the followers' paths in the leader's Hill frame (y-z and x-z planes) and the minimum
 inter-follower distance over time. A recording with several spacecraft (a fleet) gets one set of
 plots per spacecraft.
+
+The recording is read once, as a stream: what the report keeps is bounded whatever its length
+(an hour of 100 Hz telemetry, a fleet of 32). Each plotted series keeps at most BUCKETS time
+buckets, each with its first, last, lowest and highest sample (a single-sample spike stays in the
+plot); a recording with fewer samples than that is drawn sample by sample. Every figure the
+page prints (samples, lost, final values, counts) is exact; the events, the commands and the
+mode changes listed are the first and the last ones, with a count of those left out.
 Standard library only (csv, html, math).
 """
 import argparse
 import csv
+from array import array
+from collections import deque
 import html
 import math
+import operator
 import os
 import sys
 
@@ -112,8 +122,9 @@ def fmt(v):
 
 
 def plot(title, series, ylabel, xlabel="mission time t [s]", ylog=False, step=False):
-    """series: list of (name, xs, ys). Returns an <svg> element as a string."""
-    pts = [(x, y) for _, xs, ys in series for x, y in zip(xs, ys) if y is not None and math.isfinite(y)]
+    """series: list of (name, points), points [(x, y)] in drawing order, y None for a break in the
+    line. Returns an <svg> element as a string."""
+    pts = [(x, y) for _, points in series for x, y in points if y is not None and math.isfinite(y)]
     if ylog:
         pts = [(x, y) for x, y in pts if y > 0]
     out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" '
@@ -158,11 +169,11 @@ def plot(title, series, ylabel, xlabel="mission time t [s]", ylog=False, step=Fa
                    f'<text x="{ML-5}" y="{Y+4:.1f}" text-anchor="end">{fmt(t)}</text>')
     out.append(f'<text x="{ML+pw/2}" y="{H-8}" text-anchor="middle">{esc(xlabel)}</text>')
     out.append(f'<text transform="translate(14,{MT+ph/2}) rotate(-90)" text-anchor="middle">{esc(ylabel)}</text>')
-    for i, (name, xs, ys) in enumerate(series):
+    for i, (name, points) in enumerate(series):
         colour = PALETTE[i % len(PALETTE)]
         path = []
         prev = None
-        for x, y in zip(xs, ys):
+        for x, y in points:
             if y is None or not math.isfinite(y) or (ylog and y <= 0):
                 prev = None
                 continue
@@ -183,28 +194,29 @@ def plot(title, series, ylabel, xlabel="mission time t [s]", ylog=False, step=Fa
     return "".join(out)
 
 
-def mode_timeline(ts, modes):
+def mode_timeline(timeline, t_first, t_last):
+    """The mode segments of a ModeTimeline between the first and the last sample's time; the
+    stretch whose changes were left out (a mode flapping over a long recording) drawn grey."""
     out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="110" viewBox="0 0 {W} 110" '
            'font-family="sans-serif" font-size="11"><title>Mode timeline</title><rect width="100%" height="100%" fill="white"/>',
            f'<text x="{ML}" y="18" font-size="14" font-weight="bold">Mode timeline</text>']
-    if not ts:
-        return "".join(out) + "</svg>"
-    x0, x1 = ts[0], ts[-1] if ts[-1] > ts[0] else ts[0] + 1
+    x0, x1 = t_first, t_last if t_last > t_first else t_first + 1
     pw = W - ML - MR
 
     def sx(x):
         return ML + (x - x0) / (x1 - x0) * pw
 
-    start = 0
-    for i in range(1, len(ts) + 1):
-        if i == len(ts) or modes[i] != modes[start]:
-            m = modes[start]
-            X0, X1 = sx(ts[start]), sx(ts[i - 1] if i == len(ts) else ts[i])
-            out.append(f'<rect x="{X0:.1f}" y="30" width="{max(1.0, X1 - X0):.1f}" height="40" '
-                       f'fill="{MODE_COLOURS.get(MODES.get(m), "#000")}"><title>{esc(str(MODES.get(m, m)))}</title></rect>')
-            if X1 - X0 > 50:
-                out.append(f'<text x="{(X0+X1)/2:.1f}" y="54" text-anchor="middle" fill="white">{esc(str(MODES.get(m, m)))}</text>')
-            start = i
+    segments = timeline.segments()
+    for i, (t, m) in enumerate(segments):
+        X0, X1 = sx(t), sx(segments[i + 1][0] if i + 1 < len(segments) else t_last)
+        if m is None:  # the changes left out
+            out.append(f'<rect x="{X0:.1f}" y="30" width="{max(1.0, X1 - X0):.1f}" height="40" fill="#cccccc">'
+                       f'<title>{timeline.left_out} mode changes not drawn</title></rect>')
+            continue
+        out.append(f'<rect x="{X0:.1f}" y="30" width="{max(1.0, X1 - X0):.1f}" height="40" '
+                   f'fill="{MODE_COLOURS.get(MODES.get(m), "#000")}"><title>{esc(str(MODES.get(m, m)))}</title></rect>')
+        if X1 - X0 > 50:
+            out.append(f'<text x="{(X0+X1)/2:.1f}" y="54" text-anchor="middle" fill="white">{esc(str(MODES.get(m, m)))}</text>')
     for t in nice_ticks(x0, x1):
         out.append(f'<text x="{sx(t):.1f}" y="86" text-anchor="middle">{fmt(t)}</text>')
     out.append(f'<text x="{ML+pw/2}" y="104" text-anchor="middle">mission time t [s]</text>')
@@ -245,10 +257,21 @@ def _finite(v, lo=-MAX_ABS, hi=MAX_ABS):
     return x if math.isfinite(x) and lo <= x <= hi else None
 
 
+def _all_finite(r, numeric):
+    """Every numeric field a finite number within +/-MAX_ABS (NaN and inf fail the comparison):
+    the check of every row at once, the field-by-field search only for a row that fails it."""
+    try:
+        v = [float(r[k]) for k in numeric]
+    except ValueError:
+        return False
+    return math.isfinite(sum(v)) and max(map(abs, v), default=0.0) <= MAX_ABS  # a sum with NaN or inf is not finite
+
+
 def _check_tlm(r, numeric):
-    for k in numeric:
-        if r[k] == "" or _finite(r[k]) is None:
-            return f"{k} = {r[k][:40]!r} is not a finite number within +/-{MAX_ABS:g}"
+    if not _all_finite(r, numeric):
+        for k in numeric:
+            if r[k] == "" or _finite(r[k]) is None:
+                return f"{k} = {r[k][:40]!r} is not a finite number within +/-{MAX_ABS:g}"
     if _finite(r["t"], 0.0, MAX_T) is None:
         return f"t = {r['t'][:40]!r} outside [0, {MAX_T:g}] s"
     seq = float(r["seq"])
@@ -275,19 +298,317 @@ def _check_tail(r):
     return None
 
 
+# What the report keeps of a recording, whatever its length (see the module's docstring).
+BUCKETS = 1024             # time buckets per plotted series at most (the plot is 650 px wide)
+FLEET_PLOT_BUCKETS = 8192  # the buckets drawn in one per-follower plot, all lines together
+MIN_WIDTH = 2.0 ** -20     # s, the narrowest bucket (samples all at one time)
+MAX_EVENTS_SHOWN = 100     # the first and the last this many events are listed (all are counted)
+MAX_COMMANDS_SHOWN = 50    # likewise the commands of the verification table
+MAX_ACKS_PER_COMMAND = 4 * (MAX_FOLLOWERS + 1)  # received, accepted, a final stage, a time-out
+MAX_ACK_TEXT = 512         # characters of an ACK row's text kept (the console's are far shorter)
+MAX_MODE_SEGMENTS = 256    # the first and the last this many mode segments are drawn
+NAN = float("nan")
+
+
+class Envelopes:
+    """A bounded summary of several series sampled together (the plotted columns of one
+    spacecraft's rows). Up to n samples are kept as they are and drawn exactly. Past that, time
+    is cut into buckets of width w (a power of two, so t / w is exact and a doubled bucket holds
+    exactly two), at most n of them; per series each keeps its first and last sample in time and
+    its lowest and highest (M4: drawn through those points the line covers the pixels the samples
+    did, so a single-sample spike stays in the plot, where keeping every Nth sample loses it).
+    A sample outside the n buckets doubles w and merges pairs: the count stays bounded without
+    knowing the span in advance. positive[i]: series i is drawn on a log scale (values <= 0 are
+    not drawn). A bucket whose samples are all undrawable breaks the line there."""
+
+    def __init__(self, positive, n=BUCKETS):
+        self.n, self.positive = n, positive
+        self.xs, self.ys = array("d"), [array("d") for _ in positive]
+        self.w = None           # the bucket width, once the samples are more than n
+        self.lo = self.hi = 0   # the bucket numbers k = floor(t / w) in use: hi - lo < n
+        self.b = self.used = None
+        self.k_open = self.open = self.gap = None  # the bucket being filled, per series its summary
+
+    def add(self, x, ys):
+        """One sample at time x >= 0 of every series (y None: not drawable, a break)."""
+        if self.w is None:
+            self.xs.append(x)
+            for a, y in zip(self.ys, ys):
+                a.append(NAN if y is None else y)
+            if len(self.xs) > self.n:
+                self._bucket_raw()
+            return
+        k = math.floor(x / self.w)
+        if k != self.k_open:  # rows come in time order: a bucket is filled, then closed
+            self._close()
+            if not self.lo <= k <= self.hi:
+                lo, hi = min(self.lo, k), max(self.hi, k)
+                while hi - lo >= self.n:  # at most log2(MAX_T / MIN_WIDTH) times
+                    self._double()
+                    k, lo, hi = k // 2, lo // 2, hi // 2
+                self.lo, self.hi = lo, hi
+            self.k_open, self.open, self.gap = k, [None] * len(ys), [False] * len(ys)
+        for i, y in enumerate(ys):
+            if y is None or y != y or (self.positive[i] and not y > 0):
+                self.gap[i] = True
+                continue
+            c = self.open[i]  # xfirst, yfirst, xlast, ylast, xmin, ymin, xmax, ymax
+            if c is None:
+                self.open[i] = [x, y, x, y, x, y, x, y]
+                continue
+            if x < c[0]:
+                c[0], c[1] = x, y
+            if x >= c[2]:
+                c[2], c[3] = x, y
+            if y < c[5]:
+                c[4], c[5] = x, y
+            elif y > c[7]:
+                c[6], c[7] = x, y
+
+    def _close(self):
+        """The open bucket into the n buckets (merged, if its time was there before)."""
+        if self.k_open is None:
+            return
+        s = self.k_open % self.n
+        for i, c in enumerate(self.open):
+            used = self.used[i]
+            if c is not None and used[s] == 1:
+                _merge(self.b[i], s * 8, c, 0)
+            elif c is not None:
+                used[s] = 1
+                self.b[i][s * 8:s * 8 + 8] = array("d", c)
+            elif self.gap[i]:
+                used[s] = used[s] or 2
+        self.k_open = self.open = self.gap = None
+
+    def _empty(self):
+        return [array("d", bytes(64 * self.n)) for _ in self.positive], [bytearray(self.n) for _ in self.positive]
+
+    def _bucket_raw(self):
+        xs, ys = self.xs, self.ys
+        lo, hi = min(xs), max(xs)
+        self.w = 2.0 ** math.ceil(math.log2(max((hi - lo) / (self.n // 2), MIN_WIDTH)))
+        self.lo, self.hi = math.floor(lo / self.w), math.floor(hi / self.w)  # hi - lo <= n / 2 + 1
+        self.b, self.used = self._empty()
+        self.xs, self.ys, self.k_open = None, None, None
+        for j, x in enumerate(xs):
+            self.add(x, [None if a[j] != a[j] else a[j] for a in ys])
+
+    def _double(self):
+        self._close()
+        n = self.n
+        b, used = self._empty()
+        for k in range(self.lo, self.hi + 1):  # in time order: a bucket merges into the one before it
+            s, d = k % n, k // 2 % n
+            for i, u in enumerate(flags[s] for flags in self.used):
+                if u == 1 and used[i][d] == 1:
+                    _merge(b[i], d * 8, self.b[i], s * 8)
+                elif u == 1:
+                    used[i][d] = 1
+                    b[i][d * 8:d * 8 + 8] = self.b[i][s * 8:s * 8 + 8]
+                elif u == 2:
+                    used[i][d] = used[i][d] or 2
+        self.b, self.used = b, used
+        self.w *= 2
+        self.lo, self.hi = self.lo // 2, self.hi // 2
+
+    def points(self, i, max_buckets=BUCKETS):
+        """Series i as [(x, y)] to draw, y None for a break: the samples themselves while they are
+        at most n, else per bucket (per group of 2^s buckets, to draw at most max_buckets) its
+        first, lowest, highest and last sample in time order."""
+        if self.w is None:
+            return [(x, None if y != y else y) for x, y in zip(self.xs, self.ys[i])]
+        self._close()
+        shift = 0
+        while (self.hi >> shift) - (self.lo >> shift) >= max_buckets:
+            shift += 1
+        out, b, used = [], self.b[i], self.used[i]
+        acc, gap, group = None, False, self.lo >> shift
+
+        def flush():
+            if acc is not None:  # in time order, each point once
+                out.extend(sorted({(acc[0], acc[1]), (acc[4], acc[5]), (acc[6], acc[7]), (acc[2], acc[3])}))
+            elif gap:
+                out.append((group * self.w * 2 ** shift, None))
+
+        for k in range(self.lo, self.hi + 1):
+            if k >> shift != group:
+                flush()
+                acc, gap, group = None, False, k >> shift
+            s = k % self.n
+            if used[s] == 1 and acc is None:
+                acc = b[s * 8:s * 8 + 8]
+            elif used[s] == 1:
+                _merge(acc, 0, b, s * 8)
+            gap = gap or used[s] == 2
+        flush()
+        return out
+
+
+def _merge(dst, d, src, s):
+    """Bucket src[s:s+8] into dst[d:d+8], src the later in time."""
+    if src[s] < dst[d]:
+        dst[d], dst[d + 1] = src[s], src[s + 1]
+    if src[s + 2] >= dst[d + 2]:
+        dst[d + 2], dst[d + 3] = src[s + 2], src[s + 3]
+    if src[s + 5] < dst[d + 5]:
+        dst[d + 4], dst[d + 5] = src[s + 4], src[s + 5]
+    if src[s + 7] > dst[d + 7]:
+        dst[d + 6], dst[d + 7] = src[s + 6], src[s + 7]
+
+
+class Kept:
+    """The first and the last `keep` items of a stream, and how many between them were left out."""
+
+    def __init__(self, keep):
+        self.head, self.tail, self.keep, self.left_out = [], deque(maxlen=keep), keep, 0
+
+    def add(self, item):
+        if len(self.head) < self.keep:
+            self.head.append(item)
+            return None
+        dropped = self.tail[0] if len(self.tail) == self.keep else None
+        self.left_out += dropped is not None
+        self.tail.append(item)
+        return dropped
+
+    def count(self):
+        return len(self.head) + self.left_out + len(self.tail)
+
+
+class ModeTimeline:
+    """Mode segments (start time, mode code) in row order: the first and last MAX_MODE_SEGMENTS,
+    the left-out stretch between them starting where the first one left out started."""
+
+    def __init__(self):
+        self.kept, self.mode, self.gap_from = Kept(MAX_MODE_SEGMENTS), None, None
+
+    def add(self, t, mode):
+        if mode != self.mode:
+            self.mode = mode
+            dropped = self.kept.add((t, mode))
+            if dropped is not None and self.gap_from is None:
+                self.gap_from = dropped[0]
+
+    @property
+    def left_out(self):
+        return self.kept.left_out
+
+    def changes(self):
+        return self.kept.count() - 1
+
+    def segments(self):
+        """[(start, mode)], mode None for the stretch left out."""
+        gap = [(self.gap_from, None)] if self.gap_from is not None else []
+        return self.kept.head + gap + list(self.kept.tail)
+
+
+# The plotted columns of a spacecraft, in the order of its Envelopes: (column, on a log scale).
+PLOTTED = ([("e1", True), ("e2", True), ("e3_deg", True), ("e4", True)] + [(f"force_{c}", False) for c in "xyz"]
+           + [(f"torque_{c}", False) for c in "xyz"] + [(f"thr{i}", False) for i in range(12)]
+           + [("rho0", False), ("|F|", False)])
+SERIES = {k: i for i, (k, _) in enumerate(PLOTTED)}
+_PLOTTED_COLUMNS = operator.itemgetter(*(k for k, _ in PLOTTED[:-1]))
+
+
+class Spacecraft:
+    """One spacecraft's telemetry: exact counts, first and last sample, the last row (its final
+    values), the mode segments and the plotted series' Envelopes."""
+
+    def __init__(self):
+        self.count, self.t_first, self.t_last, self.seq_first, self.seq_last = 0, None, None, None, None
+        self.last, self.modes = None, ModeTimeline()
+        self.env = Envelopes([log for _, log in PLOTTED])
+
+    def add(self, r):
+        t, seq = float(r["t"]), float(r["seq"])
+        if self.count == 0:
+            self.t_first, self.seq_first = t, seq
+        self.count += 1
+        self.t_last, self.seq_last, self.last = t, seq, r
+        self.modes.add(t, int(float(r["mode"])))
+        v = list(map(float, _PLOTTED_COLUMNS(r)))
+        for i in range(4):
+            v[i] = abs(v[i])
+        v.append(math.sqrt(sum(f * f for f in v[4:7])))
+        self.env.add(t, v)
+
+    def lost(self):
+        return int(self.seq_last - self.seq_first + 1 - self.count) if self.count > 1 else 0
+
+    def points(self, key, max_buckets=BUCKETS):
+        return self.env.points(SERIES[key], max_buckets)
+
+
+class Recording:
+    """What read_recording keeps of a recording: bounded, whatever its length."""
+
+    def __init__(self):
+        self.spacecraft = {}          # spacecraft id (None: no spacecraft_id column) -> Spacecraft
+        self.samples = 0              # valid TLM rows
+        self.ids_left_out = 0         # TLM rows of ids beyond the MAX_FOLLOWERS lowest (not plotted)
+        self.events = Kept(MAX_EVENTS_SHOWN)
+        self.commands = Kept(MAX_COMMANDS_SHOWN)  # of [command id, [ack rows]]
+        self.open_commands = {}       # command id -> its entry, for the commands kept
+        self.acks, self.acks_left_out = 0, 0
+        self.skipped, self.skipped_count = [], 0  # the first MAX_LISTED (line, reason); all
+        self.mid_row = False
+
+    def skip(self, line, why):
+        self.skipped_count += 1
+        if len(self.skipped) < MAX_LISTED:
+            self.skipped.append((line, why))
+
+    def tlm(self, r):
+        self.samples += 1
+        sc = r.get("spacecraft_id")
+        key = None if sc is None else int(float(sc))
+        if key not in self.spacecraft:
+            if len(self.spacecraft) >= MAX_FOLLOWERS:  # keep the MAX_FOLLOWERS lowest ids
+                highest = max(self.spacecraft)
+                if key > highest:
+                    self.ids_left_out += 1
+                    return
+                self.ids_left_out += self.spacecraft.pop(highest).count
+            self.spacecraft[key] = Spacecraft()
+        self.spacecraft[key].add(r)
+
+    def ack(self, r):
+        """Kept grouped by command (the verification table's unit), the first and the last
+        MAX_COMMANDS_SHOWN commands, each with at most MAX_ACKS_PER_COMMAND acks."""
+        self.acks += 1
+        cid = int(float(r["seq"]))
+        text = r["text"] if len(r["text"]) <= MAX_ACK_TEXT else r["text"][:MAX_ACK_TEXT] + " [cut]"
+        row = {"seq": r["seq"], "text": text, "spacecraft_id": r.get("spacecraft_id")}
+        entry = self.open_commands.get(cid)
+        if entry is None:
+            entry = [cid, []]
+            self.open_commands[cid] = entry
+            dropped = self.commands.add(entry)
+            if dropped is not None:
+                self.acks_left_out += len(dropped[1])
+                del self.open_commands[dropped[0]]
+        if len(entry[1]) < MAX_ACKS_PER_COMMAND:
+            entry[1].append(row)
+        else:
+            self.acks_left_out += 1
+
+    def ack_rows(self):
+        return [row for _, rows in self.commands.head + list(self.commands.tail) for row in rows]
+
+
 def read_recording(path):
-    """Returns (tlm, evt, ack, skipped, mid_row): valid rows of each kind, the (line, reason)
-    of every row skipped, and whether the file ends part-way through a row (a console killed
-    mid-write, or a full disk). Raises ValueError if it is not a ground-console recording."""
+    """Reads the recording once, row by row, into a Recording. Every row skipped is counted with
+    its line number (the first MAX_LISTED kept); mid_row: the file ends part-way through a row (a
+    console killed mid-write, or a full disk). Raises ValueError if it is not a ground-console
+    recording."""
     csv.field_size_limit(MAX_FIELD)
+    rec = Recording()
     with open(path, "rb") as fb:
         fb.seek(0, os.SEEK_END)
-        size = fb.tell()
-        mid_row = False
-        if size > 0:
+        if fb.tell() > 0:
             fb.seek(-1, os.SEEK_END)
-            mid_row = fb.read(1) != b"\n"
-    tlm, evt, ack, skipped = [], [], [], []
+            rec.mid_row = fb.read(1) != b"\n"
     with open(path, newline="", encoding="utf-8", errors="replace") as f:
         reader = csv.reader(f)
         try:
@@ -309,23 +630,25 @@ def read_recording(path):
             except StopIteration:
                 break
             except csv.Error as e:
-                skipped.append((reader.line_num, f"unreadable: {e}"))
+                rec.skip(reader.line_num, f"unreadable: {e}")
                 continue
             line = reader.line_num
             if len(row) != len(header):
-                skipped.append((line, f"{len(row)} fields, expected {len(header)}"))
+                rec.skip(line, f"{len(row)} fields, expected {len(header)}")
                 continue
             r = dict(zip(header, row))
             kind = r["kind"]
             why = _check_tlm(r, numeric) if kind == "TLM" else _check_tail(r) if kind in ("EVT", "ACK") else \
                 f"unknown row kind {kind[:20]!r}"
             if why is not None:
-                skipped.append((line, why))
+                rec.skip(line, why)
             elif kind == "TLM":
-                tlm.append(r)
+                rec.tlm(r)
+            elif kind == "EVT":
+                rec.events.add({k: r.get(k) for k in ("t", "severity", "spacecraft_id", "text")})
             else:
-                (evt if kind == "EVT" else ack).append(r)
-    return tlm, evt, ack, skipped, mid_row
+                rec.ack(r)
+    return rec
 
 
 def read_track(path):
@@ -365,14 +688,14 @@ def _track_rows(rows):
 
 def track_figures(path):
     ts, dmin, paths = read_track(path)
-    yz = [(f"follower {k}", p[1], p[2]) for k, p in paths.items()]
-    xz = [(f"follower {k}", p[0], p[2]) for k, p in paths.items()]
+    yz = [(f"follower {k}", list(zip(p[1], p[2]))) for k, p in paths.items()]
+    xz = [(f"follower {k}", list(zip(p[0], p[2]))) for k, p in paths.items()]
     return [
         ("Followers in the leader's Hill frame (y-z)", plot("Paths in the leader's Hill frame, y-z plane", yz, "z [m]",
                                                             xlabel="y (along-track) [m]")),
         ("Followers in the leader's Hill frame (x-z)", plot("Paths in the leader's Hill frame, x-z plane", xz, "z [m]",
                                                             xlabel="x (radial) [m]")),
-        ("Minimum inter-follower distance", plot("Minimum inter-follower distance", [("min d [m]", ts, dmin)], "m")),
+        ("Minimum inter-follower distance", plot("Minimum inter-follower distance", [("min d [m]", list(zip(ts, dmin)))], "m")),
     ]
 
 
@@ -427,11 +750,16 @@ def outcome_summary(legs):
     return "; ".join(parts)
 
 
-def commands_html(ack):
+def commands_html(ack, commands_left_out=0, acks_left_out=0):
     """The command-verification table: per command the outcome of each follower, then one row per
-    follower with the stages it acknowledged. A recording whose acks carry no spacecraft id says so."""
+    follower with the stages it acknowledged. A recording whose acks carry no spacecraft id says so,
+    and one with more commands (or acks) than the report keeps says how many are not listed."""
     cmds = command_legs(ack)
     parts = ["<h2>Command verification</h2>"]
+    if commands_left_out or acks_left_out:
+        parts.append(f"<p class='sev2'><b>{acks_left_out} ack(s) not listed</b>: the table lists the first and the "
+                     f"last {MAX_COMMANDS_SHOWN} commands ({commands_left_out} command(s) between them left out), "
+                     f"each with at most {MAX_ACKS_PER_COMMAND} acks.</p>")
     if any(sc == NO_SPACECRAFT for _, _, legs in cmds for sc, *_ in legs):
         parts.append("<p class='sev2'><b>Some acks in this recording carry no spacecraft id</b> (a recording made "
                      "before the console recorded it): their stages are listed under spacecraft "
@@ -451,7 +779,7 @@ def commands_html(ack):
     return "".join(parts), sum(sc == NO_SPACECRAFT for _, _, legs in cmds for sc, *_ in legs)
 
 
-def skipped_html(skipped, mid_row):
+def skipped_html(skipped, skipped_count, mid_row):
     if not skipped and not mid_row:
         return ""
     parts = ["<h2>Rows not used</h2>"]
@@ -459,7 +787,7 @@ def skipped_html(skipped, mid_row):
         parts.append("<p class='sev3'><b>The recording ends part-way through a row</b> (the console was stopped "
                      "mid-write or its disk was full): that row is not shown.</p>")
     if skipped:
-        parts.append(f"<p>{len(skipped)} row(s) skipped; the first {min(len(skipped), MAX_LISTED)}:</p>"
+        parts.append(f"<p>{skipped_count} row(s) skipped; the first {len(skipped)}:</p>"
                      "<table><tr><th>line</th><th>reason</th></tr>")
         for line, why in skipped[:MAX_LISTED]:
             parts.append(f"<tr><td>{line}</td><td>{esc(why)}</td></tr>")
@@ -486,60 +814,50 @@ def main():
         warn(f"mode names: {e}")
         return 2
     try:
-        tlm, evt, ack, skipped, mid_row = read_recording(a.recording)
+        rec = read_recording(a.recording)
     except (OSError, ValueError) as e:
         warn(f"{a.recording}: {e}")
         return 2
-    for line, why in skipped[:MAX_LISTED]:
+    for line, why in rec.skipped:
         warn(f"{a.recording}:{line}: row skipped: {why}")
-    if len(skipped) > MAX_LISTED:
-        warn(f"{a.recording}: {len(skipped) - MAX_LISTED} more rows skipped")
-    if mid_row:
+    if rec.skipped_count > MAX_LISTED:
+        warn(f"{a.recording}: {rec.skipped_count - MAX_LISTED} more rows skipped")
+    if rec.mid_row:
         warn(f"{a.recording}: the recording ends part-way through a row")
-    if not tlm:
+    if not rec.samples:
         warn(f"{a.recording}: no telemetry rows")
         return 1
+    if rec.ids_left_out:
+        warn(f"{a.recording}: {rec.ids_left_out} samples of spacecraft ids beyond the {MAX_FOLLOWERS} lowest "
+             "not plotted")
     # A fleet recording: the detailed plots are the first spacecraft's, and every follower gets
     # its line in the per-follower plots.
-    ids = sorted({int(num(r, "spacecraft_id")) for r in tlm if num(r, "spacecraft_id") is not None})
-    by_id = {i: [r for r in tlm if num(r, "spacecraft_id") == i] for i in ids}
-    samples_read = f"{len(tlm)} samples" + (f" of {len(ids)} spacecraft" if len(ids) > 1 else "")
-    if len(ids) > 1:
-        tlm = by_id[ids[0]]
-    t = [num(r, "t") for r in tlm]
-
-    def col(k, scale=1.0):
-        return [None if num(r, k) is None else num(r, k) * scale for r in tlm]
-
-    def absol(k):
-        return [None if v is None else abs(v) for v in col(k)]
-
+    ids = sorted(rec.spacecraft, key=lambda k: -1 if k is None else k)
+    samples_read = f"{rec.samples} samples" + (f" of {len(ids)} spacecraft" if len(ids) > 1 else "")
+    sc = rec.spacecraft[ids[0]]
     figs = [
         ("Constraint errors", plot("Constraint errors (log scale)",
-                                   [("|e1| [m]", t, absol("e1")), ("|e2| [m]", t, absol("e2")),
-                                    ("|e3| [deg]", t, absol("e3_deg")), ("|e4|", t, absol("e4"))],
+                                   [("|e1| [m]", sc.points("e1")), ("|e2| [m]", sc.points("e2")),
+                                    ("|e3| [deg]", sc.points("e3_deg")), ("|e4|", sc.points("e4"))],
                                    "absolute error", ylog=True)),
-        ("Control force", plot("Control force (ECI)", [(f"F{c} [N]", t, col("force_" + c)) for c in "xyz"], "N")),
-        ("Control torque", plot("Control torque (body)", [(f"T{c} [N m]", t, col("torque_" + c)) for c in "xyz"], "N m")),
-        ("Thruster commands", plot("Thruster commands", [(f"thr{i} [mN]", t, col(f"thr{i}")) for i in range(12)], "mN", step=True)),
-        ("Radius", plot("PCO radius in use", [("rho0 [m]", t, col("rho0"))], "m", step=True)),
+        ("Control force", plot("Control force (ECI)", [(f"F{c} [N]", sc.points("force_" + c)) for c in "xyz"], "N")),
+        ("Control torque", plot("Control torque (body)", [(f"T{c} [N m]", sc.points("torque_" + c)) for c in "xyz"],
+                                "N m")),
+        ("Thruster commands", plot("Thruster commands", [(f"thr{i} [mN]", sc.points(f"thr{i}")) for i in range(12)], "mN",
+                                   step=True)),
+        ("Radius", plot("PCO radius in use", [("rho0 [m]", sc.points("rho0"))], "m", step=True)),
     ]
     if len(ids) > 1:
-        def series(key, name, fn=abs):
-            return [(f"sc {i} {name}", [num(r, "t") for r in rows],
-                     [None if num(r, key) is None else fn(num(r, key)) for r in rows]) for i, rows in by_id.items()]
+        per_line = min(BUCKETS, max(256, FLEET_PLOT_BUCKETS // len(ids)))  # the page stays bounded
 
-        def force(r):
-            f = [num(r, "force_" + c) for c in "xyz"]
-            return None if None in f else math.sqrt(sum(v * v for v in f))
+        def series(key, name):
+            return [(f"sc {i} {name}", rec.spacecraft[i].points(key, per_line)) for i in ids]
 
         figs += [
             ("Fleet: |e1| per follower", plot("|e1| per follower (log scale)", series("e1", "[m]"), "m", ylog=True)),
             ("Fleet: |e2| per follower", plot("|e2| per follower (log scale)", series("e2", "[m]"), "m", ylog=True)),
             ("Fleet: e3 per follower", plot("e3 per follower (log scale)", series("e3_deg", "[deg]"), "deg", ylog=True)),
-            ("Fleet: control force per follower", plot("|F| per follower", [
-                (f"sc {i} |F| [N]", [num(r, "t") for r in rows], [force(r) for r in rows]) for i, rows in by_id.items()],
-                "N")),
+            ("Fleet: control force per follower", plot("|F| per follower", series("|F|", "|F| [N]"), "N")),
         ]
     if a.track and os.path.exists(a.track):
         try:
@@ -548,11 +866,9 @@ def main():
             warn(f"{a.track}: track skipped: {e}")
             figs.append(("Fleet track", f"<p>The track {esc(a.track)} was skipped: "
                                         f"{esc(str(e)[:300])}</p>"))
-    modes = [int(num(r, "mode")) for r in tlm]
     title = a.title or f"Formation run report: {os.path.basename(a.recording)}"
-    seqs = [num(r, "seq") for r in tlm]
-    lost = int(seqs[-1] - seqs[0] + 1 - len(seqs)) if len(seqs) > 1 else 0
-    last = tlm[-1]
+    last = sc.last
+    final_mode = int(float(last["mode"]))
     # No script, no fetch: the page is text and inline SVG (a defence behind the escaping).
     parts = ["<!DOCTYPE html><html><head><meta charset='utf-8'>",
              "<meta http-equiv='Content-Security-Policy' content=\"default-src 'none'; style-src 'unsafe-inline'\">",
@@ -563,35 +879,57 @@ def main():
              f"<h1>{esc(title)}</h1>",
              "<table><tr><th>samples</th><th>lost</th><th>mission time</th><th>final mode</th>"
              "<th>final e1 [m]</th><th>final e2 [m]</th><th>final e3 [deg]</th><th>final rho0 [m]</th></tr>",
-             f"<tr><td>{len(tlm)}</td><td>{lost}</td><td>{t[0]:.1f} .. {t[-1]:.1f} s</td>"
-             f"<td>{esc(MODES.get(modes[-1], modes[-1]))}</td><td>{num(last,'e1'):.4g}</td><td>{num(last,'e2'):.4g}</td>"
+             f"<tr><td>{sc.count}</td><td>{sc.lost()}</td><td>{sc.t_first:.1f} .. {sc.t_last:.1f} s</td>"
+             f"<td>{esc(MODES.get(final_mode, final_mode))}</td><td>{num(last,'e1'):.4g}</td><td>{num(last,'e2'):.4g}</td>"
              f"<td>{num(last,'e3_deg'):.4g}</td><td>{num(last,'rho0'):.1f}</td></tr></table>"]
-    parts.append(skipped_html(skipped, mid_row))
+    parts.append(skipped_html(rec.skipped, rec.skipped_count, rec.mid_row))
     for name, svg in figs:
         parts.append(f"<h2>{esc(name)}</h2>{svg}")
-    parts.append(f"<h2>Mode timeline</h2>{mode_timeline(t, modes)}")
-    parts.append("<h2>Events</h2><table><tr><th>t [s]</th><th>spacecraft</th><th>severity</th><th>text</th></tr>")
-    for r in evt:
-        sev = int(num(r, "severity"))
-        sc = _spacecraft(r)  # blank in older recordings
-        sc = "" if sc == NO_SPACECRAFT else sc
-        parts.append(f"<tr class='sev{sev}'><td>{num(r, 't') or 0:.1f}</td><td>{sc}</td><td>{sev}</td>"
-                     f"<td>{esc(r['text'])}</td></tr>")
+    parts.append(f"<h2>Mode timeline</h2>{mode_timeline(sc.modes, sc.t_first, sc.t_last)}")
+    if sc.modes.left_out:
+        parts.append(f"<p class='sev2'>{sc.modes.changes()} mode changes: the first and the last {MAX_MODE_SEGMENTS} "
+                     f"segments are drawn, {sc.modes.left_out} between them are not (grey).</p>")
+    parts.append(events_html(rec.events))
+    if rec.events.left_out:
+        warn(f"{a.recording}: {rec.events.left_out} events not listed (the first and the last {MAX_EVENTS_SHOWN} are)")
     link = [(k, num(last, k)) for k in ("commands_rejected", "commands_reader_full", "crl_reloads")]
     if any(v is not None for _, v in link):  # older recordings lack some of these columns
         parts.append("</table><h2>Ground link</h2><table><tr>" + "".join(f"<th>{k}</th>" for k, _ in link) + "</tr><tr>"
                      + "".join(f"<td>{'' if v is None else int(v)}</td>" for _, v in link) + "</tr>")
-    cmd_table, unattributed = commands_html(ack)
+    cmd_table, unattributed = commands_html(rec.ack_rows(), rec.commands.left_out, rec.acks_left_out)
     if unattributed:
         warn(f"{a.recording}: {unattributed} command leg(s) from acks without a spacecraft id "
              "(an older recording): listed under spacecraft '?'")
+    if rec.acks_left_out:
+        warn(f"{a.recording}: {rec.acks_left_out} acks not listed in the command verification")
     parts.append("</table>" + cmd_table + "</body></html>\n")
     with open(a.output, "w") as f:
         f.write("\n".join(parts))
-    note = f", {len(skipped)} rows skipped" if skipped else ""
-    note += ", recording ends mid-row" if mid_row else ""
-    print("ground-report: " + shown(f"{samples_read}, {len(evt)} events{note} -> {a.output}"))
+    note = f", {rec.skipped_count} rows skipped" if rec.skipped_count else ""
+    note += ", recording ends mid-row" if rec.mid_row else ""
+    print("ground-report: " + shown(f"{samples_read}, {rec.events.count()} events{note} -> {a.output}"))
     return 0
+
+
+def events_html(events):
+    """The events table (left open: the page closes it): the first and the last MAX_EVENTS_SHOWN,
+    and a row saying how many between them are not listed."""
+    parts = ["<h2>Events</h2><table><tr><th>t [s]</th><th>spacecraft</th><th>severity</th><th>text</th></tr>"]
+    for r in events.head:
+        parts.append(event_row(r))
+    if events.left_out:
+        parts.append(f"<tr class='sev2'><td colspan='4'>{events.left_out} events not listed</td></tr>")
+    for r in events.tail:
+        parts.append(event_row(r))
+    return "\n".join(parts)
+
+
+def event_row(r):
+    sev = int(num(r, "severity"))
+    sc = _spacecraft(r)  # blank in older recordings
+    sc = "" if sc == NO_SPACECRAFT else sc
+    return (f"<tr class='sev{sev}'><td>{num(r, 't') or 0:.1f}</td><td>{sc}</td><td>{sev}</td>"
+            f"<td>{esc(r['text'])}</td></tr>")
 
 
 if __name__ == "__main__":
