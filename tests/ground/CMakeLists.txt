@@ -97,6 +97,12 @@ add_test(NAME ground.report_fleet_acks
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_ground_report_fleet.py
                  ${CMAKE_BINARY_DIR}/bin/ground-report ${CMAKE_CURRENT_BINARY_DIR}/report_fleet_acks)
 set_tests_properties(ground.report_fleet_acks PROPERTIES LABELS ground TIMEOUT 120)
+# ground-report on a long recording (100 000 rows at 100 Hz): peak memory and page size bounded,
+# a single-sample spike still in the plot, samples, lost, final e1 and events exact.
+add_test(NAME ground.report_long_recording
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_ground_report_long.py
+                 ${CMAKE_BINARY_DIR}/bin/ground-report ${CMAKE_CURRENT_BINARY_DIR}/report_long_recording)
+set_tests_properties(ground.report_long_recording PROPERTIES LABELS ground TIMEOUT 120)
 
 # Telecommand authentication (fsw/security): HMAC vectors, anti-replay state, key files, and
 # verification without allocation (ctest -R 'security|auth|replay').

@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""ground-report on a long recording: what it keeps is bounded, what it prints is exact.
+
+The test writes ROWS telemetry rows of one spacecraft at 100 Hz (a seq missing every LOST_EVERY
+rows, one row with e1 = NaN, EVENTS events, one sample of e1 a spike SPIKE times the others)
+and runs the report on it. It asserts
+  * the peak resident memory of the report process (getrusage of the child) below MAX_RSS_KB:
+    the report keeps per plotted series at most 1024 buckets of 8 doubles (24 series, 1.5 MB)
+    and the first and the last 100 events, on top of the interpreter's ~10 MB; reading every
+    row into memory, as the report did, took 315 MB for these rows;
+  * the page below MAX_PAGE bytes (every sample drawn, as before: 26 MB);
+  * the planted spike in the |e1| plot: the path goes through the point of that sample;
+  * the samples, lost samples, mission time, final e1, the row skipped (its line) and the
+    event count exactly as computed here from the rows written.
+usage: test_ground_report_long.py GROUND_REPORT WORKDIR"""
+import math
+import os
+import re
+import resource
+import subprocess
+import sys
+
+REPORT, WORK = sys.argv[1], sys.argv[2]
+os.makedirs(WORK, exist_ok=True)
+ROWS = 100_000
+LOST_EVERY = 997          # seq k * LOST_EVERY is never sent
+EVENTS, EVENT_EVERY = 250, 397
+SPIKE_ROW = 61_728        # the sample of e1 that is SPIKE (the others are in [1e-3, 2e-3])
+SPIKE = 123.456
+NAN_ROW = 5_000           # e1 = nan: skipped, with its line number
+MAX_RSS_KB = 64 * 1024
+MAX_PAGE = 2_000_000
+POINTS = (["seq", "step", "t", "mode", "gnc_status", "e1", "e2", "e3_deg", "e4"]
+          + [f"force_{c}" for c in "xyz"] + [f"torque_{c}" for c in "xyz"]
+          + [f"thr{i}" for i in range(12)] + ["rho0", "alpha", "beta"])
+HEADER = ",".join(["kind", "recv_ns"] + POINTS + ["severity", "text"])
+E1, SEQ, T = POINTS.index("e1"), POINTS.index("seq"), POINTS.index("t")
+
+
+def e1_of(n):
+    return SPIKE if n == SPIKE_ROW else 1e-3 * (1.5 + 0.5 * math.sin(n / 977.0))
+
+
+# Write the recording; keep only what the exact figures need.
+path = os.path.join(WORK, "long.csv")
+template = ["0"] * len(POINTS)
+template[POINTS.index("mode")], template[POINTS.index("rho0")] = "2", "2000"
+count, first, last, skipped_line, events = 0, None, None, None, 0
+with open(path, "w") as f:
+    f.write(HEADER + "\n")
+    line = 1
+    for n in range(ROWS):
+        seq = n + n // (LOST_EVERY - 1) + 1          # seqs 1.. with every LOST_EVERY-th left out
+        v = list(template)
+        v[SEQ], v[POINTS.index("step")], v[T] = str(seq), str(seq), repr(n * 0.01)
+        v[E1] = "nan" if n == NAN_ROW else repr(e1_of(n))
+        f.write("TLM,0," + ",".join(v) + ",,\n")
+        line += 1
+        if n == NAN_ROW:
+            skipped_line = line
+        else:
+            count += 1
+            first = first or (seq, n * 0.01)
+            last = (seq, n * 0.01, e1_of(n))
+        if n % EVENT_EVERY == 0 and events < EVENTS:
+            cols = [""] * len(POINTS)
+            cols[SEQ], cols[T] = str(events), repr(n * 0.01)
+            f.write("EVT,0," + ",".join(cols) + f",1,event {events}\n")
+            line += 1
+            events += 1
+assert events == EVENTS
+lost = int(last[0] - first[0] + 1 - count)
+
+out = os.path.join(WORK, "long.html")
+# The timeout only guards the test run against a hang.
+p = subprocess.run([sys.executable, REPORT, path, "-o", out], capture_output=True, text=True, timeout=600)
+rss_kb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+assert p.returncode == 0 and "Traceback" not in p.stderr, (p.returncode, p.stderr)
+page_size = os.path.getsize(out)
+page = open(out).read()
+print(f"report: peak RSS {rss_kb / 1024:.1f} MB, page {page_size / 1e6:.2f} MB ({ROWS} rows, "
+      f"{os.path.getsize(path) / 1e6:.0f} MB)")
+assert rss_kb < MAX_RSS_KB, f"peak RSS {rss_kb} kB >= {MAX_RSS_KB} kB"
+assert page_size < MAX_PAGE, f"page {page_size} bytes >= {MAX_PAGE}"
+
+# Exact figures: the closing line, the summary table, the row skipped, the events.
+assert p.stdout.strip() == f"ground-report: {count} samples, {EVENTS} events, 1 rows skipped -> {out}", p.stdout
+row = (f"<tr><td>{count}</td><td>{lost}</td><td>{first[1]:.1f} .. {last[1]:.1f} s</td><td>KEEP</td>"
+       f"<td>{last[2]:.4g}</td>")
+assert row in page, (row, re.findall(r"<tr><td>\d+</td><td>\d+</td>.*?</tr>", page)[:1])
+assert f":{skipped_line}: row skipped: e1 = 'nan'" in p.stderr and f"<td>{skipped_line}</td>" in page, p.stderr
+listed = page.count("<td>event ")
+assert listed == 200 and f"{EVENTS - 200} events not listed" in page, listed
+assert "<td>event 0</td>" in page and f"<td>event {EVENTS - 1}</td>" in page
+
+# The spike: the |e1| line (the only one on the log plot: e2, e3, e4 are 0) passes through it.
+# The y axis spans the decades floor(log10(1e-3)) .. ceil(log10(SPIKE)); plot area as in the report.
+ML, MT, PW, PH = 80, 30, 900 - 80 - 170, 300 - 30 - 45
+svg = page.split("<title>Constraint errors (log scale)</title>", 1)[1].split("</svg>", 1)[0]
+d = re.search(r'<path d="([^"]*)"', svg).group(1)
+pts = re.findall(r"[ML](-?[\d.]+),(-?[\d.]+)", d)
+t0, t1 = 0.0, (ROWS - 1) * 0.01
+X = ML + (SPIKE_ROW * 0.01 - t0) / (t1 - t0) * PW
+Y = MT + PH - (math.log10(SPIKE) - -3) / (3 - -3) * PH
+assert (f"{X:.1f}", f"{Y:.1f}") in pts, (X, Y, min(pts, key=lambda q: float(q[1])))
+assert len(pts) <= 4 * 1024, len(pts)
+print(f"OK: {count} samples, {lost} lost, final e1 {last[2]:.4g}, the spike at t = {SPIKE_ROW * 0.01} s in the "
+      f"plot ({len(pts)} points of |e1|), {listed} of {EVENTS} events listed")
