@@ -833,7 +833,8 @@ def main():
     # A fleet recording: the detailed plots are the first spacecraft's, and every follower gets
     # its line in the per-follower plots.
     ids = sorted(rec.spacecraft, key=lambda k: -1 if k is None else k)
-    samples_read = f"{rec.samples} samples" + (f" of {len(ids)} spacecraft" if len(ids) > 1 else "")
+    more = "+" if rec.ids_left_out else ""  # ids beyond MAX_FOLLOWERS are counted, not told apart
+    samples_read = f"{rec.samples} samples" + (f" of {len(ids)}{more} spacecraft" if len(ids) > 1 else "")
     sc = rec.spacecraft[ids[0]]
     figs = [
         ("Constraint errors", plot("Constraint errors (log scale)",

@@ -12,6 +12,9 @@ and runs the report on it. It asserts
   * the planted spike in the |e1| plot: the path goes through the point of that sample;
   * the samples, lost samples, mission time, final e1, the row skipped (its line) and the
     event count exactly as computed here from the rows written.
+Then a short recording of what else may come without bound (40 spacecraft ids, a mode flapping
+at every sample, 300 commands): the 32 lowest ids plotted, the first and the last 256 mode
+segments and 50 commands shown, and the numbers left out said exactly.
 usage: test_ground_report_long.py GROUND_REPORT WORKDIR"""
 import math
 import os
@@ -106,3 +109,47 @@ assert (f"{X:.1f}", f"{Y:.1f}") in pts, (X, Y, min(pts, key=lambda q: float(q[1]
 assert len(pts) <= 4 * 1024, len(pts)
 print(f"OK: {count} samples, {lost} lost, final e1 {last[2]:.4g}, the spike at t = {SPIKE_ROW * 0.01} s in the "
       f"plot ({len(pts)} points of |e1|), {listed} of {EVENTS} events listed")
+
+# The other things a recording may hold without bound, each kept to its first and last ones
+# with the number left out said: 40 spacecraft ids (the 32 lowest plotted, whatever the order
+# they come in), a mode flapping at every sample of spacecraft 1 (FLAPS segments), COMMANDS
+# commands acknowledged by two followers.
+FLEET = POINTS + ["spacecraft_id"]
+FLAPS, COMMANDS, SEGMENTS, SHOWN = 1000, 300, 256, 50
+
+
+def fleet_row(sc, seq, mode):
+    v = {c: "0" for c in FLEET}
+    v.update(seq=str(seq), t=repr(seq * 0.01), mode=str(mode), e1="1e-3", rho0="2000", spacecraft_id=str(sc))
+    return ",".join(["TLM", "0"] + [v[c] for c in FLEET] + ["", ""])
+
+
+def ack_row(sc, cmd, code, stage):
+    v = {c: "" for c in FLEET}
+    v.update(seq=str(cmd), t="0", spacecraft_id=str(sc))
+    return ",".join(["ACK", "0"] + [v[c] for c in FLEET] + [str(code), f"SET_RHO0 {stage}"])
+
+
+rows = [fleet_row(sc, 0, 2) for sc in range(40, 1, -1)] + [fleet_row(1, k, 1 + k % 2) for k in range(FLAPS)]
+rows += [ack_row(sc, c, code, stage) for c in range(COMMANDS) for sc in (1, 2)
+         for code, stage in ((0, "RECEIVED"), (3, "EXECUTED"))]
+path = os.path.join(WORK, "unbounded.csv")
+with open(path, "w") as f:
+    f.write("\n".join([",".join(["kind", "recv_ns"] + FLEET + ["severity", "text"])] + rows) + "\n")
+out = os.path.join(WORK, "unbounded.html")
+p = subprocess.run([sys.executable, REPORT, path, "-o", out], capture_output=True, text=True, timeout=120)
+assert p.returncode == 0 and "Traceback" not in p.stderr, (p.returncode, p.stderr)
+page = open(out).read()
+assert p.stdout.startswith(f"ground-report: {39 + FLAPS} samples of 32+ spacecraft, 0 events"), p.stdout
+assert "8 samples of spacecraft ids beyond the 32 lowest not plotted" in p.stderr, p.stderr
+assert "<tr><td>1000</td><td>0</td><td>0.0 .. 10.0 s</td><td>KEEP</td>" in page  # sc 1's figures, exact
+assert f"{FLAPS - 1} mode changes: the first and the last {SEGMENTS} segments are drawn, " \
+       f"{FLAPS - 2 * SEGMENTS} between them are not" in page
+timeline = page.split("<title>Mode timeline</title>", 1)[1].split("</svg>", 1)[0]
+assert timeline.count("<rect x=") == 2 * SEGMENTS + 1 + 5, timeline.count("<rect x=")  # + the grey one, the legend
+assert page.count("<tr class='cmd'>") == 2 * SHOWN and f"{(COMMANDS - 2 * SHOWN) * 4} ack(s) not listed" in page
+assert f"the first and the last {SHOWN} commands ({COMMANDS - 2 * SHOWN} command(s) between them left out)" in page
+assert "<td>0</td><td>SET_RHO0</td>" in page and f"<td>{COMMANDS - 1}</td><td>SET_RHO0</td>" in page
+assert len(page) < MAX_PAGE, len(page)
+print(f"OK: 40 ids (32 plotted), {FLAPS} mode segments ({2 * SEGMENTS} drawn), {COMMANDS} commands "
+      f"({2 * SHOWN} listed), page {len(page) / 1e6:.2f} MB")
