@@ -16,7 +16,9 @@ The recording is read once, as a stream: what the report keeps is bounded whatev
 buckets, each with its first, last, lowest and highest sample (a single-sample spike stays in the
 plot); a recording with fewer samples than that is drawn sample by sample. Every figure the
 page prints (samples, lost, final values, counts) is exact; the events, the commands and the
-mode changes listed are the first and the last ones, with a count of those left out.
+mode changes listed are the first and the last ones, with a count of those left out. The
+--track is read the same way: the minimum distance as a series, each path through the first
+and last sample of each bucket.
 Standard library only (csv, html, math).
 """
 import argparse
@@ -444,6 +446,20 @@ class Envelopes:
         flush()
         return out
 
+    def ends(self, i):
+        """Series i as [(x, y)]: the samples while they are at most n, else each bucket's first
+        and last sample. For a path (series drawn against each other, every sample drawable) the
+        k-th point of every series is then one sample: the same rows are first and last."""
+        if self.w is None:
+            return [(x, None if y != y else y) for x, y in zip(self.xs, self.ys[i])]
+        self._close()
+        b, used, out = self.b[i], self.used[i], []
+        for k in range(self.lo, self.hi + 1):
+            s = k % self.n
+            if used[s] == 1:
+                out.extend([(b[s * 8], b[s * 8 + 1])] + ([(b[s * 8 + 2], b[s * 8 + 3])] if b[s * 8 + 2] != b[s * 8] else []))
+        return out
+
 
 def _merge(dst, d, src, s):
     """Bucket src[s:s+8] into dst[d:d+8], src the later in time."""
@@ -652,8 +668,9 @@ def read_recording(path):
 
 
 def read_track(path):
-    """The fleet track CSV: (times, min distances, {follower id: (xs, ys, zs)}). Rows that are not
-    all finite numbers are skipped; at most MAX_FOLLOWERS followers. Raises ValueError for a file the csv
+    """The fleet track CSV, read as a stream: (Envelopes of the minimum distance and of x1, y1, z1,
+    x2, ... over time, the number of followers). Rows that are not all finite numbers are skipped;
+    at most MAX_FOLLOWERS followers. Raises ValueError for a file the csv
     module cannot read (a field beyond MAX_FIELD, an unterminated quote, a NUL): a track is the
     plant's own output, so such a file is not a track and is skipped whole."""
     csv.field_size_limit(MAX_FIELD)
@@ -670,7 +687,7 @@ def _track_rows(rows):
     if not header or header[:2] != ["t", "min_distance_m"] or (len(header) - 2) % 3 != 0:
         raise ValueError("not a fleet track (header t,min_distance_m,x1,y1,z1,...)")
     n = min((len(header) - 2) // 3, MAX_FOLLOWERS)
-    ts, dmin, paths = [], [], {k: ([], [], []) for k in range(1, n + 1)}
+    env = Envelopes([False] * (1 + 3 * n))
     for row in rows:
         try:
             v = [float(c) for c in row[:2 + 3 * n]]
@@ -678,24 +695,24 @@ def _track_rows(rows):
             continue
         if len(v) != 2 + 3 * n or not all(math.isfinite(x) and abs(x) < MAX_ABS for x in v):
             continue
-        ts.append(v[0])
-        dmin.append(v[1] if v[1] >= 0 else None)  # -1: a single follower has no pair
-        for k in range(1, n + 1):
-            for axis in range(3):
-                paths[k][axis].append(v[2 + 3 * (k - 1) + axis])
-    return ts, dmin, paths
+        env.add(v[0], [v[1] if v[1] >= 0 else None] + v[2:])  # -1: a single follower has no pair
+    return env, n
 
 
 def track_figures(path):
-    ts, dmin, paths = read_track(path)
-    yz = [(f"follower {k}", list(zip(p[1], p[2]))) for k, p in paths.items()]
-    xz = [(f"follower {k}", list(zip(p[0], p[2]))) for k, p in paths.items()]
+    env, n = read_track(path)
+
+    def path_of(k, a, b):  # follower k's path in the plane of axes a, b (0 x, 1 y, 2 z)
+        return [(p[1], q[1]) for p, q in zip(env.ends(1 + 3 * (k - 1) + a), env.ends(1 + 3 * (k - 1) + b))]
+
+    yz = [(f"follower {k}", path_of(k, 1, 2)) for k in range(1, n + 1)]
+    xz = [(f"follower {k}", path_of(k, 0, 2)) for k in range(1, n + 1)]
     return [
         ("Followers in the leader's Hill frame (y-z)", plot("Paths in the leader's Hill frame, y-z plane", yz, "z [m]",
                                                             xlabel="y (along-track) [m]")),
         ("Followers in the leader's Hill frame (x-z)", plot("Paths in the leader's Hill frame, x-z plane", xz, "z [m]",
                                                             xlabel="x (radial) [m]")),
-        ("Minimum inter-follower distance", plot("Minimum inter-follower distance", [("min d [m]", list(zip(ts, dmin)))], "m")),
+        ("Minimum inter-follower distance", plot("Minimum inter-follower distance", [("min d [m]", env.points(0))], "m")),
     ]
 
 

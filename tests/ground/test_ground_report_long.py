@@ -14,7 +14,8 @@ and runs the report on it. It asserts
     event count exactly as computed here from the rows written.
 Then a short recording of what else may come without bound (40 spacecraft ids, a mode flapping
 at every sample, 300 commands): the 32 lowest ids plotted, the first and the last 256 mode
-segments and 50 commands shown, and the numbers left out said exactly.
+segments and 50 commands shown, and the numbers left out said exactly. Last a long --track:
+a single-row close approach stays in the minimum-distance plot, each path at most 2048 points.
 usage: test_ground_report_long.py GROUND_REPORT WORKDIR"""
 import math
 import os
@@ -153,3 +154,37 @@ assert "<td>0</td><td>SET_RHO0</td>" in page and f"<td>{COMMANDS - 1}</td><td>SE
 assert len(page) < MAX_PAGE, len(page)
 print(f"OK: 40 ids (32 plotted), {FLAPS} mode segments ({2 * SEGMENTS} drawn), {COMMANDS} commands "
       f"({2 * SHOWN} listed), page {len(page) / 1e6:.2f} MB")
+
+# A long fleet track (--track, TRACK_ROWS rows of three followers): read as a stream too. The
+# minimum inter-follower distance keeps a single-row close approach; each path is drawn through
+# at most two samples per bucket.
+TRACK_ROWS, DIP_ROW, DIP = 50_000, 31_337, 3.0
+track = os.path.join(WORK, "track.csv")
+d_all = []
+with open(track, "w") as f:
+    f.write("t,min_distance_m," + ",".join(f"{a}{k}" for k in (1, 2, 3) for a in "xyz") + "\n")
+    for n in range(TRACK_ROWS):
+        a = n * 0.1 / 5800 * 2 * math.pi
+        d = DIP if n == DIP_ROW else 100 + 50 * math.sin(a)
+        d_all.append(d)
+        f.write(f"{n * 0.1!r},{d!r}," + ",".join(f"{500 * math.cos(a + ph)!r},{1000 * math.sin(a + ph)!r},"
+                                                 f"{500 * math.sin(a + ph)!r}" for ph in (0, 2.1, 4.2)) + "\n")
+out = os.path.join(WORK, "track.html")
+p = subprocess.run([sys.executable, REPORT, os.path.join(WORK, "unbounded.csv"), "-o", out, "--track", track],
+                   capture_output=True, text=True, timeout=120)
+assert p.returncode == 0 and "Traceback" not in p.stderr, (p.returncode, p.stderr)
+page = open(out).read()
+svg = page.split("<title>Minimum inter-follower distance</title>", 1)[1].split("</svg>", 1)[0]
+pts = re.findall(r"[ML](-?[\d.]+),(-?[\d.]+)", re.search(r'<path d="([^"]*)"', svg).group(1))
+lo, hi = min(d_all), max(d_all)
+y0, y1 = lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo)
+X = ML + DIP_ROW * 0.1 / ((TRACK_ROWS - 1) * 0.1) * PW
+Y = MT + PH - (DIP - y0) / (y1 - y0) * PH
+assert (f"{X:.1f}", f"{Y:.1f}") in pts, (X, Y, max(pts, key=lambda q: float(q[1])))
+for plane in ("y-z", "x-z"):
+    svg = page.split(f"<title>Paths in the leader&#x27;s Hill frame, {plane} plane</title>", 1)[1].split("</svg>", 1)[0]
+    paths = re.findall(r'<path d="([^"]*)"', svg)
+    assert len(paths) == 3 and all(0 < len(re.findall(r"[ML]", d)) <= 2 * 1024 for d in paths), [len(d) for d in paths]
+assert os.path.getsize(out) < MAX_PAGE, os.path.getsize(out)
+print(f"OK: a track of {TRACK_ROWS} rows: the close approach of {DIP} m in the plot, page "
+      f"{os.path.getsize(out) / 1e6:.2f} MB")
