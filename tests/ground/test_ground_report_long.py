@@ -188,3 +188,20 @@ for plane in ("y-z", "x-z"):
 assert os.path.getsize(out) < MAX_PAGE, os.path.getsize(out)
 print(f"OK: a track of {TRACK_ROWS} rows: the close approach of {DIP} m in the plot, page "
       f"{os.path.getsize(out) / 1e6:.2f} MB")
+
+# Up to 1024 samples a series is drawn sample by sample, as before the summary: one point each.
+for rows_n in (1000, 1024):
+    path = os.path.join(WORK, f"exact_{rows_n}.csv")
+    with open(path, "w") as f:
+        f.write(HEADER + "\n")
+        for n in range(rows_n):
+            v = list(template)
+            v[SEQ], v[T], v[E1] = str(n), repr(n * 0.01), repr(e1_of(n))
+            f.write("TLM,0," + ",".join(v) + ",,\n")
+    out = os.path.join(WORK, f"exact_{rows_n}.html")
+    p = subprocess.run([sys.executable, REPORT, path, "-o", out], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    svg = open(out).read().split("<title>Constraint errors (log scale)</title>", 1)[1].split("</svg>", 1)[0]
+    d = re.search(r'<path d="([^"]*)"', svg).group(1)
+    assert len(re.findall(r"[ML]", d)) == rows_n, (rows_n, len(re.findall(r"[ML]", d)))
+print("OK: recordings of up to 1024 samples drawn sample by sample")
