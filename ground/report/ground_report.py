@@ -578,11 +578,12 @@ class Recording:
     def tlm(self, r):
         self.samples += 1
         sc = r.get("spacecraft_id")
-        key = None if sc is None else int(float(sc))
+        key = None if sc is None or sc == "" else int(float(sc))  # blank or absent: one follower
         if key not in self.spacecraft:
             if len(self.spacecraft) >= MAX_FOLLOWERS:  # keep the MAX_FOLLOWERS lowest ids
-                highest = max(self.spacecraft)
-                if key > highest:
+                order = lambda k: -1 if k is None else k  # a blank id sorts first
+                highest = max(self.spacecraft, key=order)
+                if order(key) > order(highest):
                     self.ids_left_out += 1
                     return
                 self.ids_left_out += self.spacecraft.pop(highest).count
@@ -639,7 +640,7 @@ def read_recording(path):
             # twice) it cannot say what the row means
             raise ValueError("not a ground-console recording: " + (f"column {missing[0][:40]!r} missing" if missing
                              else "a column name repeated"))
-        numeric = [k for k in header if k not in ("kind", "severity", "text")]
+        numeric = [k for k in header if k not in ("kind", "severity", "text", "spacecraft_id")]  # the id: _check_tlm (blank allowed)
         while True:
             try:
                 row = next(reader)

@@ -175,3 +175,14 @@ for out, extra in ((rec, []), (os.path.join(WORK, "self_link.html"), []), (os.pa
     assert p.returncode == 2 and "is an input of the report" in p.stderr, (out, p.returncode, p.stderr)
     assert open(rec, "rb").read() == before and open(os.path.join(WORK, "track_long.csv"), "rb").read() == track_before
 print("OK: -o naming an input refused, the recording untouched")
+
+# A recording of one follower whose spacecraft_id column is there but blank (the form older
+# consoles wrote): every row kept, none skipped as "not a finite number".
+rec = os.path.join(WORK, "blank_id.csv")
+with open(rec, "w") as f:
+    f.write("\n".join([HEADER.replace(",severity,", ",spacecraft_id,severity,")]
+                      + [r.replace(",,", ",,,", 1) if r.endswith(",,") else r for r in good]) + "\n")
+p = subprocess.run([sys.executable, REPORT, rec, "-o", rec + ".html"], capture_output=True, text=True, timeout=60)
+assert p.returncode == 0 and "ground-report: 5 samples, 0 events" in p.stdout and "skipped" not in p.stderr, \
+    (p.returncode, p.stdout, p.stderr)
+print("OK: a blank spacecraft_id is a recording of one follower, every row kept")
