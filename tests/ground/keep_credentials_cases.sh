@@ -42,15 +42,14 @@ old=$(find "$work" -maxdepth 1 -name 'set.old-*' | head -1)
 [ "$(rc)" = 0 ] && said "made by an older make-credentials: moved to $old" && [ "$(cat "$old/format")" = 1 ] &&
   [ "$(md5sum <"$old/identity_ca.pem")" = "$ca" ] && [ "$(ca_sum)" != "$ca" ]
 check $? "another format: moved aside as it was, a fresh set with a new CA"
-rm -rf "$old"
 
 # The operator's certificate has expired: moved aside, a fresh set made.
 "$security/make-credentials" "$set" --add late --role operator --expired >/dev/null 2>&1
 cp "$set/late/cert.pem" "$set/operator/cert.pem"
-sleep 1  # the aside folder is named by the second
 keep
-[ "$(rc)" = 0 ] && said "operator/cert.pem ends within a day" && [ "$(asides)" = 1 ] && verifies
-check $? "an expired operator certificate: the set moved aside, a fresh one verifies"
+[ "$(rc)" = 0 ] && said "operator/cert.pem ends within a day" && [ "$(asides)" = 2 ] && verifies &&
+  [ "$(cat "$old/format")" = 1 ]
+check $? "an expired operator certificate: the set moved aside beside the first (untouched), a fresh one verifies"
 
 echo "$failures failure(s)"
 [ "$failures" = 0 ]
