@@ -15,9 +15,10 @@ echo 'extern "C" int LLVMFuzzerTestOneInput(const unsigned char*, unsigned long)
 "$cxx" -fsanitize=fuzzer "$work/probe.cpp" -o "$work/probe" 2>/dev/null ||
   { echo "SKIP: clang has no libFuzzer runtime (libclang-rt-*-dev)"; exit 77; }
 [ -f "$gen/formation_ground.h" ] || { echo "generated DDS header missing in $gen (build fsw_dds_types)"; exit 2; }
+# fsw/security/*.cpp: every source of the fsw_security library, so a new file there needs no edit here.
 "$cxx" -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
   -I"$root/fsw" -isystem "$gen" "$here/$target.cpp" "$root/fsw/io/dds/telecommand.cpp" \
-  "$root/fsw/security/hmac_sha256.cpp" "$root/fsw/security/command_auth.cpp" "$root/fsw/security/durable_file.cpp" -lcrypto \
+  "$root"/fsw/security/*.cpp -lcrypto \
   -o "$work/$target"
 mkdir -p "$work/corpus"
 "$work/$target" -max_total_time="$secs" -print_final_stats=1 "$work/corpus" 2>&1 | tail -4
